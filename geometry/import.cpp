@@ -1,0 +1,380 @@
+// load_mesh: reads the file, dispatches on the extension, then finishes every format the same
+// way (defaults, validation, up axis and scale, missing normals, welding). Also the helpers
+// the readers share: file reading, number parsing fallbacks, triangulation.
+#include "geometry/import.h"
+
+#include <algorithm>
+#include <cfloat>
+#include <cstdio>
+#include <cstdlib>
+#include <new>
+
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
+#include "geometry/import_detail.h"
+
+namespace lw {
+
+namespace import_detail {
+
+void fail(const std::filesystem::path& path, const std::string& message) {
+  throw InputError(path.string() + ": " + message);
+}
+
+void warn(const std::filesystem::path& path, const std::string& message) {
+  std::fprintf(stderr, "linework: warning: %s: %s\n", path.string().c_str(), message.c_str());
+}
+
+void check_triangle_limit(const std::filesystem::path& path, std::uint64_t triangles,
+                          const ImportOptions& options, const char* what) {
+  if (triangles > options.max_triangles)
+    fail(path, "claims " + std::to_string(triangles) + " " + what + ", more than the limit of " +
+                   std::to_string(options.max_triangles) + " triangles (max_triangles)");
+}
+
+FileBytes read_file_bytes(const std::filesystem::path& path) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) fail(path, "cannot read file (" + ec.message() + ")");
+  FileBytes bytes;
+  try {
+    bytes.storage.reset(new char[std::size_t(size) + 1]);
+  } catch (const std::bad_alloc&) {
+    fail(path, "file too large to read into memory (" + std::to_string(size) + " bytes)");
+  }
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (!file) fail(path, "cannot open file");
+  bytes.size = std::fread(bytes.storage.get(), 1, std::size_t(size), file);
+  const bool read_error = std::ferror(file) != 0;
+  std::fclose(file);
+  if (read_error) fail(path, "error while reading file");
+  bytes.storage[bytes.size] = '\0';
+  return bytes;
+}
+
+std::string quote(std::string_view token) {
+  std::string s = "'";
+  for (char c : token.substr(0, 24)) s += (c >= 32 && c < 127) ? c : '?';
+  if (token.size() > 24) s += "...";
+  return s + "'";
+}
+
+bool parse_out_of_range(const char*& p, const char* end, double& out) {
+  // from_chars refuses values it cannot represent; strtod saturates (HUGE_VAL or 0), which
+  // is what we want: the caller then rejects infinities and keeps underflows as zero.
+  const char* q = p;
+  while (q < end && !is_space(*q) && *q != '/') ++q;
+  const std::string token(p, q);
+  char* stop = nullptr;
+  out = std::strtod(token.c_str(), &stop);
+  if (stop == token.c_str()) return false;
+  p += stop - token.c_str();
+  return true;
+}
+
+float to_float_saturated(double d) {
+  if (d > double(FLT_MAX)) return HUGE_VALF;
+  if (d < -double(FLT_MAX)) return -HUGE_VALF;
+  return float(d);
+}
+
+namespace {
+
+// Above this many corners a concave polygon is fanned: ear clipping is quadratic or worse, and
+// hostile files must not make it hang.
+constexpr std::size_t kMaxEarClipCorners = 64;
+
+double cross2(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
+  return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+}
+
+void fan(std::span<const std::uint32_t> ring, std::vector<glm::uvec3>& out) {
+  for (std::size_t k = 1; k + 1 < ring.size(); ++k) out.push_back({ring[0], ring[k], ring[k + 1]});
+}
+
+// Ear clipping in the polygon's best-fit plane, oriented so the polygon winds positively.
+// The work is capped; if no ear is found (self-intersecting or numerically flat input) or the
+// cap is hit, the rest is fanned, so there are always n-2 triangles.
+void ear_clip(const std::vector<glm::dvec2>& p, std::vector<glm::uvec3>& out) {
+  std::vector<std::uint32_t> ring(p.size());
+  for (std::uint32_t i = 0; i < ring.size(); ++i) ring[i] = i;
+  std::size_t budget = 4 * p.size() * p.size();
+  std::size_t k = 0, since_clip = 0;
+  while (ring.size() > 3) {
+    const std::size_t m = ring.size();
+    if (since_clip >= m || budget == 0) break;
+    const std::uint32_t a = ring[(k + m - 1) % m], b = ring[k % m], c = ring[(k + 1) % m];
+    bool ear = cross2(p[a], p[b], p[c]) > 0.0;
+    for (std::size_t j = 0; ear && j < m; ++j) {
+      const std::uint32_t q = ring[j];
+      if (q == a || q == b || q == c) continue;
+      --budget;
+      ear = !(cross2(p[a], p[b], p[q]) > 0.0 && cross2(p[b], p[c], p[q]) > 0.0 &&
+              cross2(p[c], p[a], p[q]) > 0.0);
+    }
+    if (ear) {
+      out.push_back({a, b, c});
+      ring.erase(ring.begin() + std::ptrdiff_t(k % m));
+      k = (k % m) == 0 ? 0 : (k % m) - 1;
+      since_clip = 0;
+    } else {
+      k = (k + 1) % m;
+      ++since_clip;
+    }
+  }
+  fan(ring, out);
+}
+
+}  // namespace
+
+void triangulate_polygon(std::span<const glm::vec3> points, std::vector<glm::uvec3>& out) {
+  const std::size_t n = points.size();
+  if (n < 3) return;
+  if (n == 3) {
+    out.push_back({0, 1, 2});
+    return;
+  }
+  // Newell's normal is robust for non-planar and partly collinear polygons.
+  glm::dvec3 normal(0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::dvec3 a(points[i]), b(points[(i + 1) % n]);
+    normal += glm::dvec3((a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y));
+  }
+  const glm::dvec3 mag = glm::abs(normal);
+  const int axis = mag.x >= mag.y && mag.x >= mag.z ? 0 : (mag.y >= mag.z ? 1 : 2);
+  std::vector<std::uint32_t> ring(n);
+  for (std::uint32_t i = 0; i < n; ++i) ring[i] = i;
+  if (normal[axis] == 0.0) return fan(ring, out);  // degenerate: any split is as good
+
+  // Drop the dominant axis cyclically so the projected polygon winds positively.
+  const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+  const double sign = normal[axis] > 0.0 ? 1.0 : -1.0;
+  std::vector<glm::dvec2> p(n);
+  for (std::size_t i = 0; i < n; ++i) p[i] = {double(points[i][u]), sign * double(points[i][v])};
+  bool convex = true;
+  for (std::size_t i = 0; i < n && convex; ++i)
+    convex = cross2(p[(i + n - 1) % n], p[i], p[(i + 1) % n]) >= 0.0;
+  if (convex || n > kMaxEarClipCorners) return fan(ring, out);
+  ear_clip(p, out);
+}
+
+Mesh mesh_from_polygons(const PolygonSoup& soup) {
+  Mesh mesh;
+  mesh.positions = soup.positions;
+  std::size_t triangle_count = 0;
+  for (std::uint32_t s : soup.sizes) triangle_count += s >= 3 ? s - 2 : 0;
+  mesh.triangles.reserve(triangle_count);
+  const bool normals = !soup.normals.empty();
+  const bool uvs = !soup.uvs.empty() || !soup.corner_uvs.empty();
+  if (normals) mesh.corner_normals.reserve(3 * triangle_count);
+  if (uvs) mesh.corner_uvs.reserve(3 * triangle_count);
+
+  std::vector<glm::vec3> points;
+  std::vector<glm::uvec3> local;
+  std::size_t first = 0;
+  for (std::uint32_t size : soup.sizes) {
+    const std::uint32_t* ring = soup.corners.data() + first;
+    local.clear();
+    if (size == 3) {
+      local.push_back({0, 1, 2});
+    } else {
+      points.resize(size);
+      for (std::uint32_t k = 0; k < size; ++k) points[k] = soup.positions[ring[k]];
+      triangulate_polygon(points, local);
+    }
+    for (const glm::uvec3& t : local) {
+      mesh.triangles.push_back({ring[t[0]], ring[t[1]], ring[t[2]]});
+      for (int k = 0; k < 3; ++k) {
+        if (normals) mesh.corner_normals.push_back(soup.normals[ring[t[k]]]);
+        if (!soup.corner_uvs.empty())
+          mesh.corner_uvs.push_back(soup.corner_uvs[first + t[k]]);
+        else if (uvs)
+          mesh.corner_uvs.push_back(soup.uvs[ring[t[k]]]);
+      }
+    }
+    first += size;
+  }
+  return mesh;
+}
+
+}  // namespace import_detail
+
+namespace {
+
+using namespace import_detail;
+
+std::string lower_extension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+void fill_defaults(Mesh& mesh) {
+  if (mesh.materials.empty()) mesh.materials.push_back(Material{});
+  if (mesh.object_names.empty()) {
+    const std::string stem = mesh.source.stem().string();
+    mesh.object_names.push_back(stem.empty() ? "mesh" : stem);
+  }
+  if (mesh.object_ids.empty()) mesh.object_ids.assign(mesh.triangles.size(), 0);
+  if (mesh.material_ids.empty()) mesh.material_ids.assign(mesh.triangles.size(), 0);
+}
+
+// UpAxis::z rotates +Z to +Y, (x, y, z) -> (x, z, -y): a proper rotation, so windings stay.
+void apply_axis_and_scale(Mesh& mesh, const ImportOptions& options) {
+  const bool rotate = options.up == UpAxis::z;
+  const auto scale = float(options.scale);
+  if (!rotate && options.scale == 1.0) return;
+  tbb::parallel_for(std::size_t(0), mesh.positions.size(), [&](std::size_t i) {
+    glm::vec3& p = mesh.positions[i];
+    if (rotate) p = {p.x, p.z, -p.y};
+    p *= scale;
+  });
+  if (rotate)
+    tbb::parallel_for(std::size_t(0), mesh.corner_normals.size(), [&](std::size_t i) {
+      glm::vec3& n = mesh.corner_normals[i];
+      n = {n.x, n.z, -n.y};
+    });
+}
+
+// Corner normals are unit length; a corner the file gave no (or a zero) normal gets its face
+// normal, or +Z on a degenerate face.
+void repair_corner_normals(Mesh& mesh) {
+  if (mesh.corner_normals.empty()) return;
+  tbb::parallel_for(std::size_t(0), mesh.triangles.size(), [&](std::size_t f) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      glm::vec3& n = mesh.corner_normals[3 * f + k];
+      const double len = glm::length(glm::dvec3(n));
+      if (len > 0.0 && std::isfinite(len)) {
+        n = glm::vec3(glm::dvec3(n) / len);
+        continue;
+      }
+      const glm::dvec3 face = face_normal(mesh, std::uint32_t(f));
+      n = face == glm::dvec3(0.0) ? glm::vec3(0.0f, 0.0f, 1.0f) : glm::vec3(face);
+    }
+  });
+}
+
+Mesh read_by_extension(const std::filesystem::path& path, const std::string& ext,
+                       const ImportOptions& options) {
+  if (ext == ".gltf" || ext == ".glb") return read_gltf(path, options);
+  const FileBytes bytes = read_file_bytes(path);
+  if (bytes.size == 0) fail(path, "empty file");
+  if (ext == ".obj") return read_obj(path, bytes, options);
+  if (ext == ".ply") return read_ply(path, bytes, options);
+  if (ext == ".stl") return read_stl(path, bytes, options);
+  return read_off(path, bytes, options);
+}
+
+}  // namespace
+
+std::string supported_mesh_formats() { return "obj, ply, stl, off, gltf, glb"; }
+
+Mesh load_mesh(const std::filesystem::path& path, const ImportOptions& options) {
+  if (!(options.scale > 0.0) || !std::isfinite(options.scale))
+    fail(path, "scale must be a positive finite number, got " + std::to_string(options.scale));
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status)) fail(path, "file not found");
+  if (!std::filesystem::is_regular_file(status)) fail(path, "not a regular file");
+  const std::string ext = lower_extension(path);
+  if (ext != ".obj" && ext != ".ply" && ext != ".stl" && ext != ".off" && ext != ".gltf" && ext != ".glb")
+    fail(path, "unknown mesh format '" + ext + "' (supported: " + supported_mesh_formats() + ")");
+  if (std::filesystem::file_size(path, ec) == 0 && !ec) fail(path, "empty file");
+
+  Mesh mesh = read_by_extension(path, ext, options);
+  mesh.source = path;
+  if (mesh.triangles.empty()) fail(path, "no triangles");
+  check_triangle_limit(path, mesh.triangles.size(), options);
+  fill_defaults(mesh);
+  apply_axis_and_scale(mesh, options);
+  validate_mesh(mesh);
+  repair_corner_normals(mesh);
+  weld_by_position(mesh);
+  return mesh;
+}
+
+void weld_by_position(Mesh& mesh) {
+  const std::size_t n = mesh.positions.size();
+  for (const glm::uvec3& t : mesh.triangles) LW_CHECK(t.x < n && t.y < n && t.z < n);
+
+  // Sort (bit pattern, index) keys: a total order even for NaN, and equal keys mean equal
+  // floats once -0 is folded into +0. The index breaks ties, so each group starts with its
+  // first occurrence and the welded order follows the file's order.
+  struct Key {
+    std::uint64_t xy, z_index;
+    bool operator<(const Key& o) const { return xy != o.xy ? xy < o.xy : z_index < o.z_index; }
+  };
+  auto bits = [](float f) {
+    f += 0.0f;  // -0 -> +0
+    std::uint32_t b;
+    std::memcpy(&b, &f, 4);
+    return std::uint64_t(b);
+  };
+  std::vector<Key> keys(n);
+  tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
+    const glm::vec3& p = mesh.positions[i];
+    keys[i] = {bits(p.x) << 32 | bits(p.y), bits(p.z) << 32 | std::uint64_t(i)};
+  });
+  tbb::parallel_sort(keys.begin(), keys.end());
+
+  constexpr std::uint32_t kUnset = 0xffffffffu;
+  std::vector<std::uint32_t> first_of(n);
+  for (std::size_t i = 0; i < n;) {
+    std::size_t j = i;
+    const auto leader = std::uint32_t(keys[i].z_index & 0xffffffffu);
+    while (j < n && keys[j].xy == keys[i].xy && (keys[j].z_index >> 32) == (keys[i].z_index >> 32))
+      first_of[keys[j++].z_index & 0xffffffffu] = leader;
+    i = j;
+  }
+
+  // Keep only leaders that some triangle uses, numbered in file order.
+  std::vector<std::uint32_t> new_index(n, kUnset);
+  for (const glm::uvec3& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) new_index[first_of[t[k]]] = 0;
+  std::vector<glm::vec3> positions;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (new_index[i] == kUnset) continue;
+    new_index[i] = std::uint32_t(positions.size());
+    positions.push_back(mesh.positions[i]);
+  }
+  tbb::parallel_for(std::size_t(0), mesh.triangles.size(), [&](std::size_t f) {
+    glm::uvec3& t = mesh.triangles[f];
+    for (int k = 0; k < 3; ++k) t[k] = new_index[first_of[t[k]]];
+  });
+  mesh.positions = std::move(positions);
+}
+
+void validate_mesh(const Mesh& mesh) {
+  const std::filesystem::path& path = mesh.source;
+  const std::size_t faces = mesh.triangles.size(), vertices = mesh.positions.size();
+  if (faces == 0) fail(path, "no triangles");
+  for (std::size_t f = 0; f < faces; ++f)
+    for (int k = 0; k < 3; ++k)
+      if (mesh.triangles[f][k] >= vertices)
+        fail(path, "triangle " + std::to_string(f) + " uses vertex " + std::to_string(mesh.triangles[f][k]) +
+                       ", but there are only " + std::to_string(vertices) + " vertices");
+  for (std::size_t v = 0; v < vertices; ++v)
+    if (!all_finite(mesh.positions[v]))
+      fail(path, "vertex " + std::to_string(v) + " has a non-finite coordinate");
+  if (!mesh.corner_normals.empty() && mesh.corner_normals.size() != 3 * faces)
+    fail(path, "corner normals are not 3 per triangle");
+  if (!mesh.corner_uvs.empty() && mesh.corner_uvs.size() != 3 * faces)
+    fail(path, "corner uvs are not 3 per triangle");
+  for (const glm::vec2& uv : mesh.corner_uvs)
+    if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) fail(path, "non-finite texture coordinate");
+  if (mesh.materials.empty()) fail(path, "no materials");
+  if (mesh.object_names.empty()) fail(path, "no object names");
+  if (mesh.object_ids.size() != faces || mesh.material_ids.size() != faces)
+    fail(path, "object or material ids are not one per triangle");
+  for (std::size_t f = 0; f < faces; ++f) {
+    if (mesh.object_ids[f] >= mesh.object_names.size())
+      fail(path, "triangle " + std::to_string(f) + " has object id " + std::to_string(mesh.object_ids[f]) +
+                     " out of range");
+    if (mesh.material_ids[f] >= mesh.materials.size())
+      fail(path, "triangle " + std::to_string(f) + " has material id " + std::to_string(mesh.material_ids[f]) +
+                     " out of range");
+  }
+}
+
+}  // namespace lw

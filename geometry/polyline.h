@@ -1,0 +1,83 @@
+#pragma once
+// Line types, feature edges, and the image-space polylines and strokes that lines/ produces
+// and shading/ draws. Plain data, defined here so neither side needs the other.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "geometry/topology.h"
+
+namespace lw {
+
+enum class LineType : std::uint8_t {
+  contour,       // between a front- and a back-facing triangle (or the smooth n.v = 0 curve)
+  border,        // boundary edges of open surfaces
+  ridge,         // convex crease: dihedral angle over the threshold
+  valley,        // concave crease
+  material,      // between triangles of different material ids
+  object,        // between triangles of different object ids
+  intersection,  // where two surfaces pass through each other (not a mesh edge)
+  nonmanifold,   // edges with more than two faces
+};
+inline constexpr int kLineTypeCount = 8;
+
+// "contour", "border", "ridge", "valley", "material", "object", "intersection", "nonmanifold".
+const char* line_type_name(LineType type);
+
+// A set of line types as a bit mask.
+struct LineTypeSet {
+  std::uint32_t bits = 0;
+  bool has(LineType t) const { return bits & (1u << unsigned(t)); }
+  LineTypeSet& add(LineType t) {
+    bits |= 1u << unsigned(t);
+    return *this;
+  }
+  static LineTypeSet all() { return {(1u << kLineTypeCount) - 1}; }
+};
+// Parses "contour,border,crease,..." ("crease" = ridge+valley, "all"); throws InputError.
+LineTypeSet parse_line_types(const std::string& list);
+LineTypeSet default_line_types();  // contour, border, ridge, valley, intersection
+
+// One straight 3D segment of a feature line. Mesh edges carry their edge index; lines that
+// cross triangles (intersections, smooth contours) carry the faces they lie on instead.
+struct FeatureEdge {
+  glm::dvec3 a{0.0}, b{0.0};  // world space
+  LineType type = LineType::contour;
+  std::uint32_t edge = kNoEdge;
+  std::array<std::uint32_t, 2> faces{kNoFace, kNoFace};
+};
+
+// A visibility interval of feature edge `feature`: parameters t0 < t1 along a->b, with the
+// number of surfaces in front of it (0 = visible).
+struct EdgePiece {
+  std::uint32_t feature = 0;
+  double t0 = 0, t1 = 1;
+  int qi = 0;
+};
+
+// An image-space polyline: x, y in pixels (image space, see camera.h), z = depth.
+struct Polyline {
+  std::vector<glm::dvec3> points;
+  LineType type = LineType::contour;
+  int qi = 0;  // 0 = visible
+  bool closed = false;  // last point joins the first (not repeated)
+  bool visible() const { return qi == 0; }
+};
+
+struct StrokeStyle {
+  glm::vec4 color{0.0f, 0.0f, 0.0f, 1.0f};  // linear RGB, straight alpha
+  double width_px = 2.0;
+  std::vector<double> dash_px;  // empty: solid
+};
+
+struct Stroke {
+  Polyline line;
+  StrokeStyle style;
+};
+
+double polyline_length_2d(const Polyline& line);
+
+}  // namespace lw

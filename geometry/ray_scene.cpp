@@ -1,0 +1,170 @@
+#include "geometry/ray_scene.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include <embree3/rtcore.h>
+
+#include "geometry/error.h"
+
+namespace lw {
+
+namespace {
+
+// The one Embree error callback: Embree calls it from inside its API and cannot unwind a
+// C++ exception, so it reports and aborts (an Embree error here is a programmer error: the
+// mesh was validated before the scene was built).
+void embree_error(void*, RTCError code, const char* message) {
+  std::fprintf(stderr, "linework: internal error: Embree error %d: %s\n", int(code), message ? message : "");
+  std::abort();
+}
+
+// Query context: Embree hands the filter function a pointer to the RTCIntersectContext, which
+// is the first member, so the filter can reach the fields after it.
+struct QueryContext {
+  RTCIntersectContext embree;
+  std::span<const std::uint32_t> ignore;
+  // count_hits: distinct surfaces met so far, by distance along the ray.
+  bool counting = false;
+  int max_count = 0;
+  int count = 0;
+  double same_surface_t = 0;
+  std::array<float, 32> hit_t{};
+};
+
+bool is_ignored(const QueryContext& q, unsigned prim) {
+  return std::find(q.ignore.begin(), q.ignore.end(), prim) != q.ignore.end();
+}
+
+void filter_hits(const RTCFilterFunctionNArguments* args) {
+  auto* q = reinterpret_cast<QueryContext*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
+    if (is_ignored(*q, prim)) {
+      args->valid[i] = 0;
+      continue;
+    }
+    if (!q->counting) continue;
+    // Count distinct surfaces: a ray through a shared edge or vertex meets several triangles
+    // at one distance, which is one surface crossing, not several.
+    const float t = RTCRayN_tfar(args->ray, args->N, i);
+    const auto seen = q->hit_t.begin() + std::min(q->count, int(q->hit_t.size()));
+    const bool duplicate = std::any_of(q->hit_t.begin(), seen, [&](float s) {
+      return std::abs(double(s) - double(t)) <= q->same_surface_t;
+    });
+    if (!duplicate) {
+      if (q->count < int(q->hit_t.size())) q->hit_t[std::size_t(q->count)] = t;
+      ++q->count;
+    }
+    // Reject to keep traversing, until enough surfaces were seen.
+    if (q->count < q->max_count) args->valid[i] = 0;
+  }
+}
+
+}  // namespace
+
+struct RayScene::Impl {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  glm::dvec3 center{0.0};
+  double scale = 1.0;  // scene units = (world - center) / scale
+
+  ~Impl() {
+    if (scene) rtcReleaseScene(scene);
+    if (device) rtcReleaseDevice(device);
+  }
+
+  RTCRay to_embree(const Ray& ray) const {
+    RTCRay r{};
+    const glm::dvec3 o = (ray.origin - center) / scale;
+    const glm::dvec3 d = ray.direction / scale;
+    r.org_x = float(o.x), r.org_y = float(o.y), r.org_z = float(o.z);
+    r.dir_x = float(d.x), r.dir_y = float(d.y), r.dir_z = float(d.z);
+    r.tnear = float(std::max(ray.tmin, 0.0));
+    r.tfar = float(std::min(ray.tmax, double(std::numeric_limits<float>::max())));
+    r.mask = 0xffffffffu;
+    r.flags = 0;
+    r.time = 0.0f;
+    return r;
+  }
+};
+
+RayScene::RayScene(const Mesh& mesh) : impl_(std::make_unique<Impl>()) {
+  impl_->device = rtcNewDevice(nullptr);
+  LW_CHECK(impl_->device != nullptr);
+  rtcSetDeviceErrorFunction(impl_->device, embree_error, nullptr);
+
+  const Bounds3 bounds = mesh_bounds(mesh);
+  impl_->center = bounds.empty() ? glm::dvec3(0.0) : bounds.center();
+  impl_->scale = bounds.empty() || bounds.radius() <= 0.0 ? 1.0 : bounds.radius();
+
+  impl_->scene = rtcNewScene(impl_->device);
+  // Robust: watertight traversal, so primary rays do not slip through shared edges.
+  rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
+  RTCGeometry geometry = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+      geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), std::max<std::size_t>(mesh.positions.size(), 1)));
+  for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+    const glm::dvec3 p = (glm::dvec3(mesh.positions[i]) - impl_->center) / impl_->scale;
+    vertices[3 * i + 0] = float(p.x), vertices[3 * i + 1] = float(p.y), vertices[3 * i + 2] = float(p.z);
+  }
+  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+      geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.triangles.size()));
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k) indices[3 * f + std::size_t(k)] = mesh.triangles[f][k];
+  rtcCommitGeometry(geometry);
+  rtcAttachGeometry(impl_->scene, geometry);
+  rtcReleaseGeometry(geometry);
+  rtcCommitScene(impl_->scene);
+}
+
+RayScene::~RayScene() = default;
+RayScene::RayScene(RayScene&&) noexcept = default;
+RayScene& RayScene::operator=(RayScene&&) noexcept = default;
+
+double RayScene::scene_radius() const { return impl_->scale; }
+
+std::optional<RayHit> RayScene::intersect(const Ray& ray, std::span<const std::uint32_t> ignore) const {
+  QueryContext q;
+  rtcInitIntersectContext(&q.embree);
+  q.ignore = ignore;
+  if (!ignore.empty()) q.embree.filter = filter_hits;
+  RTCRayHit rh{};
+  rh.ray = impl_->to_embree(ray);
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(impl_->scene, &q.embree, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  return RayHit{double(rh.ray.tfar), rh.hit.primID, double(rh.hit.u), double(rh.hit.v)};
+}
+
+bool RayScene::occluded(const Ray& ray, std::span<const std::uint32_t> ignore) const {
+  QueryContext q;
+  rtcInitIntersectContext(&q.embree);
+  q.ignore = ignore;
+  if (!ignore.empty()) q.embree.filter = filter_hits;
+  RTCRay r = impl_->to_embree(ray);
+  rtcOccluded1(impl_->scene, &q.embree, &r);
+  return r.tfar < 0.0f;  // Embree sets tfar to -inf on a hit
+}
+
+int RayScene::count_hits(const Ray& ray, std::span<const std::uint32_t> ignore, int max_count) const {
+  if (max_count <= 0) return 0;
+  QueryContext q;
+  rtcInitIntersectContext(&q.embree);
+  q.ignore = ignore;
+  q.counting = true;
+  q.max_count = max_count;
+  // Hits closer than this (relative to the scene, in units of t for this ray) are one surface.
+  q.same_surface_t = 1e-6 / std::max(glm::length(ray.direction / impl_->scale), 1e-300);
+  q.embree.filter = filter_hits;
+  RTCRay r = impl_->to_embree(ray);
+  rtcOccluded1(impl_->scene, &q.embree, &r);
+  return std::min(q.count, max_count);
+}
+
+}  // namespace lw

@@ -1,0 +1,46 @@
+#pragma once
+// RayScene: a move-only owner of an Embree 3 device and BVH over a Mesh's triangles.
+// Internally the mesh is translated and scaled to a unit box (the ray parameter t is unchanged
+// by that map), so precision does not depend on the mesh's units: 1e-3 and 1e3 behave alike.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+
+#include "geometry/camera.h"
+#include "geometry/mesh.h"
+
+namespace lw {
+
+struct RayHit {
+  double t = 0;            // along the query ray's own direction (world units if unit length)
+  std::uint32_t triangle = 0;
+  double u = 0, v = 0;     // barycentrics of corners 1 and 2 (corner 0 has 1-u-v)
+};
+
+class RayScene {
+ public:
+  explicit RayScene(const Mesh& mesh);
+  ~RayScene();
+  RayScene(RayScene&&) noexcept;
+  RayScene& operator=(RayScene&&) noexcept;
+  RayScene(const RayScene&) = delete;
+  RayScene& operator=(const RayScene&) = delete;
+
+  // Nearest hit in [ray.tmin, ray.tmax], skipping the triangles in `ignore`. Thread-safe.
+  std::optional<RayHit> intersect(const Ray& ray, std::span<const std::uint32_t> ignore = {}) const;
+  // Any hit in [ray.tmin, ray.tmax], skipping `ignore`. Thread-safe.
+  bool occluded(const Ray& ray, std::span<const std::uint32_t> ignore = {}) const;
+  // Number of distinct triangles hit in [ray.tmin, ray.tmax], skipping `ignore`, stopping at
+  // max_count: quantitative invisibility for a point seen along the ray.
+  int count_hits(const Ray& ray, std::span<const std::uint32_t> ignore, int max_count) const;
+
+  // Scale of the scene (radius of its bounds), for tolerances relative to its size.
+  double scene_radius() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace lw

@@ -1,0 +1,208 @@
+// Feature-line extraction on the mesh: each mesh edge is classified on its own (in parallel),
+// then gathered type by type in edge order, so the output is stable and linear in #E.
+#include "lines/extract.h"
+
+#include <array>
+#include <cmath>
+
+#include <tbb/parallel_for.h>
+
+#include "geometry/error.h"
+#include "lines/extract_detail.h"
+
+namespace lw {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+using TypeMask = std::uint8_t;  // bit t set: the edge is a feature of LineType t
+static_assert(kLineTypeCount <= 8, "TypeMask holds one bit per line type");
+
+TypeMask bit(LineType t) { return TypeMask(1u << unsigned(t)); }
+
+// The facing of face f against a precomputed eye/view direction.
+struct FacingTest {
+  bool perspective = true;
+  glm::dvec3 eye{0.0};
+  glm::dvec3 toward_viewer{0.0};  // orthographic: minus the view direction
+
+  explicit FacingTest(const Camera& camera)
+      : perspective(camera.projection == Projection::perspective),
+        eye(camera_eye(camera)),
+        toward_viewer(-camera_forward(camera)) {}
+
+  detail::Facing operator()(const Mesh& mesh, const Topology& topology, std::uint32_t f) const {
+    const glm::dvec3& n = topology.face_normals[f];
+    if (n == glm::dvec3(0.0)) return 0;
+    // Any point of the triangle's plane gives the same n.(eye - p); corner 0 is one.
+    const double s = perspective ? glm::dot(n, eye - mesh.corner(f, 0)) : glm::dot(n, toward_viewer);
+    return s > 0.0 ? 1 : -1;
+  }
+};
+
+// True when the faces around e do not all carry the same id (material or object).
+bool ids_differ(const std::vector<std::uint32_t>& ids, std::span<const std::uint32_t> faces) {
+  if (ids.empty()) return false;
+  for (const std::uint32_t f : faces.subspan(1))
+    if (ids[f] != ids[faces[0]]) return true;
+  return false;
+}
+
+struct EdgeClassifier {
+  const Mesh& mesh;
+  const Topology& topology;
+  LineTypeSet types;
+  double crease_radians = 0.0;
+  std::span<const detail::Facing> facings;     // empty unless mesh contours are wanted
+  std::span<const std::uint8_t> contour_edges;  // smooth mode: the seams that use the mesh rule
+
+  TypeMask operator()(std::uint32_t e) const {
+    const TopoEdge& edge = topology.edges[e];
+    const std::span<const std::uint32_t> faces = topology.faces_of(e);
+    TypeMask mask = 0;
+    if (!facings.empty() && (contour_edges.empty() || contour_edges[e]) &&
+        detail::is_mesh_contour(topology, e, facings))
+      mask |= bit(LineType::contour);
+    if (edge.is_border()) mask |= bit(LineType::border);
+    if (edge.is_manifold() && edge.dihedral > crease_radians)
+      mask |= bit(edge.convex ? LineType::ridge : LineType::valley);
+    if (ids_differ(mesh.material_ids, faces)) mask |= bit(LineType::material);
+    if (ids_differ(mesh.object_ids, faces)) mask |= bit(LineType::object);
+    if (edge.is_nonmanifold()) mask |= bit(LineType::nonmanifold);
+    return TypeMask(mask & types.bits);
+  }
+};
+
+std::vector<TypeMask> classify_edges(const EdgeClassifier& classify, std::size_t edge_count) {
+  std::vector<TypeMask> masks(edge_count);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, edge_count, 4096),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t e = r.begin(); e != r.end(); ++e)
+                        masks[e] = classify(std::uint32_t(e));
+                    });
+  return masks;
+}
+
+FeatureEdge mesh_feature_edge(const Mesh& mesh, const Topology& topology, std::uint32_t e,
+                              LineType type) {
+  const TopoEdge& edge = topology.edges[e];
+  FeatureEdge fe;
+  fe.a = mesh.position(edge.v0);
+  fe.b = mesh.position(edge.v1);
+  fe.type = type;
+  fe.edge = e;
+  fe.faces = {edge.face0, edge.face1};
+  return fe;
+}
+
+// Appends the edges carrying `type`, in edge order.
+void append_edges_of_type(const Mesh& mesh, const Topology& topology,
+                          const std::vector<TypeMask>& masks, LineType type,
+                          std::vector<FeatureEdge>& out) {
+  const TypeMask b = bit(type);
+  for (std::size_t e = 0; e < masks.size(); ++e)
+    if (masks[e] & b) out.push_back(mesh_feature_edge(mesh, topology, std::uint32_t(e), type));
+}
+
+void check_inputs(const Mesh& mesh, const Topology& topology, const ExtractOptions& options) {
+  LW_CHECK(topology.face_normals.size() == mesh.triangle_count());
+  LW_CHECK(topology.edge_face_offsets.size() == topology.edges.size() + 1);
+  LW_CHECK(mesh.material_ids.empty() || mesh.material_ids.size() == mesh.triangle_count());
+  LW_CHECK(mesh.object_ids.empty() || mesh.object_ids.size() == mesh.triangle_count());
+  if (!(options.crease_degrees >= 0.0 && options.crease_degrees <= 180.0))
+    throw InputError("crease angle: " + std::to_string(options.crease_degrees) +
+                     " degrees is outside [0, 180]");
+}
+
+}  // namespace
+
+namespace detail {
+
+std::vector<Facing> face_facings(const Mesh& mesh, const Topology& topology,
+                                 const Camera& camera) {
+  const FacingTest facing(camera);
+  std::vector<Facing> out(mesh.triangle_count());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.size(), 4096),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t f = r.begin(); f != r.end(); ++f)
+                        out[f] = facing(mesh, topology, std::uint32_t(f));
+                    });
+  return out;
+}
+
+// Manifold edges: one front and one back face, where "front" of the second face is flipped
+// when the two windings disagree (so a flipped triangle in a smooth sheet draws nothing).
+// Non-manifold edges: a contour when their faces include both a front and a back face; their
+// windings cannot be reconciled pairwise, so this errs towards drawing (visibility hides the
+// extras that lie inside). Degenerate faces have no facing and never make a contour.
+bool is_mesh_contour(const Topology& topology, std::uint32_t e, std::span<const Facing> facings) {
+  const TopoEdge& edge = topology.edges[e];
+  if (edge.is_border()) return false;
+  if (edge.is_manifold()) {
+    const Facing s0 = facings[edge.face0];
+    const Facing s1 = facings[edge.face1];
+    if (s0 == 0 || s1 == 0) return false;
+    return edge.consistent ? s0 != s1 : s0 == s1;
+  }
+  bool front = false, back = false;
+  for (const std::uint32_t f : topology.faces_of(e)) {
+    front = front || facings[f] > 0;
+    back = back || facings[f] < 0;
+  }
+  return front && back;
+}
+
+}  // namespace detail
+
+bool is_front_facing(const Mesh& mesh, const Topology& topology, const Camera& camera,
+                     std::uint32_t f) {
+  LW_CHECK(f < mesh.triangle_count());
+  return FacingTest(camera)(mesh, topology, f) > 0;
+}
+
+std::vector<FeatureEdge> extract_feature_lines(const Mesh& mesh, const Topology& topology,
+                                               const Camera& camera, const ExtractOptions& options) {
+  check_inputs(mesh, topology, options);
+  const LineTypeSet types = options.types;
+  const bool contours = types.has(LineType::contour);
+  const bool smooth = contours && options.contours == ContourMode::smooth;
+
+  // Smooth mode interpolates n.v across faces; where the corner normals jump (hard edges)
+  // the zero set runs along the edge instead, so those edges keep the mesh rule.
+  std::vector<glm::vec3> smooth_normals;
+  std::vector<std::uint8_t> seams;
+  if (smooth) {
+    smooth_normals = detail::smooth_contour_normals(mesh, topology, options.crease_degrees);
+    seams = detail::normal_seam_edges(mesh, topology, smooth_normals);
+  }
+  std::vector<detail::Facing> facings;
+  if (contours) facings = detail::face_facings(mesh, topology, camera);
+
+  EdgeClassifier classify{mesh, topology, types, options.crease_degrees * kPi / 180.0, facings, seams};
+  const std::vector<TypeMask> masks = classify_edges(classify, topology.edges.size());
+
+  std::array<std::size_t, kLineTypeCount> counts{};
+  for (const TypeMask m : masks)
+    for (int t = 0; t < kLineTypeCount; ++t) counts[std::size_t(t)] += (m >> t) & 1u;
+  std::size_t total = 0;
+  for (const std::size_t c : counts) total += c;
+
+  std::vector<FeatureEdge> smooth_segments;
+  if (smooth) smooth_segments = detail::find_smooth_contours(mesh, camera, smooth_normals);
+  std::vector<FeatureEdge> intersections;
+  if (types.has(LineType::intersection)) intersections = find_intersection_lines(mesh, topology);
+
+  std::vector<FeatureEdge> out;
+  out.reserve(total + smooth_segments.size() + intersections.size());
+  for (int t = 0; t < kLineTypeCount; ++t) {
+    const auto type = LineType(t);
+    if (type == LineType::intersection) continue;  // not mesh edges: they come last
+    if (counts[std::size_t(t)] > 0) append_edges_of_type(mesh, topology, masks, type, out);
+    if (type == LineType::contour)
+      out.insert(out.end(), smooth_segments.begin(), smooth_segments.end());
+  }
+  out.insert(out.end(), intersections.begin(), intersections.end());
+  return out;
+}
+
+}  // namespace lw

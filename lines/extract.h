@@ -1,0 +1,36 @@
+#pragma once
+// Feature-line extraction on the mesh itself, per camera, never from the image.
+#include <vector>
+
+#include "geometry/camera.h"
+#include "geometry/mesh.h"
+#include "geometry/polyline.h"
+#include "geometry/topology.h"
+
+namespace lw {
+
+enum class ContourMode { mesh, smooth };
+
+struct ExtractOptions {
+  LineTypeSet types = default_line_types();
+  double crease_degrees = 30.0;  // ridge/valley when the dihedral angle exceeds this
+  ContourMode contours = ContourMode::mesh;
+};
+
+// Is triangle f front-facing for this camera? Against the eye point for perspective, the view
+// direction for orthographic; the triangle's own plane decides, so this matches the report's
+// n_z > 0 test for consistently wound meshes.
+bool is_front_facing(const Mesh& mesh, const Topology& topology, const Camera& camera,
+                     std::uint32_t f);
+
+// All feature edges of the requested types, in a stable order: mesh-edge types in edge
+// order (type by type as listed in LineType), then intersection curves in a canonical order.
+// An edge that qualifies for several types appears once per type.
+std::vector<FeatureEdge> extract_feature_lines(const Mesh& mesh, const Topology& topology,
+                                               const Camera& camera, const ExtractOptions& options);
+
+// Camera-independent curves where surfaces of the mesh pass through each other (between
+// objects and within one), as segments lying on two faces each. Deterministic order.
+std::vector<FeatureEdge> find_intersection_lines(const Mesh& mesh, const Topology& topology);
+
+}  // namespace lw

@@ -1,0 +1,39 @@
+#pragma once
+// Internals of lines/extract*.cpp shared between its files (not a public contract).
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "geometry/camera.h"
+#include "geometry/mesh.h"
+#include "geometry/polyline.h"
+#include "geometry/topology.h"
+
+namespace lw::detail {
+
+// How a face sees the camera: +1 front, -1 back, 0 degenerate (no normal, so no opinion).
+using Facing = std::int8_t;
+
+// The facing of every face, #F, computed in parallel.
+std::vector<Facing> face_facings(const Mesh& mesh, const Topology& topology,
+                                 const Camera& camera);
+
+// Mesh-contour rule for edge e given all face facings (see extract.cpp for the rule).
+bool is_mesh_contour(const Topology& topology, std::uint32_t e, std::span<const Facing> facings);
+
+// Corner normals to interpolate for smooth contours: the mesh's own, or computed ones.
+std::vector<glm::vec3> smooth_contour_normals(const Mesh& mesh, const Topology& topology,
+                                              double crease_degrees);
+
+// Edges where the corner normals of the faces on both sides differ (hard edges, seams,
+// borders excluded, non-manifold included): the smooth n.v field jumps there, so smooth mode
+// uses the mesh rule on them. #E flags.
+std::vector<std::uint8_t> normal_seam_edges(const Mesh& mesh, const Topology& topology,
+                                            std::span<const glm::vec3> corner_normals);
+
+// The zero set of n.v interpolated from corner normals: at most one segment per triangle,
+// in face order, faces = {f, kNoFace}, edge = kNoEdge, type contour.
+std::vector<FeatureEdge> find_smooth_contours(const Mesh& mesh, const Camera& camera,
+                                              std::span<const glm::vec3> corner_normals);
+
+}  // namespace lw::detail

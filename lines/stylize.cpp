@@ -1,0 +1,139 @@
+#include "lines/stylize.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "geometry/error.h"
+
+namespace lw {
+
+namespace {
+
+// sRGB grey 0.6 in linear light (the Stroke colour is linear).
+constexpr float kHiddenGrey = 0.3185f;
+
+struct DepthRange {
+  double nearest = 0, farthest = 0;
+  bool varies() const { return farthest > nearest; }
+};
+
+template <class Lines, class GetPoints>
+DepthRange depth_range(const Lines& lines, GetPoints points_of) {
+  DepthRange r{std::numeric_limits<double>::max(), std::numeric_limits<double>::lowest()};
+  for (const auto& line : lines)
+    for (const glm::dvec3& p : points_of(line)) {
+      r.nearest = std::min(r.nearest, p.z);
+      r.farthest = std::max(r.farthest, p.z);
+    }
+  if (r.nearest > r.farthest) r = {};
+  return r;
+}
+
+bool scales_by_depth(const StyleOptions& o) { return o.near_factor != 1.0 || o.far_factor != 1.0; }
+
+double depth_factor(const StyleOptions& o, const DepthRange& range, double depth) {
+  if (!range.varies()) return 0.5 * (o.near_factor + o.far_factor);
+  const double t = std::clamp((depth - range.nearest) / (range.farthest - range.nearest), 0.0, 1.0);
+  return o.near_factor + (o.far_factor - o.near_factor) * t;
+}
+
+// Arc length from the start to every point.
+std::vector<double> arc_lengths(const Polyline& line) {
+  std::vector<double> s(line.points.size(), 0.0);
+  for (std::size_t i = 1; i < s.size(); ++i)
+    s[i] = s[i - 1] + glm::length(glm::dvec2(line.points[i]) - glm::dvec2(line.points[i - 1]));
+  return s;
+}
+
+// Smooth ramp 0 -> 1 over [0, length] (smoothstep, so the taper has no kink where it ends).
+double ramp(double distance, double length) {
+  const double t = std::clamp(distance / length, 0.0, 1.0);
+  return t * t * (3.0 - 2.0 * t);
+}
+
+}  // namespace
+
+StyleTable default_style_table() {
+  StyleTable table;
+  const double widths[kLineTypeCount] = {
+      3.0,  // contour
+      2.5,  // border
+      1.5,  // ridge
+      1.5,  // valley
+      2.0,  // material
+      2.0,  // object
+      2.5,  // intersection
+      1.5,  // nonmanifold
+  };
+  for (int t = 0; t < kLineTypeCount; ++t) {
+    StrokeStyle& v = table.visible[std::size_t(t)];
+    v.color = {0.0f, 0.0f, 0.0f, 1.0f};
+    v.width_px = widths[t];
+    StrokeStyle& h = table.hidden[std::size_t(t)];
+    h.color = {kHiddenGrey, kHiddenGrey, kHiddenGrey, 1.0f};
+    h.width_px = 0.6 * widths[t];
+    h.dash_px = {6.0, 4.0};
+  }
+  return table;
+}
+
+std::vector<Stroke> stylize(const std::vector<Polyline>& lines, const StyleOptions& options) {
+  LW_CHECK(options.scale > 0);
+  std::vector<Stroke> strokes;
+  strokes.reserve(lines.size());
+  for (int pass = 0; pass < 2; ++pass) {  // hidden first, visible on top
+    const bool want_visible = pass == 1;
+    if (!want_visible && !options.keep_hidden) continue;
+    for (const Polyline& line : lines) {
+      if (line.visible() != want_visible || line.points.size() < 2) continue;
+      Stroke stroke{line, options.table.style(line.type, line.visible())};
+      stroke.style.width_px *= options.scale;
+      for (double& d : stroke.style.dash_px) d *= options.scale;
+      strokes.push_back(std::move(stroke));
+    }
+  }
+  if (scales_by_depth(options)) {
+    const DepthRange range = depth_range(strokes, [](const Stroke& s) -> const auto& { return s.line.points; });
+    for (Stroke& s : strokes) {
+      if (s.style.dash_px.empty()) continue;
+      double sum = 0;
+      for (const glm::dvec3& p : s.line.points) sum += depth_factor(options, range, p.z);
+      s.style.width_px *= sum / double(s.line.points.size());
+    }
+  }
+  return strokes;
+}
+
+std::vector<std::vector<double>> stroke_width_profiles(const std::vector<Stroke>& strokes,
+                                                       const StyleOptions& options) {
+  std::vector<std::vector<double>> widths(strokes.size());
+  const bool by_depth = scales_by_depth(options);
+  const double taper = options.taper_px * options.scale;
+  if (!by_depth && taper <= 0) return widths;
+  const DepthRange range = depth_range(strokes, [](const Stroke& s) -> const auto& { return s.line.points; });
+  for (std::size_t k = 0; k < strokes.size(); ++k) {
+    const Stroke& s = strokes[k];
+    if (!s.style.dash_px.empty()) continue;  // constant; stylize already set its mean width
+    const std::size_t n = s.line.points.size();
+    std::vector<double>& w = widths[k];
+    w.assign(n, s.style.width_px);
+    if (by_depth)
+      for (std::size_t i = 0; i < n; ++i) w[i] *= depth_factor(options, range, s.line.points[i].z);
+    if (taper > 0 && !s.line.closed) {
+      const std::vector<double> arc = arc_lengths(s.line);
+      // Short lines taper over half their length from each end, so they still reach full width
+      // only at the middle rather than never.
+      const double length = std::min(taper, 0.5 * arc.back());
+      const double f0 = std::clamp(options.taper_start_fraction, 0.0, 1.0);
+      if (length > 0)
+        for (std::size_t i = 0; i < n; ++i) {
+          const double from_end = std::min(arc[i], arc.back() - arc[i]);
+          w[i] *= f0 + (1.0 - f0) * ramp(from_end, length);
+        }
+    }
+  }
+  return widths;
+}
+
+}  // namespace lw

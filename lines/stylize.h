@@ -1,0 +1,58 @@
+#pragma once
+// Polyline -> Stroke: one style per line type and visibility (colour, width, dash), plus the
+// optional per-point width profile for width-by-depth (nearer is thicker) and tapered ends.
+//
+// The width profile travels beside the strokes as a plain vector per stroke, because Stroke
+// (geometry/polyline.h) has one width only and shading/ cannot include lines/. Every drawer
+// (shading/composite.h, shading/pdf.h, lines/svg.h) takes the same `widths_px` list.
+#include <array>
+#include <vector>
+
+#include "geometry/polyline.h"
+
+namespace lw {
+
+struct StyleTable {
+  std::array<StrokeStyle, kLineTypeCount> visible;  // indexed by LineType
+  std::array<StrokeStyle, kLineTypeCount> hidden;
+  const StrokeStyle& style(LineType type, bool is_visible) const {
+    return is_visible ? visible[std::size_t(type)] : hidden[std::size_t(type)];
+  }
+  StrokeStyle& style(LineType type, bool is_visible) {
+    return is_visible ? visible[std::size_t(type)] : hidden[std::size_t(type)];
+  }
+};
+
+// Black visible lines, contours thickest (3 px), borders and intersections 2.5 px, object and
+// material lines 2 px, creases 1.5 px; hidden lines grey (sRGB 0.6), 0.6x as wide, dashed
+// 6 on / 4 off. Widths suit about 100-150 dpi; StyleOptions::scale adapts them to print sizes.
+StyleTable default_style_table();
+
+struct StyleOptions {
+  StyleTable table = default_style_table();
+  double scale = 1.0;         // multiplies every width and dash length (e.g. dpi / 100)
+  bool keep_hidden = true;    // false: hidden polylines are dropped
+
+  // Width by depth: the nearest point gets near_factor x width, the farthest far_factor x,
+  // linear in depth between (depth range over all strokes). Off when both are 1.
+  double near_factor = 1.0;
+  double far_factor = 1.0;
+
+  // Tapered ends: over taper_px (scaled) from each open end the width grows from
+  // taper_start_fraction x width to full. Closed lines have no ends and do not taper.
+  double taper_px = 0.0;
+  double taper_start_fraction = 0.15;
+};
+
+// Styles every polyline (hidden first, so visible lines are drawn over them; otherwise in input
+// order). Lines shorter than 2 points are dropped. With width by depth, dashed strokes get their
+// mean depth width as their one width (a dash pattern already breaks the line).
+std::vector<Stroke> stylize(const std::vector<Polyline>& lines, const StyleOptions& options = {});
+
+// Per-point widths in px, one list per stroke: empty when the stroke has constant width (no
+// depth scaling or taper asked for, or dashed). Pass the strokes `stylize` returned with the
+// same options (the depth range is taken over all of them).
+std::vector<std::vector<double>> stroke_width_profiles(const std::vector<Stroke>& strokes,
+                                                       const StyleOptions& options = {});
+
+}  // namespace lw

@@ -1,0 +1,298 @@
+#include "lines/svg.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+
+#include "geometry/atomic_file.h"
+#include "geometry/error.h"
+#include "lines/bezier.h"
+
+namespace lw {
+
+namespace {
+
+// Appends v rounded to `decimals`, without trailing zeros or a negative zero.
+void append_number(std::string& out, double v, int decimals) {
+  char buffer[64];
+  auto result = std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::fixed, decimals);
+  char* end = result.ptr;
+  if (decimals > 0) {
+    while (end[-1] == '0') --end;
+    if (end[-1] == '.') --end;
+  }
+  std::string_view text(buffer, std::size_t(end - buffer));
+  if (text == "-0") text = "0";
+  out.append(text);
+}
+
+std::string number(double v, int decimals = 3) {
+  std::string s;
+  append_number(s, v, decimals);
+  return s;
+}
+
+struct PathWriter {
+  std::string& out;
+  int decimals;
+  void point(glm::dvec2 p) {
+    append_number(out, p.x, decimals);
+    out += ' ';
+    append_number(out, p.y, decimals);
+  }
+  void command(char c, glm::dvec2 p) {
+    out += c;
+    point(p);
+  }
+};
+
+// The same encoding as shading/image_io.cpp (lines/ cannot link shading/).
+double srgb_encode(double linear) {
+  linear = std::clamp(linear, 0.0, 1.0);
+  return linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055;
+}
+
+std::string hex_colour(glm::vec4 linear) {
+  static const char digits[] = "0123456789abcdef";
+  std::string s = "#";
+  for (int i = 0; i < 3; ++i) {
+    const int v = int(std::lround(srgb_encode(double(linear[i])) * 255.0));
+    s += digits[v >> 4];
+    s += digits[v & 15];
+  }
+  return s;
+}
+
+// Round caps add width/2 to both ends of every dash: shorten the "on" lengths by the width so
+// the drawn duty cycle is the one asked for (the same rule as shading/composite.h).
+std::vector<double> round_cap_dashes(const std::vector<double>& dash_px, double width_px) {
+  std::vector<double> in = dash_px;
+  if (in.size() % 2 == 1) in.insert(in.end(), dash_px.begin(), dash_px.end());
+  std::vector<double> out(in.size());
+  for (std::size_t i = 0; i + 1 < in.size(); i += 2) {
+    out[i] = std::max(in[i] - width_px, 0.0);
+    out[i + 1] = in[i + 1] + (in[i] - out[i]);
+  }
+  return out;
+}
+
+// Stroke attributes for a <g> or a <path>.
+std::string stroke_attributes(const StrokeStyle& style) {
+  std::string a = " stroke=\"" + hex_colour(style.color) + "\" stroke-width=\"" +
+                  number(style.width_px) + "\"";
+  if (style.color.a < 1.0f) a += " stroke-opacity=\"" + number(double(style.color.a)) + "\"";
+  if (!style.dash_px.empty()) {
+    a += " stroke-dasharray=\"";
+    const std::vector<double> dashes = round_cap_dashes(style.dash_px, style.width_px);
+    for (std::size_t i = 0; i < dashes.size(); ++i) a += (i ? "," : "") + number(dashes[i]);
+    a += "\"";
+  }
+  return a;
+}
+
+bool same_style(const StrokeStyle& a, const StrokeStyle& b) {
+  return a.color == b.color && a.width_px == b.width_px && a.dash_px == b.dash_px;
+}
+
+void append_polyline_path(std::string& d, const Polyline& line, int decimals) {
+  PathWriter w{d, decimals};
+  for (std::size_t i = 0; i < line.points.size(); ++i) {
+    if (i == 1) d += 'L';
+    else if (i > 1) d += ' ';
+    if (i == 0) d += 'M';
+    w.point(glm::dvec2(line.points[i]));
+  }
+  if (line.closed) d += 'Z';
+}
+
+void append_curve_path(std::string& d, const Polyline& line, double tolerance, int decimals) {
+  const std::vector<CubicBezier> curves = fit_bezier(line, {.tolerance = tolerance});
+  if (curves.empty()) return;
+  PathWriter w{d, decimals};
+  w.command('M', curves.front().p0);
+  d += 'C';
+  for (std::size_t i = 0; i < curves.size(); ++i) {
+    if (i) d += ' ';
+    w.point(curves[i].p1);
+    d += ' ';
+    w.point(curves[i].p2);
+    d += ' ';
+    w.point(curves[i].p3);
+  }
+  if (line.closed) d += 'Z';
+}
+
+// The variable-width outline as in shading/composite.cpp: a disc per point (two arcs with
+// sweep-flag 1) and the outer-tangent quad per segment, all with positive orientation so the
+// default nonzero fill rule gives their union.
+void append_outline_path(std::string& d, const Polyline& line, const std::vector<double>& widths,
+                         int decimals) {
+  LW_CHECK(widths.size() == line.points.size());
+  PathWriter w{d, decimals};
+  const std::size_t n = line.points.size();
+  auto point = [&](std::size_t i) { return glm::dvec2(line.points[i % n]); };
+  auto radius = [&](std::size_t i) { return 0.5 * std::max(widths[i % n], 0.0); };
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::dvec2 p = point(i);
+    const double r = radius(i);
+    if (r <= 0) continue;
+    const std::string rr = number(r, decimals);
+    w.command('M', p + glm::dvec2(r, 0));
+    d += "A" + rr + " " + rr + " 0 1 1 ";
+    w.point(p - glm::dvec2(r, 0));
+    d += "A" + rr + " " + rr + " 0 1 1 ";
+    w.point(p + glm::dvec2(r, 0));
+    d += 'Z';
+  }
+  const std::size_t segments = line.closed ? n : n - 1;
+  for (std::size_t i = 0; i < segments && n > 1; ++i) {
+    const glm::dvec2 a = point(i), b = point(i + 1);
+    const double r0 = radius(i), r1 = radius(i + 1), len = glm::length(b - a);
+    if (len < 1e-12) continue;
+    const glm::dvec2 dir = (b - a) / len, normal(-dir.y, dir.x);
+    const double s = (r0 - r1) / len;
+    if (std::abs(s) >= 1.0) continue;
+    const double c = std::sqrt(1.0 - s * s);
+    const glm::dvec2 left = dir * s + normal * c, right = dir * s - normal * c;
+    glm::dvec2 q[4] = {a + r0 * right, b + r1 * right, b + r1 * left, a + r0 * left};
+    double area = 0;
+    for (int k = 0; k < 4; ++k) area += q[k].x * q[(k + 1) % 4].y - q[(k + 1) % 4].x * q[k].y;
+    if (area < 0) std::swap(q[1], q[3]);
+    w.command('M', q[0]);
+    for (int k = 1; k < 4; ++k) w.command('L', q[k]);
+    d += 'Z';
+  }
+}
+
+std::string xml_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string layer_id(const std::string& label, std::size_t index) {
+  std::string id = "layer" + std::to_string(index + 1) + "-";
+  for (char c : label) id += std::isalnum(static_cast<unsigned char>(c)) ? c : '-';
+  return id;
+}
+
+}  // namespace
+
+std::string base64_encode(const std::string& bytes) {
+  static const char table[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = unsigned(static_cast<unsigned char>(bytes[i])) << 16 |
+                       unsigned(static_cast<unsigned char>(bytes[i + 1])) << 8 |
+                       unsigned(static_cast<unsigned char>(bytes[i + 2]));
+    out += table[v >> 18];
+    out += table[(v >> 12) & 63];
+    out += table[(v >> 6) & 63];
+    out += table[v & 63];
+  }
+  if (i < bytes.size()) {
+    unsigned v = unsigned(static_cast<unsigned char>(bytes[i])) << 16;
+    if (i + 1 < bytes.size()) v |= unsigned(static_cast<unsigned char>(bytes[i + 1])) << 8;
+    out += table[v >> 18];
+    out += table[(v >> 12) & 63];
+    out += i + 1 < bytes.size() ? table[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+std::vector<SvgLayer> layers_by_type_and_visibility(const std::vector<Stroke>& strokes) {
+  std::vector<SvgLayer> layers;
+  for (int visible = 0; visible < 2; ++visible)
+    for (int t = 0; t < kLineTypeCount; ++t) {
+      SvgLayer layer;
+      for (std::size_t i = 0; i < strokes.size(); ++i)
+        if (int(strokes[i].line.type) == t && strokes[i].line.visible() == bool(visible))
+          layer.strokes.push_back(i);
+      if (layer.strokes.empty()) continue;
+      layer.label = std::string(line_type_name(LineType(t))) + (visible ? " visible" : " hidden");
+      layers.push_back(std::move(layer));
+    }
+  return layers;
+}
+
+std::string svg_document(const std::vector<Stroke>& strokes, const std::vector<SvgLayer>& layers,
+                         const SvgOptions& o) {
+  if (o.width_px <= 0 || o.height_px <= 0)
+    throw InputError("SVG: canvas size must be positive (got " + std::to_string(o.width_px) + "x" +
+                     std::to_string(o.height_px) + ")");
+  LW_CHECK(o.mm_per_px > 0 && o.margin_mm >= 0 && o.decimals >= 0 && o.decimals <= 6);
+  LW_CHECK(o.widths_px.empty() || o.widths_px.size() == strokes.size());
+  const double margin_px = o.margin_mm / o.mm_per_px;
+  const double view_w = o.width_px + 2 * margin_px, view_h = o.height_px + 2 * margin_px;
+
+  std::string s;
+  s += "<?xml version=\"1.0\" encoding=\"UTF-8\" standalone=\"no\"?>\n";
+  s += "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\"\n"
+       "     xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\"\n";
+  s += "     version=\"1.1\" width=\"" + number(view_w * o.mm_per_px) + "mm\" height=\"" +
+       number(view_h * o.mm_per_px) + "mm\"\n";
+  s += "     viewBox=\"" + number(-margin_px) + " " + number(-margin_px) + " " + number(view_w) +
+       " " + number(view_h) + "\">\n";
+  s += "<!-- linework: 1 user unit = 1 image pixel = " + number(o.mm_per_px, 5) + " mm -->\n";
+
+  if (!o.underlay_png.empty()) {
+    s += "<g inkscape:groupmode=\"layer\" id=\"layer0-shading\" inkscape:label=\"shading\">\n";
+    s += "<image x=\"0\" y=\"0\" width=\"" + std::to_string(o.width_px) + "\" height=\"" +
+         std::to_string(o.height_px) + "\" preserveAspectRatio=\"none\" xlink:href=\"data:image/png;base64,";
+    s += base64_encode(o.underlay_png);
+    s += "\"/>\n</g>\n";
+  }
+
+  for (std::size_t l = 0; l < layers.size(); ++l) {
+    const SvgLayer& layer = layers[l];
+    if (layer.strokes.empty()) continue;
+    const StrokeStyle& group_style = strokes[layer.strokes.front()].style;
+    s += "<g inkscape:groupmode=\"layer\" id=\"" + layer_id(layer.label, l) + "\" inkscape:label=\"" +
+         xml_escape(layer.label) + "\" fill=\"none\"" + stroke_attributes(group_style) +
+         " stroke-linecap=\"round\" stroke-linejoin=\"round\">\n";
+    for (std::size_t index : layer.strokes) {
+      LW_CHECK(index < strokes.size());
+      const Stroke& stroke = strokes[index];
+      if (stroke.line.points.empty()) continue;
+      const bool outline = !o.widths_px.empty() && !o.widths_px[index].empty();
+      s += "<path";
+      if (outline) {
+        s += " fill=\"" + hex_colour(stroke.style.color) + "\" stroke=\"none\"";
+        if (stroke.style.color.a < 1.0f) s += " fill-opacity=\"" + number(double(stroke.style.color.a)) + "\"";
+      } else if (!same_style(stroke.style, group_style)) {
+        s += stroke_attributes(stroke.style);
+      }
+      s += " d=\"";
+      if (outline) append_outline_path(s, stroke.line, o.widths_px[index], o.decimals);
+      else if (o.curve_tolerance_px > 0 && stroke.line.points.size() > 2)
+        append_curve_path(s, stroke.line, o.curve_tolerance_px, o.decimals);
+      else append_polyline_path(s, stroke.line, o.decimals);
+      s += "\"/>\n";
+    }
+    s += "</g>\n";
+  }
+  s += "</svg>\n";
+  return s;
+}
+
+std::string svg_document(const std::vector<Stroke>& strokes, const SvgOptions& options) {
+  return svg_document(strokes, layers_by_type_and_visibility(strokes), options);
+}
+
+void write_svg(const std::filesystem::path& path, const std::vector<Stroke>& strokes,
+               const SvgOptions& options) {
+  write_text_atomically(path, svg_document(strokes, options));
+}
+
+}  // namespace lw

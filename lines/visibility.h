@@ -1,0 +1,105 @@
+#pragma once
+// Exact visibility of feature edges by ray casting (Bénard and Hertzmann 2019, section 7):
+// visibility can only change where a curve crosses a contour or border in the image
+// (T-junction), where it pierces a surface, or at the clipping planes. Every feature edge is
+// split at those events, then one ray per piece, from its midpoint toward the eye, counts the
+// surfaces in front of it: the quantitative invisibility (QI, 0 = visible).
+//
+// Pipeline (resolve_visibility):
+//   1. clip     each feature to the view frustum: near and far planes and the four image
+//               sides, as half-spaces in world space (exact: all are planes, so the kept part
+//               of a segment is one interval [t_lo, t_hi] of its parameter)
+//   2. split    at image-space crossings with every occluder segment (contours and borders:
+//               found through a uniform grid over the image, so the work is near-linear), at
+//               occluder end points lying on the feature, and where the segment pierces a
+//               triangle (rays cast along the segment itself)
+//   3. QI       one ray per piece from its midpoint; with verify_ends, two more rays at 10% and
+//               90% of the piece, and bisection where they disagree (a fallback for
+//               occluders the caller did not pass, or numerical trouble)
+//   4. cleanup  (on by default) along strands of features of one type joined end to end at
+//               degree-2 vertices: hidden gaps shorter than max_gap_px between visible runs
+//               become visible; visible specks shorter than min_visible_px between hidden runs
+//               (or free ends) become hidden, or are dropped when nothing hidden is next to them
+//   5. select   pieces with min_qi <= qi <= max_qi
+//
+// What a visibility ray ignores (the self-occlusion rules), for a piece of feature F with
+// midpoint p and the ray p + s * d, d unit toward the eye (perspective) or -view (orthographic),
+// s in [origin_offset, distance to the near plane]:
+//   - F's own faces: all faces around F.edge (Topology::faces_of) if F is a mesh edge, and
+//     F.faces (intersection lines, smooth contours);
+//   - hits at s < origin_offset = origin_offset_rel * R, R = RayScene::scene_radius(), on any
+//     face: the ray starts slightly off the surface, relative to the scene size, so scaling the
+//     whole scene (and camera) gives the same answer;
+//   - hits at s < neighbor_ignore_rel * R on faces that share a vertex with F (the fans around
+//     F's two vertices for a mesh edge, around the vertices of F.faces otherwise): a ray that
+//     leaves a contour grazes the faces next to it, and such a hit says nothing about what is
+//     in front. Hits on those faces farther along the ray count as usual (a zigzagging mesh
+//     contour really is hidden by its neighbours there; cleanup removes the sub-pixel part).
+//   - surfaces nearer than the near plane (they are clipped away when drawing).
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "geometry/camera.h"
+#include "geometry/mesh.h"
+#include "geometry/polyline.h"
+#include "geometry/ray_scene.h"
+#include "geometry/topology.h"
+
+namespace lw {
+
+struct VisibilityOptions {
+  // Cleanup of sub-pixel flicker (see the header comment); false = exact mode.
+  bool cleanup = true;
+  double min_visible_px = 0.5;  // visible runs shorter than this between hidden ones are specks
+  double max_gap_px = 0.5;      // hidden runs shorter than this between visible ones are bridged
+  // Which pieces are returned: min_qi <= qi <= max_qi. Visible only by default; hidden lines
+  // too with max_qi = a large number. QI is counted exactly up to max_qi + 1: pieces deeper
+  // than that are reported as max_qi + 1 internally and never returned.
+  int min_qi = 0;
+  int max_qi = 0;
+  // Extra rays at 10% and 90% of every piece longer than verify_min_px, bisecting where they
+  // disagree with the midpoint ray.
+  bool verify_ends = true;
+  double verify_min_px = 2.0;
+  // Self-occlusion tolerances, relative to RayScene::scene_radius() (see the header comment).
+  double origin_offset_rel = 1e-5;
+  double neighbor_ignore_rel = 1e-4;
+};
+
+struct VisibilityStats {
+  std::size_t features = 0;         // feature edges given
+  std::size_t features_in_view = 0; // with a part inside the frustum and the image
+  std::size_t occluders_in_view = 0;
+  std::size_t crossing_splits = 0;  // image-space T-junction splits
+  std::size_t pierce_splits = 0;    // where a feature passes through a triangle
+  std::size_t rays = 0;             // visibility rays cast (midpoints, verification, bisection)
+  std::size_t disagreements = 0;    // pieces whose verification rays disagreed (bisected)
+  std::size_t gaps_bridged = 0;
+  std::size_t specks_hidden = 0;    // relabelled hidden
+  std::size_t specks_dropped = 0;   // removed (no hidden neighbour)
+  // Image-space lengths in pixels of everything inside the view, before and after cleanup.
+  // hidden = qi >= 1 at any depth, whatever max_qi selects.
+  double visible_px_exact = 0, hidden_px_exact = 0;
+  double visible_px = 0, hidden_px = 0;
+};
+
+struct VisibilityResult {
+  std::vector<EdgePiece> pieces;  // sorted by (feature, t0); adjacent pieces differ in qi
+  VisibilityStats stats;
+};
+
+// Splits every feature edge where its visibility can change and returns the selected pieces.
+// `occluders` must hold every contour and border edge of the mesh for this camera (and
+// non-manifold edges, when there are any), whether or not those types are drawn: visibility
+// only changes where a feature crosses one of them in the image. `features` may overlap it.
+// Pieces refer to `features` by index; parts outside the frustum or the image are not returned.
+VisibilityResult resolve_visibility(const Mesh& mesh, const Topology& topology, const RayScene& scene,
+                                    const Camera& camera, std::span<const FeatureEdge> features,
+                                    std::span<const FeatureEdge> occluders,
+                                    const VisibilityOptions& options = {});
+
+// Length of a piece in the image (pixels): its 3D segment projects to a straight 2D segment.
+double piece_length_px(const Camera& camera, const FeatureEdge& feature, const EdgePiece& piece);
+
+}  // namespace lw

@@ -1,0 +1,258 @@
+#include "shading/composite.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <memory>
+#include <numbers>
+
+#include <cairo.h>
+#include <tbb/parallel_for.h>
+
+#include "geometry/error.h"
+
+// How this file avoids sRGB/linear mistakes
+// -----------------------------------------
+// cairo blends whatever numbers it is given as if they were linear, and its 8-bit buffers are
+// too coarse for linear colour (dark linear values band). So cairo is never given a colour
+// here: every group of same-coloured strokes is drawn in opaque white into an A8 surface,
+// which then holds pure geometric coverage, a fraction of the pixel's area and so a linear
+// quantity by nature, in [0, 1] with 1/255 steps that only matter on anti-aliased edges. The
+// blend happens afterwards, in float, in linear light, on premultiplied values:
+//     out = colour * (alpha * coverage) + out * (1 - alpha * coverage)
+// A half-covered edge pixel of a black line over white becomes linear 0.5 (sRGB 0.74): the
+// physically right grey, where blending in sRGB would give 0.5 sRGB (linear 0.21), making
+// anti-aliased lines look too heavy and jagged. The image is converted to sRGB only when an
+// 8-bit file is written (shading/image_io.cpp, and srgb_surface below for PDF and PNG embeds).
+
+namespace lw {
+
+namespace {
+
+struct SurfaceDeleter {
+  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
+};
+struct ContextDeleter {
+  void operator()(cairo_t* c) const { cairo_destroy(c); }
+};
+using SurfacePtr = std::unique_ptr<cairo_surface_t, SurfaceDeleter>;
+using ContextPtr = std::unique_ptr<cairo_t, ContextDeleter>;
+
+SurfacePtr checked_surface(cairo_surface_t* s, const char* what) {
+  SurfacePtr out(s);
+  if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS)
+    throw InputError(std::string(what) + ": cairo: " +
+                     cairo_status_to_string(cairo_surface_status(s)));
+  return out;
+}
+
+// Coverage of the given strokes in an A8 surface of the image's size.
+SurfacePtr coverage_surface(int width, int height, const std::vector<Stroke>& strokes,
+                            const std::vector<std::size_t>& indices, const StrokeExtras& extras) {
+  SurfacePtr surface =
+      checked_surface(cairo_image_surface_create(CAIRO_FORMAT_A8, width, height), "stroke layer");
+  ContextPtr cr(cairo_create(surface.get()));
+  cairo_set_source_rgba(cr.get(), 1, 1, 1, 1);
+  cairo_set_antialias(cr.get(), CAIRO_ANTIALIAS_GOOD);
+  for (std::size_t i : indices) cairo_drawing::draw_stroke(cr.get(), strokes[i], extras, i);
+  cairo_surface_flush(surface.get());
+  return surface;
+}
+
+// Stroke indices grouped by exact colour, groups in order of first appearance.
+std::vector<std::vector<std::size_t>> colour_groups(const std::vector<Stroke>& strokes) {
+  std::vector<glm::vec4> colours;
+  std::vector<std::vector<std::size_t>> groups;
+  for (std::size_t i = 0; i < strokes.size(); ++i) {
+    const glm::vec4 c = strokes[i].style.color;
+    auto it = std::find(colours.begin(), colours.end(), c);
+    if (it == colours.end()) {
+      colours.push_back(c);
+      groups.emplace_back();
+      it = colours.end() - 1;
+    }
+    groups[std::size_t(it - colours.begin())].push_back(i);
+  }
+  return groups;
+}
+
+void check_extras(const std::vector<Stroke>& strokes, const StrokeExtras& extras) {
+  LW_CHECK(extras.widths_px.empty() || extras.widths_px.size() == strokes.size());
+  LW_CHECK(extras.curves.empty() || extras.curves.size() == strokes.size());
+}
+
+}  // namespace
+
+std::vector<double> dashes_for_round_caps(const std::vector<double>& dash_px, double width_px) {
+  std::vector<double> in = dash_px;
+  if (in.size() % 2 == 1) in.insert(in.end(), dash_px.begin(), dash_px.end());
+  std::vector<double> out(in.size());
+  for (std::size_t i = 0; i + 1 < in.size(); i += 2) {
+    const double on = std::max(in[i] - width_px, 0.0);
+    out[i] = on;
+    out[i + 1] = in[i + 1] + (in[i] - on);
+  }
+  return out;
+}
+
+void composite_strokes(Image& shading, const std::vector<Stroke>& strokes,
+                       const CompositeOptions& options) {
+  check_extras(strokes, options.extras);
+  if (shading.width <= 0 || shading.height <= 0) return;
+  for (const std::vector<std::size_t>& group : colour_groups(strokes)) {
+    const glm::vec4 colour = strokes[group.front()].style.color;  // linear, straight alpha
+    const glm::vec4 premultiplied(glm::vec3(colour) * colour.a, colour.a);
+    SurfacePtr layer = coverage_surface(shading.width, shading.height, strokes, group, options.extras);
+    const unsigned char* data = cairo_image_surface_get_data(layer.get());
+    const int stride = cairo_image_surface_get_stride(layer.get());
+    tbb::parallel_for(0, shading.height, [&](int y) {
+      const unsigned char* row = data + std::ptrdiff_t(y) * stride;
+      for (int x = 0; x < shading.width; ++x) {
+        if (row[x] == 0) continue;
+        const float coverage = float(row[x]) * (1.0f / 255.0f);
+        glm::vec4& dst = shading.at(x, y);
+        dst = premultiplied * coverage + dst * (1.0f - colour.a * coverage);
+      }
+    });
+  }
+}
+
+std::vector<float> stroke_coverage(int width, int height, const std::vector<Stroke>& strokes,
+                                   const CompositeOptions& options) {
+  check_extras(strokes, options.extras);
+  std::vector<float> coverage(std::size_t(std::max(width, 0)) * std::size_t(std::max(height, 0)), 0.0f);
+  if (width <= 0 || height <= 0 || strokes.empty()) return coverage;
+  std::vector<std::size_t> all(strokes.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  SurfacePtr layer = coverage_surface(width, height, strokes, all, options.extras);
+  const unsigned char* data = cairo_image_surface_get_data(layer.get());
+  const int stride = cairo_image_surface_get_stride(layer.get());
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x)
+      coverage[std::size_t(y) * std::size_t(width) + std::size_t(x)] =
+          float(data[std::ptrdiff_t(y) * stride + x]) * (1.0f / 255.0f);
+  return coverage;
+}
+
+std::string encode_png(const Image& image) {
+  SurfacePtr surface(cairo_drawing::srgb_surface(image));
+  std::string bytes;
+  auto append = [](void* closure, const unsigned char* data, unsigned int length) {
+    static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+    return CAIRO_STATUS_SUCCESS;
+  };
+  const cairo_status_t status = cairo_surface_write_to_png_stream(surface.get(), append, &bytes);
+  if (status != CAIRO_STATUS_SUCCESS)
+    throw InputError(std::string("PNG encoding: cairo: ") + cairo_status_to_string(status));
+  return bytes;
+}
+
+namespace cairo_drawing {
+
+void set_pen(cairo_t* cr, const StrokeStyle& style) {
+  cairo_set_line_width(cr, style.width_px);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  const std::vector<double> dashes = dashes_for_round_caps(style.dash_px, style.width_px);
+  cairo_set_dash(cr, dashes.data(), int(dashes.size()), 0.0);
+}
+
+void add_centre_path(cairo_t* cr, const Polyline& line, const std::vector<glm::dvec2>* curve) {
+  cairo_new_sub_path(cr);
+  if (curve && curve->size() >= 4) {
+    const std::vector<glm::dvec2>& c = *curve;
+    cairo_move_to(cr, c[0].x, c[0].y);
+    for (std::size_t i = 1; i + 2 < c.size(); i += 3)
+      cairo_curve_to(cr, c[i].x, c[i].y, c[i + 1].x, c[i + 1].y, c[i + 2].x, c[i + 2].y);
+    // A fitted closed line already ends where it starts; closing makes the join a join.
+    if (line.closed) cairo_close_path(cr);
+    return;
+  }
+  if (line.points.empty()) return;
+  cairo_move_to(cr, line.points[0].x, line.points[0].y);
+  for (std::size_t i = 1; i < line.points.size(); ++i)
+    cairo_line_to(cr, line.points[i].x, line.points[i].y);
+  if (line.closed) cairo_close_path(cr);
+}
+
+void add_outline_path(cairo_t* cr, const Polyline& line, const std::vector<double>& widths) {
+  LW_CHECK(widths.size() == line.points.size());
+  const std::size_t n = line.points.size();
+  auto point = [&](std::size_t i) { return glm::dvec2(line.points[i % n]); };
+  auto radius = [&](std::size_t i) { return 0.5 * std::max(widths[i % n], 0.0); };
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::dvec2 p = point(i);
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, p.x, p.y, radius(i), 0.0, 2.0 * std::numbers::pi);
+    cairo_close_path(cr);
+  }
+  const std::size_t segments = line.closed ? n : n - 1;
+  for (std::size_t i = 0; i < segments && n > 1; ++i) {
+    const glm::dvec2 a = point(i), b = point(i + 1);
+    const double r0 = radius(i), r1 = radius(i + 1);
+    const double len = glm::length(b - a);
+    if (len < 1e-12) continue;
+    const glm::dvec2 d = (b - a) / len, normal(-d.y, d.x);
+    // Outer tangents of the two circles: unit normal m with m.d = (r0 - r1) / len.
+    const double s = (r0 - r1) / len;
+    if (std::abs(s) >= 1.0) continue;  // one disc holds the other
+    const double c = std::sqrt(1.0 - s * s);
+    const glm::dvec2 m_left = d * s + normal * c, m_right = d * s - normal * c;
+    glm::dvec2 q[4] = {a + r0 * m_right, b + r1 * m_right, b + r1 * m_left, a + r0 * m_left};
+    // Same orientation as cairo_arc (positive shoelace area), so nonzero fill takes the union.
+    double area = 0;
+    for (int k = 0; k < 4; ++k) area += q[k].x * q[(k + 1) % 4].y - q[(k + 1) % 4].x * q[k].y;
+    if (area < 0) std::swap(q[1], q[3]);
+    cairo_move_to(cr, q[0].x, q[0].y);
+    for (int k = 1; k < 4; ++k) cairo_line_to(cr, q[k].x, q[k].y);
+    cairo_close_path(cr);
+  }
+}
+
+void draw_stroke(cairo_t* cr, const Stroke& stroke, const StrokeExtras& extras, std::size_t index) {
+  if (stroke.line.points.empty()) return;
+  cairo_new_path(cr);
+  if (!extras.widths_px.empty() && !extras.widths_px[index].empty()) {
+    add_outline_path(cr, stroke.line, extras.widths_px[index]);
+    cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
+    cairo_fill(cr);
+    return;
+  }
+  const std::vector<glm::dvec2>* curve =
+      extras.curves.empty() || extras.curves[index].empty() ? nullptr : &extras.curves[index];
+  set_pen(cr, stroke.style);
+  add_centre_path(cr, stroke.line, curve);
+  cairo_stroke(cr);
+}
+
+cairo_surface_t* srgb_surface(const Image& image) {
+  SurfacePtr surface = checked_surface(
+      cairo_image_surface_create(CAIRO_FORMAT_ARGB32, std::max(image.width, 1), std::max(image.height, 1)),
+      "image");
+  cairo_surface_flush(surface.get());
+  unsigned char* data = cairo_image_surface_get_data(surface.get());
+  const int stride = cairo_image_surface_get_stride(surface.get());
+  auto byte = [](float v) { return std::uint32_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
+  tbb::parallel_for(0, image.height, [&](int y) {
+    auto* row = reinterpret_cast<std::uint32_t*>(data + std::ptrdiff_t(y) * stride);
+    for (int x = 0; x < image.width; ++x) {
+      const glm::vec4 p = image.at(x, y);  // linear, premultiplied
+      const float a = std::clamp(p.a, 0.0f, 1.0f);
+      if (a <= 0.0f) {
+        row[x] = 0;
+        continue;
+      }
+      // Unpremultiply, encode to sRGB, premultiply again in the encoded space (cairo's format).
+      auto encode = [&](float c) { return srgb_from_linear(std::clamp(c / p.a, 0.0f, 1.0f)) * a; };
+      const float r = encode(p.r), g = encode(p.g), b = encode(p.b);
+      row[x] = byte(a) << 24 | byte(r) << 16 | byte(g) << 8 | byte(b);
+    }
+  });
+  cairo_surface_mark_dirty(surface.get());
+  return surface.release();
+}
+
+}  // namespace cairo_drawing
+
+}  // namespace lw

@@ -1,0 +1,100 @@
+#include "shading/page.h"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <utility>
+
+#include "geometry/error.h"
+
+namespace lw {
+
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+[[noreturn]] void bad_page(const std::string& name, const std::string& why) {
+  throw InputError("page \"" + name + "\": " + why +
+                   " (expected A3, A4, A5, letter, legal, or WxHmm / WxHin / WxHcm)");
+}
+
+bool parse_positive(std::string_view text, double& value) {
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  return ec == std::errc() && ptr == end && std::isfinite(value) && value > 0.0;
+}
+
+// "200x150mm" -> {200, 150}; "8.5x11in" -> {215.9, 279.4}.
+PageSize parse_custom(const std::string& name, const std::string& text) {
+  struct Unit {
+    const char* suffix;
+    double mm;
+  };
+  static constexpr Unit units[] = {{"mm", 1.0}, {"cm", 10.0}, {"in", 25.4}};
+  for (const Unit& unit : units) {
+    const std::string suffix = unit.suffix;
+    if (text.size() <= suffix.size() || !text.ends_with(suffix)) continue;
+    const std::string body = text.substr(0, text.size() - suffix.size());
+    const std::size_t x = body.find('x');
+    if (x == std::string::npos) bad_page(name, "no 'x' between width and height");
+    double w = 0, h = 0;
+    if (!parse_positive(std::string_view(body).substr(0, x), w) ||
+        !parse_positive(std::string_view(body).substr(x + 1), h))
+      bad_page(name, "width and height must be positive numbers");
+    return {w * unit.mm, h * unit.mm};
+  }
+  bad_page(name, "unknown size");
+}
+
+}  // namespace
+
+Orientation parse_orientation(const std::string& name) {
+  const std::string n = lower(name);
+  if (n.empty()) return Orientation::as_given;
+  if (n == "portrait") return Orientation::portrait;
+  if (n == "landscape") return Orientation::landscape;
+  throw InputError("orientation \"" + name + "\": expected portrait or landscape");
+}
+
+PageSize parse_page(const std::string& name, Orientation orientation) {
+  const std::string n = lower(name);
+  PageSize size;
+  if (n == "a3") size = {297.0, 420.0};
+  else if (n == "a4") size = {210.0, 297.0};
+  else if (n == "a5") size = {148.0, 210.0};
+  else if (n == "letter") size = {215.9, 279.4};
+  else if (n == "legal") size = {215.9, 355.6};
+  else size = parse_custom(name, n);
+
+  const bool is_landscape = size.width_mm > size.height_mm;
+  if ((orientation == Orientation::portrait && is_landscape) ||
+      (orientation == Orientation::landscape && !is_landscape && size.width_mm != size.height_mm))
+    std::swap(size.width_mm, size.height_mm);
+  return size;
+}
+
+PageLayout page_layout(const PageSize& page, double dpi, double margin_mm) {
+  if (!(dpi > 0.0) || !std::isfinite(dpi)) throw InputError("dpi must be positive");
+  if (!(margin_mm >= 0.0)) throw InputError("margin must not be negative");
+  const double usable_w = page.width_mm - 2.0 * margin_mm;
+  const double usable_h = page.height_mm - 2.0 * margin_mm;
+  if (usable_w <= 0.0 || usable_h <= 0.0)
+    throw InputError("margin " + std::to_string(margin_mm) + " mm leaves no room on the page");
+
+  PageLayout layout;
+  layout.page = page;
+  layout.dpi = dpi;
+  layout.margin_mm = margin_mm;
+  layout.mm_per_px = 25.4 / dpi;
+  layout.width_px = std::max(1, int(std::lround(usable_w / layout.mm_per_px)));
+  layout.height_px = std::max(1, int(std::lround(usable_h / layout.mm_per_px)));
+  layout.image_x_mm = 0.5 * (page.width_mm - layout.width_px * layout.mm_per_px);
+  layout.image_y_mm = 0.5 * (page.height_mm - layout.height_px * layout.mm_per_px);
+  return layout;
+}
+
+}  // namespace lw

@@ -1,0 +1,75 @@
+#include "shading/pdf.h"
+
+#include <memory>
+
+#include <cairo-pdf.h>
+#include <cairo.h>
+
+#include "geometry/atomic_file.h"
+#include "geometry/error.h"
+
+namespace lw {
+
+namespace {
+
+constexpr double kPointsPerMm = 72.0 / 25.4;
+
+void throw_if_failed(cairo_status_t status, const std::filesystem::path& path) {
+  if (status != CAIRO_STATUS_SUCCESS)
+    throw InputError(path.string() + ": cannot write PDF: " + cairo_status_to_string(status));
+}
+
+void draw_page(cairo_t* cr, const Image& shading, const std::vector<Stroke>& strokes,
+               const PdfOptions& options) {
+  const PageLayout& layout = options.layout;
+  // From here on user space is image pixels, as for the raster.
+  cairo_scale(cr, kPointsPerMm, kPointsPerMm);
+  cairo_translate(cr, layout.image_x_mm, layout.image_y_mm);
+  cairo_scale(cr, layout.mm_per_px, layout.mm_per_px);
+
+  if (options.embed_shading && shading.width > 0 && shading.height > 0) {
+    cairo_surface_t* image = cairo_drawing::srgb_surface(shading);
+    cairo_save(cr);
+    cairo_rectangle(cr, 0, 0, shading.width, shading.height);
+    cairo_clip(cr);
+    cairo_set_source_surface(cr, image, 0, 0);
+    cairo_paint(cr);
+    cairo_restore(cr);
+    cairo_surface_destroy(image);
+  }
+
+  // Vector colours cannot stay linear in a PDF: viewers treat DeviceRGB as sRGB.
+  for (std::size_t i = 0; i < strokes.size(); ++i) {
+    const glm::vec4 c = strokes[i].style.color;
+    cairo_set_source_rgba(cr, srgb_from_linear(c.r), srgb_from_linear(c.g), srgb_from_linear(c.b), c.a);
+    cairo_drawing::draw_stroke(cr, strokes[i], options.extras, i);
+  }
+}
+
+}  // namespace
+
+void write_pdf(const std::filesystem::path& path, const Image& shading,
+               const std::vector<Stroke>& strokes, const PdfOptions& options) {
+  LW_CHECK(options.extras.widths_px.empty() || options.extras.widths_px.size() == strokes.size());
+  LW_CHECK(options.extras.curves.empty() || options.extras.curves.size() == strokes.size());
+  const PageLayout& layout = options.layout;
+  if (!(layout.page.width_mm > 0 && layout.page.height_mm > 0 && layout.mm_per_px > 0))
+    throw InputError(path.string() + ": PDF page size and mm per pixel must be positive");
+  write_atomically(path, [&](const std::filesystem::path& tmp) {
+    cairo_surface_t* surface = cairo_pdf_surface_create(
+        tmp.c_str(), layout.page.width_mm * kPointsPerMm, layout.page.height_mm * kPointsPerMm);
+    std::unique_ptr<cairo_surface_t, void (*)(cairo_surface_t*)> guard(surface, cairo_surface_destroy);
+    throw_if_failed(cairo_surface_status(surface), path);
+    cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATOR, "linework");
+    cairo_t* cr = cairo_create(surface);
+    draw_page(cr, shading, strokes, options);
+    cairo_show_page(cr);
+    const cairo_status_t drawn = cairo_status(cr);
+    cairo_destroy(cr);
+    throw_if_failed(drawn, path);
+    cairo_surface_finish(surface);  // writes the file
+    throw_if_failed(cairo_surface_status(surface), path);
+  });
+}
+
+}  // namespace lw

@@ -1,0 +1,160 @@
+#pragma once
+// CPU shading in the report's styles (toon, Gooch, hatch, pixelation) plus flat and diffuse.
+// shade_image casts primary rays through RayScene (supersampled, stratified jitter with a
+// fixed seed, so output is deterministic), shades every sample, then averages, so toon bands
+// and hatch strokes anti-alias correctly. The result is linear premultiplied RGBA.
+//
+// The per-pixel style functions below are pure and are what the GL shaders mirror: the same
+// parameters, the same defaults, the same formulas. Conventions shared by all of them:
+//   n  unit shading normal, camera space (+X right, +Y up, camera looks down -Z)
+//   l  unit direction TOWARDS the light, camera space
+//   v  unit direction towards the eye, camera space
+//   intensity = max(0, n.l) * visibility   (visibility 0 in a cast shadow, else 1)
+//   lit(intensity) = ambient + (1 - ambient) * intensity   (in [ambient, 1])
+#include <array>
+#include <cstdint>
+
+#include <glm/glm.hpp>
+
+#include "geometry/camera.h"
+#include "geometry/mesh.h"
+#include "geometry/ray_scene.h"
+#include "shading/image.h"
+
+namespace lw {
+
+enum class ShadeStyle { toon, gooch, hatch, pixel, flat, diffuse };
+
+// "toon", "gooch", "hatch", "pixel", "flat", "diffuse"; parse throws InputError naming --style.
+const char* shade_style_name(ShadeStyle style);
+ShadeStyle parse_shade_style(const char* name);
+
+struct ToonParams {
+  int levels = 4;             // distinct shades (>= 2); darkest = ambient only, brightest = full
+  float edge_width = 0.0f;    // > 0: soft band edges, width in intensity units (e.g. 0.02)
+  bool specular = true;       // a white highlight band
+  float shininess = 40.0f;    // Blinn-Phong exponent for the highlight test
+  float specular_threshold = 0.9f;  // (n.h)^shininess above this is highlight
+  glm::vec3 specular_color{1.0f, 1.0f, 1.0f};
+};
+
+// Gooch et al. 1998, "A Non-Photorealistic Lighting Model for Automatic Technical
+// Illustration": k_blue = (0,0,b), k_yellow = (y,y,0), k_cool = k_blue + alpha k_d,
+// k_warm = k_yellow + beta k_d, I = (1 + l.n)/2 k_warm + (1 - l.n)/2 k_cool + specular.
+// (The report's equation (2) swaps the two weights and its equation (4) writes yellow as
+// (0,y,y); we follow the paper: lit side warm, far side cool, yellow = red + green.)
+struct GoochParams {
+  float b = 0.4f;
+  float y = 0.4f;
+  float alpha = 0.2f;
+  float beta = 0.6f;
+  float specular = 0.5f;      // strength of the white Blinn-Phong highlight (0 = none)
+  float shininess = 32.0f;
+};
+
+enum class HatchSpace {
+  automatic,   // uv when the mesh has uvs, else triplanar
+  uv,          // mesh texture coordinates, as the report does
+  screen,      // image space: even stroke width everywhere, but strokes do not follow the form
+  triplanar,   // object space, three axis projections blended by the normal
+};
+
+struct HatchParams {
+  HatchSpace space = HatchSpace::automatic;
+  float uv_repeats = 8.0f;        // uv space: tiles per unit of uv
+  float screen_tile_px = 96.0f;   // screen space: tile size in output pixels
+  float triplanar_tiles = 6.0f;   // triplanar: tiles across the mesh's bounding radius
+  glm::vec3 ink{0.0f, 0.0f, 0.0f};
+  glm::vec3 paper{1.0f, 1.0f, 1.0f};
+  bool tint = false;              // multiply the paper by the material colour
+};
+
+enum class PixelateMode {
+  top_left,  // the report's equation (8): each block takes its top-left sample
+  average,   // each block takes the mean of its pixels
+};
+
+struct PixelateParams {
+  // Texture-space snapping (the report's eq. (8) on texel coordinates), used by style pixel.
+  int texel_size = 4;         // block size in texels of the material texture
+  // Screen-space pass over any style: block size in output pixels, 0 = off. Style pixel uses
+  // kDefaultPixelBlock when this is 0 (see effective_pixel_block).
+  int block_px = 0;
+  PixelateMode mode = PixelateMode::top_left;
+  int palette_colors = 0;     // > 0: quantize blocks to a palette of this many colours
+  bool lit = true;            // style pixel: snapped texture times lit(intensity); false = unlit
+};
+inline constexpr int kDefaultPixelBlock = 8;
+
+struct ShadeOptions {
+  ShadeStyle style = ShadeStyle::toon;
+  glm::vec3 light_dir{-0.5f, 0.6f, 0.62f};  // camera space, towards the light: upper left, front
+  float ambient = 0.2f;
+  bool shadows = false;       // cast shadows by occlusion rays (adds a shadow band in toon)
+  int samples = 4;            // samples per pixel (stratified, jittered with a fixed seed)
+  std::uint32_t seed = 1;
+  glm::vec3 background{1.0f, 1.0f, 1.0f};   // linear RGB
+  bool transparent = false;   // true: background alpha 0
+  double crease_degrees = 30.0;  // normals computed for meshes without them split here
+
+  ToonParams toon;
+  GoochParams gooch;
+  HatchParams hatch;
+  PixelateParams pixelate;
+};
+
+// Shades the mesh seen by the camera. `scene` must be built from `mesh`. Throws InputError
+// when a material's texture cannot be read.
+Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
+                  const ShadeOptions& options);
+
+// ---- pure per-pixel functions (tests and GL shaders match these) ----
+
+// max(0, n.l) * visibility.
+float light_intensity(const glm::vec3& n, const glm::vec3& l, float visibility);
+// ambient + (1 - ambient) * intensity.
+float lit(float intensity, float ambient);
+
+// Toon band value in [0, 1] for intensity in [0, 1]: band k = min(floor(intensity * levels),
+// levels - 1), value k / (levels - 1), so exactly `levels` values. edge_width > 0 smooths each
+// band boundary over that width of intensity (smoothstep).
+float toon_band(float intensity, int levels, float edge_width);
+// Toon colour: kd * lit(toon_band(intensity)), replaced by the highlight colour where the
+// Blinn-Phong term passes the threshold (only on the lit, unshadowed side).
+glm::vec3 toon_color(const glm::vec3& kd, const glm::vec3& n, const glm::vec3& l,
+                     const glm::vec3& v, float visibility, float ambient, const ToonParams& p);
+
+struct GoochTones {
+  glm::vec3 cool;
+  glm::vec3 warm;
+};
+GoochTones gooch_tones(const glm::vec3& kd, const GoochParams& p);
+// The Gooch colour (not clamped; the caller clamps to [0,1]). Specular only where n.l > 0.
+glm::vec3 gooch_color(const glm::vec3& n, const glm::vec3& l, const glm::vec3& v,
+                      const glm::vec3& kd, const GoochParams& p);
+
+// The report's f(intensity, i, shades) = 6 (intensity - i shades).
+float hatch_f(float intensity, float i, float shades);
+// The report's if-chain exactly, on six tone samples h[0] (lightest) .. h[5] (darkest):
+// intensity in [0, 1/6] mixes h5 -> h4, ..., (5/6, 1] mixes h0 -> white (1). Intensity is
+// clamped to [0, 1] first (the report leaves the colour undefined above 1 and extrapolates
+// below 0).
+float hatch_blend(float intensity, const std::array<float, 6>& h);
+
+// The report's equation (8): floor(coord / size) * size.
+glm::vec2 pixel_snap(const glm::vec2& coord, float size);
+// Eq. (8) on normalized texture coordinates: to texels, snap, back to normalized.
+glm::vec2 pixelate_texcoord(const glm::vec2& uv, const glm::vec2& texture_size, float texel_size);
+// Block size of the screen pass for these options (block_px, or kDefaultPixelBlock for pixel).
+int effective_pixel_block(const ShadeOptions& options);
+
+// Colour for objects whose material has no diffuse colour: a fixed, pleasant palette (linear).
+glm::vec3 palette_color(std::uint32_t object_id);
+
+// Screen-space pixelation of an image in place: blocks of `block` pixels aligned to the top-left
+// corner; top_left copies each block's top-left pixel (eq. 8), average takes the mean. Then,
+// if palette_colors > 0, every block is replaced by the nearest of palette_colors colours
+// chosen from the blocks by median cut (deterministic).
+void pixelate_image(Image& image, int block, PixelateMode mode, int palette_colors);
+
+}  // namespace lw

@@ -1,0 +1,449 @@
+// The shading styles: pure per-pixel functions (mirrored by the GL shaders), the per-sample
+// shader that picks among them, and shade_image, which traces, shades and averages samples
+// tile by tile over all cores.
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <span>
+#include <string>
+
+#include <tbb/blocked_range.h>
+#include <tbb/blocked_range2d.h>
+#include <tbb/parallel_for.h>
+
+#include "geometry/error.h"
+#include "shading/gbuffer.h"
+#include "shading/hatch_textures.h"
+#include "shading/shade.h"
+#include "shading/texture.h"
+
+namespace lw {
+
+const char* shade_style_name(ShadeStyle style) {
+  switch (style) {
+    case ShadeStyle::toon: return "toon";
+    case ShadeStyle::gooch: return "gooch";
+    case ShadeStyle::hatch: return "hatch";
+    case ShadeStyle::pixel: return "pixel";
+    case ShadeStyle::flat: return "flat";
+    case ShadeStyle::diffuse: return "diffuse";
+  }
+  return "toon";
+}
+
+ShadeStyle parse_shade_style(const char* name) {
+  for (ShadeStyle s : {ShadeStyle::toon, ShadeStyle::gooch, ShadeStyle::hatch, ShadeStyle::pixel,
+                       ShadeStyle::flat, ShadeStyle::diffuse})
+    if (std::string(name) == shade_style_name(s)) return s;
+  throw InputError(std::string("--style: unknown style '") + name +
+                   "' (expected toon, gooch, hatch, pixel, flat or diffuse)");
+}
+
+// ---- pure per-pixel functions ----
+
+float light_intensity(const glm::vec3& n, const glm::vec3& l, float visibility) {
+  return std::max(0.0f, glm::dot(n, l)) * visibility;
+}
+
+float lit(float intensity, float ambient) { return ambient + (1.0f - ambient) * intensity; }
+
+namespace {
+
+float smoothstep(float e0, float e1, float x) {
+  const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
+  return t * t * (3.0f - 2.0f * t);
+}
+
+}  // namespace
+
+float toon_band(float intensity, int levels, float edge_width) {
+  levels = std::max(levels, 2);
+  const float n = float(levels);
+  const float t = std::clamp(intensity, 0.0f, 1.0f) * n;
+  float index = std::min(std::floor(t), n - 1.0f);
+  const float half = 0.5f * edge_width * n;  // half the soft width, in band units
+  if (half > 0.0f) {
+    const float boundary = std::clamp(std::round(t), 1.0f, n - 1.0f);
+    if (std::abs(t - boundary) < half)
+      index = (boundary - 1.0f) + smoothstep(boundary - half, boundary + half, t);
+  }
+  return index / (n - 1.0f);
+}
+
+glm::vec3 toon_color(const glm::vec3& kd, const glm::vec3& n, const glm::vec3& l,
+                     const glm::vec3& v, float visibility, float ambient, const ToonParams& p) {
+  const float intensity = light_intensity(n, l, visibility);
+  glm::vec3 color = kd * lit(toon_band(intensity, p.levels, p.edge_width), ambient);
+  if (p.specular && intensity > 0.0f) {
+    const glm::vec3 h = glm::normalize(l + v);
+    const float s = std::pow(std::max(0.0f, glm::dot(n, h)), p.shininess);
+    const float half = 0.5f * p.edge_width;
+    const float w = half > 0.0f ? smoothstep(p.specular_threshold - half, p.specular_threshold + half, s)
+                                : (s > p.specular_threshold ? 1.0f : 0.0f);
+    color = glm::mix(color, p.specular_color, w);
+  }
+  return color;
+}
+
+GoochTones gooch_tones(const glm::vec3& kd, const GoochParams& p) {
+  // Gooch et al. 1998, section 4.3: yellow is (y, y, 0). The report's equation (4) writes
+  // (0, y, y), which is cyan; we follow the paper.
+  const glm::vec3 k_blue(0.0f, 0.0f, p.b);
+  const glm::vec3 k_yellow(p.y, p.y, 0.0f);
+  return {k_blue + p.alpha * kd, k_yellow + p.beta * kd};
+}
+
+glm::vec3 gooch_color(const glm::vec3& n, const glm::vec3& l, const glm::vec3& v,
+                      const glm::vec3& kd, const GoochParams& p) {
+  const GoochTones tones = gooch_tones(kd, p);
+  const float ln = glm::dot(l, n);
+  // The paper's weights: the side facing the light (l.n = 1) is warm, the far side cool. The
+  // report's equation (2) swaps them (cool where lit); we follow the paper.
+  glm::vec3 color = 0.5f * (1.0f + ln) * tones.warm + 0.5f * (1.0f - ln) * tones.cool;
+  if (p.specular > 0.0f && ln > 0.0f) {
+    const glm::vec3 h = glm::normalize(l + v);
+    color += glm::vec3(p.specular * std::pow(std::max(0.0f, glm::dot(n, h)), p.shininess));
+  }
+  return color;
+}
+
+float hatch_f(float intensity, float i, float shades) { return 6.0f * (intensity - i * shades); }
+
+float hatch_blend(float intensity, const std::array<float, 6>& h) {
+  const auto mix = [](float a, float b, float t) { return a * (1.0f - t) + b * t; };
+  const float shades = 1.0f / 6.0f;
+  intensity = std::clamp(intensity, 0.0f, 1.0f);
+  // The report's if-chain, threshold by threshold.
+  if (intensity <= shades) return mix(h[5], h[4], hatch_f(intensity, 0.0f, shades));
+  if (intensity <= 2 * shades) return mix(h[4], h[3], hatch_f(intensity, 1.0f, shades));
+  if (intensity <= 3 * shades) return mix(h[3], h[2], hatch_f(intensity, 2.0f, shades));
+  if (intensity <= 4 * shades) return mix(h[2], h[1], hatch_f(intensity, 3.0f, shades));
+  if (intensity <= 5 * shades) return mix(h[1], h[0], hatch_f(intensity, 4.0f, shades));
+  return mix(h[0], 1.0f, hatch_f(intensity, 5.0f, shades));
+}
+
+glm::vec2 pixel_snap(const glm::vec2& coord, float size) { return glm::floor(coord / size) * size; }
+
+glm::vec2 pixelate_texcoord(const glm::vec2& uv, const glm::vec2& texture_size, float texel_size) {
+  const glm::vec2 pixel_coord = uv * texture_size;
+  const glm::vec2 texel = 1.0f / texture_size;
+  return pixel_snap(pixel_coord, texel_size) * texel;
+}
+
+int effective_pixel_block(const ShadeOptions& options) {
+  if (options.pixelate.block_px > 0) return options.pixelate.block_px;
+  return options.style == ShadeStyle::pixel ? kDefaultPixelBlock : 0;
+}
+
+glm::vec3 palette_color(std::uint32_t object_id) {
+  // sRGB hex colours chosen to sit well together and under black lines, first the most
+  // neutral one (single-object scenes get it).
+  static constexpr std::array<std::uint32_t, 10> kPalette{
+      0x8fb3d9, 0xe6a57e, 0x9cc9a0, 0xe8d48b, 0xb9a3d6,
+      0xe08f9c, 0x7fc4c4, 0xc9b29b, 0xa7b86f, 0xd9a6c8};
+  const std::uint32_t hex = kPalette[object_id % kPalette.size()];
+  const auto channel = [](std::uint32_t c) {
+    const float s = float(c & 0xffu) / 255.0f;
+    return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f);
+  };
+  return {channel(hex >> 16), channel(hex >> 8), channel(hex)};
+}
+
+// ---- screen-space pixelation ----
+
+namespace {
+
+// Median cut (Heckbert 1982) over block colours, in sRGB-encoded space so that the palette
+// is spread the way the eye sees it. Returns up to `count` colours (linear).
+std::vector<glm::vec3> median_cut(std::vector<glm::vec3> colors, int count) {
+  for (glm::vec3& c : colors) c = {srgb_from_linear(c.r), srgb_from_linear(c.g), srgb_from_linear(c.b)};
+  struct Box {
+    std::size_t begin, end;
+  };
+  std::vector<Box> boxes{{0, colors.size()}};
+  const auto extent = [&](const Box& b, int& axis) {
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (std::size_t i = b.begin; i < b.end; ++i) {
+      lo = glm::min(lo, colors[i]);
+      hi = glm::max(hi, colors[i]);
+    }
+    const glm::vec3 e = hi - lo;
+    axis = e.x >= e.y && e.x >= e.z ? 0 : (e.y >= e.z ? 1 : 2);
+    return e[axis];
+  };
+  while (int(boxes.size()) < count) {
+    std::size_t widest = 0;
+    int widest_axis = 0;
+    float widest_extent = 0.0f;
+    for (std::size_t k = 0; k < boxes.size(); ++k) {
+      int axis = 0;
+      const float e = boxes[k].end - boxes[k].begin >= 2 ? extent(boxes[k], axis) : 0.0f;
+      if (e > widest_extent) {
+        widest = k;
+        widest_axis = axis;
+        widest_extent = e;
+      }
+    }
+    if (widest_extent <= 0.0f) break;  // fewer distinct colours than asked for
+    Box& box = boxes[widest];
+    const auto first = colors.begin() + std::ptrdiff_t(box.begin);
+    const auto last = colors.begin() + std::ptrdiff_t(box.end);
+    const auto middle = first + (last - first) / 2;
+    std::nth_element(first, middle, last, [&](const glm::vec3& a, const glm::vec3& b) {
+      return a[widest_axis] < b[widest_axis];
+    });
+    const std::size_t split = box.begin + std::size_t(middle - first);
+    const Box upper{split, box.end};
+    box.end = split;
+    boxes.push_back(upper);
+  }
+  std::vector<glm::vec3> palette;
+  for (const Box& b : boxes) {
+    if (b.begin == b.end) continue;
+    glm::vec3 sum(0.0f);
+    for (std::size_t i = b.begin; i < b.end; ++i) sum += colors[i];
+    const glm::vec3 mean = sum / float(b.end - b.begin);
+    palette.push_back({linear_from_srgb(mean.r), linear_from_srgb(mean.g), linear_from_srgb(mean.b)});
+  }
+  return palette;
+}
+
+glm::vec3 nearest(const std::vector<glm::vec3>& palette, const glm::vec3& c) {
+  const glm::vec3 cs{srgb_from_linear(c.r), srgb_from_linear(c.g), srgb_from_linear(c.b)};
+  glm::vec3 best = c;
+  float best_d = 1e30f;
+  for (const glm::vec3& p : palette) {
+    const glm::vec3 ps{srgb_from_linear(p.r), srgb_from_linear(p.g), srgb_from_linear(p.b)};
+    const glm::vec3 d = ps - cs;
+    const float d2 = glm::dot(d, d);
+    if (d2 < best_d) {
+      best_d = d2;
+      best = p;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+void pixelate_image(Image& image, int block, PixelateMode mode, int palette_colors) {
+  if (block <= 1 && palette_colors <= 0) return;
+  block = std::max(block, 1);
+  const int bw = (image.width + block - 1) / block, bh = (image.height + block - 1) / block;
+  std::vector<glm::vec4> blocks(std::size_t(bw) * std::size_t(bh));
+  tbb::parallel_for(tbb::blocked_range<int>(0, bh), [&](const tbb::blocked_range<int>& rows) {
+    for (int by = rows.begin(); by < rows.end(); ++by)
+      for (int bx = 0; bx < bw; ++bx) {
+        const int x0 = bx * block, y0 = by * block;
+        glm::vec4 c = image.at(x0, y0);  // eq. (8): the block's top-left sample
+        if (mode == PixelateMode::average) {
+          const int x1 = std::min(x0 + block, image.width), y1 = std::min(y0 + block, image.height);
+          glm::vec4 sum(0.0f);
+          for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x) sum += image.at(x, y);
+          c = sum / float((x1 - x0) * (y1 - y0));
+        }
+        blocks[std::size_t(by) * std::size_t(bw) + std::size_t(bx)] = c;
+      }
+  });
+  if (palette_colors > 0) {
+    // Quantize straight (not premultiplied) colour of the covered blocks; alpha is kept.
+    std::vector<glm::vec3> colors;
+    colors.reserve(blocks.size());
+    for (const glm::vec4& b : blocks)
+      if (b.a > 0.0f) colors.push_back(glm::vec3(b) / b.a);
+    const std::vector<glm::vec3> palette = median_cut(std::move(colors), palette_colors);
+    tbb::parallel_for(std::size_t(0), blocks.size(), [&](std::size_t i) {
+      glm::vec4& b = blocks[i];
+      if (b.a > 0.0f) b = glm::vec4(nearest(palette, glm::vec3(b) / b.a) * b.a, b.a);
+    });
+  }
+  tbb::parallel_for(tbb::blocked_range<int>(0, image.height), [&](const tbb::blocked_range<int>& rows) {
+    for (int y = rows.begin(); y < rows.end(); ++y)
+      for (int x = 0; x < image.width; ++x)
+        image.at(x, y) = blocks[std::size_t(y / block) * std::size_t(bw) + std::size_t(x / block)];
+  });
+}
+
+// ---- shade_image ----
+
+namespace {
+
+// Everything a sample's shader reads, resolved once per image.
+struct StyleContext {
+  const Mesh* mesh = nullptr;
+  const RayScene* scene = nullptr;
+  const ShadeOptions* options = nullptr;
+  std::vector<Image> textures;       // per material, empty = none
+  glm::vec3 light{0.0f, 0.0f, 1.0f}; // camera space, unit, towards the light
+  glm::dvec3 light_world{0.0, 0.0, 1.0};
+  glm::dmat3 world_from_camera_rotation{1.0};
+  HatchSpace hatch_space = HatchSpace::uv;
+  const TonalArtMap* tam = nullptr;
+  glm::dvec3 bounds_center{0.0};
+  double bounds_radius = 1.0;
+  float footprint_scale = 1.0f;      // a sample covers 1/sqrt(spp) of a pixel across
+  double shadow_offset = 1e-6;
+};
+
+glm::vec3 base_color(const StyleContext& c, const SurfaceSample& s) {
+  const Material& m = c.mesh->materials[std::min<std::size_t>(s.material_id, c.mesh->materials.size() - 1)];
+  const Image& texture = c.textures[std::min<std::size_t>(s.material_id, c.textures.size() - 1)];
+  glm::vec3 kd = m.has_diffuse ? m.diffuse : palette_color(s.object_id);
+  if (texture.width > 0) {
+    glm::vec4 t;
+    if (c.options->style == ShadeStyle::pixel) {
+      // The report's pixelation: eq. (8) on texel coordinates, then the block's first texel.
+      const glm::vec2 size(float(texture.width), float(texture.height));
+      const glm::vec2 snapped = pixelate_texcoord(s.uv, size, float(std::max(c.options->pixelate.texel_size, 1)));
+      t = sample_nearest(texture, snapped + 0.5f / size);
+    } else {
+      t = sample_bilinear(texture, s.uv);
+    }
+    const glm::vec3 straight = t.a > 0.0f ? glm::vec3(t) / t.a : glm::vec3(0.0f);
+    kd = (m.has_diffuse ? m.diffuse : glm::vec3(1.0f)) * straight;
+  }
+  return kd;
+}
+
+float shadow_visibility(const StyleContext& c, const SurfaceSample& s) {
+  if (!c.options->shadows) return 1.0f;
+  if (glm::dot(s.geometric_normal, c.light) <= 0.0f) return 0.0f;  // the face itself looks away
+  const glm::dvec3 ng = c.world_from_camera_rotation * glm::dvec3(s.geometric_normal);
+  Ray ray;
+  ray.origin = s.position + c.shadow_offset * ng;
+  ray.direction = c.light_world;
+  ray.tmin = 0.0;
+  const std::uint32_t self[1] = {s.triangle};
+  return c.scene->occluded(ray, self) ? 0.0f : 1.0f;
+}
+
+HatchTexel hatch_tones(const StyleContext& c, const SurfaceSample& s, const glm::dvec2& pixel) {
+  const HatchParams& p = c.options->hatch;
+  const float k = c.footprint_scale;
+  switch (c.hatch_space) {
+    case HatchSpace::screen: {
+      const float inv = 1.0f / p.screen_tile_px;
+      return sample_tam_footprint(*c.tam, glm::vec2(pixel) * inv, {k * inv, 0.0f}, {0.0f, k * inv});
+    }
+    case HatchSpace::triplanar: {
+      const float scale = float(p.triplanar_tiles / c.bounds_radius);
+      const glm::vec3 q = glm::vec3(s.position - c.bounds_center) * scale;
+      const glm::vec3 dx = s.dpos_dx * (scale * k), dy = s.dpos_dy * (scale * k);
+      const glm::vec3 n = glm::abs(glm::vec3(c.world_from_camera_rotation * glm::dvec3(s.normal)));
+      glm::vec3 w = n * n * n * n;  // sharp blend: mostly one projection, short transitions
+      w /= (w.x + w.y + w.z);
+      HatchTexel sum{};
+      const auto add = [&](float weight, glm::vec2 uv, glm::vec2 ddx, glm::vec2 ddy) {
+        if (weight < 0.01f) return;
+        const HatchTexel t = sample_tam_footprint(*c.tam, uv, ddx, ddy);
+        for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += weight * t[i];
+      };
+      // Each projection keeps "up" (world +Y, or +Z seen from above) vertical in the tile.
+      add(w.x, {q.z, q.y}, {dx.z, dx.y}, {dy.z, dy.y});
+      add(w.y, {q.x, q.z}, {dx.x, dx.z}, {dy.x, dy.z});
+      add(w.z, {q.x, q.y}, {dx.x, dx.y}, {dy.x, dy.y});
+      const float total = (w.x >= 0.01f ? w.x : 0.0f) + (w.y >= 0.01f ? w.y : 0.0f) + (w.z >= 0.01f ? w.z : 0.0f);
+      for (float& v : sum) v /= total;
+      return sum;
+    }
+    case HatchSpace::uv:
+    case HatchSpace::automatic:
+      break;
+  }
+  const float r = p.uv_repeats;
+  return sample_tam_footprint(*c.tam, s.uv * r, s.duv_dx * (r * k), s.duv_dy * (r * k));
+}
+
+glm::vec3 shade_sample(const StyleContext& c, const SurfaceSample& s, const glm::dvec2& pixel) {
+  const ShadeOptions& o = *c.options;
+  if (o.style == ShadeStyle::gooch) {
+    // The paper's model has no cast shadows: the cool side is its shadow.
+    return glm::clamp(gooch_color(s.normal, c.light, s.view, base_color(c, s), o.gooch), 0.0f, 1.0f);
+  }
+  if (o.style == ShadeStyle::flat) return base_color(c, s);
+  const float visibility = glm::dot(s.normal, c.light) > 0.0f ? shadow_visibility(c, s) : 1.0f;
+  const float intensity = light_intensity(s.normal, c.light, visibility);
+  switch (o.style) {
+    case ShadeStyle::toon:
+      return toon_color(base_color(c, s), s.normal, c.light, s.view, visibility, o.ambient, o.toon);
+    case ShadeStyle::hatch: {
+      const HatchTexel h = hatch_tones(c, s, pixel);
+      const float paper = hatch_blend(lit(intensity, o.ambient), h);
+      const glm::vec3 paper_color = o.hatch.tint ? o.hatch.paper * base_color(c, s) : o.hatch.paper;
+      return glm::mix(o.hatch.ink, paper_color, paper);
+    }
+    case ShadeStyle::pixel:
+      return o.pixelate.lit ? base_color(c, s) * lit(intensity, o.ambient) : base_color(c, s);
+    case ShadeStyle::diffuse:
+    default:
+      return base_color(c, s) * lit(intensity, o.ambient);
+  }
+}
+
+void validate(const ShadeOptions& o, const Camera& camera) {
+  if (camera.width <= 0 || camera.height <= 0)
+    throw InputError("image size must be positive (got " + std::to_string(camera.width) + "x" +
+                     std::to_string(camera.height) + ")");
+  if (o.samples < 1) throw InputError("--samples must be at least 1 (got " + std::to_string(o.samples) + ")");
+  if (o.toon.levels < 2) throw InputError("toon levels must be at least 2 (got " + std::to_string(o.toon.levels) + ")");
+  if (!(glm::length(o.light_dir) > 0.0f)) throw InputError("light direction must not be zero");
+  if (o.pixelate.block_px < 0 || o.pixelate.texel_size < 1)
+    throw InputError("pixel size must be at least 1");
+  if (o.hatch.uv_repeats <= 0 || o.hatch.screen_tile_px <= 0 || o.hatch.triplanar_tiles <= 0)
+    throw InputError("hatch scale must be positive");
+}
+
+}  // namespace
+
+Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
+                  const ShadeOptions& options) {
+  validate(options, camera);
+  const std::vector<glm::vec3> normals = shading_normals(mesh, options.crease_degrees);
+  const SampleContext samples = make_sample_context(mesh, scene, camera, normals);
+
+  StyleContext c;
+  c.mesh = &mesh;
+  c.scene = &scene;
+  c.options = &options;
+  const bool needs_color = options.style != ShadeStyle::hatch || options.hatch.tint;
+  c.textures = needs_color ? load_material_textures(mesh) : std::vector<Image>(mesh.materials.size());
+  if (c.textures.empty()) c.textures.resize(1);
+  c.light = glm::normalize(options.light_dir);
+  c.world_from_camera_rotation = glm::dmat3(camera.world_from_camera);
+  c.light_world = glm::normalize(c.world_from_camera_rotation * glm::dvec3(c.light));
+  c.hatch_space = options.hatch.space;
+  if (c.hatch_space == HatchSpace::automatic)
+    c.hatch_space = mesh.has_uvs() ? HatchSpace::uv : HatchSpace::triplanar;
+  if (c.hatch_space == HatchSpace::uv && !mesh.has_uvs()) c.hatch_space = HatchSpace::triplanar;
+  const Bounds3 bounds = mesh_bounds(mesh);
+  c.bounds_center = bounds.center();
+  c.bounds_radius = std::max(bounds.radius(), 1e-30);
+  c.shadow_offset = 1e-5 * std::max(scene.scene_radius(), 1e-30);
+  const bool hatch = options.style == ShadeStyle::hatch;
+  if (hatch) c.tam = &default_tonal_art_map();
+  const int n = options.samples;
+  c.footprint_scale = 1.0f / std::sqrt(float(n));
+
+  const glm::vec4 background = options.transparent ? glm::vec4(0.0f) : glm::vec4(options.background, 1.0f);
+  Image image(camera.width, camera.height);
+  tbb::parallel_for(tbb::blocked_range2d<int>(0, camera.height, 16, 0, camera.width, 16),
+                    [&](const tbb::blocked_range2d<int>& r) {
+    for (int y = r.rows().begin(); y < r.rows().end(); ++y)
+      for (int x = r.cols().begin(); x < r.cols().end(); ++x) {
+        glm::vec4 sum(0.0f);
+        for (int k = 0; k < n; ++k) {
+          const glm::dvec2 p = sample_position(x, y, k, n, options.seed);
+          const SurfaceSample s = trace_sample(samples, p.x, p.y, hatch);
+          sum += s.hit ? glm::vec4(shade_sample(c, s, p), 1.0f) : background;
+        }
+        image.at(x, y) = sum / float(n);
+      }
+  });
+  const int block = effective_pixel_block(options);
+  if (block > 1 || options.pixelate.palette_colors > 0)
+    pixelate_image(image, std::max(block, 1), options.pixelate.mode, options.pixelate.palette_colors);
+  return image;
+}
+
+}  // namespace lw

@@ -1,0 +1,30 @@
+# One GoogleTest binary per source folder; every TEST is its own CTest entry.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+add_library(lw_testing STATIC support/test_support.cpp)
+target_link_libraries(lw_testing PUBLIC lw_geometry GTest::gtest PRIVATE lw_warnings OpenImageIO::OpenImageIO)
+target_compile_definitions(lw_testing PUBLIC LINEWORK_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output"
+  LINEWORK_BINARY="$<TARGET_FILE:linework>" LINEWORK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+function(linework_test_folder folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  set(target test_${folder})
+  add_executable(${target} ${sources})
+  target_link_libraries(${target} PRIVATE ${ARGN} lw_testing GTest::gtest_main lw_warnings)
+  # Tests that run the command need it built; the library tests do not wait for it.
+  if(folder STREQUAL "apps")
+    add_dependencies(${target} linework)
+  endif()
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+linework_test_folder(geometry lw_geometry)
+linework_test_folder(lines lw_lines)
+linework_test_folder(shading lw_shading)
+linework_test_folder(apps lw_app)
+if(LINEWORK_GL)
+  linework_test_folder(gl lw_gl)
+endif()

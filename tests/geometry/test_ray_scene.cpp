@@ -1,0 +1,74 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "geometry/primitives.h"
+#include "geometry/ray_scene.h"
+
+namespace lw {
+namespace {
+
+TEST(RayScene, RayThroughSphereCentreHitsAtAnalyticDistance) {
+  const Mesh sphere = make_icosphere({0, 0, 0}, 1.0, 5);  // all vertices on the unit sphere
+  const RayScene scene(sphere);
+  Ray ray;
+  ray.origin = {0.0, 0.0, 5.0};
+  ray.direction = glm::normalize(glm::dvec3(0.0, 0.0, -1.0) + glm::dvec3(1e-4, 2e-4, 0.0));
+  const auto hit = scene.intersect(ray);
+  ASSERT_TRUE(hit);
+  // A tessellated sphere lies inside the true one by at most the chord sagitta.
+  EXPECT_NEAR(hit->t, 4.0, 2e-3);
+  EXPECT_GE(hit->t, 4.0 - 1e-6);
+}
+
+TEST(RayScene, IgnoredTrianglesAreSkipped) {
+  const Mesh sphere = make_icosphere({0, 0, 0}, 1.0, 3);
+  const RayScene scene(sphere);
+  Ray ray;
+  ray.origin = {0.01, 0.02, 5.0};
+  ray.direction = {0, 0, -1};
+  const auto first = scene.intersect(ray);
+  ASSERT_TRUE(first);
+  const std::vector<std::uint32_t> ignore = {first->triangle};
+  const auto second = scene.intersect(ray, ignore);
+  ASSERT_TRUE(second);
+  EXPECT_NE(second->triangle, first->triangle);
+  EXPECT_GT(second->t, 5.5);  // the far side of the sphere
+  EXPECT_TRUE(scene.occluded(ray));
+  ray.tmax = 3.5;
+  EXPECT_FALSE(scene.occluded(ray));
+}
+
+TEST(RayScene, CountHitsCountsSurfacesNotTriangles) {
+  Mesh two = make_icosphere({0, 0, 0}, 1.0, 3);
+  append_mesh(two, make_icosphere({0, 0, -4}, 1.0, 3));
+  const RayScene scene(two);
+  Ray ray;
+  ray.origin = {0, 0, 5};  // straight through vertices and edges of both spheres
+  ray.direction = {0, 0, -1};
+  EXPECT_EQ(scene.count_hits(ray, {}, 10), 4);
+  EXPECT_EQ(scene.count_hits(ray, {}, 3), 3);
+  ray.tmax = 5.0;  // only the near side of the first sphere (t = 4)
+  EXPECT_EQ(scene.count_hits(ray, {}, 10), 1);
+  ray.tmax = 7.0;  // both sides of the first sphere (t = 4 and 6)
+  EXPECT_EQ(scene.count_hits(ray, {}, 10), 2);
+}
+
+TEST(RayScene, ScaleInvariant) {
+  for (double scale : {1e-3, 1.0, 1e3}) {
+    Mesh box = make_box({0, 0, 0}, {1, 1, 1});
+    for (auto& p : box.positions) p *= float(scale);
+    const RayScene scene(box);
+    Ray ray;
+    ray.origin = glm::dvec3(0.5, 0.5, 3.0) * scale;
+    ray.direction = {0, 0, -1};
+    const auto hit = scene.intersect(ray);
+    ASSERT_TRUE(hit) << scale;
+    EXPECT_NEAR(hit->t / scale, 2.0, 1e-6) << scale;
+    EXPECT_EQ(scene.count_hits(ray, {}, 10), 2) << scale;
+  }
+}
+
+}  // namespace
+}  // namespace lw

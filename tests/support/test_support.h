@@ -1,0 +1,38 @@
+#pragma once
+// Shared test helpers: a scratch folder per test, running the `linework` binary, and
+// reference-image comparison that writes a difference image when it fails.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace lw::testing {
+
+// A fresh, empty folder for the current test: <build>/test-output/<suite>.<test>/.
+std::filesystem::path scratch_dir();
+
+// Writes text to a file (creating folders), for tests that build their own input files.
+void write_file(const std::filesystem::path& path, const std::string& text);
+std::string read_file(const std::filesystem::path& path);
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+// Runs the built `linework` binary with the given arguments (each quoted for the shell).
+CommandResult run_linework(const std::vector<std::string>& args);
+
+// Compares two RGBA images given as 8-bit sRGB rows (as read from PNG): passes when the mean
+// absolute difference is at most mean_tolerance (0..255) and at most max_bad_fraction of
+// pixels differ by more than pixel_tolerance. On failure writes <name>.diff.png beside `actual`
+// and returns a message; returns an empty string when the images match.
+struct ImageCompareOptions {
+  double mean_tolerance = 1.0;
+  int pixel_tolerance = 16;
+  double max_bad_fraction = 0.005;
+};
+std::string compare_png_files(const std::filesystem::path& actual, const std::filesystem::path& expected,
+                              const ImageCompareOptions& options = {});
+
+}  // namespace lw::testing
