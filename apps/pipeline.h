@@ -1,6 +1,6 @@
 #pragma once
-// The whole render as one function: load, build, frame, extract, resolve, chain, shade,
-// composite, write. RenderSettings is what the command line (or a scene file) asks for.
+// The whole render as one function: load, build, frame, extract, resolve, chain, stylize,
+// shade, composite, write. RenderSettings is what the command line (or a scene file) asks for.
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -10,6 +10,12 @@
 
 #include "geometry/camera.h"
 #include "geometry/import.h"
+#include "geometry/polyline.h"
+#include "lines/chain.h"
+#include "lines/extract.h"
+#include "lines/plotter.h"
+#include "lines/stylize.h"
+#include "lines/visibility.h"
 #include "shading/shade.h"
 
 namespace lw {
@@ -24,24 +30,54 @@ struct CameraSettings {
   std::optional<double> azimuth_degrees, elevation_degrees;
   std::optional<glm::dvec3> eye, target;
   glm::dvec3 up{0.0, 1.0, 0.0};
-  double margin = 0.05;
+  double margin = 0.05;       // auto-framing margin per side, fraction of the image
 };
+
+struct LineSettings {
+  bool enabled = true;                 // false: shading only (--lines none)
+  ExtractOptions extract;              // types, crease angle, mesh or smooth contours
+  VisibilityOptions visibility;        // cleanup, QI range
+  ChainOptions chain;
+  StyleOptions style;
+  double curve_tolerance_px = 0.0;     // > 0: strokes drawn as fitted cubic Beziers
+};
+
+struct OutputSettings {
+  std::string page;                    // "A4", "200x150mm", ...; empty: --size decides
+  std::string orientation;             // portrait, landscape or empty
+  double dpi = 0;                      // 0: 300 with a page, unset otherwise
+  double margin_mm = 0;                // page margin
+  int bits = 8;
+  bool svg_shading = false;            // embed the shading under the SVG line art
+  bool plotter = false;                // plotter-ready SVG (merged, simplified, ordered)
+  PlotterOptions plotter_options;
+  double pen_width_mm = 0.3;
+};
+
+// "cpu": exact lines over CPU shading; "gl": the report's geometry-shader technique.
+enum class Backend { cpu, gl };
 
 struct RenderSettings {
   std::vector<std::filesystem::path> meshes;
   std::vector<std::filesystem::path> outputs;
   ImportOptions import;
+  std::filesystem::path texture;       // overrides the materials' diffuse texture
   int width = 1600, height = 1200;
   CameraSettings camera;
+  bool shading = true;                 // false: --style none, lines on white paper
   ShadeOptions shade;
-  double dpi = 0;
-  int bits = 8;
+  LineSettings lines;
+  OutputSettings output;
+  Backend backend = Backend::cpu;
   bool quiet = false;
 };
 
 struct RenderReport {
   std::size_t triangles = 0, vertices = 0;
+  std::size_t feature_edges = 0, chains = 0;
+  double visible_px = 0, visible_px_exact = 0;
   std::vector<std::pair<std::string, double>> stage_seconds;
+  std::string plotter_summary;
 };
 
 // The camera the settings describe for this mesh (auto-framed, named view, orbit angles, or
@@ -50,6 +86,19 @@ Camera make_camera(const CameraSettings& settings, const Mesh& mesh, int width, 
 
 // Loads every mesh of the settings into one, ids renumbered per file.
 Mesh load_meshes(const RenderSettings& settings);
+
+// Throws InputError for an output whose format is unknown or whose folder does not exist,
+// before any work is done.
+void check_outputs(const std::vector<std::filesystem::path>& outputs);
+
+// The visible (and, if asked, hidden) feature lines as image-space chains.
+struct LineDrawing {
+  std::vector<FeatureEdge> features;
+  VisibilityResult visibility;
+  std::vector<Polyline> chains;
+};
+LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScene& scene,
+                       const Camera& camera, const LineSettings& settings);
 
 RenderReport render(const RenderSettings& settings, Progress& progress);
 

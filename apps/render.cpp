@@ -18,6 +18,10 @@ struct RenderCommandArgs {
   std::string size, up, eye, target, style = "toon", projection_view;
   std::optional<int> width, height;
   std::optional<double> ortho;
+  std::string lines = "default", contours = "mesh", pens = "one";
+  bool hidden = false, exact_visibility = false, no_hidden_dash = false;
+  std::optional<int> qi_max;
+  std::string texture;
   bool timings = false;
 };
 
@@ -56,7 +60,24 @@ void apply(RenderCommandArgs& a) {
     s.camera.projection = Projection::orthographic;
     s.camera.ortho_height = *a.ortho;
   }
-  s.shade.style = parse_shade_style(a.style.c_str());
+  s.shading = a.style != "none";
+  if (s.shading) s.shade.style = parse_shade_style(a.style.c_str());
+  if (a.lines == "none") {
+    s.lines.enabled = false;
+  } else if (a.lines != "default") {
+    s.lines.extract.types = parse_line_types(a.lines);
+  }
+  if (a.contours == "smooth")
+    s.lines.extract.contours = ContourMode::smooth;
+  else if (a.contours != "mesh")
+    throw InputError("--contours " + a.contours + ": expected mesh or smooth");
+  // Hidden lines: --hidden draws every level; --qi-max N draws those behind at most N surfaces.
+  if (a.hidden) s.lines.visibility.max_qi = 1000;
+  if (a.qi_max) s.lines.visibility.max_qi = *a.qi_max;
+  if (a.exact_visibility) s.lines.visibility.cleanup = false;
+  s.output.plotter_options.pens = parse_pen_layers(a.pens);
+  if (!a.texture.empty()) s.texture = a.texture;
+  if (!s.shading && !s.lines.enabled) throw InputError("--style none with --lines none draws nothing");
 }
 
 }  // namespace
@@ -64,7 +85,7 @@ void apply(RenderCommandArgs& a) {
 void add_render_command(CLI::App& app) {
   auto args = std::make_shared<RenderCommandArgs>();
   RenderSettings& s = args->settings;
-  CLI::App* cmd = app.add_subcommand("render", "Render a mesh to an image (PNG, TIFF, EXR, JPEG).");
+  CLI::App* cmd = app.add_subcommand("render", "Draw a mesh: exact lines over shading, to PNG, TIFF, EXR, JPEG, SVG or PDF.");
   cmd->add_option("mesh", args->meshes, "Mesh file(s): " + supported_mesh_formats() + "; several are drawn together")
       ->required()
       ->check(CLI::ExistingFile);
@@ -76,10 +97,40 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--height", args->height, "Image height in pixels")->check(CLI::Range(1, 32768))->excludes(size);
   cmd->add_option("--samples", s.shade.samples, "Samples per pixel for anti-aliasing (default 4)")
       ->check(CLI::Range(1, 256));
-  cmd->add_option("--style", args->style, "Shading: toon, gooch, hatch, pixel, flat or diffuse (default toon)");
+  cmd->add_option("--style", args->style,
+                  "Shading: toon, gooch, hatch, pixel, flat, diffuse, or none for lines on white (default toon)");
+  cmd->add_option("--texture", args->texture, "Image to use as every material's diffuse texture (uses the mesh's uvs)")
+      ->check(CLI::ExistingFile);
   cmd->add_flag("--transparent", s.shade.transparent, "Transparent background (alpha) instead of white");
   cmd->add_flag("--shadows", s.shade.shadows, "Cast shadows from the key light");
   cmd->add_option("--levels", s.shade.toon.levels, "Toon: number of light bands (default 4)")->check(CLI::Range(2, 64));
+
+  auto* lines = cmd->add_option_group("Lines", "Exact feature lines, visibility by ray casting");
+  lines->add_option("--lines", args->lines,
+                    "Line types, comma separated: contour, border, crease (= ridge,valley), ridge, valley, "
+                    "material, object, intersection, nonmanifold, all, or none (default: "
+                    "contour,border,crease,intersection)");
+  lines->add_option("--crease-angle", s.lines.extract.crease_degrees,
+                    "Dihedral angle in degrees above which an edge is a crease (default 30)")
+      ->check(CLI::Range(0.0, 180.0));
+  lines->add_option("--contours", args->contours,
+                    "mesh: exact mesh-edge contours (default); smooth: the n.v = 0 curve of interpolated "
+                    "normals, for low-poly smooth models");
+  lines->add_flag("--hidden", args->hidden, "Also draw hidden lines (grey, dashed)");
+  lines->add_option("--qi-max", args->qi_max, "Draw lines hidden by at most N surfaces (0 = visible only)")
+      ->check(CLI::Range(0, 1000));
+  lines->add_flag("--exact-visibility", args->exact_visibility,
+                  "Keep sub-pixel visibility flips along contours (no cleanup of specks and gaps)");
+  lines->add_option("--line-scale", s.lines.style.scale, "Multiply every line width (default 1)")
+      ->check(CLI::Range(0.01, 100.0));
+  lines->add_option("--curves", s.lines.curve_tolerance_px,
+                    "Draw lines as cubic Bezier curves fitted within this many pixels (0 = polylines)")
+      ->check(CLI::Range(0.0, 100.0));
+  lines->add_option("--taper", s.lines.style.taper_px, "Taper open line ends over this many pixels")
+      ->check(CLI::Range(0.0, 10000.0));
+  lines->add_option("--depth-width", s.lines.style.far_factor,
+                    "Width of the farthest lines relative to the nearest (e.g. 0.4; default 1 = off)")
+      ->check(CLI::Range(0.01, 10.0));
 
   auto* camera = cmd->add_option_group("Camera", "Default: the iso view, auto-framed with a 5% margin");
   camera->add_option("--view", s.camera.view, "Named view: front, back, left, right, top, bottom, iso")
@@ -97,7 +148,8 @@ void add_render_command(CLI::App& app) {
   camera->add_option("--up", args->up,
                      "Either the file's up axis (y or z: OBJ is usually y-up, many PLY/STL z-up), or the "
                      "exact camera's up vector x,y,z (default 0,1,0)");
-  camera->add_option("--margin", s.camera.margin, "Auto-framing margin per side, fraction of the image (default 0.05)")
+  camera->add_option("--frame-margin", s.camera.margin,
+                     "Auto-framing margin per side, fraction of the image (default 0.05)")
       ->check(CLI::Range(0.0, 0.45));
 
   auto* import = cmd->add_option_group("Import");
@@ -105,8 +157,20 @@ void add_render_command(CLI::App& app) {
   import->add_option("--max-triangles", s.import.max_triangles, "Refuse meshes with more triangles (default 50000000)");
 
   auto* output = cmd->add_option_group("Output");
-  output->add_option("--dpi", s.dpi, "Resolution written into PNG/TIFF metadata")->check(CLI::Range(1.0, 100000.0));
-  output->add_option("--bits", s.bits, "Bits per channel for PNG/TIFF: 8 or 16")->check(CLI::IsMember({8, 16}));
+  output->add_option("--page", s.output.page,
+                     "Print size: A3, A4, A5, letter, legal or WxHmm / WxHin; sets the pixel size with --dpi");
+  output->add_option("--orientation", s.output.orientation, "portrait or landscape (with --page)")
+      ->check(CLI::IsMember({"portrait", "landscape"}));
+  output->add_option("--dpi", s.output.dpi, "Print resolution (default 300 with --page); written into PNG/TIFF")
+      ->check(CLI::Range(1.0, 100000.0));
+  output->add_option("--margin", s.output.margin_mm, "Page margin in mm (with --page)")->check(CLI::Range(0.0, 1000.0));
+  output->add_option("--bits", s.output.bits, "Bits per channel for PNG/TIFF: 8 or 16")->check(CLI::IsMember({8, 16}));
+  output->add_flag("--svg-shading", s.output.svg_shading, "Embed the shading under the SVG line art");
+  output->add_flag("--plotter", s.output.plotter,
+                   "Plotter-ready SVG: chains merged, duplicates removed, simplified, ordered to cut pen-up travel");
+  output->add_option("--pens", args->pens, "Plotter pen layers: one, type, type-visibility or colour");
+  output->add_option("--pen-width", s.output.pen_width_mm, "Plotter pen width in mm (default 0.3)")
+      ->check(CLI::Range(0.01, 10.0));
   cmd->add_flag("-q,--quiet", s.quiet, "No progress line on stderr");
   cmd->add_flag("--timings", args->timings, "Print the time of each stage on stderr at the end");
 
@@ -120,8 +184,10 @@ void add_render_command(CLI::App& app) {
         std::fprintf(stderr, "%-12s %8.3f s\n", name.c_str(), seconds);
         total += seconds;
       }
-      std::fprintf(stderr, "%-12s %8.3f s  (%zu triangles)\n", "total", total, report.triangles);
+      std::fprintf(stderr, "%-12s %8.3f s  (%zu triangles, %zu feature edges, %zu chains)\n", "total", total,
+                   report.triangles, report.feature_edges, report.chains);
     }
+    if (!report.plotter_summary.empty() && !args->settings.quiet) std::fprintf(stderr, "%s\n", report.plotter_summary.c_str());
   });
 }
 

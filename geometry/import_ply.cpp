@@ -257,6 +257,11 @@ class RowReader {
   bool binary_;
 };
 
+std::string number_text(double v) {
+  if (v == std::floor(v) && std::abs(v) < 9e18) return std::to_string(std::int64_t(v));
+  return std::to_string(v);
+}
+
 std::size_t min_row_bytes(const PlyElement& element, bool binary) {
   std::size_t bytes = 0;
   for (const PlyProperty& p : element.properties)
@@ -273,6 +278,11 @@ PolygonSoup read_body(const std::filesystem::path& path, const PlyHeader& header
   for (const PlyElement& e : header.elements) {
     if (e.name == "vertex" && !vertex_element) vertex_element = &e;
     if (e.name == "face" && !face_element) face_element = &e;
+  }
+  if (!vertex_element) fail(path, "no vertex element");
+  if (!face_element || face_element->count == 0) fail(path, "no faces (a point cloud has no triangles)");
+  check_triangle_limit(path, face_element->count, options, "faces");
+  for (const PlyElement& e : header.elements) {
     const std::size_t row = min_row_bytes(e, binary);
     if (row > 0 && e.count > cursor.remaining() / row + 1) {
       if (binary)
@@ -282,9 +292,6 @@ PolygonSoup read_body(const std::filesystem::path& path, const PlyHeader& header
       fail(path, "the header claims " + std::to_string(e.count) + " " + e.name + " rows, more than the file holds");
     }
   }
-  if (!vertex_element) fail(path, "no vertex element");
-  if (!face_element || face_element->count == 0) fail(path, "no faces (a point cloud has no triangles)");
-  check_triangle_limit(path, face_element->count, options, "faces");
 
   const int ix = vertex_element->find({"x"}), iy = vertex_element->find({"y"}), iz = vertex_element->find({"z"});
   if (ix < 0 || iy < 0 || iz < 0) fail(path, "vertex element lacks x, y or z");
@@ -335,8 +342,12 @@ PolygonSoup read_body(const std::filesystem::path& path, const PlyHeader& header
         }
       }
     } else if (&element == face_element) {
-      soup.sizes.reserve(std::size_t(element.count));
-      soup.corners.reserve(std::size_t(element.count) * 3);
+      // Reserve no more triangles than the remaining bytes can hold, whatever the header says.
+      const PlyProperty& list = element.properties[std::size_t(indices)];
+      const std::size_t triangle_bytes = binary ? type_size(list.count_type) + 3 * type_size(list.type) : 6;
+      const auto expected = std::size_t(std::min<std::uint64_t>(element.count, cursor.remaining() / triangle_bytes + 1));
+      soup.sizes.reserve(expected);
+      soup.corners.reserve(expected * 3);
       for (std::uint64_t row = 0; row < element.count; ++row) {
         const std::size_t first = soup.corners.size();
         std::size_t uv_count = 0;
@@ -347,7 +358,7 @@ PolygonSoup read_body(const std::filesystem::path& path, const PlyHeader& header
             for (std::uint64_t k = 0; k < n; ++k) {
               const double i = rows.scalar(element, row, prop.type);
               if (!(i >= 0.0) || i >= double(vertex_count) || i != std::floor(i))
-                fail(path, "face " + std::to_string(row) + " refers to vertex " + std::to_string(i) +
+                fail(path, "face " + std::to_string(row) + " refers to vertex " + number_text(i) +
                                ", but there are only " + std::to_string(vertex_count) + " vertices");
               soup.corners.push_back(std::uint32_t(i));
             }
@@ -380,7 +391,7 @@ PolygonSoup read_body(const std::filesystem::path& path, const PlyHeader& header
         check_triangle_limit(path, triangles, options);
         soup.sizes.push_back(std::uint32_t(n));
       }
-    } else {
+    } else if (!element.properties.empty()) {  // rows without properties take no bytes
       for (std::uint64_t row = 0; row < element.count; ++row)
         for (const PlyProperty& prop : element.properties) rows.skip_property(element, row, prop);
     }

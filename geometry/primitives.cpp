@@ -186,6 +186,36 @@ Mesh make_blob(std::uint64_t triangles, std::uint32_t seed) {
   return with_defaults(lat_long_mesh(glm::dvec3(0.0), rings, 2 * rings, radius_at), "blob");
 }
 
+Mesh make_hex_nut(double outer_radius, double hole_radius, double height, int points_per_side) {
+  Mesh m;
+  const int k = std::max(points_per_side, 1);
+  const int n = 6 * k;
+  std::vector<glm::dvec2> outer, inner;
+  for (int side = 0; side < 6; ++side) {
+    const double a0 = kPi / 3.0 * side, a1 = kPi / 3.0 * (side + 1);
+    const glm::dvec2 c0(std::cos(a0), std::sin(a0)), c1(std::cos(a1), std::sin(a1));
+    for (int j = 0; j < k; ++j) outer.push_back(outer_radius * glm::mix(c0, c1, double(j) / k));
+  }
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * kPi * i / n;
+    inner.push_back(hole_radius * glm::dvec2(std::cos(a), std::sin(a)));
+  }
+  // Rings: 0 outer bottom, 1 outer top, 2 inner bottom, 3 inner top; (x, z) from the 2D points.
+  for (int ring = 0; ring < 4; ++ring)
+    for (int i = 0; i < n; ++i) {
+      const glm::dvec2 p = ring < 2 ? outer[std::size_t(i)] : inner[std::size_t(i)];
+      m.positions.push_back(glm::vec3(p.x, (ring % 2) ? height : 0.0, -p.y));
+    }
+  auto v = [&](int ring, int i) { return std::uint32_t(ring * n + (i % n)); };
+  for (int i = 0; i < n; ++i) {
+    add_quad(m, v(0, i), v(0, i + 1), v(1, i + 1), v(1, i));  // outer wall, facing out
+    add_quad(m, v(2, i), v(3, i), v(3, i + 1), v(2, i + 1));  // hole wall, facing the axis
+    add_quad(m, v(1, i), v(1, i + 1), v(3, i + 1), v(3, i));  // top
+    add_quad(m, v(0, i), v(2, i), v(2, i + 1), v(0, i + 1));  // bottom
+  }
+  return with_defaults(std::move(m), "hex_nut");
+}
+
 void set_single_object(Mesh& mesh, const std::string& name, const glm::vec3& diffuse) {
   mesh.object_ids.assign(mesh.triangles.size(), 0);
   mesh.material_ids.assign(mesh.triangles.size(), 0);

@@ -25,6 +25,10 @@ Mesh make_plane(double cx, double cy, double z, double size, int n);
 // triangles, for benchmarks: deterministic for a seed.
 Mesh make_blob(std::uint64_t triangles, std::uint32_t seed = 1);
 
+// A hex nut around +Y: a hexagonal prism (circumradius outer_radius) with a round hole of
+// hole_radius, from y = 0 to height: sharp creases at the hexagon's corners and rims, and a hole.
+Mesh make_hex_nut(double outer_radius, double hole_radius, double height, int points_per_side);
+
 // Marks every triangle of `mesh` with one object id and material (name and diffuse colour).
 void set_single_object(Mesh& mesh, const std::string& name, const glm::vec3& diffuse);
 

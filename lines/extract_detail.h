@@ -1,6 +1,7 @@
 #pragma once
 // Internals of lines/extract*.cpp shared between its files (not a public contract).
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -35,5 +36,17 @@ std::vector<std::uint8_t> normal_seam_edges(const Mesh& mesh, const Topology& to
 // in face order, faces = {f, kNoFace}, edge = kNoEdge, type contour.
 std::vector<FeatureEdge> find_smooth_contours(const Mesh& mesh, const Camera& camera,
                                               std::span<const glm::vec3> corner_normals);
+
+}  // namespace lw::detail
+
+namespace lw::detail {
+
+// Broad phase for intersection lines: calls visit(f, g), f < g, once for every pair of the
+// given faces whose closed bounding boxes overlap. Faces are grouped in a bounding-volume
+// hierarchy over their centroids' Morton order and the tree is collided with itself, so the
+// cost is O(n log n + pairs). visit is called from several threads at once.
+using FacePairVisitor = std::function<void(std::uint32_t f, std::uint32_t g)>;
+void for_each_box_overlap(const Mesh& mesh, std::span<const std::uint32_t> faces,
+                          const FacePairVisitor& visit);
 
 }  // namespace lw::detail

@@ -1,13 +1,10 @@
 // Intersection lines: where surfaces of the mesh pass through each other.
-// Broad phase: CGAL's box_self_intersection_d over the triangles' bounding boxes (works on any
-// triangle soup, so non-manifold and open meshes are fine). Narrow phase: exact predicates
-// (Epick) reject most candidate pairs; the survivors are intersected with exact constructions
+// Broad phase: a BVH over the triangles' bounding boxes collided with itself
+// (triangle_bvh.cpp); it works on any triangle soup, so non-manifold and open meshes are fine.
+// Narrow phase: exact predicates (Epick) reject most candidate pairs, above all the mesh
+// neighbours that only share a vertex; the survivors are intersected with exact constructions
 // (Epeck), and endpoints are rounded from the exact values, so the same geometric point found
 // through two triangle pairs rounds to the same double and the curves chain exactly.
-#ifndef CGAL_LINKED_WITH_TBB
-#define CGAL_LINKED_WITH_TBB 1  // TBB is linked (through lw_geometry): enables Parallel_tag
-#endif
-
 #include <algorithm>
 #include <array>
 #include <optional>
@@ -15,33 +12,19 @@
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/box_intersection_d.h>
 #include <CGAL/intersections.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
 
 #include "geometry/error.h"
 #include "lines/extract.h"
+#include "lines/extract_detail.h"
 
 namespace lw {
 namespace {
 
 using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Epeck = CGAL::Exact_predicates_exact_constructions_kernel;
-
-// A triangle's bounding box in the mesh's own float coordinates (exact, no rounding).
-struct TriangleBox {
-  using NT = float;
-  using ID = std::uint32_t;
-  std::array<float, 3> lo{}, hi{};
-  std::uint32_t face = 0;
-
-  static int dimension() { return 3; }
-  float min_coord(int d) const { return lo[std::size_t(d)]; }
-  float max_coord(int d) const { return hi[std::size_t(d)]; }
-  ID id() const { return face; }
-};
 
 template <class K>
 typename K::Point_3 point(const Mesh& mesh, std::uint32_t v) {
@@ -62,27 +45,18 @@ bool is_degenerate(const Mesh& mesh, std::uint32_t f) {
                          point<Epick>(mesh, t[2]));
 }
 
-std::vector<TriangleBox> triangle_boxes(const Mesh& mesh) {
+// The faces that span a plane; degenerate ones (two equal or three collinear corners) cannot
+// cross anything along a curve and would trip CGAL's preconditions.
+std::vector<std::uint32_t> proper_faces(const Mesh& mesh) {
   const std::size_t face_count = mesh.triangle_count();
   std::vector<std::uint8_t> keep(face_count, 0);
   tbb::parallel_for(std::size_t(0), face_count,
                     [&](std::size_t f) { keep[f] = !is_degenerate(mesh, std::uint32_t(f)); });
-  std::vector<TriangleBox> boxes;
-  boxes.reserve(face_count);
-  for (std::uint32_t f = 0; f < face_count; ++f) {
-    if (!keep[f]) continue;
-    TriangleBox box;
-    box.face = f;
-    const glm::vec3 p0 = mesh.positions[mesh.triangles[f][0]];
-    const glm::vec3 p1 = mesh.positions[mesh.triangles[f][1]];
-    const glm::vec3 p2 = mesh.positions[mesh.triangles[f][2]];
-    for (int d = 0; d < 3; ++d) {
-      box.lo[std::size_t(d)] = std::min({p0[d], p1[d], p2[d]});
-      box.hi[std::size_t(d)] = std::max({p0[d], p1[d], p2[d]});
-    }
-    boxes.push_back(box);
-  }
-  return boxes;
+  std::vector<std::uint32_t> faces;
+  faces.reserve(face_count);
+  for (std::uint32_t f = 0; f < face_count; ++f)
+    if (keep[f]) faces.push_back(f);
+  return faces;
 }
 
 // Do segment pq and the triangle meet? Cheap plane-side rejection first (most neighbours on a
@@ -124,6 +98,14 @@ glm::dvec3 rounded(const Epeck::Point_3& p) {
   return {CGAL::to_double(exact.x()), CGAL::to_double(exact.y()), CGAL::to_double(exact.z())};
 }
 
+bool coplanar(const Mesh& mesh, std::uint32_t f, std::uint32_t g) {
+  const Epick::Triangle_3 a = triangle<Epick>(mesh, f);
+  for (int k = 0; k < 3; ++k)
+    if (CGAL::orientation(a[0], a[1], a[2], point<Epick>(mesh, mesh.triangles[g][k])) != CGAL::COPLANAR)
+      return false;
+  return true;
+}
+
 bool lex_less(const glm::dvec3& p, const glm::dvec3& q) {
   return std::tie(p.x, p.y, p.z) < std::tie(q.x, q.y, q.z);
 }
@@ -131,6 +113,7 @@ bool lex_less(const glm::dvec3& p, const glm::dvec3& q) {
 // The segment where faces f < g cross, endpoints in lexicographic order; none when they only
 // touch at a point or overlap in their common plane (coplanar overlap draws no curve).
 std::optional<FeatureEdge> crossing_segment(const Mesh& mesh, std::uint32_t f, std::uint32_t g) {
+  if (coplanar(mesh, f, g)) return std::nullopt;
   const auto result = CGAL::intersection(triangle<Epeck>(mesh, f), triangle<Epeck>(mesh, g));
   if (!result) return std::nullopt;
   const Epeck::Segment_3* s = boost::get<Epeck::Segment_3>(&*result);
@@ -149,20 +132,14 @@ std::optional<FeatureEdge> crossing_segment(const Mesh& mesh, std::uint32_t f, s
 using FacePair = std::pair<std::uint32_t, std::uint32_t>;
 
 std::vector<FacePair> crossing_candidates(const Mesh& mesh) {
-  std::vector<TriangleBox> boxes = triangle_boxes(mesh);
+  const std::vector<std::uint32_t> faces = proper_faces(mesh);
   tbb::enumerable_thread_specific<std::vector<FacePair>> found;
-  const auto report = [&](const TriangleBox& p, const TriangleBox& q) {
-    const std::uint32_t f = std::min(p.face, q.face), g = std::max(p.face, q.face);
+  detail::for_each_box_overlap(mesh, faces, [&](std::uint32_t f, std::uint32_t g) {
     if (may_cross(mesh, f, g)) found.local().emplace_back(f, g);
-  };
-  // Closed boxes: touching boxes count, so exactly touching triangles are still tested.
-  CGAL::box_self_intersection_d<CGAL::Parallel_tag>(
-      boxes.begin(), boxes.end(), report, CGAL::Box_intersection_d::Box_traits_d<TriangleBox>(),
-      std::ptrdiff_t(10), CGAL::Box_intersection_d::CLOSED);
+  });
   std::vector<FacePair> pairs;
   for (const auto& local : found) pairs.insert(pairs.end(), local.begin(), local.end());
   std::sort(pairs.begin(), pairs.end());  // thread order is arbitrary; face order is not
-  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
   return pairs;
 }
 

@@ -84,7 +84,10 @@ std::string stroke_attributes(const StrokeStyle& style) {
   if (!style.dash_px.empty()) {
     a += " stroke-dasharray=\"";
     const std::vector<double> dashes = round_cap_dashes(style.dash_px, style.width_px);
-    for (std::size_t i = 0; i < dashes.size(); ++i) a += (i ? "," : "") + number(dashes[i]);
+    for (std::size_t i = 0; i < dashes.size(); ++i) {
+      if (i) a += ',';
+      append_number(a, dashes[i], 3);
+    }
     a += "\"";
   }
   return a;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include <tbb/blocked_range2d.h>
 #include <tbb/parallel_for.h>
@@ -58,15 +59,6 @@ glm::vec2 interpolate_uv(const Mesh& mesh, std::uint32_t f, const glm::dvec2& uv
   return float(1.0 - uv.x - uv.y) * t[0] + float(uv.x) * t[1] + float(uv.y) * t[2];
 }
 
-// The camera ray clipped to the near and far planes (distances along the view axis).
-Ray clipped_camera_ray(const Camera& camera, double x, double y) {
-  Ray ray = camera_ray(camera, x, y);
-  const double along = std::max(glm::dot(ray.direction, camera_forward(camera)), 1e-9);
-  ray.tmin = camera.near_plane / along;
-  ray.tmax = camera.far_plane / along;
-  return ray;
-}
-
 // Where a neighbouring ray meets the plane of the hit triangle (pbrt's ray differentials).
 std::optional<glm::dvec3> hit_plane(const Ray& ray, const glm::dvec3& point, const glm::dvec3& normal) {
   const double denom = glm::dot(ray.direction, normal);
@@ -77,12 +69,39 @@ std::optional<glm::dvec3> hit_plane(const Ray& ray, const glm::dvec3& point, con
 
 }  // namespace
 
+Ray clipped_camera_ray(const Camera& camera, double x, double y) {
+  Ray ray = camera_ray(camera, x, y);
+  // Near and far are distances along the view axis, the ray parameter runs along the ray.
+  const double along = std::max(glm::dot(ray.direction, camera_forward(camera)), 1e-9);
+  ray.tmin = camera.near_plane / along;
+  ray.tmax = camera.far_plane / along;
+  return ray;
+}
+
+std::optional<RayHit> hit_triangle_plane(const Mesh& mesh, const Ray& ray, std::uint32_t f) {
+  const glm::dvec3 a = mesh.corner(f, 0), b = mesh.corner(f, 1), c = mesh.corner(f, 2);
+  const glm::dvec3 n = glm::cross(b - a, c - a);
+  const double denom = glm::dot(ray.direction, n);
+  if (std::abs(denom) < 1e-300) return std::nullopt;
+  const double t = glm::dot(a - ray.origin, n) / denom;
+  if (!(t >= ray.tmin && t <= ray.tmax)) return std::nullopt;
+  const glm::dvec2 uv = barycentrics(ray.origin + t * ray.direction, a, b, c);
+  if (uv.x < 0.0 || uv.y < 0.0 || uv.x + uv.y > 1.0) return std::nullopt;
+  return RayHit{t, f, uv.x, uv.y};
+}
+
 SurfaceSample trace_sample(const SampleContext& context, double x, double y,
                            bool with_differentials) {
-  SurfaceSample s;
   const Ray ray = clipped_camera_ray(context.camera, x, y);
   const std::optional<RayHit> hit = context.scene->intersect(ray);
-  if (!hit) return s;
+  if (!hit) return {};
+  return surface_from_hit(context, ray, *hit, x, y, with_differentials);
+}
+
+SurfaceSample surface_from_hit(const SampleContext& context, const Ray& ray, const RayHit& hit_ref,
+                               double x, double y, bool with_differentials) {
+  SurfaceSample s;
+  const RayHit* hit = &hit_ref;
   const Mesh& mesh = *context.mesh;
   const std::uint32_t f = hit->triangle;
   const glm::dvec3 a = mesh.corner(f, 0), b = mesh.corner(f, 1), c = mesh.corner(f, 2);

@@ -54,6 +54,18 @@ SampleContext make_sample_context(const Mesh& mesh, const RayScene& scene, const
 SurfaceSample trace_sample(const SampleContext& context, double x, double y,
                            bool with_differentials);
 
+// The sample seen along `ray` at a hit found by Embree (or by hit_triangle_plane).
+SurfaceSample surface_from_hit(const SampleContext& context, const Ray& ray, const RayHit& hit,
+                               double x, double y, bool with_differentials);
+
+// Where `ray` meets triangle f's plane, with barycentrics, if inside the triangle (edges
+// included) and within [tmin, tmax]; no BVH query. Used to give a pixel's other samples the
+// triangle its first sample hit, when nothing else can be in front (see shade_image).
+std::optional<RayHit> hit_triangle_plane(const Mesh& mesh, const Ray& ray, std::uint32_t f);
+
+// The camera ray through (x, y) clipped to the camera's near and far planes.
+Ray clipped_camera_ray(const Camera& camera, double x, double y);
+
 // Sample k of n inside pixel (px, py): stratified over a ceil(sqrt n) grid, jittered by a hash
 // of (px, py, k, seed), so images are deterministic and tiles independent. n == 1 gives the
 // pixel centre.

@@ -10,7 +10,7 @@ namespace lw {
 namespace {
 
 constexpr int kCoarsestStrokeLevel = 16;   // texels; coarser levels are box-filtered
-constexpr float kStrokeWidth = 1.25f;      // texels of the level a stroke is drawn in
+constexpr float kStrokeWidth = kTamStrokeWidthTexels;
 constexpr int kCandidates = 12;            // Praun et al. pick the best of several candidates
 
 // Mean ink coverage of each tone, light to dark: lighter tones are single hatching, from
@@ -94,20 +94,16 @@ float emptiness(const Stroke& s, const ToneBuffer& buffer) {
   return weight > 0 ? float(weighted / weight) : 0.0f;
 }
 
-// Hatching direction for strokes added to a tone: near-horizontal for the light tones, then
-// near-vertical cross-hatching, then a diagonal layer for the darkest.
+// Hatching direction for strokes added to a tone: near-horizontal for the light tones (0-2),
+// near-vertical cross-hatching for tones 3-4, a diagonal layer for the darkest (5).
 Stroke random_stroke(int tone, Rng& rng) {
   const float kPi = 3.14159265f;
-  float base = 0.0f;
-  if (tone >= 5 && rng.uniform() < 0.5f)
-    base = 0.25f * kPi;
-  else if (tone >= 3 && rng.uniform() < 0.6f)
-    base = 0.5f * kPi;
+  const float base = tone <= 2 ? 0.0f : (tone <= 4 ? 0.5f * kPi : 0.25f * kPi);
   const float angle = base + rng.range(-0.06f, 0.06f);
   Stroke s;
   s.start = {rng.uniform(), rng.uniform()};
   s.direction = {std::cos(angle), std::sin(angle)};
-  s.length = rng.range(0.3f, 0.75f);
+  s.length = rng.range(0.4f, 0.9f);
   s.opacity = rng.range(0.8f, 1.0f);
   return s;
 }

@@ -20,6 +20,8 @@
 namespace lw {
 
 inline constexpr int kHatchTones = 6;
+// Strokes are this wide in texels of the level they are drawn in.
+inline constexpr float kTamStrokeWidthTexels = 1.25f;
 using HatchTexel = std::array<float, kHatchTones>;  // the six tones at one texel
 
 struct TamLevel {

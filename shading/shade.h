@@ -53,17 +53,21 @@ struct GoochParams {
 };
 
 enum class HatchSpace {
-  automatic,   // uv when the mesh has uvs, else triplanar
-  uv,          // mesh texture coordinates, as the report does
-  screen,      // image space: even stroke width everywhere, but strokes do not follow the form
+  automatic,   // triplanar (see below)
+  uv,          // mesh texture coordinates, as the report does (triplanar if the mesh has none)
+  screen,      // image space: even everywhere, but strokes swim over the form ("shower door")
   triplanar,   // object space, three axis projections blended by the normal
 };
+// Why triplanar by default: it needs no uvs, has no seams, and keeps stroke density even over
+// the whole mesh; real uv layouts are atlases (spot's head and neck change stroke direction
+// at every chart border) and stretch towards poles. Choose uv for meshes laid out for it.
 
 struct HatchParams {
   HatchSpace space = HatchSpace::automatic;
-  float uv_repeats = 8.0f;        // uv space: tiles per unit of uv
-  float screen_tile_px = 96.0f;   // screen space: tile size in output pixels
-  float triplanar_tiles = 6.0f;   // triplanar: tiles across the mesh's bounding radius
+  float uv_repeats = 4.0f;        // uv space: tiles per unit of uv
+  float screen_tile_px = 128.0f;  // screen space: tile size in output pixels
+  float triplanar_tiles = 2.0f;   // triplanar: tiles across the mesh's bounding radius
+  float stroke_width_px = 1.5f;   // strokes look about this wide: picks the tonal art map level
   glm::vec3 ink{0.0f, 0.0f, 0.0f};
   glm::vec3 paper{1.0f, 1.0f, 1.0f};
   bool tint = false;              // multiply the paper by the material colour

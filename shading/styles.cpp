@@ -153,45 +153,50 @@ glm::vec3 palette_color(std::uint32_t object_id) {
 
 namespace {
 
-// Median cut (Heckbert 1982) over block colours, in sRGB-encoded space so that the palette
-// is spread the way the eye sees it. Returns up to `count` colours (linear).
+// Median cut (Heckbert 1982) with the variance refinement: the box with the largest summed
+// squared error is split at its mean along its widest-spread axis, so a small object with a
+// distinct colour gets its own entry instead of being merged into a large area. Works in
+// sRGB-encoded space, so the palette is spread the way the eye sees it. Deterministic.
+// Returns up to `count` colours (linear).
 std::vector<glm::vec3> median_cut(std::vector<glm::vec3> colors, int count) {
   for (glm::vec3& c : colors) c = {srgb_from_linear(c.r), srgb_from_linear(c.g), srgb_from_linear(c.b)};
   struct Box {
     std::size_t begin, end;
   };
-  std::vector<Box> boxes{{0, colors.size()}};
-  const auto extent = [&](const Box& b, int& axis) {
-    glm::vec3 lo(1e30f), hi(-1e30f);
-    for (std::size_t i = b.begin; i < b.end; ++i) {
-      lo = glm::min(lo, colors[i]);
-      hi = glm::max(hi, colors[i]);
-    }
-    const glm::vec3 e = hi - lo;
-    axis = e.x >= e.y && e.x >= e.z ? 0 : (e.y >= e.z ? 1 : 2);
-    return e[axis];
+  struct Spread {
+    glm::vec3 mean{0.0f};
+    glm::vec3 sse{0.0f};  // per axis
   };
+  const auto spread = [&](const Box& b) {
+    Spread s;
+    for (std::size_t i = b.begin; i < b.end; ++i) s.mean += colors[i];
+    s.mean /= float(std::max<std::size_t>(b.end - b.begin, 1));
+    for (std::size_t i = b.begin; i < b.end; ++i) s.sse += (colors[i] - s.mean) * (colors[i] - s.mean);
+    return s;
+  };
+  std::vector<Box> boxes{{0, colors.size()}};
   while (int(boxes.size()) < count) {
-    std::size_t widest = 0;
-    int widest_axis = 0;
-    float widest_extent = 0.0f;
+    std::size_t worst = 0;
+    float worst_sse = 0.0f;
+    Spread worst_spread;
     for (std::size_t k = 0; k < boxes.size(); ++k) {
-      int axis = 0;
-      const float e = boxes[k].end - boxes[k].begin >= 2 ? extent(boxes[k], axis) : 0.0f;
-      if (e > widest_extent) {
-        widest = k;
-        widest_axis = axis;
-        widest_extent = e;
+      const Spread s = spread(boxes[k]);
+      const float total = s.sse.x + s.sse.y + s.sse.z;
+      if (total > worst_sse) {
+        worst = k;
+        worst_sse = total;
+        worst_spread = s;
       }
     }
-    if (widest_extent <= 0.0f) break;  // fewer distinct colours than asked for
-    Box& box = boxes[widest];
+    if (worst_sse <= 0.0f) break;  // fewer distinct colours than asked for
+    const glm::vec3& e = worst_spread.sse;
+    const int axis = e.x >= e.y && e.x >= e.z ? 0 : (e.y >= e.z ? 1 : 2);
+    const float cut = worst_spread.mean[axis];
+    Box& box = boxes[worst];
     const auto first = colors.begin() + std::ptrdiff_t(box.begin);
     const auto last = colors.begin() + std::ptrdiff_t(box.end);
-    const auto middle = first + (last - first) / 2;
-    std::nth_element(first, middle, last, [&](const glm::vec3& a, const glm::vec3& b) {
-      return a[widest_axis] < b[widest_axis];
-    });
+    auto middle = std::partition(first, last, [&](const glm::vec3& c) { return c[axis] < cut; });
+    if (middle == first || middle == last) middle = first + (last - first) / 2;  // equal values
     const std::size_t split = box.begin + std::size_t(middle - first);
     const Box upper{split, box.end};
     box.end = split;
@@ -200,9 +205,7 @@ std::vector<glm::vec3> median_cut(std::vector<glm::vec3> colors, int count) {
   std::vector<glm::vec3> palette;
   for (const Box& b : boxes) {
     if (b.begin == b.end) continue;
-    glm::vec3 sum(0.0f);
-    for (std::size_t i = b.begin; i < b.end; ++i) sum += colors[i];
-    const glm::vec3 mean = sum / float(b.end - b.begin);
+    const glm::vec3 mean = spread(b).mean;
     palette.push_back({linear_from_srgb(mean.r), linear_from_srgb(mean.g), linear_from_srgb(mean.b)});
   }
   return palette;
@@ -282,7 +285,7 @@ struct StyleContext {
   const TonalArtMap* tam = nullptr;
   glm::dvec3 bounds_center{0.0};
   double bounds_radius = 1.0;
-  float footprint_scale = 1.0f;      // a sample covers 1/sqrt(spp) of a pixel across
+  float footprint_scale = 1.0f;      // pixel footprint -> TAM level with strokes stroke_width_px wide
   double shadow_offset = 1e-6;
 };
 
@@ -390,7 +393,8 @@ void validate(const ShadeOptions& o, const Camera& camera) {
   if (!(glm::length(o.light_dir) > 0.0f)) throw InputError("light direction must not be zero");
   if (o.pixelate.block_px < 0 || o.pixelate.texel_size < 1)
     throw InputError("pixel size must be at least 1");
-  if (o.hatch.uv_repeats <= 0 || o.hatch.screen_tile_px <= 0 || o.hatch.triplanar_tiles <= 0)
+  if (o.hatch.uv_repeats <= 0 || o.hatch.screen_tile_px <= 0 || o.hatch.triplanar_tiles <= 0 ||
+      o.hatch.stroke_width_px <= 0)
     throw InputError("hatch scale must be positive");
 }
 
@@ -413,8 +417,7 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
   c.world_from_camera_rotation = glm::dmat3(camera.world_from_camera);
   c.light_world = glm::normalize(c.world_from_camera_rotation * glm::dvec3(c.light));
   c.hatch_space = options.hatch.space;
-  if (c.hatch_space == HatchSpace::automatic)
-    c.hatch_space = mesh.has_uvs() ? HatchSpace::uv : HatchSpace::triplanar;
+  if (c.hatch_space == HatchSpace::automatic) c.hatch_space = HatchSpace::triplanar;
   if (c.hatch_space == HatchSpace::uv && !mesh.has_uvs()) c.hatch_space = HatchSpace::triplanar;
   const Bounds3 bounds = mesh_bounds(mesh);
   c.bounds_center = bounds.center();
@@ -423,7 +426,9 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
   const bool hatch = options.style == ShadeStyle::hatch;
   if (hatch) c.tam = &default_tonal_art_map();
   const int n = options.samples;
-  c.footprint_scale = 1.0f / std::sqrt(float(n));
+  // The level is picked from the whole pixel's footprint (not the sample's), so strokes keep
+  // their width on screen at any sample count; the samples then anti-alias them.
+  c.footprint_scale = options.hatch.stroke_width_px / kTamStrokeWidthTexels;
 
   const glm::vec4 background = options.transparent ? glm::vec4(0.0f) : glm::vec4(options.background, 1.0f);
   Image image(camera.width, camera.height);

@@ -20,9 +20,9 @@ struct GlVertex {
   glm::vec3 color{0.8f};     // diffuse colour k_d (linear), per triangle
 };
 
-// #F*3 vertices. Shading normals are the mesh's corner normals, or computed with
-// compute_corner_normals(mesh, topology, crease_degrees) when it has none, as the CPU shader
-// does. Colours: the material's diffuse colour, or palette_color(object id) when it has none.
+// #F*3 vertices. Shading normals are the mesh's corner normals, computed with
+// compute_corner_normals(mesh, topology, crease_degrees) where it has none (or zero ones), as
+// the CPU shader does (shading/gbuffer.h shading_normals). Colours: the material's diffuse colour, or palette_color(object id) when it has none.
 std::vector<GlVertex> build_gl_vertices(const Mesh& mesh, const Topology& topology, double crease_degrees);
 
 // GL_TRIANGLES_ADJACENCY indices into build_gl_vertices' buffer, #F*6, in the report's order

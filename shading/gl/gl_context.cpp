@@ -4,8 +4,11 @@
 #include <mutex>
 #include <utility>
 
-#include <epoxy/egl.h>
-#include <epoxy/gl.h>
+// EGL straight from libEGL (glvnd): epoxy cannot dispatch eglGetPlatformDisplay before a
+// display exists, since it decides EGL 1.5 support per display. GL goes through epoxy, in
+// gl_check.cpp (epoxy's GL header and EGL's own headers do not mix in one file).
+#include <EGL/egl.h>
+#include <EGL/eglext.h>
 
 namespace lw {
 
@@ -26,7 +29,7 @@ EGLDisplay open_surfaceless_display() {
   // eglGetPlatformDisplay is EGL 1.5; the client extension string says whether the surfaceless
   // platform exists at all, which gives a clearer error than a null display.
   const char* client_extensions = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-  if (!client_extensions || !std::string(client_extensions).contains("EGL_MESA_platform_surfaceless"))
+  if (!client_extensions || std::string(client_extensions).find("EGL_MESA_platform_surfaceless") == std::string::npos)
     throw GlError("EGL: the client does not offer EGL_MESA_platform_surfaceless (is Mesa's libEGL installed?)");
   EGLDisplay display = eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
   if (display == EGL_NO_DISPLAY) throw_egl("eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA)");
@@ -125,20 +128,6 @@ const HeadlessGlContext& shared_headless_context() {
   if (!context) throw GlError(failure);
   context->make_current();
   return *context;
-}
-
-void check_gl(const char* what) {
-  const GLenum error = glGetError();
-  if (error == GL_NO_ERROR) return;
-  while (glGetError() != GL_NO_ERROR) {
-  }
-  throw GlError(std::string(what) + ": GL error " + hex(error));
-}
-
-std::string current_gl_description() {
-  const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-  const auto* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
-  return std::string(renderer ? renderer : "?") + " / " + (version ? version : "?");
 }
 
 }  // namespace lw

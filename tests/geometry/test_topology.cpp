@@ -132,3 +132,29 @@ TEST(Primitives, BlobHasAboutTheRequestedTriangleCount) {
 
 }  // namespace
 }  // namespace lw
+
+namespace lw {
+namespace {
+
+TEST(Primitives, HexNutIsClosedGenusOneWithSharpCorners) {
+  const Mesh nut = make_hex_nut(1.0, 0.5, 0.6, 4);
+  const Topology topo = build_topology(nut);
+  EXPECT_EQ(topo.border_edge_count(), 0u);
+  EXPECT_EQ(topo.nonmanifold_edge_count(), 0u);
+  // Euler characteristic V - E + F = 0 for a torus-like solid.
+  EXPECT_EQ(long(nut.vertex_count()) - long(topo.edges.size()) + long(nut.triangle_count()), 0);
+  double volume = 0;
+  for (std::uint32_t f = 0; f < nut.triangles.size(); ++f)
+    volume += glm::dot(nut.corner(f, 0), glm::cross(nut.corner(f, 1), nut.corner(f, 2))) / 6.0;
+  // Hexagon area (3 sqrt 3 / 2) R^2 minus the hole's 24-gon, times the height.
+  const double hexagon = 1.5 * std::sqrt(3.0);
+  const double hole = 0.5 * 24 * 0.25 * std::sin(2 * 3.14159265358979323846 / 24);
+  EXPECT_NEAR(volume, (hexagon - hole) * 0.6, 1e-5);
+  int sharp = 0;
+  for (const TopoEdge& e : topo.edges)
+    if (e.dihedral > 0.5) ++sharp;
+  EXPECT_EQ(sharp, 6 + 2 * 24 + 2 * 24);  // hexagon corners, outer and hole rims top and bottom
+}
+
+}  // namespace
+}  // namespace lw

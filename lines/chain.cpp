@@ -1,0 +1,257 @@
+#include "lines/chain.h"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <tuple>
+
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
+#include "geometry/error.h"
+
+namespace lw {
+
+namespace {
+
+std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x + 0.0); }  // -0 == +0
+
+// Where a piece end lies, within its group (type, qi): a feature end point, by position, or a
+// parameter inside one feature.
+struct EndRecord {
+  std::array<std::uint64_t, 5> key;  // group, kind, three words of position or (feature, t)
+  std::uint32_t end = 0;             // 2 * piece + (0 = t0 end, 1 = t1 end)
+  bool operator<(const EndRecord& o) const { return key != o.key ? key < o.key : end < o.end; }
+};
+
+std::uint64_t group_of(LineType type, int qi) { return (std::uint64_t(type) << 32) | std::uint32_t(qi); }
+
+EndRecord end_record(std::span<const FeatureEdge> features, const EdgePiece& piece, std::uint32_t end) {
+  const FeatureEdge& f = features[piece.feature];
+  const double t = (end & 1) ? piece.t1 : piece.t0;
+  const std::uint64_t group = group_of(f.type, piece.qi);
+  if (t == 0.0 || t == 1.0) {
+    const glm::dvec3& p = t == 0.0 ? f.a : f.b;
+    return {{group, 0, bits(p.x), bits(p.y), bits(p.z)}, end};
+  }
+  return {{group, 1, piece.feature, bits(t), 0}, end};
+}
+
+struct ImageEnds {
+  glm::dvec3 p0, p1;  // image x, y, depth of the t0 and t1 ends
+};
+
+glm::dvec3 image_point(const Camera& camera, const FeatureEdge& f, double t) {
+  const ImagePoint p = project(camera, f.a + t * (f.b - f.a));
+  return {p.x, p.y, p.depth};
+}
+
+// Unit image direction leaving a piece at `end`, toward its other end (zero if seen end-on).
+glm::dvec2 leaving_direction(const std::vector<ImageEnds>& ends, std::uint32_t end) {
+  const ImageEnds& e = ends[end / 2];
+  const glm::dvec2 d = (end & 1) ? glm::dvec2(e.p0 - e.p1) : glm::dvec2(e.p1 - e.p0);
+  const double len = glm::length(d);
+  return len > 0 ? d / len : glm::dvec2(0.0);
+}
+
+// Pairs the ends meeting at a junction: straightest continuations first.
+void pair_junction(std::span<const EndRecord> at, const std::vector<ImageEnds>& ends,
+                   std::vector<std::int64_t>& partner) {
+  struct Candidate {
+    double dot;
+    std::size_t i, j;
+  };
+  std::vector<Candidate> candidates;
+  for (std::size_t i = 0; i < at.size(); ++i)
+    for (std::size_t j = i + 1; j < at.size(); ++j) {
+      if (at[i].end / 2 == at[j].end / 2) continue;  // a piece's own two ends: not a continuation
+      candidates.push_back({glm::dot(leaving_direction(ends, at[i].end), leaving_direction(ends, at[j].end)), i, j});
+    }
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+    return std::tie(a.dot, a.i, a.j) < std::tie(b.dot, b.i, b.j);
+  });
+  for (const Candidate& c : candidates) {
+    const std::uint32_t a = at[c.i].end, b = at[c.j].end;
+    if (partner[a] >= 0 || partner[b] >= 0) continue;
+    partner[a] = b, partner[b] = a;
+  }
+}
+
+void append_point(std::vector<glm::dvec3>& points, const glm::dvec3& p) {
+  if (points.empty() || points.back() != p) points.push_back(p);
+}
+
+// Joins open chain ends of one group that lie within `distance` in the image.
+std::vector<Polyline> join_near_ends(std::vector<Polyline> chains, double distance) {
+  struct End {
+    std::int64_t cx, cy;
+    std::uint32_t end;  // 2 * chain + (0 = first point, 1 = last point)
+    bool operator<(const End& o) const { return std::tie(cx, cy, end) < std::tie(o.cx, o.cy, o.end); }
+  };
+  auto point_of = [&](std::uint32_t end) -> const glm::dvec3& {
+    const Polyline& c = chains[end / 2];
+    return (end & 1) ? c.points.back() : c.points.front();
+  };
+  std::vector<End> ends;
+  for (std::size_t c = 0; c < chains.size(); ++c) {
+    if (chains[c].closed || chains[c].points.empty()) continue;
+    for (std::uint32_t e = 0; e < 2; ++e) {
+      const glm::dvec3& p = point_of(std::uint32_t(2 * c + e));
+      ends.push_back({std::int64_t(std::floor(p.x / distance)), std::int64_t(std::floor(p.y / distance)),
+                      std::uint32_t(2 * c + e)});
+    }
+  }
+  std::sort(ends.begin(), ends.end());
+  struct Candidate {
+    double d;
+    std::uint32_t a, b;
+  };
+  std::vector<Candidate> candidates;
+  for (const End& e : ends)
+    for (std::int64_t dy = -1; dy <= 1; ++dy)
+      for (std::int64_t dx = -1; dx <= 1; ++dx) {
+        const End lo{e.cx + dx, e.cy + dy, 0};
+        for (auto it = std::lower_bound(ends.begin(), ends.end(), lo);
+             it != ends.end() && it->cx == lo.cx && it->cy == lo.cy; ++it) {
+          if (it->end <= e.end) continue;  // each pair once, never an end with itself
+          const Polyline &ca = chains[e.end / 2], &cb = chains[it->end / 2];
+          if (ca.type != cb.type || ca.qi != cb.qi) continue;
+          if (e.end / 2 == it->end / 2 && ca.points.size() < 3) continue;  // closing needs an area
+          const double d = glm::length(glm::dvec2(point_of(e.end)) - glm::dvec2(point_of(it->end)));
+          if (d <= distance) candidates.push_back({d, e.end, it->end});
+        }
+      }
+  if (candidates.empty()) return chains;
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Candidate& x, const Candidate& y) { return std::tie(x.d, x.a, x.b) < std::tie(y.d, y.a, y.b); });
+  std::vector<std::int64_t> partner(2 * chains.size(), -1);
+  for (const Candidate& c : candidates) {
+    if (partner[c.a] >= 0 || partner[c.b] >= 0) continue;
+    partner[c.a] = c.b, partner[c.b] = c.a;
+  }
+  std::vector<Polyline> out;
+  for (const detail::LinkChain& meta : detail::walk_links(partner)) {
+    if (meta.steps.size() == 1 && !meta.closed) {
+      out.push_back(std::move(chains[meta.steps[0].item]));
+      continue;
+    }
+    Polyline joined;
+    joined.type = chains[meta.steps[0].item].type;
+    joined.qi = chains[meta.steps[0].item].qi;
+    joined.closed = meta.closed;
+    for (const detail::LinkStep& step : meta.steps) {
+      const std::vector<glm::dvec3>& pts = chains[step.item].points;
+      if (step.reversed)
+        for (auto it = pts.rbegin(); it != pts.rend(); ++it) append_point(joined.points, *it);
+      else
+        for (const glm::dvec3& p : pts) append_point(joined.points, p);
+    }
+    if (joined.closed && joined.points.size() > 1 && joined.points.back() == joined.points.front())
+      joined.points.pop_back();
+    out.push_back(std::move(joined));
+  }
+  return out;
+}
+
+}  // namespace
+
+namespace detail {
+
+std::vector<LinkChain> walk_links(std::span<const std::int64_t> partner) {
+  LW_CHECK(partner.size() % 2 == 0);
+  const std::size_t items = partner.size() / 2;
+  std::vector<std::uint8_t> visited(items, 0);
+  std::vector<LinkChain> chains;
+  std::vector<LinkStep> backward;
+  // Follows the joins out of end `from_end` until a free end (or the start, when closed).
+  auto walk = [&](std::size_t seed, std::size_t from_end, std::vector<LinkStep>& out) -> bool {
+    std::size_t end = from_end;
+    for (;;) {
+      const std::int64_t p = partner[end];
+      if (p < 0) return false;
+      const std::size_t item = std::size_t(p) / 2;
+      if (item == seed) return true;  // back at the seed: a loop
+      LW_CHECK(!visited[item]);
+      visited[item] = 1;
+      const bool entered_at_end = (p & 1) != 0;
+      out.push_back({std::uint32_t(item), entered_at_end});
+      end = 2 * item + (entered_at_end ? 0 : 1);
+    }
+  };
+  for (std::size_t seed = 0; seed < items; ++seed) {
+    if (visited[seed]) continue;
+    visited[seed] = 1;
+    LinkChain chain;
+    chain.steps.push_back({std::uint32_t(seed), false});
+    chain.closed = walk(seed, 2 * seed + 1, chain.steps);
+    if (!chain.closed) {
+      backward.clear();
+      walk(seed, 2 * seed, backward);
+      // The backward walk ran away from the seed's start: reverse it to run into the seed.
+      std::vector<LinkStep> steps;
+      steps.reserve(backward.size() + chain.steps.size());
+      for (auto it = backward.rbegin(); it != backward.rend(); ++it) steps.push_back({it->item, !it->reversed});
+      steps.insert(steps.end(), chain.steps.begin(), chain.steps.end());
+      chain.steps = std::move(steps);
+    }
+    chains.push_back(std::move(chain));
+  }
+  return chains;
+}
+
+}  // namespace detail
+
+std::vector<Polyline> chain_pieces(const Camera& camera, std::span<const FeatureEdge> features,
+                                   std::span<const EdgePiece> pieces, const ChainOptions& options) {
+  if (!(options.join_distance_px >= 0))
+    throw InputError("chaining: join distance must be >= 0 pixels");
+  for (const EdgePiece& p : pieces) LW_CHECK(p.feature < features.size() && p.t0 <= p.t1);
+
+  std::vector<ImageEnds> ends(pieces.size());
+  std::vector<EndRecord> records(2 * pieces.size());
+  tbb::parallel_for(std::size_t(0), pieces.size(), [&](std::size_t i) {
+    const EdgePiece& p = pieces[i];
+    const FeatureEdge& f = features[p.feature];
+    ends[i] = {image_point(camera, f, p.t0), image_point(camera, f, p.t1)};
+    records[2 * i] = end_record(features, p, std::uint32_t(2 * i));
+    records[2 * i + 1] = end_record(features, p, std::uint32_t(2 * i + 1));
+  });
+  tbb::parallel_sort(records.begin(), records.end());
+
+  // Join ends that meet: pairs directly, junctions by straightest continuation.
+  std::vector<std::int64_t> partner(records.size(), -1);
+  for (std::size_t i = 0; i < records.size();) {
+    std::size_t j = i + 1;
+    while (j < records.size() && records[j].key == records[i].key) ++j;
+    if (j - i == 2) {
+      partner[records[i].end] = records[i + 1].end;
+      partner[records[i + 1].end] = records[i].end;
+    } else if (j - i > 2) {
+      pair_junction(std::span<const EndRecord>(records).subspan(i, j - i), ends, partner);
+    }
+    i = j;
+  }
+
+  std::vector<Polyline> chains;
+  for (const detail::LinkChain& chain : detail::walk_links(partner)) {
+    Polyline line;
+    const EdgePiece& first = pieces[chain.steps.front().item];
+    line.type = features[first.feature].type;
+    line.qi = first.qi;
+    line.closed = chain.closed;
+    line.points.reserve(chain.steps.size() + 1);
+    for (const detail::LinkStep& step : chain.steps) {
+      const ImageEnds& e = ends[step.item];
+      append_point(line.points, step.reversed ? e.p1 : e.p0);
+      append_point(line.points, step.reversed ? e.p0 : e.p1);
+    }
+    if (line.closed && line.points.size() > 1 && line.points.back() == line.points.front()) line.points.pop_back();
+    chains.push_back(std::move(line));
+  }
+  if (options.join_distance_px > 0) chains = join_near_ends(std::move(chains), options.join_distance_px);
+  return chains;
+}
+
+}  // namespace lw

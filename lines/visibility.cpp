@@ -1,0 +1,764 @@
+#include "lines/visibility.h"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
+#include "geometry/error.h"
+#include "lines/chain.h"
+
+namespace lw {
+
+namespace {
+
+constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+
+// ---------------------------------------------------------------------------------------------
+// Camera helpers
+
+// project() from camera.h with camera_from_world computed once (project inverts the matrix on
+// every call). Same formulas; test_visibility checks that the two agree.
+struct Projector {
+  glm::dmat4 camera_from_world_m{1.0};
+  bool perspective = true;
+  double ndc_x_scale = 1, ndc_y_scale = 1;  // ndc = camera xy * scale (/ depth for perspective)
+  double width = 1, height = 1;
+
+  explicit Projector(const Camera& camera)
+      : camera_from_world_m(camera_from_world(camera)),
+        perspective(camera.projection == Projection::perspective),
+        width(camera.width),
+        height(camera.height) {
+    if (perspective) {
+      const double t = std::tan(0.5 * camera.fov_y_degrees * 3.14159265358979323846 / 180.0);
+      ndc_x_scale = 1.0 / (t * camera.aspect());
+      ndc_y_scale = 1.0 / t;
+    } else {
+      const double half_h = 0.5 * camera.ortho_height;
+      ndc_x_scale = 1.0 / (half_h * camera.aspect());
+      ndc_y_scale = 1.0 / half_h;
+    }
+  }
+
+  ImagePoint operator()(const glm::dvec3& world) const {
+    const glm::dvec3 pc = glm::dvec3(camera_from_world_m * glm::dvec4(world, 1.0));
+    const double depth = -pc.z;
+    double nx = pc.x * ndc_x_scale, ny = pc.y * ndc_y_scale;
+    if (perspective) nx /= depth, ny /= depth;
+    return {(nx + 1.0) * 0.5 * width, (1.0 - ny) * 0.5 * height, depth};
+  }
+};
+
+glm::dvec2 xy(const ImagePoint& p) { return {p.x, p.y}; }
+
+double cross2(const glm::dvec2& a, const glm::dvec2& b) { return a.x * b.y - a.y * b.x; }
+
+// A plane as a linear function of world position; the kept side is value >= 0.
+struct HalfSpace {
+  glm::dvec3 n{0.0};
+  double c = 0;
+  double value(const glm::dvec3& p) const { return glm::dot(n, p) + c; }
+};
+
+// The viewing volume: near, far and the planes through the four image sides.
+using Frustum = std::array<HalfSpace, 6>;
+
+double effective_near(const Camera& camera) {
+  // Perspective division needs depth > 0; a zero near plane would let points reach the eye.
+  if (camera.projection == Projection::perspective)
+    return std::max(camera.near_plane, 1e-9 * std::abs(camera.far_plane));
+  return camera.near_plane;
+}
+
+Frustum make_frustum(const Camera& camera) {
+  const glm::dvec3 eye = camera_eye(camera), forward = camera_forward(camera);
+  Frustum planes;
+  planes[0] = {forward, -glm::dot(forward, eye) - effective_near(camera)};
+  planes[1] = {-forward, glm::dot(forward, eye) + camera.far_plane};
+  const double w = camera.width, h = camera.height;
+  const std::array<std::array<double, 4>, 4> sides{{{0, 0, 0, h}, {w, 0, w, h}, {0, 0, w, 0}, {0, h, w, h}}};
+  const Ray centre = camera_ray(camera, 0.5 * w, 0.5 * h);
+  const glm::dvec3 inside = centre.origin + centre.direction;
+  for (std::size_t i = 0; i < 4; ++i) {
+    // The plane holding the camera rays through the two ends of this image side.
+    const Ray r0 = camera_ray(camera, sides[i][0], sides[i][1]);
+    const Ray r1 = camera_ray(camera, sides[i][2], sides[i][3]);
+    const glm::dvec3 q0 = r0.origin, q1 = r0.origin + r0.direction, q2 = r1.origin + r1.direction;
+    glm::dvec3 n = glm::cross(q1 - q0, q2 - q0);
+    n /= glm::length(n);
+    HalfSpace plane{n, -glm::dot(n, q0)};
+    if (plane.value(inside) < 0) plane = {-plane.n, -plane.c};
+    planes[2 + i] = plane;
+  }
+  return planes;
+}
+
+// The part [lo, hi] of a + t (b - a), t in [0, 1], inside all planes; false when none is.
+bool clip_segment(const Frustum& planes, const glm::dvec3& a, const glm::dvec3& b, double& lo, double& hi) {
+  lo = 0, hi = 1;
+  for (const HalfSpace& plane : planes) {
+    const double va = plane.value(a), vb = plane.value(b);
+    if (va < 0 && vb < 0) return false;
+    if (va >= 0 && vb >= 0) continue;
+    const double t = va / (va - vb);
+    if (va < 0)
+      lo = std::max(lo, t);
+    else
+      hi = std::min(hi, t);
+  }
+  return hi > lo;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Occluders in a uniform image grid
+
+struct Segment2 {
+  glm::dvec2 p, q;
+  glm::dvec3 a, b;  // the occluder's own 3D end points, to recognise a feature that is itself
+};
+
+struct Grid {
+  double cell = 1;
+  int nx = 1, ny = 1;
+  std::vector<std::uint32_t> offsets;  // CSR, nx * ny + 1
+  std::vector<std::uint32_t> items;
+
+  int clamp_x(double x) const { return std::clamp(int(std::floor(x / cell)), 0, nx - 1); }
+  int clamp_y(double y) const { return std::clamp(int(std::floor(y / cell)), 0, ny - 1); }
+
+  // Calls fn(cell index) for every cell the segment touches (a supercover, column by column,
+  // padded a little so a crossing on a cell boundary is seen from both sides).
+  template <typename Fn>
+  void for_each_cell(const glm::dvec2& p, const glm::dvec2& q, Fn&& fn) const {
+    const double pad = 1e-7 * cell;
+    const double x0 = std::min(p.x, q.x), x1 = std::max(p.x, q.x);
+    const int cx0 = clamp_x(x0 - pad), cx1 = clamp_x(x1 + pad);
+    const double dx = q.x - p.x;
+    for (int cx = cx0; cx <= cx1; ++cx) {
+      double ylo, yhi;
+      if (cx0 == cx1 || dx == 0.0) {
+        ylo = std::min(p.y, q.y), yhi = std::max(p.y, q.y);
+      } else {
+        const double xl = std::max(x0, cx * cell), xr = std::min(x1, (cx + 1) * cell);
+        const double yl = p.y + (xl - p.x) * (q.y - p.y) / dx, yr = p.y + (xr - p.x) * (q.y - p.y) / dx;
+        ylo = std::min(yl, yr), yhi = std::max(yl, yr);
+      }
+      const int cy0 = clamp_y(ylo - pad), cy1 = clamp_y(yhi + pad);
+      for (int cy = cy0; cy <= cy1; ++cy) fn(std::size_t(cy) * std::size_t(nx) + std::size_t(cx));
+    }
+  }
+};
+
+Grid build_grid(const Camera& camera, std::span<const Segment2> segments) {
+  Grid grid;
+  const double side = std::max(camera.width, camera.height);
+  // About one cell per occluder along the longer side squared: a curve of n short segments
+  // crosses about sqrt(n) * k cells, so cells hold a handful of segments each.
+  const int cells_per_side = std::clamp(int(2.0 * std::sqrt(double(segments.size()))), 1, 2048);
+  grid.cell = side / cells_per_side;
+  grid.nx = std::max(1, int(std::ceil(camera.width / grid.cell)));
+  grid.ny = std::max(1, int(std::ceil(camera.height / grid.cell)));
+  const std::size_t cells = std::size_t(grid.nx) * std::size_t(grid.ny);
+  std::vector<std::uint32_t> counts(cells + 1, 0);
+  for (const Segment2& s : segments) grid.for_each_cell(s.p, s.q, [&](std::size_t c) { ++counts[c + 1]; });
+  for (std::size_t c = 0; c < cells; ++c) counts[c + 1] += counts[c];
+  grid.offsets = counts;
+  grid.items.resize(counts[cells]);
+  for (std::size_t i = 0; i < segments.size(); ++i)
+    grid.for_each_cell(segments[i].p, segments[i].q, [&](std::size_t c) { grid.items[counts[c]++] = std::uint32_t(i); });
+  return grid;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Faces around vertices, for the neighbour rule (only for the vertices features touch)
+
+struct VertexFans {
+  std::vector<std::uint32_t> slot;     // #V: index into offsets, or kNone
+  std::vector<std::uint32_t> offsets;  // CSR
+  std::vector<std::uint32_t> faces;
+
+  std::span<const std::uint32_t> fan(std::uint32_t v) const {
+    const std::uint32_t s = slot[v];
+    if (s == kNone) return {};
+    return {faces.data() + offsets[s], faces.data() + offsets[s + 1]};
+  }
+};
+
+// The vertices whose fans a feature's neighbour rule looks at.
+template <typename Fn>
+void for_each_neighbor_vertex(const Mesh& mesh, const Topology& topology, const FeatureEdge& f, Fn&& fn) {
+  if (f.edge != kNoEdge) {
+    fn(topology.edges[f.edge].v0);
+    fn(topology.edges[f.edge].v1);
+    return;
+  }
+  for (const std::uint32_t face : f.faces)
+    if (face != kNoFace)
+      for (int k = 0; k < 3; ++k) fn(mesh.triangles[face][k]);
+}
+
+VertexFans build_fans(const Mesh& mesh, const Topology& topology, std::span<const FeatureEdge> features) {
+  VertexFans fans;
+  fans.slot.assign(mesh.vertex_count(), kNone);
+  std::uint32_t used = 0;
+  for (const FeatureEdge& f : features)
+    for_each_neighbor_vertex(mesh, topology, f, [&](std::uint32_t v) {
+      if (fans.slot[v] == kNone) fans.slot[v] = used++;
+    });
+  // A degenerate triangle may name a vertex twice: list it once in that vertex's fan.
+  auto distinct = [](const glm::uvec3& t, int k) { return k == 0 || (t[k] != t[0] && (k == 1 || t[2] != t[1])); };
+  fans.offsets.assign(std::size_t(used) + 1, 0);
+  for (const glm::uvec3& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k)
+      if (const std::uint32_t s = fans.slot[t[k]]; s != kNone && distinct(t, k)) ++fans.offsets[s + 1];
+  for (std::size_t s = 0; s < used; ++s) fans.offsets[s + 1] += fans.offsets[s];
+  fans.faces.resize(fans.offsets[used]);
+  std::vector<std::uint32_t> fill(fans.offsets.begin(), fans.offsets.end() - 1);
+  for (std::size_t f = 0; f < mesh.triangle_count(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const glm::uvec3& t = mesh.triangles[f];
+      if (const std::uint32_t s = fans.slot[t[k]]; s != kNone && distinct(t, k)) fans.faces[fill[s]++] = std::uint32_t(f);
+    }
+  return fans;
+}
+
+// Möller-Trumbore in double precision: the ray parameter of a hit in (smin, smax), or -1.
+double ray_triangle(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& v0, const glm::dvec3& v1,
+                    const glm::dvec3& v2, double smin, double smax) {
+  const glm::dvec3 e1 = v1 - v0, e2 = v2 - v0;
+  const glm::dvec3 pv = glm::cross(d, e2);
+  const double det = glm::dot(e1, pv);
+  if (det == 0.0) return -1;
+  const double inv = 1.0 / det;
+  const glm::dvec3 tv = o - v0;
+  const double u = glm::dot(tv, pv) * inv;
+  if (u < 0.0 || u > 1.0) return -1;
+  const glm::dvec3 qv = glm::cross(tv, e1);
+  const double v = glm::dot(d, qv) * inv;
+  if (v < 0.0 || u + v > 1.0) return -1;
+  const double s = glm::dot(e2, qv) * inv;
+  return s > smin && s < smax ? s : -1;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Per-feature work
+
+struct RawPiece {
+  double t0 = 0, t1 = 1;
+  int qi = 0;
+  double length_px = 0;
+};
+
+struct FeatureResult {
+  bool in_view = false;
+  double t_lo = 0, t_hi = 0;  // clipped interval
+  std::vector<RawPiece> pieces;
+  std::size_t crossing_splits = 0, pierce_splits = 0, rays = 0, disagreements = 0;
+};
+
+struct Context {
+  const Mesh& mesh;
+  const Topology& topology;
+  const RayScene& scene;
+  const Camera& camera;
+  const VisibilityOptions& options;
+  Projector projector;
+  Frustum frustum;
+  std::vector<Segment2> occluders;
+  Grid grid;
+  VertexFans fans;
+  glm::dvec3 eye{0.0}, forward{0.0};
+  double near_plane = 0;
+  double origin_offset = 0, neighbor_ignore = 0;
+  double tol_px = 0;  // image-space tolerance for end points lying on a segment
+  int qi_cap = 1;     // QI is counted up to this
+};
+
+// The faces a feature's rays ignore outright, and the neighbour faces ignored only near the
+// ray origin.
+struct IgnoreSets {
+  std::vector<std::uint32_t> own;        // own faces
+  std::vector<std::uint32_t> all;        // own + neighbours, for Embree
+  std::vector<std::uint32_t> neighbors;  // neighbours that are not own faces
+};
+
+IgnoreSets ignore_sets(const Context& ctx, const FeatureEdge& f) {
+  IgnoreSets s;
+  if (f.edge != kNoEdge) {
+    LW_CHECK(f.edge < ctx.topology.edges.size());
+    const auto faces = ctx.topology.faces_of(f.edge);
+    s.own.assign(faces.begin(), faces.end());
+  }
+  for (const std::uint32_t face : f.faces)
+    if (face != kNoFace) s.own.push_back(face);
+  std::sort(s.own.begin(), s.own.end());
+  s.own.erase(std::unique(s.own.begin(), s.own.end()), s.own.end());
+  for_each_neighbor_vertex(ctx.mesh, ctx.topology, f, [&](std::uint32_t v) {
+    for (const std::uint32_t face : ctx.fans.fan(v))
+      if (!std::binary_search(s.own.begin(), s.own.end(), face)) s.neighbors.push_back(face);
+  });
+  std::sort(s.neighbors.begin(), s.neighbors.end());
+  s.neighbors.erase(std::unique(s.neighbors.begin(), s.neighbors.end()), s.neighbors.end());
+  s.all = s.own;
+  s.all.insert(s.all.end(), s.neighbors.begin(), s.neighbors.end());
+  return s;
+}
+
+// Quantitative invisibility of world point p (see the header for what is ignored).
+int qi_at(const Context& ctx, const IgnoreSets& ignore, const glm::dvec3& p) {
+  const double depth = glm::dot(ctx.forward, p - ctx.eye);
+  Ray ray;
+  ray.origin = p;
+  double rate;  // depth lost per unit of ray length
+  if (ctx.camera.projection == Projection::perspective) {
+    ray.direction = glm::normalize(ctx.eye - p);
+    rate = -glm::dot(ray.direction, ctx.forward);
+  } else {
+    ray.direction = -ctx.forward;
+    rate = 1.0;
+  }
+  ray.tmin = ctx.origin_offset;
+  ray.tmax = rate > 0 ? (depth - ctx.near_plane) / rate : 0.0;
+  if (ray.tmax <= ray.tmin) return 0;
+  int count = ctx.scene.count_hits(ray, ignore.all, ctx.qi_cap);
+  if (count >= ctx.qi_cap || ignore.neighbors.empty()) return count;
+  // Neighbour faces count only beyond neighbor_ignore; hits at one distance are one surface,
+  // as in RayScene::count_hits.
+  const double smin = std::max(ctx.neighbor_ignore, ray.tmin);
+  std::array<double, 16> seen{};
+  int extra = 0;
+  for (const std::uint32_t face : ignore.neighbors) {
+    const glm::uvec3& t = ctx.mesh.triangles[face];
+    const double s = ray_triangle(ray.origin, ray.direction, ctx.mesh.position(t[0]), ctx.mesh.position(t[1]),
+                                  ctx.mesh.position(t[2]), smin, ray.tmax);
+    if (s < 0) continue;
+    const auto end = seen.begin() + std::min<std::ptrdiff_t>(extra, std::ptrdiff_t(seen.size()));
+    if (std::any_of(seen.begin(), end, [&](double o) { return std::abs(o - s) <= 1e-6 * ctx.scene.scene_radius(); }))
+      continue;
+    if (extra < int(seen.size())) seen[std::size_t(extra)] = s;
+    ++extra;
+  }
+  return std::min(count + extra, ctx.qi_cap);
+}
+
+glm::dvec3 point_at(const FeatureEdge& f, double t) { return f.a + t * (f.b - f.a); }
+
+// Image-space splits of [lo, hi]: crossings with occluders and occluder ends lying on it.
+void add_crossing_splits(const Context& ctx, const FeatureEdge& f, double lo, double hi, std::vector<double>& ts,
+                         FeatureResult& result) {
+  if (ctx.occluders.empty()) return;
+  const ImagePoint pa = ctx.projector(point_at(f, lo)), pb = ctx.projector(point_at(f, hi));
+  const glm::dvec2 p0 = xy(pa), d = xy(pb) - xy(pa);
+  const double len = glm::length(d);
+  if (!(len > ctx.tol_px)) return;  // seen end-on: no room for a split that matters
+  const double s_tol = ctx.tol_px / len;
+
+  std::vector<std::uint32_t> candidates;
+  ctx.grid.for_each_cell(xy(pa), xy(pb), [&](std::size_t c) {
+    for (std::uint32_t i = ctx.grid.offsets[c]; i < ctx.grid.offsets[c + 1]; ++i)
+      candidates.push_back(ctx.grid.items[i]);
+  });
+  std::sort(candidates.begin(), candidates.end());
+  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+
+  // A fraction s of the image segment is a fraction u of the 3D one: perspective-correct, since
+  // 1/depth interpolates linearly in the image.
+  auto to_t = [&](double s) {
+    double u = s;
+    if (ctx.projector.perspective) u = s * pa.depth / ((1.0 - s) * pb.depth + s * pa.depth);
+    return lo + u * (hi - lo);
+  };
+  for (const std::uint32_t i : candidates) {
+    const Segment2& o = ctx.occluders[i];
+    if ((o.a == f.a && o.b == f.b) || (o.a == f.b && o.b == f.a)) continue;  // the feature itself
+    const glm::dvec2 e = o.q - o.p;
+    const double elen = glm::length(e);
+    const double denom = cross2(d, e);
+    const glm::dvec2 w = o.p - p0;
+    if (std::abs(denom) > 1e-12 * len * elen) {
+      const double s = cross2(w, e) / denom, r = cross2(w, d) / denom;
+      const double r_tol = elen > 0 ? ctx.tol_px / elen : 0.0;
+      if (s > s_tol && s < 1.0 - s_tol && r >= -r_tol && r <= 1.0 + r_tol) {
+        ts.push_back(to_t(s));
+        ++result.crossing_splits;
+        continue;
+      }
+    }
+    // Occluder ends on the feature: T-junctions ending on it and collinear overlaps.
+    for (const glm::dvec2& q : {o.p, o.q}) {
+      const glm::dvec2 v = q - p0;
+      const double s = glm::dot(v, d) / (len * len);
+      if (s > s_tol && s < 1.0 - s_tol && std::abs(cross2(d, v)) / len <= ctx.tol_px) {
+        ts.push_back(to_t(s));
+        ++result.crossing_splits;
+      }
+    }
+  }
+}
+
+// Where the segment [lo, hi] passes through a triangle that is not its own.
+void add_pierce_splits(const Context& ctx, const FeatureEdge& f, const IgnoreSets& ignore, double lo, double hi,
+                       std::vector<double>& ts, FeatureResult& result) {
+  const double length = glm::length(f.b - f.a) * (hi - lo);
+  if (!(length > 0)) return;
+  const double eps = std::min(0.25, ctx.origin_offset / length);  // in units of [lo, hi]
+  Ray ray;
+  ray.origin = point_at(f, lo);
+  ray.direction = point_at(f, hi) - ray.origin;
+  ray.tmin = eps;
+  ray.tmax = 1.0 - eps;
+  for (int k = 0; k < 64 && ray.tmin < ray.tmax; ++k) {
+    const std::optional<RayHit> hit = ctx.scene.intersect(ray, ignore.own);
+    if (!hit) break;
+    ts.push_back(lo + hit->t * (hi - lo));
+    ++result.pierce_splits;
+    ray.tmin = hit->t + eps;
+  }
+}
+
+double length_px(const Context& ctx, const FeatureEdge& f, double t0, double t1) {
+  return glm::length(xy(ctx.projector(point_at(f, t1))) - xy(ctx.projector(point_at(f, t0))));
+}
+
+// The piece [t0, t1] with QI from its midpoint ray, checked (when long enough) by rays at 10%
+// and 90%; where they disagree, bisection finds the change and the piece is split there.
+void resolve_piece(const Context& ctx, const FeatureEdge& f, const IgnoreSets& ignore, double t0, double t1,
+                   FeatureResult& result) {
+  const double len = length_px(ctx, f, t0, t1);
+  const double tm = 0.5 * (t0 + t1);
+  const int qm = qi_at(ctx, ignore, point_at(f, tm));
+  ++result.rays;
+  if (!ctx.options.verify_ends || len <= ctx.options.verify_min_px) {
+    result.pieces.push_back({t0, t1, qm, len});
+    return;
+  }
+  const double ta = t0 + 0.1 * (t1 - t0), tb = t0 + 0.9 * (t1 - t0);
+  const std::array<double, 3> st{ta, tm, tb};
+  const std::array<int, 3> sq{qi_at(ctx, ignore, point_at(f, ta)), qm, qi_at(ctx, ignore, point_at(f, tb))};
+  result.rays += 2;
+  if (sq[0] == qm && sq[2] == qm) {
+    result.pieces.push_back({t0, t1, qm, len});
+    return;
+  }
+  ++result.disagreements;
+  double start = t0;
+  for (std::size_t i = 0; i + 1 < 3; ++i) {
+    if (sq[i] == sq[i + 1]) continue;
+    double lo = st[i], hi = st[i + 1];
+    for (int k = 0; k < 48 && length_px(ctx, f, lo, hi) > 1e-3; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      const int q = qi_at(ctx, ignore, point_at(f, mid));
+      ++result.rays;
+      (q == sq[i] ? lo : hi) = mid;
+    }
+    const double x = 0.5 * (lo + hi);
+    result.pieces.push_back({start, x, sq[i], length_px(ctx, f, start, x)});
+    start = x;
+  }
+  result.pieces.push_back({start, t1, sq[2], length_px(ctx, f, start, t1)});
+}
+
+// Joins neighbouring pieces of equal QI and drops those marked qi < 0.
+void merge_pieces(std::vector<RawPiece>& pieces) {
+  std::vector<RawPiece> out;
+  out.reserve(pieces.size());
+  for (const RawPiece& p : pieces) {
+    if (p.qi < 0) continue;
+    if (!out.empty() && out.back().qi == p.qi && out.back().t1 == p.t0) {
+      out.back().t1 = p.t1;
+      out.back().length_px += p.length_px;
+    } else {
+      out.push_back(p);
+    }
+  }
+  pieces = std::move(out);
+}
+
+FeatureResult process_feature(const Context& ctx, const FeatureEdge& f) {
+  FeatureResult result;
+  double lo, hi;
+  if (f.a == f.b || !clip_segment(ctx.frustum, f.a, f.b, lo, hi)) return result;
+  result.in_view = true;
+  result.t_lo = lo, result.t_hi = hi;
+  const IgnoreSets ignore = ignore_sets(ctx, f);
+
+  std::vector<double> ts{lo, hi};
+  add_crossing_splits(ctx, f, lo, hi, ts, result);
+  add_pierce_splits(ctx, f, ignore, lo, hi, ts, result);
+  std::sort(ts.begin(), ts.end());
+  // Splits closer than this (in t) would make pieces too short to matter or to ray-cast.
+  const double merge_t = 1e-12;
+  std::vector<double> cuts{lo};
+  for (const double t : ts)
+    if (t > cuts.back() + merge_t && t < hi - merge_t) cuts.push_back(t);
+  cuts.push_back(hi);
+  for (std::size_t i = 0; i + 1 < cuts.size(); ++i) resolve_piece(ctx, f, ignore, cuts[i], cuts[i + 1], result);
+  merge_pieces(result.pieces);
+  return result;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Cleanup along strands: features of one type joined end to end where exactly two meet.
+
+enum class EndKind : std::uint8_t { free, linked, junction };
+
+std::uint64_t position_bits(double x) { return std::bit_cast<std::uint64_t>(x + 0.0); }  // -0 == +0
+
+struct EndRecord {
+  std::array<std::uint64_t, 4> key;  // type, x, y, z
+  std::uint32_t end = 0;             // 2 * feature + (0 = a, 1 = b)
+  bool operator<(const EndRecord& o) const { return key != o.key ? key < o.key : end < o.end; }
+};
+
+// Partners of feature ends (-1 = none) and what kind of point each end is.
+void link_feature_ends(std::span<const FeatureEdge> features, std::vector<std::int64_t>& partner,
+                       std::vector<EndKind>& kind) {
+  std::vector<EndRecord> records(2 * features.size());
+  tbb::parallel_for(std::size_t(0), features.size(), [&](std::size_t i) {
+    const FeatureEdge& f = features[i];
+    for (std::uint32_t e = 0; e < 2; ++e) {
+      const glm::dvec3& p = e == 0 ? f.a : f.b;
+      records[2 * i + e] = {{std::uint64_t(f.type), position_bits(p.x), position_bits(p.y), position_bits(p.z)},
+                            std::uint32_t(2 * i + e)};
+    }
+  });
+  tbb::parallel_sort(records.begin(), records.end());
+  partner.assign(records.size(), -1);
+  kind.assign(records.size(), EndKind::free);
+  for (std::size_t i = 0; i < records.size();) {
+    std::size_t j = i + 1;
+    while (j < records.size() && records[j].key == records[i].key) ++j;
+    const std::size_t degree = j - i;
+    const std::uint32_t e0 = records[i].end;
+    if (degree == 2 && e0 / 2 != records[i + 1].end / 2) {
+      const std::uint32_t e1 = records[i + 1].end;
+      partner[e0] = e1, partner[e1] = e0;
+      kind[e0] = kind[e1] = EndKind::linked;
+    } else if (degree >= 2) {
+      for (std::size_t k = i; k < j; ++k) kind[records[k].end] = EndKind::junction;
+    }
+    i = j;
+  }
+}
+
+enum class RunClass : std::uint8_t { visible, hidden, outside };
+
+struct StrandSegment {
+  RunClass cls = RunClass::outside;
+  double length_px = 0;
+  RawPiece* piece = nullptr;  // null for parts outside the view
+};
+
+RunClass class_of(int qi) { return qi == 0 ? RunClass::visible : RunClass::hidden; }
+
+struct Run {
+  RunClass cls;
+  double length_px;
+  std::size_t first, last;  // segment range, inclusive
+};
+
+std::vector<Run> runs_of(const std::vector<StrandSegment>& segs) {
+  std::vector<Run> runs;
+  for (std::size_t i = 0; i < segs.size(); ++i) {
+    if (!runs.empty() && runs.back().cls == segs[i].cls) {
+      runs.back().length_px += segs[i].length_px;
+      runs.back().last = i;
+    } else {
+      runs.push_back({segs[i].cls, segs[i].length_px, i, i});
+    }
+  }
+  return runs;
+}
+
+struct CleanupCounts {
+  std::size_t bridged = 0, hidden = 0, dropped = 0;
+};
+
+// 1D cleanup of one strand. anchored_start/end: an open strand's ends at junctions keep a
+// visible run there (it continues into the junction).
+void clean_strand(std::vector<StrandSegment>& segs, bool closed, bool anchored_start, bool anchored_end,
+                  const VisibilityOptions& options, CleanupCounts& counts) {
+  if (segs.empty()) return;
+  if (closed) {  // start at a change of class, so no run wraps around the end
+    std::size_t start = 0;
+    for (std::size_t i = 1; i < segs.size(); ++i)
+      if (segs[i].cls != segs[i - 1].cls) {
+        start = i;
+        break;
+      }
+    std::rotate(segs.begin(), segs.begin() + std::ptrdiff_t(start), segs.end());
+  }
+  auto neighbor = [&](const std::vector<Run>& runs, std::size_t r, int side) -> const Run* {
+    const std::size_t n = runs.size();
+    if (side < 0) {
+      if (r > 0) return &runs[r - 1];
+      return closed && n > 1 ? &runs[n - 1] : nullptr;
+    }
+    if (r + 1 < n) return &runs[r + 1];
+    return closed && n > 1 ? &runs[0] : nullptr;
+  };
+
+  std::vector<Run> runs = runs_of(segs);
+  bool changed = false;
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    if (runs[r].cls != RunClass::hidden || runs[r].length_px >= options.max_gap_px) continue;
+    const Run* before = neighbor(runs, r, -1);
+    const Run* after = neighbor(runs, r, +1);
+    if (!before || !after || before->cls != RunClass::visible || after->cls != RunClass::visible) continue;
+    for (std::size_t i = runs[r].first; i <= runs[r].last; ++i) segs[i].piece->qi = 0, segs[i].cls = RunClass::visible;
+    ++counts.bridged;
+    changed = true;
+  }
+  if (changed) runs = runs_of(segs);
+
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    if (runs[r].cls != RunClass::visible || runs[r].length_px >= options.min_visible_px) continue;
+    const Run* before = neighbor(runs, r, -1);
+    const Run* after = neighbor(runs, r, +1);
+    const bool start_of_open = !closed && r == 0, end_of_open = !closed && r + 1 == runs.size();
+    const bool anchored_before = before ? before->cls == RunClass::outside : start_of_open && anchored_start;
+    const bool anchored_after = after ? after->cls == RunClass::outside : end_of_open && anchored_end;
+    if (anchored_before || anchored_after) continue;
+    int qi = -1;  // the shallowest hidden neighbour's QI, where the speck touches it
+    if (before && before->cls == RunClass::hidden) qi = segs[before->last].piece->qi;
+    if (after && after->cls == RunClass::hidden) {
+      const int q = segs[after->first].piece->qi;
+      qi = qi < 0 ? q : std::min(qi, q);
+    }
+    for (std::size_t i = runs[r].first; i <= runs[r].last; ++i) segs[i].piece->qi = qi;
+    ++(qi < 0 ? counts.dropped : counts.hidden);
+  }
+}
+
+void clean_up(std::span<const FeatureEdge> features, std::vector<FeatureResult>& results,
+              const VisibilityOptions& options, VisibilityStats& stats) {
+  std::vector<std::int64_t> partner;
+  std::vector<EndKind> kind;
+  link_feature_ends(features, partner, kind);
+  const std::vector<detail::LinkChain> strands = detail::walk_links(partner);
+
+  CleanupCounts counts;
+  std::vector<StrandSegment> segs;
+  for (const detail::LinkChain& strand : strands) {
+    segs.clear();
+    bool any_view = false;
+    for (const detail::LinkStep& step : strand.steps) {
+      FeatureResult& r = results[step.item];
+      const std::size_t begin = segs.size();
+      if (!r.in_view) {
+        segs.push_back({RunClass::outside, 0, nullptr});
+        continue;
+      }
+      any_view = true;
+      if (r.t_lo > 0) segs.push_back({RunClass::outside, 0, nullptr});
+      for (RawPiece& p : r.pieces) segs.push_back({class_of(p.qi), p.length_px, &p});
+      if (r.t_hi < 1) segs.push_back({RunClass::outside, 0, nullptr});
+      if (step.reversed) std::reverse(segs.begin() + std::ptrdiff_t(begin), segs.end());
+    }
+    if (!any_view) continue;
+    const detail::LinkStep& first = strand.steps.front();
+    const detail::LinkStep& last = strand.steps.back();
+    const std::size_t start_end = 2 * std::size_t(first.item) + (first.reversed ? 1 : 0);
+    const std::size_t end_end = 2 * std::size_t(last.item) + (last.reversed ? 0 : 1);
+    clean_strand(segs, strand.closed, kind[start_end] == EndKind::junction, kind[end_end] == EndKind::junction,
+                 options, counts);
+  }
+  stats.gaps_bridged = counts.bridged;
+  stats.specks_hidden = counts.hidden;
+  stats.specks_dropped = counts.dropped;
+  tbb::parallel_for(std::size_t(0), results.size(), [&](std::size_t i) { merge_pieces(results[i].pieces); });
+}
+
+void add_lengths(const std::vector<FeatureResult>& results, double& visible, double& hidden) {
+  visible = hidden = 0;
+  for (const FeatureResult& r : results)
+    for (const RawPiece& p : r.pieces) (p.qi == 0 ? visible : hidden) += p.length_px;
+}
+
+std::vector<Segment2> occluders_in_view(const Projector& projector, const Frustum& frustum,
+                                        std::span<const FeatureEdge> occluders) {
+  std::vector<Segment2> out;
+  out.reserve(occluders.size());
+  for (const FeatureEdge& o : occluders) {
+    double lo, hi;
+    if (o.a == o.b || !clip_segment(frustum, o.a, o.b, lo, hi)) continue;
+    out.push_back({xy(projector(point_at(o, lo))), xy(projector(point_at(o, hi))), o.a, o.b});
+  }
+  return out;
+}
+
+}  // namespace
+
+double piece_length_px(const Camera& camera, const FeatureEdge& feature, const EdgePiece& piece) {
+  const Projector projector(camera);
+  return glm::length(xy(projector(point_at(feature, piece.t1))) - xy(projector(point_at(feature, piece.t0))));
+}
+
+VisibilityResult resolve_visibility(const Mesh& mesh, const Topology& topology, const RayScene& scene,
+                                    const Camera& camera, std::span<const FeatureEdge> features,
+                                    std::span<const FeatureEdge> occluders, const VisibilityOptions& options) {
+  LW_CHECK(topology.face_edges.size() == mesh.triangle_count());
+  if (options.max_qi < options.min_qi || options.min_qi < 0)
+    throw InputError("visibility: QI range [" + std::to_string(options.min_qi) + ", " +
+                     std::to_string(options.max_qi) + "] is empty or negative");
+  if (!(options.min_visible_px >= 0) || !(options.max_gap_px >= 0))
+    throw InputError("visibility: cleanup lengths must be >= 0 pixels");
+
+  const Projector projector(camera);
+  const Frustum frustum = make_frustum(camera);
+  std::vector<Segment2> segments = occluders_in_view(projector, frustum, occluders);
+  Grid grid = build_grid(camera, segments);
+  const double radius = scene.scene_radius();
+  Context ctx{mesh,
+              topology,
+              scene,
+              camera,
+              options,
+              projector,
+              frustum,
+              std::move(segments),
+              std::move(grid),
+              build_fans(mesh, topology, features),
+              camera_eye(camera),
+              camera_forward(camera),
+              effective_near(camera),
+              options.origin_offset_rel * radius,
+              options.neighbor_ignore_rel * radius,
+              1e-7 * std::max(camera.width, camera.height),
+              int(std::min<long long>(std::max(1LL, (long long)options.max_qi + 1), 1 << 20))};
+
+  std::vector<FeatureResult> results(features.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, features.size(), 16),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t i = r.begin(); i != r.end(); ++i) results[i] = process_feature(ctx, features[i]);
+                    });
+
+  VisibilityResult out;
+  VisibilityStats& stats = out.stats;
+  stats.features = features.size();
+  stats.occluders_in_view = ctx.occluders.size();
+  for (const FeatureResult& r : results) {
+    stats.features_in_view += r.in_view;
+    stats.crossing_splits += r.crossing_splits;
+    stats.pierce_splits += r.pierce_splits;
+    stats.rays += r.rays;
+    stats.disagreements += r.disagreements;
+  }
+  add_lengths(results, stats.visible_px_exact, stats.hidden_px_exact);
+  if (options.cleanup) clean_up(features, results, options, stats);
+  add_lengths(results, stats.visible_px, stats.hidden_px);
+
+  for (std::size_t i = 0; i < results.size(); ++i)
+    for (const RawPiece& p : results[i].pieces)
+      if (p.qi >= options.min_qi && p.qi <= options.max_qi) out.pieces.push_back({std::uint32_t(i), p.t0, p.t1, p.qi});
+  return out;
+}
+
+}  // namespace lw
