@@ -2,7 +2,7 @@
 file(GLOB lw_app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER lw_app_sources EXCLUDE REGEX ".*/main\\.cpp$")
 add_library(lw_app STATIC ${lw_app_sources})
-target_link_libraries(lw_app PUBLIC lw_lines lw_shading CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(lw_app PUBLIC lw_lines lw_shading CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb
   PRIVATE lw_warnings)
 if(LINEWORK_GL)
   target_link_libraries(lw_app PUBLIC lw_gl)

@@ -15,6 +15,8 @@ int run_linework(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "linework 0.1.0");
   add_render_command(app);
+  add_generate_command(app);
+  add_montage_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -7,5 +7,7 @@ namespace lw {
 int run_linework(int argc, char** argv);
 
 void add_render_command(CLI::App& app);
+void add_generate_command(CLI::App& app);
+void add_montage_command(CLI::App& app);
 
 }  // namespace lw

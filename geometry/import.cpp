@@ -8,6 +8,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <new>
+#include <utility>
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <unistd.h>
+#include <cerrno>
 
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
@@ -33,23 +39,55 @@ void check_triangle_limit(const std::filesystem::path& path, std::uint64_t trian
                    std::to_string(options.max_triangles) + " triangles (max_triangles)");
 }
 
+FileBytes& FileBytes::operator=(FileBytes&& o) noexcept {
+  if (this != &o) {
+    if (mapping_) ::munmap(mapping_, size);
+    size = std::exchange(o.size, 0);
+    data_ = std::exchange(o.data_, "");
+    mapping_ = std::exchange(o.mapping_, nullptr);
+    storage_ = std::move(o.storage_);
+  }
+  return *this;
+}
+
+FileBytes::~FileBytes() {
+  if (mapping_) ::munmap(mapping_, size);
+}
+
 FileBytes read_file_bytes(const std::filesystem::path& path) {
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
   if (ec) fail(path, "cannot read file (" + ec.message() + ")");
   FileBytes bytes;
+  if (size == 0) return bytes;
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) fail(path, "cannot open file");
+  // Mapping avoids copying tens of megabytes; MAP_POPULATE maps the cached pages in one go
+  // instead of one fault per page.
+  void* mapping = ::mmap(nullptr, std::size_t(size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+  if (mapping != MAP_FAILED) {
+    ::close(fd);
+    bytes.mapping_ = mapping;
+    bytes.data_ = static_cast<const char*>(mapping);
+    bytes.size = std::size_t(size);
+    return bytes;
+  }
   try {
-    bytes.storage.reset(new char[std::size_t(size) + 1]);
+    bytes.storage_.reset(new char[std::size_t(size)]);
   } catch (const std::bad_alloc&) {
+    ::close(fd);
     fail(path, "file too large to read into memory (" + std::to_string(size) + " bytes)");
   }
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (!file) fail(path, "cannot open file");
-  bytes.size = std::fread(bytes.storage.get(), 1, std::size_t(size), file);
-  const bool read_error = std::ferror(file) != 0;
-  std::fclose(file);
-  if (read_error) fail(path, "error while reading file");
-  bytes.storage[bytes.size] = '\0';
+  std::size_t done = 0;
+  while (done < size) {
+    const ::ssize_t n = ::read(fd, bytes.storage_.get() + done, std::size_t(size) - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    done += std::size_t(n);
+  }
+  ::close(fd);
+  bytes.data_ = bytes.storage_.get();
+  bytes.size = done;
   return bytes;
 }
 

@@ -24,13 +24,28 @@
 
 namespace lw::import_detail {
 
-// The whole file in memory, followed by one '\0' so text parsers may peek one byte past.
-struct FileBytes {
-  std::unique_ptr<char[]> storage;
+// The whole file, read-only: memory-mapped (no copy) where possible, else read into memory.
+// Parsers must stay within [begin(), end()).
+class FileBytes {
+ public:
+  FileBytes() = default;
+  FileBytes(FileBytes&& o) noexcept { *this = std::move(o); }
+  FileBytes& operator=(FileBytes&& o) noexcept;
+  FileBytes(const FileBytes&) = delete;
+  FileBytes& operator=(const FileBytes&) = delete;
+  ~FileBytes();
+
+  const char* begin() const { return data_; }
+  const char* end() const { return data_ + size; }
+  std::string_view view() const { return {data_, size}; }
+
   std::size_t size = 0;
-  const char* begin() const { return storage.get(); }
-  const char* end() const { return storage.get() + size; }
-  std::string_view view() const { return {storage.get(), size}; }
+
+ private:
+  friend FileBytes read_file_bytes(const std::filesystem::path& path);
+  const char* data_ = "";
+  void* mapping_ = nullptr;  // munmap'ed on destruction
+  std::unique_ptr<char[]> storage_;
 };
 
 FileBytes read_file_bytes(const std::filesystem::path& path);
@@ -57,6 +72,9 @@ inline const char* line_end(const char* p, const char* end) {
   const void* nl = std::memchr(p, '\n', std::size_t(end - p));
   return nl ? static_cast<const char*>(nl) : end;
 }
+
+// The start of the line after the one ending at e (e from line_end), or end.
+inline const char* next_line(const char* e, const char* end) { return e < end ? e + 1 : end; }
 
 // A number must be followed by a separator (blank, newline, end, or `extra`), so "1.5x" is
 // an error rather than 1.5.

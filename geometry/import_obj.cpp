@@ -37,7 +37,9 @@ struct ObjChunk {
   std::vector<glm::vec2> uvs;
   std::vector<std::int32_t> cv, ct, cn;  // ct/cn stay empty until a corner has vt/vn
   std::vector<std::size_t> rel_v, rel_t, rel_n;
-  std::vector<std::uint32_t> sizes;  // corners per polygon (>= 3)
+  std::size_t polygons = 0;
+  bool mixed = false;                // false: every polygon is a triangle and `sizes` is empty
+  std::vector<std::uint32_t> sizes;  // corners per polygon (>= 3) when mixed
   std::vector<ObjEvent> events;
   std::vector<std::string> mtllibs;
   std::size_t lines = 0;
@@ -62,12 +64,16 @@ class ChunkParser {
       c_.lines = std::size_t(std::count(begin, at, '\n'));
       return error("binary data (a NUL byte) in a text file");
     }
+    // Generous reservations cost only address space: pages are touched as they fill.
+    const auto bytes = std::size_t(end - begin);
+    c_.positions.reserve(bytes / 8);
+    c_.cv.reserve(bytes / 2);
     const char* p = begin;
     while (p < end && !c_.error) {
       const char* e = line_end(p, end);
       ++c_.lines;
       parse_line(skip_blanks(p, e), e);
-      p = e + 1;
+      p = next_line(e, end);
     }
     finish_column(c_.ct);
     finish_column(c_.cn);
@@ -97,11 +103,11 @@ class ChunkParser {
       case 'o':
       case 'g':
         if (p + 1 == e || is_blank(second))
-          c_.events.push_back({std::uint32_t(c_.sizes.size()), true, std::string(trimmed_rest(p + 1, e))});
+          c_.events.push_back({std::uint32_t(c_.polygons), true, std::string(trimmed_rest(p + 1, e))});
         return;
       case 'u':
         if (is_word(p, e, "usemtl"))
-          c_.events.push_back({std::uint32_t(c_.sizes.size()), false, std::string(trimmed_rest(p + 6, e))});
+          c_.events.push_back({std::uint32_t(c_.polygons), false, std::string(trimmed_rest(p + 6, e))});
         return;
       case 'm':
         if (is_word(p, e, "mtllib")) c_.mtllibs.emplace_back(trimmed_rest(p + 6, e));
@@ -216,8 +222,13 @@ class ChunkParser {
     }
     const std::size_t n = c_.cv.size() - first;
     if (n >= 3) {
-      if (n > UINT32_MAX) return error("face has too many corners");
-      c_.sizes.push_back(std::uint32_t(n));
+      if (n > UINT32_MAX || c_.polygons >= UINT32_MAX) return error("face has too many corners");
+      if (n != 3 && !c_.mixed) {  // the first non-triangle: from now on, sizes are listed
+        c_.sizes.assign(c_.polygons, 3);
+        c_.mixed = true;
+      }
+      if (c_.mixed) c_.sizes.push_back(std::uint32_t(n));
+      ++c_.polygons;
       c_.triangles += n - 2;
       return;
     }
@@ -285,7 +296,7 @@ void read_mtl(const std::filesystem::path& mtl_path, std::vector<Material>& mate
   const char* p = bytes.begin();
   const char* end = bytes.end();
   std::size_t line = 0;
-  for (; p < end; p = line_end(p, end) + 1) {
+  for (; p < end; p = next_line(line_end(p, end), end)) {
     const char* e = line_end(p, end);
     ++line;
     const char* q = skip_blanks(p, e);
@@ -395,7 +406,7 @@ std::vector<std::vector<Run>> assign_runs(const std::vector<ObjChunk>& chunks, I
       else
         material = event.name.empty() ? "default" : event.name;
     }
-    close_run(std::uint32_t(chunks[c].sizes.size()));
+    close_run(std::uint32_t(chunks[c].polygons));
   }
   return runs;
 }
@@ -418,8 +429,8 @@ class ChunkEmitter {
     std::size_t triangle = at.triangles, corner = 0, run = 0;
     std::vector<glm::vec3> points;
     std::vector<glm::uvec3> local;
-    for (std::size_t poly = 0; poly < chunk.sizes.size(); ++poly) {
-      const std::uint32_t size = chunk.sizes[poly];
+    for (std::size_t poly = 0; poly < chunk.polygons; ++poly) {
+      const std::uint32_t size = chunk.mixed ? chunk.sizes[poly] : 3;
       const std::int32_t* v = chunk.cv.data() + corner;
       const std::int32_t* t = has_t ? chunk.ct.data() + corner : nullptr;
       const std::int32_t* n = has_n ? chunk.cn.data() + corner : nullptr;
@@ -513,7 +524,7 @@ Mesh read_obj(const std::filesystem::path& path, const FileBytes& bytes, const I
     next.v += chunk.positions.size();
     next.t += chunk.uvs.size();
     next.n += chunk.normals.size();
-    next.polygons += chunk.sizes.size();
+    next.polygons += chunk.polygons;
     next.triangles += chunk.triangles;
     offsets[c + 1] = next;
   }

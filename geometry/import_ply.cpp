@@ -83,7 +83,7 @@ PlyHeader parse_header(const std::filesystem::path& path, const FileBytes& bytes
     ++line;
     const char* q = p;
     const std::string_view key = next_word(q, e);
-    p = e + 1;
+    p = next_line(e, end);
     auto bad = [&](const std::string& what) { fail(path, "PLY header line " + std::to_string(line) + ": " + what); };
     if (line == 1 || key.empty() || key == "comment" || key == "obj_info") continue;
     if (key == "end_header") {

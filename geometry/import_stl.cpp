@@ -76,7 +76,7 @@ Mesh read_ascii(const std::filesystem::path& path, const FileBytes& bytes, const
   std::size_t facet_first = 0, line = 0;
   auto bad = [&](const std::string& what) { fail(path, "line " + std::to_string(line) + ": " + what); };
   const char* end = bytes.end();
-  for (const char* p = bytes.begin(); p < end; p = line_end(p, end) + 1) {
+  for (const char* p = bytes.begin(); p < end; p = next_line(line_end(p, end), end)) {
     const char* e = line_end(p, end);
     ++line;
     const char* q = p;

@@ -1,44 +1,24 @@
 // Crease-aware corner normals. The corners around a vertex fall into "smooth groups": two
 // corners at the same vertex belong together when their faces meet across a smooth,
-// manifold, consistently wound edge through that vertex. A union-find over the 3F corners,
-// fed once per such edge, builds the groups in (almost) linear time; each group's normal is
-// the angle-weighted sum of its faces' normals (Thürmer and Wüthrich's weighting, which does
-// not depend on how a flat region happens to be triangulated).
+// manifold, consistently wound edge through that vertex. Each vertex is handled on its own
+// (in parallel): its corners, listed in face order, are joined by a small union-find, one
+// binary search per smooth edge finding the neighbour's corner, so the whole pass is
+// O(F log valence). Each group's normal is the angle-weighted sum of its faces' normals
+// (Thuermer and Wuethrich), which does not depend on how a flat region is triangulated.
 #include "geometry/normals.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <numeric>
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
 
 #include "geometry/error.h"
 
 namespace lw {
 
 namespace {
-
-class CornerSets {
- public:
-  explicit CornerSets(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), std::uint32_t(0)); }
-
-  std::uint32_t find(std::uint32_t c) {
-    while (parent_[c] != c) {
-      parent_[c] = parent_[parent_[c]];  // path halving
-      c = parent_[c];
-    }
-    return c;
-  }
-
-  void unite(std::uint32_t a, std::uint32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return;
-    if (a < b) std::swap(a, b);
-    parent_[a] = b;  // the smaller index is the root: deterministic
-  }
-
- private:
-  std::vector<std::uint32_t> parent_;
-};
 
 // Corner (3f + k) of face f at vertex v; the first one if a degenerate face repeats v.
 std::uint32_t corner_at(const Mesh& mesh, std::uint32_t f, std::uint32_t v) {
@@ -48,11 +28,45 @@ std::uint32_t corner_at(const Mesh& mesh, std::uint32_t f, std::uint32_t v) {
 }
 
 // The interior angle of face f at corner k, robust for slivers (atan2, not acos).
-double corner_angle(const Mesh& mesh, std::uint32_t f, int k) {
-  const glm::dvec3 a = mesh.corner(f, k), b = mesh.corner(f, (k + 1) % 3), c = mesh.corner(f, (k + 2) % 3);
+double corner_angle(const Mesh& mesh, std::uint32_t f, std::uint32_t k) {
+  const glm::dvec3 a = mesh.corner(f, int(k)), b = mesh.corner(f, int(k + 1) % 3), c = mesh.corner(f, int(k + 2) % 3);
   const glm::dvec3 u = b - a, w = c - a;
   return std::atan2(glm::length(glm::cross(u, w)), glm::dot(u, w));
 }
+
+// The corners at each vertex, in ascending corner (hence face) order: a CSR layout.
+struct VertexCorners {
+  std::vector<std::uint32_t> offsets;  // #V + 1
+  std::vector<std::uint32_t> corners;  // #F*3
+};
+
+VertexCorners corners_by_vertex(const Mesh& mesh) {
+  VertexCorners vc;
+  vc.offsets.assign(mesh.positions.size() + 1, 0);
+  for (const glm::uvec3& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) ++vc.offsets[t[k] + 1];
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) vc.offsets[v + 1] += vc.offsets[v];
+  vc.corners.resize(3 * mesh.triangles.size());
+  std::vector<std::uint32_t> next(vc.offsets.begin(), vc.offsets.end() - 1);
+  for (std::uint32_t c = 0; c < vc.corners.size(); ++c) vc.corners[next[mesh.triangles[c / 3][c % 3]]++] = c;
+  return vc;
+}
+
+// Scratch space for one vertex's corners, reused across vertices by each thread.
+struct Scratch {
+  std::vector<std::uint32_t> parent;
+  std::vector<glm::dvec3> sum;
+
+  std::uint32_t find(std::uint32_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  }
+  void unite(std::uint32_t a, std::uint32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+};
 
 }  // namespace
 
@@ -62,33 +76,52 @@ std::vector<glm::vec3> compute_corner_normals(const Mesh& mesh, const Topology& 
   const double crease = crease_degrees * std::numbers::pi / 180.0;
   const std::vector<glm::dvec3>& face_normals = topology.face_normals;
   auto degenerate = [&](std::uint32_t f) { return face_normals[f] == glm::dvec3(0.0); };
+  auto smooth = [&](std::uint32_t e) {
+    if (e == kNoEdge) return false;
+    const TopoEdge& edge = topology.edges[e];
+    return edge.is_manifold() && edge.consistent && edge.dihedral <= crease && !degenerate(edge.face0) &&
+           !degenerate(edge.face1);
+  };
 
-  CornerSets sets(3 * std::size_t(faces));
-  for (const TopoEdge& e : topology.edges) {
-    if (!e.is_manifold() || !e.consistent || e.dihedral > crease) continue;
-    if (degenerate(e.face0) || degenerate(e.face1)) continue;
-    for (std::uint32_t v : {e.v0, e.v1}) sets.unite(corner_at(mesh, e.face0, v), corner_at(mesh, e.face1, v));
-  }
-
-  std::vector<glm::dvec3> sums(3 * std::size_t(faces), glm::dvec3(0.0));
-  for (std::uint32_t f = 0; f < faces; ++f) {
-    if (degenerate(f)) continue;
-    for (int k = 0; k < 3; ++k) sums[sets.find(3 * f + std::uint32_t(k))] += corner_angle(mesh, f, k) * face_normals[f];
-  }
-
+  const VertexCorners vc = corners_by_vertex(mesh);
   std::vector<glm::vec3> normals(3 * std::size_t(faces), glm::vec3(0.0f, 0.0f, 1.0f));
-  for (std::uint32_t f = 0; f < faces; ++f) {
-    if (degenerate(f)) continue;
-    for (std::uint32_t k = 0; k < 3; ++k) {
-      const glm::dvec3 sum = sums[sets.find(3 * f + k)];
-      const double len = glm::length(sum);
-      // Angles can all be zero only on numerically flat faces; fall back to the face normal.
-      normals[3 * f + k] = glm::vec3(len > 0.0 ? sum / len : face_normals[f]);
+  tbb::enumerable_thread_specific<Scratch> scratch;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.positions.size(), 1024), [&](const auto& range) {
+    Scratch& s = scratch.local();
+    for (std::size_t v = range.begin(); v != range.end(); ++v) {
+      const std::uint32_t* first = vc.corners.data() + vc.offsets[v];
+      const auto count = std::uint32_t(vc.offsets[v + 1] - vc.offsets[v]);
+      s.parent.resize(count);
+      s.sum.assign(count, glm::dvec3(0.0));
+      for (std::uint32_t i = 0; i < count; ++i) s.parent[i] = i;
+      // Join corners whose faces meet across a smooth edge through v.
+      for (std::uint32_t i = 0; i < count; ++i) {
+        const std::uint32_t f = first[i] / 3, k = first[i] % 3;
+        for (std::uint32_t e : {topology.face_edges[f][k], topology.face_edges[f][(k + 2) % 3]}) {
+          if (!smooth(e)) continue;
+          const TopoEdge& edge = topology.edges[e];
+          const std::uint32_t g = edge.face0 == f ? edge.face1 : edge.face0;
+          const std::uint32_t* at = std::lower_bound(first, first + count, 3 * g);
+          if (at != first + count && *at / 3 == g) s.unite(i, std::uint32_t(at - first));
+        }
+      }
+      for (std::uint32_t i = 0; i < count; ++i) {
+        const std::uint32_t f = first[i] / 3;
+        if (!degenerate(f)) s.sum[s.find(i)] += corner_angle(mesh, f, first[i] % 3) * face_normals[f];
+      }
+      for (std::uint32_t i = 0; i < count; ++i) {
+        const std::uint32_t f = first[i] / 3;
+        if (degenerate(f)) continue;
+        const glm::dvec3 sum = s.sum[s.find(i)];
+        const double len = glm::length(sum);
+        // The angles can all vanish only on numerically flat faces: use the face normal.
+        normals[first[i]] = glm::vec3(len > 0.0 ? sum / len : face_normals[f]);
+      }
     }
-  }
+  });
 
   // A degenerate face borrows the normal of a non-degenerate neighbour at the same vertex,
-  // across one of the two edges at that corner.
+  // across one of the two edges at that corner; with none, it keeps +Z.
   for (std::uint32_t f = 0; f < faces; ++f) {
     if (!degenerate(f)) continue;
     for (std::uint32_t k = 0; k < 3; ++k) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <array>
 #include <map>
 #include <utility>
 
@@ -172,8 +173,9 @@ Mesh make_plane(double cx, double cy, double z, double size, int n) {
 }
 
 Mesh make_blob(std::uint64_t triangles, std::uint32_t seed) {
-  // A lat-long grid with rings x 2*rings quads has about 4 rings^2 triangles.
-  const int rings = std::max(4, int(std::lround(std::sqrt(double(triangles) / 4.0))));
+  // A cube-sphere: six n x n grids pushed onto the sphere, 12 n^2 triangles, no poles (a
+  // lat-long grid's pole fans make needle triangles and contour starbursts).
+  const int n = std::max(2, int(std::lround(std::sqrt(double(triangles) / 12.0))));
   auto radius_at = [&](const glm::dvec3& d) {
     const double bumps = 0.12 * std::sin(3.0 * d.x + seed) * std::cos(2.0 * d.y) +
                          0.08 * std::sin(5.0 * d.z + 2.0 * d.x) + 0.05 * std::cos(7.0 * d.y + d.z);
@@ -183,7 +185,38 @@ Mesh make_blob(std::uint64_t triangles, std::uint32_t seed) {
     const double noise = 0.002 * (double(h % 10000) / 10000.0 - 0.5);
     return 1.0 + bumps + noise;
   };
-  return with_defaults(lat_long_mesh(glm::dvec3(0.0), rings, 2 * rings, radius_at), "blob");
+  // Vertices are shared along cube edges through a map from integer grid points on the cube.
+  Mesh m;
+  std::map<std::array<int, 3>, std::uint32_t> index_of;
+  auto vertex = [&](const std::array<int, 3>& g) {
+    auto [it, inserted] = index_of.try_emplace(g, std::uint32_t(m.positions.size()));
+    if (inserted) {
+      const glm::dvec3 cube(2.0 * g[0] / n - 1.0, 2.0 * g[1] / n - 1.0, 2.0 * g[2] / n - 1.0);
+      const glm::dvec3 d = glm::normalize(cube);
+      m.positions.push_back(glm::vec3(d * radius_at(d)));
+    }
+    return it->second;
+  };
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side) {
+      const int u_axis = (axis + 1) % 3, v_axis = (axis + 2) % 3;
+      auto grid = [&](int i, int j) {
+        std::array<int, 3> g{};
+        g[std::size_t(axis)] = side ? n : 0;
+        g[std::size_t(u_axis)] = i;
+        g[std::size_t(v_axis)] = j;
+        return vertex(g);
+      };
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          // u x v points along +axis, so the +side face keeps this winding and -side flips it.
+          if (side)
+            add_quad(m, grid(i, j), grid(i + 1, j), grid(i + 1, j + 1), grid(i, j + 1));
+          else
+            add_quad(m, grid(i, j), grid(i, j + 1), grid(i + 1, j + 1), grid(i + 1, j));
+        }
+    }
+  return with_defaults(std::move(m), "blob");
 }
 
 Mesh make_hex_nut(double outer_radius, double hole_radius, double height, int points_per_side) {

@@ -125,9 +125,12 @@ void fit_run(const std::vector<dvec2>& p, Run whole, double tolerance,
     std::vector<double> u = chord_length_parameters(p, run.first, run.last);
     CubicBezier curve = generate_bezier(p, run, u);
     auto [error, split] = max_error(p, run, curve, u);
-    // Close misses are worth reparameterising before splitting (Schneider: 4x tolerance).
-    for (int iteration = 0; iteration < 8 && error >= tolerance2 && error < 16 * tolerance2;
-         ++iteration) {
+    // Chord-length parameters overstate the error (it is measured at each point's parameter,
+    // tangential slip included), so always refine them a few times before judging the fit.
+    // Schneider only does so for near misses; the steps are cheap, and on a dense polyline
+    // the first fit of a quarter circle misses by 0.5 px at chord-length parameters and by
+    // 0.02 px after a few Newton-Raphson steps.
+    for (int iteration = 0; iteration < 12 && error >= tolerance2; ++iteration) {
       for (std::size_t i = 1; i + 1 < u.size(); ++i)
         u[i] = newton_step(curve, p[run.first + i], u[i]);
       if (!std::is_sorted(u.begin(), u.end())) break;
@@ -137,6 +140,13 @@ void fit_run(const std::vector<dvec2>& p, Run whole, double tolerance,
     if (error < tolerance2) {
       out.push_back(curve);
       continue;
+    }
+    // Far off (over 4x tolerance), the worst point says little about where the shape changes:
+    // a fit across a half circle is worst near its ends, and splitting there leaves a long
+    // remainder that fails again. Halve by arc length then; close misses split at the worst.
+    if (error >= 16 * tolerance2) {
+      const auto half = std::lower_bound(u.begin(), u.end(), 0.5);
+      split = run.first + std::size_t(half - u.begin());
     }
     split = std::clamp(split, run.first + 1, run.last - 1);
     const dvec2 centre = unit_or(p[split - 1] - p[split + 1], glm::dvec2(0.0));
@@ -155,6 +165,21 @@ std::vector<dvec2> without_repeats(const std::vector<dvec2>& points, bool closed
   if (closed)
     while (out.size() > 1 && glm::length(out.back() - out.front()) <= 1e-9) out.pop_back();
   return out;
+}
+
+// Unit tangent at p[at] pointing towards p[next] (next = at +- 1): the derivative of the
+// parabola through three points by chord length, which is second-order accurate where the
+// plain first segment is off by half its turning angle (0.18 degrees on a 1000-gon, enough to
+// cost 0.1 px on a quarter-circle curve). Falls back to the first segment at short runs.
+dvec2 end_tangent(const std::vector<dvec2>& p, std::size_t at, std::size_t next, std::size_t far) {
+  const dvec2 chord = unit_or(p[next] - p[at], {1, 0});
+  if (far == next) return chord;
+  const double h1 = glm::length(p[next] - p[at]), h2 = glm::length(p[far] - p[next]);
+  if (h1 <= 0 || h2 <= 0) return chord;
+  const dvec2 d = -(2 * h1 + h2) / (h1 * (h1 + h2)) * p[at] + (h1 + h2) / (h1 * h2) * p[next] -
+                  h1 / (h2 * (h1 + h2)) * p[far];
+  const dvec2 t = unit_or(d, chord);
+  return glm::dot(t, chord) > 0.9 ? t : chord;  // a kink right at the end: trust the segment
 }
 
 bool is_corner(dvec2 before, dvec2 at, dvec2 after, double cos_limit) {
@@ -207,7 +232,9 @@ std::vector<CubicBezier> fit_bezier(const std::vector<glm::dvec2>& input, bool c
   std::size_t first = 0;
   for (std::size_t i = 1; i < m; ++i) {
     if (!(corner_flag[i] || i == m - 1)) continue;
-    Run run{first, i, unit_or(p[first + 1] - p[first], {1, 0}), unit_or(p[i - 1] - p[i], {-1, 0})};
+    const std::size_t last_of_three = i - first >= 2 ? i - 2 : i - 1;
+    Run run{first, i, end_tangent(p, first, first + 1, i - first >= 2 ? first + 2 : first + 1),
+            end_tangent(p, i, i - 1, last_of_three)};
     if (smooth_loop) {
       run.tangent1 = loop_tangent;
       run.tangent2 = -loop_tangent;

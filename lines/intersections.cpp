@@ -59,8 +59,103 @@ std::vector<std::uint32_t> proper_faces(const Mesh& mesh) {
   return faces;
 }
 
-// Do segment pq and the triangle meet? Cheap plane-side rejection first (most neighbours on a
-// smooth surface fail it), then CGAL's exact test.
+// ---------------------------------------------------------------------------------------------
+// Floating-point filters. Each answers "certainly no crossing" only with a margin far above the
+// rounding error of its few products (relative 1e-12 against about 1e-15), else defers to the
+// exact CGAL tests. They matter on flat regions, where CGAL's own filters cannot certify the
+// zero orientations of coplanar neighbours and fall back to slow exact arithmetic.
+
+constexpr double kFilterTolerance = 1e-12;
+
+struct Corners {
+  std::array<glm::dvec3, 3> p;
+};
+
+Corners corners_of(const Mesh& mesh, std::uint32_t f) {
+  return {{mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2)}};
+}
+
+// Are all of u's corners strictly on one side of t's plane?
+bool strictly_one_side(const Corners& t, const Corners& u) {
+  const glm::dvec3 e1 = t.p[1] - t.p[0], e2 = t.p[2] - t.p[0];
+  const glm::dvec3 n = glm::cross(e1, e2);
+  const double scale = kFilterTolerance * glm::length(e1) * glm::length(e2);
+  int above = 0, below = 0;
+  for (const glm::dvec3& q : u.p) {
+    const glm::dvec3 d = q - t.p[0];
+    const double side = glm::dot(n, d);
+    const double margin = scale * glm::length(d);
+    above += side > margin;
+    below += side < -margin;
+  }
+  return above == 3 || below == 3;
+}
+
+// Separating-axis test of the two triangles projected along their planes' mean normal: if the
+// shadows are disjoint, so are the triangles.
+bool shadows_apart(const Corners& t, const Corners& u) {
+  const glm::dvec3 nt = glm::cross(t.p[1] - t.p[0], t.p[2] - t.p[0]);
+  const glm::dvec3 nu = glm::cross(u.p[1] - u.p[0], u.p[2] - u.p[0]);
+  const double lt = glm::length(nt), lu = glm::length(nu);
+  if (lt == 0.0 || lu == 0.0) return false;
+  // Any direction works; one near both normals keeps the shadows large. Opposite windings of
+  // coplanar faces would cancel, so align nu with nt first.
+  const glm::dvec3 m = nt / lt + (glm::dot(nt, nu) < 0 ? -nu / lu : nu / lu);
+  for (const Corners* c : {&t, &u}) {
+    for (int k = 0; k < 3; ++k) {
+      const glm::dvec3 edge = c->p[std::size_t((k + 1) % 3)] - c->p[std::size_t(k)];
+      const glm::dvec3 axis = glm::cross(m, edge);
+      double t_lo = 1e300, t_hi = -1e300, u_lo = 1e300, u_hi = -1e300, reach = 0.0;
+      for (int i = 0; i < 3; ++i) {
+        const glm::dvec3 dt = t.p[std::size_t(i)] - t.p[0], du = u.p[std::size_t(i)] - t.p[0];
+        const double a = glm::dot(axis, dt), b = glm::dot(axis, du);
+        t_lo = std::min(t_lo, a);
+        t_hi = std::max(t_hi, a);
+        u_lo = std::min(u_lo, b);
+        u_hi = std::max(u_hi, b);
+        reach = std::max({reach, glm::length(dt), glm::length(du)});
+      }
+      const double margin = kFilterTolerance * glm::length(m) * glm::length(edge) * reach;
+      if (t_hi < u_lo - margin || u_hi < t_lo - margin) return true;
+    }
+  }
+  return false;
+}
+
+// Triangles t = (A, B, C) and u = (A, D, E) share only corner A (t.p[0], u.p[0]). Seen along a
+// direction m, each spans an angular sector around A; if a line through A separates the
+// sectors, the faces meet only at A. s(p, q) = m.(p x q) > 0 when q is anticlockwise of p.
+bool sectors_apart(const Corners& t, const Corners& u) {
+  const glm::dvec3 b = t.p[1] - t.p[0], c = t.p[2] - t.p[0];
+  const glm::dvec3 d = u.p[1] - u.p[0], e = u.p[2] - u.p[0];
+  const glm::dvec3 nt = glm::cross(b, c), nu = glm::cross(d, e);
+  const double lt = glm::length(nt), lu = glm::length(nu);
+  if (lt == 0.0 || lu == 0.0) return false;
+  const glm::dvec3 m = nt / lt + nu / lu;
+  const double lm = glm::length(m);
+  const auto s = [&](const glm::dvec3& p, const glm::dvec3& q, double sign) {
+    // +1 / -1 when certainly anticlockwise / clockwise (times sign), 0 when unsure.
+    const double v = sign * glm::dot(m, glm::cross(p, q));
+    const double margin = kFilterTolerance * lm * glm::length(p) * glm::length(q);
+    return v > margin;
+  };
+  // Both sectors must certainly turn anticlockwise about m (each narrower than half a turn).
+  if (!s(b, c, 1) || !s(d, e, 1)) return false;
+  return (s(c, d, 1) && s(c, e, 1)) ||    // u anticlockwise of t's far side
+         (s(b, d, -1) && s(b, e, -1)) ||  // u clockwise of t's near side
+         (s(e, b, 1) && s(e, c, 1)) ||    // t anticlockwise of u's far side
+         (s(d, b, -1) && s(d, c, -1));    // t clockwise of u's near side
+}
+
+// Rotates the corners so corner k comes first (keeping the winding).
+Corners starting_at(const Corners& t, int k) {
+  return {{t.p[std::size_t(k)], t.p[std::size_t((k + 1) % 3)], t.p[std::size_t((k + 2) % 3)]}};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Exact tests (CGAL, exact predicates).
+
+// Do segment pq and the triangle meet?
 bool segment_meets_triangle(const Epick::Point_3& p, const Epick::Point_3& q,
                             const Epick::Triangle_3& t) {
   const CGAL::Orientation op = CGAL::orientation(t[0], t[1], t[2], p);
@@ -73,7 +168,7 @@ bool segment_meets_triangle(const Epick::Point_3& p, const Epick::Point_3& q,
 //   3 or 2 shared vertices: no (duplicates, or planes that meet only along the shared edge).
 //   1 shared vertex a: the planes meet in a line through a, and the faces overlap along it
 //     exactly when the edge opposite a in one face meets the other face.
-//   0 shared: exact triangle-triangle test.
+//   0 shared: the triangle-triangle test.
 bool may_cross(const Mesh& mesh, std::uint32_t f, std::uint32_t g) {
   const glm::uvec3& tf = mesh.triangles[f];
   const glm::uvec3& tg = mesh.triangles[g];
@@ -86,9 +181,14 @@ bool may_cross(const Mesh& mesh, std::uint32_t f, std::uint32_t g) {
         shared_g = j;
       }
   if (shared >= 2) return false;
+  const Corners cf = corners_of(mesh, f), cg = corners_of(mesh, g);
+  if (shared == 0) {
+    if (strictly_one_side(cf, cg) || strictly_one_side(cg, cf) || shadows_apart(cf, cg)) return false;
+    return CGAL::do_intersect(triangle<Epick>(mesh, f), triangle<Epick>(mesh, g));
+  }
+  if (sectors_apart(starting_at(cf, shared_f), starting_at(cg, shared_g))) return false;
   const Epick::Triangle_3 a = triangle<Epick>(mesh, f);
   const Epick::Triangle_3 b = triangle<Epick>(mesh, g);
-  if (shared == 0) return CGAL::do_intersect(a, b);
   return segment_meets_triangle(a[shared_f + 1], a[shared_f + 2], b) ||
          segment_meets_triangle(b[shared_g + 1], b[shared_g + 2], a);
 }

@@ -14,7 +14,7 @@
 namespace lw::detail {
 namespace {
 
-constexpr std::uint32_t kLeafSize = 4;
+constexpr std::uint32_t kLeafSize = 8;
 constexpr int kParallelDepth = 10;  // tasks for the top 2^10 subtrees: enough for any core count
 constexpr std::uint32_t kNoChild = 0xffffffffu;
 

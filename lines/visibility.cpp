@@ -229,24 +229,6 @@ VertexFans build_fans(const Mesh& mesh, const Topology& topology, std::span<cons
   return fans;
 }
 
-// Möller-Trumbore in double precision: the ray parameter of a hit in (smin, smax), or -1.
-double ray_triangle(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& v0, const glm::dvec3& v1,
-                    const glm::dvec3& v2, double smin, double smax) {
-  const glm::dvec3 e1 = v1 - v0, e2 = v2 - v0;
-  const glm::dvec3 pv = glm::cross(d, e2);
-  const double det = glm::dot(e1, pv);
-  if (det == 0.0) return -1;
-  const double inv = 1.0 / det;
-  const glm::dvec3 tv = o - v0;
-  const double u = glm::dot(tv, pv) * inv;
-  if (u < 0.0 || u > 1.0) return -1;
-  const glm::dvec3 qv = glm::cross(tv, e1);
-  const double v = glm::dot(d, qv) * inv;
-  if (v < 0.0 || u + v > 1.0) return -1;
-  const double s = glm::dot(e2, qv) * inv;
-  return s > smin && s < smax ? s : -1;
-}
-
 // ---------------------------------------------------------------------------------------------
 // Per-feature work
 
@@ -284,9 +266,8 @@ struct Context {
 // The faces a feature's rays ignore outright, and the neighbour faces ignored only near the
 // ray origin.
 struct IgnoreSets {
-  std::vector<std::uint32_t> own;        // own faces
-  std::vector<std::uint32_t> all;        // own + neighbours, for Embree
-  std::vector<std::uint32_t> neighbors;  // neighbours that are not own faces
+  std::vector<std::uint32_t> own;  // own faces
+  std::vector<std::uint32_t> all;  // own faces and their vertex neighbours
 };
 
 IgnoreSets ignore_sets(const Context& ctx, const FeatureEdge& f) {
@@ -300,14 +281,13 @@ IgnoreSets ignore_sets(const Context& ctx, const FeatureEdge& f) {
     if (face != kNoFace) s.own.push_back(face);
   std::sort(s.own.begin(), s.own.end());
   s.own.erase(std::unique(s.own.begin(), s.own.end()), s.own.end());
-  for_each_neighbor_vertex(ctx.mesh, ctx.topology, f, [&](std::uint32_t v) {
-    for (const std::uint32_t face : ctx.fans.fan(v))
-      if (!std::binary_search(s.own.begin(), s.own.end(), face)) s.neighbors.push_back(face);
-  });
-  std::sort(s.neighbors.begin(), s.neighbors.end());
-  s.neighbors.erase(std::unique(s.neighbors.begin(), s.neighbors.end()), s.neighbors.end());
   s.all = s.own;
-  s.all.insert(s.all.end(), s.neighbors.begin(), s.neighbors.end());
+  for_each_neighbor_vertex(ctx.mesh, ctx.topology, f, [&](std::uint32_t v) {
+    const auto fan = ctx.fans.fan(v);
+    s.all.insert(s.all.end(), fan.begin(), fan.end());
+  });
+  std::sort(s.all.begin(), s.all.end());
+  s.all.erase(std::unique(s.all.begin(), s.all.end()), s.all.end());
   return s;
 }
 
@@ -327,25 +307,18 @@ int qi_at(const Context& ctx, const IgnoreSets& ignore, const glm::dvec3& p) {
   ray.tmin = ctx.origin_offset;
   ray.tmax = rate > 0 ? (depth - ctx.near_plane) / rate : 0.0;
   if (ray.tmax <= ray.tmin) return 0;
-  int count = ctx.scene.count_hits(ray, ignore.all, ctx.qi_cap);
-  if (count >= ctx.qi_cap || ignore.neighbors.empty()) return count;
-  // Neighbour faces count only beyond neighbor_ignore; hits at one distance are one surface,
-  // as in RayScene::count_hits.
-  const double smin = std::max(ctx.neighbor_ignore, ray.tmin);
-  std::array<double, 16> seen{};
-  int extra = 0;
-  for (const std::uint32_t face : ignore.neighbors) {
-    const glm::uvec3& t = ctx.mesh.triangles[face];
-    const double s = ray_triangle(ray.origin, ray.direction, ctx.mesh.position(t[0]), ctx.mesh.position(t[1]),
-                                  ctx.mesh.position(t[2]), smin, ray.tmax);
-    if (s < 0) continue;
-    const auto end = seen.begin() + std::min<std::ptrdiff_t>(extra, std::ptrdiff_t(seen.size()));
-    if (std::any_of(seen.begin(), end, [&](double o) { return std::abs(o - s) <= 1e-6 * ctx.scene.scene_radius(); }))
-      continue;
-    if (extra < int(seen.size())) seen[std::size_t(extra)] = s;
-    ++extra;
+  // Beyond neighbor_ignore every face but the own ones counts; before it, the neighbours do
+  // not either. Two queries, so Embree merges hits at one distance into one surface in each.
+  const double split = std::clamp(ctx.neighbor_ignore, ray.tmin, ray.tmax);
+  Ray far = ray;
+  far.tmin = split;
+  int count = ctx.scene.count_hits(far, ignore.own, ctx.qi_cap);
+  if (count < ctx.qi_cap && split > ray.tmin) {
+    Ray near = ray;
+    near.tmax = split;
+    count += ctx.scene.count_hits(near, ignore.all, ctx.qi_cap - count);
   }
-  return std::min(count + extra, ctx.qi_cap);
+  return count;
 }
 
 glm::dvec3 point_at(const FeatureEdge& f, double t) { return f.a + t * (f.b - f.a); }
@@ -439,7 +412,8 @@ void resolve_piece(const Context& ctx, const FeatureEdge& f, const IgnoreSets& i
     result.pieces.push_back({t0, t1, qm, len});
     return;
   }
-  const double ta = t0 + 0.1 * (t1 - t0), tb = t0 + 0.9 * (t1 - t0);
+  // Not at round fractions: test scenes put edges and vertices at round places.
+  const double ta = t0 + 0.0917 * (t1 - t0), tb = t0 + 0.9083 * (t1 - t0);
   const std::array<double, 3> st{ta, tm, tb};
   const std::array<int, 3> sq{qi_at(ctx, ignore, point_at(f, ta)), qm, qi_at(ctx, ignore, point_at(f, tb))};
   result.rays += 2;
@@ -448,7 +422,7 @@ void resolve_piece(const Context& ctx, const FeatureEdge& f, const IgnoreSets& i
     return;
   }
   ++result.disagreements;
-  double start = t0;
+  std::vector<double> cuts{t0};
   for (std::size_t i = 0; i + 1 < 3; ++i) {
     if (sq[i] == sq[i + 1]) continue;
     double lo = st[i], hi = st[i + 1];
@@ -458,11 +432,16 @@ void resolve_piece(const Context& ctx, const FeatureEdge& f, const IgnoreSets& i
       ++result.rays;
       (q == sq[i] ? lo : hi) = mid;
     }
-    const double x = 0.5 * (lo + hi);
-    result.pieces.push_back({start, x, sq[i], length_px(ctx, f, start, x)});
-    start = x;
+    cuts.push_back(0.5 * (lo + hi));
   }
-  result.pieces.push_back({start, t1, sq[2], length_px(ctx, f, start, t1)});
+  cuts.push_back(t1);
+  // Each part takes the QI of its own midpoint, not of the sample that led to it: a sample
+  // that happened to graze an edge must not label a whole part.
+  for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
+    const int q = qi_at(ctx, ignore, point_at(f, 0.5 * (cuts[i] + cuts[i + 1])));
+    ++result.rays;
+    result.pieces.push_back({cuts[i], cuts[i + 1], q, length_px(ctx, f, cuts[i], cuts[i + 1])});
+  }
 }
 
 // Joins neighbouring pieces of equal QI and drops those marked qi < 0.

@@ -13,6 +13,7 @@
 //   lit(intensity) = ambient + (1 - ambient) * intensity   (in [ambient, 1])
 #include <array>
 #include <cstdint>
+#include <span>
 
 #include <glm/glm.hpp>
 
@@ -96,6 +97,11 @@ struct ShadeOptions {
   float ambient = 0.2f;
   bool shadows = false;       // cast shadows by occlusion rays (adds a shadow band in toon)
   int samples = 4;            // samples per pixel (stratified, jittered with a fixed seed)
+  // Samples 1..n-1 of a pixel whose first sample and 4 neighbours' first samples see one
+  // continuous surface take the first sample's triangle when their ray meets it inside its
+  // edges, without a BVH query (about 3x fewer rays at 4 spp). A sub-pixel occluder inside
+  // such a pixel can be missed; false gives one full ray per sample.
+  bool reuse_hits = true;
   std::uint32_t seed = 1;
   glm::vec3 background{1.0f, 1.0f, 1.0f};   // linear RGB
   bool transparent = false;   // true: background alpha 0
@@ -111,6 +117,10 @@ struct ShadeOptions {
 // when a material's texture cannot be read.
 Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
                   const ShadeOptions& options);
+// The same with shading normals given (#F*3, e.g. computed once for several images, since
+// computing them for a large mesh without normals costs more than shading).
+Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
+                  const ShadeOptions& options, std::span<const glm::vec3> corner_normals);
 
 // ---- pure per-pixel functions (tests and GL shaders match these) ----
 

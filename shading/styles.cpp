@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -398,12 +399,33 @@ void validate(const ShadeOptions& o, const Camera& camera) {
     throw InputError("hatch scale must be positive");
 }
 
+// A pixel whose first sample may lend its triangle to the pixel's other samples: it and its
+// four neighbours' first samples hit one object at depths that differ by little, so no
+// silhouette of anything in front crosses the pixel (short of sub-pixel geometry).
+bool can_reuse_first_hit(const SurfaceSample& s, const std::array<const SurfaceSample*, 4>& neighbours) {
+  if (!s.hit) return false;
+  for (const SurfaceSample* n : neighbours) {
+    if (n == nullptr || !n->hit || n->object_id != s.object_id) return false;
+    if (std::abs(n->depth - s.depth) > 0.02f * s.depth) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
                   const ShadeOptions& options) {
   validate(options, camera);
   const std::vector<glm::vec3> normals = shading_normals(mesh, options.crease_degrees);
+  return shade_image(mesh, scene, camera, options, normals);
+}
+
+Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
+                  const ShadeOptions& options, std::span<const glm::vec3> normals) {
+  validate(options, camera);
+  if (normals.size() != mesh.triangle_count() * 3)
+    throw InputError("shading normals: expected " + std::to_string(mesh.triangle_count() * 3) +
+                     " corner normals, got " + std::to_string(normals.size()));
   const SampleContext samples = make_sample_context(mesh, scene, camera, normals);
 
   StyleContext c;
@@ -432,14 +454,46 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
 
   const glm::vec4 background = options.transparent ? glm::vec4(0.0f) : glm::vec4(options.background, 1.0f);
   Image image(camera.width, camera.height);
-  tbb::parallel_for(tbb::blocked_range2d<int>(0, camera.height, 16, 0, camera.width, 16),
+  constexpr int kTile = 16;
+  tbb::parallel_for(tbb::blocked_range2d<int>(0, camera.height, kTile, 0, camera.width, kTile),
                     [&](const tbb::blocked_range2d<int>& r) {
+    // First samples of the tile and a one-pixel border (one allocation per tile).
+    const int bx0 = std::max(r.cols().begin() - 1, 0), bx1 = std::min(r.cols().end() + 1, camera.width);
+    const int by0 = std::max(r.rows().begin() - 1, 0), by1 = std::min(r.rows().end() + 1, camera.height);
+    const int bw = bx1 - bx0;
+    const bool reuse = options.reuse_hits && n > 1;
+    std::vector<SurfaceSample> first(reuse ? std::size_t(bw) * std::size_t(by1 - by0) : 0);
+    const auto first_at = [&](int x, int y) -> const SurfaceSample* {
+      if (x < bx0 || x >= bx1 || y < by0 || y >= by1) return nullptr;
+      return &first[std::size_t(y - by0) * std::size_t(bw) + std::size_t(x - bx0)];
+    };
+    if (reuse)
+      for (int y = by0; y < by1; ++y)
+        for (int x = bx0; x < bx1; ++x) {
+          const glm::dvec2 p = sample_position(x, y, 0, n, options.seed);
+          first[std::size_t(y - by0) * std::size_t(bw) + std::size_t(x - bx0)] = trace_sample(samples, p.x, p.y, hatch);
+        }
     for (int y = r.rows().begin(); y < r.rows().end(); ++y)
       for (int x = r.cols().begin(); x < r.cols().end(); ++x) {
         glm::vec4 sum(0.0f);
+        const SurfaceSample* s0 = reuse ? first_at(x, y) : nullptr;
+        const bool lend = s0 != nullptr &&
+                          can_reuse_first_hit(*s0, {first_at(x - 1, y), first_at(x + 1, y), first_at(x, y - 1), first_at(x, y + 1)});
         for (int k = 0; k < n; ++k) {
           const glm::dvec2 p = sample_position(x, y, k, n, options.seed);
-          const SurfaceSample s = trace_sample(samples, p.x, p.y, hatch);
+          SurfaceSample s;
+          if (k == 0 && s0 != nullptr) {
+            s = *s0;
+          } else if (lend) {
+            const Ray ray = clipped_camera_ray(camera, p.x, p.y);
+            // This pixel's triangle, else a neighbour's (small triangles often straddle).
+            std::optional<RayHit> hit = hit_triangle_plane(mesh, ray, s0->triangle);
+            for (const SurfaceSample* nb : {first_at(x - 1, y), first_at(x + 1, y), first_at(x, y - 1), first_at(x, y + 1)})
+              if (!hit && nb->triangle != s0->triangle) hit = hit_triangle_plane(mesh, ray, nb->triangle);
+            s = hit ? surface_from_hit(samples, ray, *hit, p.x, p.y, hatch) : trace_sample(samples, p.x, p.y, hatch);
+          } else {
+            s = trace_sample(samples, p.x, p.y, hatch);
+          }
           sum += s.hit ? glm::vec4(shade_sample(c, s, p), 1.0f) : background;
         }
         image.at(x, y) = sum / float(n);

@@ -238,6 +238,7 @@ void mutate_and_load(const std::filesystem::path& path, const std::string& valid
 
 TEST(ImportErrors, CutAndCorruptedFilesNeverCrash) {
   const auto dir = scratch_dir();
+  ::testing::internal::CaptureStderr();  // the warnings of a thousand broken files
   std::string obj = "o a\n";
   for (int i = 0; i < 20; ++i)
     obj += std::string("v ") + std::to_string(i) + " " + std::to_string(i % 3) + " 0.5\nvt 0.1 0.2\nvn 0 0 1\n";
@@ -258,6 +259,7 @@ TEST(ImportErrors, CutAndCorruptedFilesNeverCrash) {
 
   std::string off = "OFF\n# c\n5 3 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0.5 2 0\n4 0 1 2 3\n3 3 2 4\n3 0 1 4 1 0 0\n";
   mutate_and_load(dir / "m.off", off, 6);
+  ::testing::internal::GetCapturedStderr();
 }
 
 }  // namespace

@@ -73,11 +73,10 @@ struct FloorScene {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> top_edges;     // its contour against the sky
 };
 
-FloorScene make_floor_scene() {
+FloorScene make_floor_scene(double gap = 0.0005) {
   FloorScene s;
   s.mesh = make_plane(0.0, 0.0, 0.0, 6.0, 4);
   transform_mesh(s.mesh, glm::rotate(glm::dmat4(1.0), -0.5 * 3.14159265358979323846, glm::dvec3(1, 0, 0)));
-  const double gap = 0.0005;
   const std::uint32_t box_first_vertex = std::uint32_t(s.mesh.vertex_count());
   append_mesh(s.mesh, make_box({-0.5, gap, -0.5}, {0.5, 1.0 + gap, 0.5}));
   s.topology = build_topology(s.mesh);
@@ -91,6 +90,20 @@ FloorScene make_floor_scene() {
     (bottom ? s.bottom_edges : s.top_edges).emplace_back(a, b);
   }
   return s;
+}
+
+TEST(GlFlaws, GapExperiment) {
+  for (double gap : {0.0, 0.00001, 0.0001, 0.0005}) {
+    const FloorScene s = make_floor_scene(gap);
+    const OffscreenGl gl(s.mesh, s.topology);
+    GlOptions o;
+    o.pct_extend = 0.0;
+    const LineMask standard = gl.render_lines(s.camera, o, EdgeDepthTest::standard);
+    const LineMask at_edge = gl.render_lines(s.camera, o, EdgeDepthTest::at_edge);
+    const std::vector<Polyline> bottom = gltest::chain_edges(s.mesh, s.camera, s.bottom_edges);
+    const DepthClipLoss l = depth_clip_loss(bottom, standard, at_edge);
+    std::printf("gap %g: bottom %.1f standard %.1f at_edge %.1f\n", gap, l.chain_length_px, l.covered_standard_px, l.covered_at_edge_px);
+  }
 }
 
 TEST(GlFlaws, DepthTestClipsQuadsOverNearbySurfaces) {
@@ -129,6 +142,7 @@ TEST(GlFlaws, DepthTestClipsQuadsOverNearbySurfaces) {
   const auto dir = testing::scratch_dir();
   const LineMask exact_mask = rasterize_polylines(bottom, s.camera.width, s.camera.height);
   write_image(zoom(mask_image(standard), 2), dir / "standard.png");
+  write_image(zoom(gl.render(s.camera, o), 2), dir / "shaded.png");
   write_image(zoom(mask_image(at_edge), 2), dir / "at_edge.png");
   write_image(zoom(line_difference_image(exact_mask, standard, 1, &at_edge), 2), dir / "bottom_diff.png");
 

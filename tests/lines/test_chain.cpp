@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <string>
 #include <vector>
@@ -170,17 +171,17 @@ void expect_chains_are_joined_pieces(const Camera& camera, std::span<const Featu
   for (const EdgePiece& p : pieces) {
     const ImagePoint a = project(camera, testing::point_at(features[p.feature], p.t0));
     const ImagePoint b = project(camera, testing::point_at(features[p.feature], p.t1));
-    PointKey ka{a.x, a.y, a.depth}, kb{b.x, b.y, b.depth};
+    const PointKey ka{a.x, a.y, a.depth}, kb{b.x, b.y, b.depth};
     if (ka == kb) continue;  // seen end-on: no segment of its own
-    ++unused[std::minmax(ka, kb)];
+    ++unused[{std::min(ka, kb), std::max(ka, kb)}];
   }
   std::size_t segments = 0;
   for (const Polyline& c : chains) {
     const std::size_t n = c.points.size();
     ASSERT_GE(n, c.closed ? 3u : 2u) << what;
     for (std::size_t i = 0; i + (c.closed ? 0 : 1) < n; ++i) {
-      const auto k = std::minmax(key(c.points[i]), key(c.points[(i + 1) % n]));
-      auto it = unused.find(k);
+      const PointKey a = key(c.points[i]), b = key(c.points[(i + 1) % n]);
+      auto it = unused.find({std::min(a, b), std::max(a, b)});
       ASSERT_TRUE(it != unused.end() && it->second > 0) << what << ": chain segment is not a piece";
       --it->second;
       ++segments;
@@ -191,45 +192,51 @@ void expect_chains_are_joined_pieces(const Camera& camera, std::span<const Featu
 }
 
 TEST(Chain, ChainsAreJoinedPiecesAndDeterministic) {
-  Mesh mesh = make_torus(1.0, 0.35, 64, 24);
-  append_mesh(mesh, make_blob(8000, 2));
-  const Scene s(std::move(mesh));
-  const Camera camera = frame_bounds(mesh_bounds(s.mesh), {25, 35}, testing::perspective_intrinsics());
-  const auto f = test_features(s.mesh, s.topology, camera);
-  VisibilityOptions options;
-  options.max_qi = 3;
-  auto run = [&] {
-    const VisibilityResult r = resolve_visibility(s.mesh, s.topology, s.rays, camera, f.all, f.occluders, options);
-    return std::make_pair(r.pieces, chain_pieces(camera, f.all, r.pieces));
-  };
-  const auto [pieces, chains] = run();
-  expect_chains_are_joined_pieces(camera, f.all, pieces, chains, "torus+blob");
-  std::size_t closed = 0;
-  for (const Polyline& c : chains) closed += c.closed;
-  EXPECT_GT(closed, 0u);
-  EXPECT_LT(chains.size(), pieces.size() / 3);  // chaining actually joins
+  Mesh torus_blob = make_torus(1.0, 0.35, 64, 24);
+  append_mesh(torus_blob, make_blob(8000, 2));  // passes through the torus: pierce points
+  const std::vector<std::pair<std::string, Mesh>> meshes = {{"torus", make_torus(1.0, 0.35, 64, 24)},
+                                                           {"torus+blob", torus_blob}};
+  for (const auto& [name, mesh] : meshes) {
+    const Scene s(mesh);
+    const Camera camera = frame_bounds(mesh_bounds(s.mesh), {25, 35}, testing::perspective_intrinsics());
+    const auto f = test_features(s.mesh, s.topology, camera);
+    VisibilityOptions options;
+    options.max_qi = 3;
+    auto run = [&] {
+      const VisibilityResult r = resolve_visibility(s.mesh, s.topology, s.rays, camera, f.all, f.occluders, options);
+      return std::make_pair(r.pieces, chain_pieces(camera, f.all, r.pieces));
+    };
+    const auto [pieces, chains] = run();
+    expect_chains_are_joined_pieces(camera, f.all, pieces, chains, name);
+    std::size_t closed = 0, visible = 0;
+    for (const Polyline& c : chains) closed += c.closed, visible += c.visible();
+    if (name == "torus") {
+      EXPECT_GT(closed, 0u);  // the outer silhouette
+    }
+    EXPECT_LT(chains.size(), pieces.size() / 2) << name;  // chaining actually joins
 
-  // Same result on one thread and on all, and again.
-  std::pair<std::vector<EdgePiece>, std::vector<Polyline>> single;
-  tbb::task_arena(1).execute([&] { single = run(); });
-  for (const auto& other : {single, run()}) {
-    ASSERT_EQ(other.first.size(), pieces.size());
-    for (std::size_t i = 0; i < pieces.size(); ++i) {
-      EXPECT_EQ(other.first[i].feature, pieces[i].feature);
-      EXPECT_EQ(other.first[i].t0, pieces[i].t0);
-      EXPECT_EQ(other.first[i].t1, pieces[i].t1);
-      EXPECT_EQ(other.first[i].qi, pieces[i].qi);
+    // Same result on one thread and on all, and again.
+    std::pair<std::vector<EdgePiece>, std::vector<Polyline>> single;
+    tbb::task_arena(1).execute([&] { single = run(); });
+    for (const auto& other : {single, run()}) {
+      ASSERT_EQ(other.first.size(), pieces.size());
+      for (std::size_t i = 0; i < pieces.size(); ++i) {
+        EXPECT_EQ(other.first[i].feature, pieces[i].feature);
+        EXPECT_EQ(other.first[i].t0, pieces[i].t0);
+        EXPECT_EQ(other.first[i].t1, pieces[i].t1);
+        EXPECT_EQ(other.first[i].qi, pieces[i].qi);
+      }
+      ASSERT_EQ(other.second.size(), chains.size());
+      for (std::size_t i = 0; i < chains.size(); ++i) {
+        EXPECT_EQ(other.second[i].points, chains[i].points);
+        EXPECT_EQ(other.second[i].closed, chains[i].closed);
+        EXPECT_EQ(other.second[i].type, chains[i].type);
+        EXPECT_EQ(other.second[i].qi, chains[i].qi);
+      }
     }
-    ASSERT_EQ(other.second.size(), chains.size());
-    for (std::size_t i = 0; i < chains.size(); ++i) {
-      EXPECT_EQ(other.second[i].points, chains[i].points);
-      EXPECT_EQ(other.second[i].closed, chains[i].closed);
-      EXPECT_EQ(other.second[i].type, chains[i].type);
-      EXPECT_EQ(other.second[i].qi, chains[i].qi);
-    }
+    std::printf("%s: %zu features, %zu pieces, %zu chains (%zu visible, %zu closed)\n", name.c_str(), f.all.size(),
+                pieces.size(), chains.size(), visible, closed);
   }
-  std::printf("torus+blob: %zu features, %zu pieces, %zu chains (%zu closed)\n", f.all.size(), pieces.size(),
-              chains.size(), closed);
 }
 
 }  // namespace

@@ -64,9 +64,11 @@ TEST(Plotter, ShuffledSquareSidesBecomeClosedSquaresWithLittleTravel) {
   EXPECT_NEAR(report.pen_down_after_mm, report.pen_down_before_mm, 1e-9);
   EXPECT_EQ(report.paths_before, 400u);
   EXPECT_EQ(report.paths_after, 100u);
-  // Visiting 100 squares on a 20 mm pitch needs about 99 hops of 10-15 mm (corner to corner)
-  // plus the 7 mm from home; the input order wanders about 100 mm per stroke.
-  EXPECT_LT(report.pen_up_after_mm, 100 * 15.0);
+  // A loop ends at the corner it started from, so the next square's nearest corner is 10 mm
+  // (diagonal neighbour 14 mm) or, along a row, 20 mm away: 99 hops of 10..20 mm plus the 7 mm
+  // from home. The input order wanders about 100 mm per stroke.
+  EXPECT_GT(report.pen_up_after_mm, 99 * 10.0);
+  EXPECT_LT(report.pen_up_after_mm, 99 * 20.0 + 8.0);
   EXPECT_GT(report.pen_up_before_mm, 10 * report.pen_up_after_mm);
   EXPECT_NEAR(report.pen_up_after_mm, pen_up_distance(plan.strokes, plan.layers, {0, 0}), 1e-9);
   EXPECT_NEAR(report.pen_up_before_mm, pen_up_distance(input, {0, 0}), 1e-9);
@@ -129,12 +131,9 @@ TEST(Plotter, SimplificationStaysWithinToleranceAndKeepsTheLength) {
   for (const Stroke& s : plan.strokes) {
     EXPECT_TRUE(s.line.closed);
     points += s.line.points.size();
-    // Every kept point is on the circle; every chord stays within the tolerance of it.
-    const glm::dvec2 centre = [&] {
-      glm::dvec2 sum(0);
-      for (const auto& q : s.line.points) sum += glm::dvec2(q);
-      return sum / double(s.line.points.size());
-    }();
+    // Every chord stays within the tolerance of its circle.
+    const glm::dvec2 first(s.line.points.front());
+    const glm::dvec2 centre(60.0 + 100.0 * std::floor(first.x / 100.0), 60.0 + 100.0 * std::floor(first.y / 100.0));
     for (std::size_t i = 0; i < s.line.points.size(); ++i) {
       const glm::dvec2 a(s.line.points[i]), b(s.line.points[(i + 1) % s.line.points.size()]);
       const double sagitta = r - glm::length(0.5 * (a + b) - centre);
@@ -150,7 +149,7 @@ TEST(Plotter, SimplificationStaysWithinToleranceAndKeepsTheLength) {
 }
 
 TEST(Plotter, DashesBecomePathsWithThePatternsDutyCycle) {
-  Stroke s = segment_stroke({{0, 0}, {100, 0}, {100, 100}});
+  Stroke s = segment_stroke({{0, 0}, {95, 0}, {95, 105}});
   s.style.dash_px = {6, 4};
   const std::vector<Stroke> dashes = split_dashes(s);
   ASSERT_EQ(dashes.size(), 20u);
@@ -159,7 +158,7 @@ TEST(Plotter, DashesBecomePathsWithThePatternsDutyCycle) {
     EXPECT_TRUE(d.style.dash_px.empty());
     EXPECT_NEAR(polyline_length_2d(d.line), 6.0, 1e-9);
   }
-  // The dash that turns the corner (96..102) keeps the corner point.
+  // The dash that turns the corner (90..96) keeps the corner point.
   EXPECT_EQ(dashes[9].line.points.size(), 3u);
 }
 
@@ -177,7 +176,10 @@ TEST(Plotter, OnePenLayerPerLineType) {
       EXPECT_EQ(plan.strokes[i].line.type, l == 0 ? LineType::contour : LineType::ridge);
   EXPECT_NEAR(total_length(plan.strokes), 4000.0, 1e-9);
 
-  const std::string svg = plotter_svg_document(plan, {.width_px = 220, .height_px = 220, .mm_per_px = 1.0});
+  SvgOptions canvas;
+  canvas.width_px = canvas.height_px = 220;
+  canvas.mm_per_px = 1.0;
+  const std::string svg = plotter_svg_document(plan, canvas);
   EXPECT_NE(svg.find("inkscape:label=\"1 contour\""), std::string::npos);
   EXPECT_NE(svg.find("inkscape:label=\"2 ridge\""), std::string::npos);
   std::size_t paths = 0;
@@ -200,7 +202,9 @@ TEST(Plotter, TwentyThousandRandomSegmentsAreOrderedQuickly) {
   const auto start = std::chrono::steady_clock::now();
   const PlotPlan plan = plan_plot(input, o, &report);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_EQ(plan.strokes.size(), input.size());
+  // A few random segments touch end to end (within 0.1 mm) and are merged.
+  EXPECT_LE(plan.strokes.size(), input.size());
+  EXPECT_GE(plan.strokes.size(), input.size() - 20);
   EXPECT_LT(seconds, 5.0);
   // Random order: ~1040 mm per hop. A good tour of n uniform points in an L x L square is
   // about 0.7 L sqrt(n) = 198 km / 1000 ... i.e. ~9.9 mm per hop; greedy + 2-opt gets near.
