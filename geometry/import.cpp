@@ -4,6 +4,7 @@
 #include "geometry/import.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cfloat>
 #include <cstdio>
 #include <cstdlib>
@@ -332,53 +333,86 @@ Mesh load_mesh(const std::filesystem::path& path, const ImportOptions& options) 
   return mesh;
 }
 
-void weld_by_position(Mesh& mesh) {
-  const std::size_t n = mesh.positions.size();
-  for (const glm::uvec3& t : mesh.triangles) LW_CHECK(t.x < n && t.y < n && t.z < n);
+namespace {
 
-  // Sort (bit pattern, index) keys: a total order even for NaN, and equal keys mean equal
-  // floats once -0 is folded into +0. The index breaks ties, so each group starts with its
-  // first occurrence and the welded order follows the file's order.
+std::uint32_t float_bits(float f) {
+  f += 0.0f;  // -0 -> +0, so the two zeros weld
+  std::uint32_t b;
+  std::memcpy(&b, &f, 4);
+  return b;
+}
+
+// Calls visit(begin, end) for every run [begin, end) of equal keys (same(i, j)) in sorted
+// order, runs spread over threads; each run is visited once, by the thread owning its start.
+template <typename Same, typename Visit>
+void for_each_run(std::size_t n, const Same& same, const Visit& visit) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& range) {
+    std::size_t j = range.begin();
+    while (j > 0 && j < n && same(j - 1, j)) ++j;  // this run belongs to the previous range
+    while (j < range.end()) {
+      std::size_t k = j + 1;
+      while (k < n && same(j, k)) ++k;
+      visit(j, k);
+      j = k;
+    }
+  });
+}
+
+// For every vertex, the first vertex (lowest index) at exactly the same position. Sorting
+// (bit pattern, index) keys gives a total order even for NaN; equal bits mean equal floats
+// once -0 is folded into +0; the index breaks ties, so each run starts with its leader.
+std::vector<std::uint32_t> position_leaders(const std::vector<glm::vec3>& positions) {
   struct Key {
     std::uint64_t xy, z_index;
     bool operator<(const Key& o) const { return xy != o.xy ? xy < o.xy : z_index < o.z_index; }
   };
-  auto bits = [](float f) {
-    f += 0.0f;  // -0 -> +0
-    std::uint32_t b;
-    std::memcpy(&b, &f, 4);
-    return std::uint64_t(b);
-  };
+  const std::size_t n = positions.size();
   std::vector<Key> keys(n);
   tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
-    const glm::vec3& p = mesh.positions[i];
-    keys[i] = {bits(p.x) << 32 | bits(p.y), bits(p.z) << 32 | std::uint64_t(i)};
+    const glm::vec3& p = positions[i];
+    keys[i] = {std::uint64_t(float_bits(p.x)) << 32 | float_bits(p.y), std::uint64_t(float_bits(p.z)) << 32 | i};
   });
   tbb::parallel_sort(keys.begin(), keys.end());
+  std::vector<std::uint32_t> leader(n);
+  for_each_run(
+      n,
+      [&](std::size_t a, std::size_t b) {
+        return keys[a].xy == keys[b].xy && (keys[a].z_index >> 32) == (keys[b].z_index >> 32);
+      },
+      [&](std::size_t begin, std::size_t end) {
+        const auto first = std::uint32_t(keys[begin].z_index);
+        for (std::size_t j = begin; j < end; ++j) leader[std::uint32_t(keys[j].z_index)] = first;
+      });
+  return leader;
+}
 
-  constexpr std::uint32_t kUnset = 0xffffffffu;
-  std::vector<std::uint32_t> first_of(n);
-  for (std::size_t i = 0; i < n;) {
-    std::size_t j = i;
-    const auto leader = std::uint32_t(keys[i].z_index & 0xffffffffu);
-    while (j < n && keys[j].xy == keys[i].xy && (keys[j].z_index >> 32) == (keys[i].z_index >> 32))
-      first_of[keys[j++].z_index & 0xffffffffu] = leader;
-    i = j;
-  }
+}  // namespace
 
-  // Keep only leaders that some triangle uses, numbered in file order.
-  std::vector<std::uint32_t> new_index(n, kUnset);
-  for (const glm::uvec3& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k) new_index[first_of[t[k]]] = 0;
-  std::vector<glm::vec3> positions;
+void weld_by_position(Mesh& mesh) {
+  const std::size_t n = mesh.positions.size();
+  LW_CHECK(n <= std::size_t(0xffffffffu));
+  for (const glm::uvec3& t : mesh.triangles) LW_CHECK(t.x < n && t.y < n && t.z < n);
+  const std::vector<std::uint32_t> leader = position_leaders(mesh.positions);
+
+  // Keep only leaders that some triangle uses, numbered in file order, so an already welded
+  // mesh comes out unchanged.
+  std::vector<std::uint8_t> used(n, 0);
+  tbb::parallel_for(std::size_t(0), mesh.triangles.size(), [&](std::size_t f) {
+    for (int k = 0; k < 3; ++k) std::atomic_ref<std::uint8_t>(used[leader[mesh.triangles[f][k]]]).store(1, std::memory_order_relaxed);
+  });
+  std::vector<std::uint32_t> new_index(n);
+  std::uint32_t count = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (new_index[i] == kUnset) continue;
-    new_index[i] = std::uint32_t(positions.size());
-    positions.push_back(mesh.positions[i]);
+    new_index[i] = count;
+    count += used[i];
   }
+  std::vector<glm::vec3> positions(count);
+  tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
+    if (used[i]) positions[new_index[i]] = mesh.positions[i];
+  });
   tbb::parallel_for(std::size_t(0), mesh.triangles.size(), [&](std::size_t f) {
     glm::uvec3& t = mesh.triangles[f];
-    for (int k = 0; k < 3; ++k) t[k] = new_index[first_of[t[k]]];
+    for (int k = 0; k < 3; ++k) t[k] = new_index[leader[t[k]]];
   });
   mesh.positions = std::move(positions);
 }

@@ -18,6 +18,7 @@ namespace {
 
 constexpr std::int32_t kNone = INT32_MIN;  // corner without this attribute
 constexpr std::size_t kChunkBytes = std::size_t(1) << 20;
+constexpr std::size_t kMaxLibraries = 64;
 
 struct ObjEvent {
   std::uint32_t polygon;  // chunk-local polygon index at which the state changes
@@ -376,8 +377,10 @@ class IdAssigner {
       Material m;
       m.name = name;
       mesh_.materials.push_back(m);
-      if (libraries_loaded_ && name != "default")
-        warn(path_, "material '" + name + "' is not defined in its material libraries");
+      // A few warnings say enough; a hostile file could name a million materials.
+      if (libraries_loaded_ && name != "default" && ++undefined_ <= kMaxWarnings)
+        warn(path_, "material '" + name + "' is not defined in its material libraries" +
+                        (undefined_ == kMaxWarnings ? " (further such warnings suppressed)" : ""));
     }
     return it->second;
   }
@@ -387,6 +390,8 @@ class IdAssigner {
   std::unordered_map<std::string, std::uint32_t> object_ids_, material_ids_;
   const std::filesystem::path& path_;
   bool libraries_loaded_;
+  static constexpr int kMaxWarnings = 5;
+  int undefined_ = 0;
 };
 
 std::vector<std::vector<Run>> assign_runs(const std::vector<ObjChunk>& chunks, IdAssigner& ids,
@@ -547,6 +552,10 @@ Mesh read_obj(const std::filesystem::path& path, const FileBytes& bytes, const I
       for (const std::string& name : library_names(rest, folder)) {
         if (std::find(seen.begin(), seen.end(), name) != seen.end()) continue;
         seen.push_back(name);
+        if (seen.size() > kMaxLibraries) {  // real files name one or a few
+          if (seen.size() == kMaxLibraries + 1) warn(path, "more than 64 material libraries; the rest are ignored");
+          continue;
+        }
         const std::filesystem::path file =
             std::filesystem::path(name).is_absolute() ? std::filesystem::path(name) : folder / name;
         std::error_code ec;

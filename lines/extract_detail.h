@@ -42,7 +42,7 @@ std::vector<FeatureEdge> find_smooth_contours(const Mesh& mesh, const Camera& ca
 namespace lw::detail {
 
 // Broad phase for intersection lines: calls visit(f, g), f < g, once for every pair of the
-// given faces whose closed bounding boxes overlap. Faces are grouped in a bounding-volume
+// given faces whose closed bounding boxes overlap and that share at most one vertex. Faces are grouped in a bounding-volume
 // hierarchy over their centroids' Morton order and the tree is collided with itself, so the
 // cost is O(n log n + pairs). visit is called from several threads at once.
 using FacePairVisitor = std::function<void(std::uint32_t f, std::uint32_t g)>;

@@ -33,7 +33,17 @@ Box merged(const Box& a, const Box& b) { return {glm::min(a.lo, b.lo), glm::max(
 struct Prim {
   Box box;
   std::uint32_t face = 0;
+  glm::uvec3 vertices{0u};
 };
+
+// Faces sharing an edge (or all three corners) meet only along it unless coplanar, and
+// coplanar overlap draws no curve: such pairs never reach the visitor.
+bool share_an_edge(const Prim& p, const Prim& q) {
+  int shared = 0;
+  for (int i = 0; i < 3; ++i)
+    shared += (p.vertices[i] == q.vertices[0]) + (p.vertices[i] == q.vertices[1]) + (p.vertices[i] == q.vertices[2]);
+  return shared >= 2;
+}
 
 struct Node {
   Box box;
@@ -56,13 +66,7 @@ std::uint64_t spread_bits(std::uint64_t x) {
 class FaceTree {
  public:
   FaceTree(const Mesh& mesh, std::span<const std::uint32_t> faces) {
-    prims_.resize(faces.size());
-    tbb::parallel_for(std::size_t(0), faces.size(), [&](std::size_t i) {
-      const glm::uvec3& t = mesh.triangles[faces[i]];
-      const glm::vec3 a = mesh.positions[t[0]], b = mesh.positions[t[1]], c = mesh.positions[t[2]];
-      prims_[i] = {{glm::min(a, glm::min(b, c)), glm::max(a, glm::max(b, c))}, faces[i]};
-    });
-    sort_in_morton_order();
+    fill_in_morton_order(mesh, faces);
     if (!prims_.empty()) {
       nodes_.reserve(4 * prims_.size() / kLeafSize + 2);
       build(0, std::uint32_t(prims_.size()));
@@ -78,26 +82,38 @@ class FaceTree {
   std::vector<std::uint64_t> codes_;  // parallel to prims_
   std::vector<Node> nodes_;
 
-  void sort_in_morton_order() {
+  static Box box_of(const Mesh& mesh, std::uint32_t f) {
+    const glm::uvec3& t = mesh.triangles[f];
+    const glm::vec3 a = mesh.positions[t[0]], b = mesh.positions[t[1]], c = mesh.positions[t[2]];
+    return {glm::min(a, glm::min(b, c)), glm::max(a, glm::max(b, c))};
+  }
+
+  // Sorts the faces by the Morton code of their box centres (ties by face: deterministic), so
+  // runs of the array are compact in space, and stores their boxes in that order.
+  void fill_in_morton_order(const Mesh& mesh, std::span<const std::uint32_t> faces) {
     Box bounds{glm::vec3(1e30f), glm::vec3(-1e30f)};
-    for (const Prim& p : prims_) bounds = merged(bounds, {0.5f * (p.box.lo + p.box.hi), 0.5f * (p.box.lo + p.box.hi)});
+    for (const std::uint32_t f : faces) {
+      const Box b = box_of(mesh, f);
+      const glm::vec3 c = 0.5f * (b.lo + b.hi);
+      bounds = merged(bounds, {c, c});
+    }
     const glm::vec3 extent = glm::max(bounds.hi - bounds.lo, glm::vec3(1e-30f));
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(prims_.size());
-    tbb::parallel_for(std::size_t(0), prims_.size(), [&](std::size_t i) {
-      const glm::vec3 c = 0.5f * (prims_[i].box.lo + prims_[i].box.hi);
-      const glm::vec3 q = glm::clamp((c - bounds.lo) / extent, 0.0f, 1.0f) * 2097151.0f;
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(faces.size());
+    tbb::parallel_for(std::size_t(0), faces.size(), [&](std::size_t i) {
+      const Box b = box_of(mesh, faces[i]);
+      const glm::vec3 q = glm::clamp((0.5f * (b.lo + b.hi) - bounds.lo) / extent, 0.0f, 1.0f) * 2097151.0f;
       const std::uint64_t code = spread_bits(std::uint64_t(q.x)) << 2 | spread_bits(std::uint64_t(q.y)) << 1 |
                                  spread_bits(std::uint64_t(q.z));
-      keyed[i] = {code, std::uint32_t(i)};
+      keyed[i] = {code, faces[i]};
     });
     tbb::parallel_sort(keyed.begin(), keyed.end());
-    std::vector<Prim> sorted(prims_.size());
-    codes_.resize(prims_.size());
+    prims_.resize(faces.size());
+    codes_.resize(faces.size());
     tbb::parallel_for(std::size_t(0), keyed.size(), [&](std::size_t i) {
-      sorted[i] = prims_[keyed[i].second];
+      const std::uint32_t f = keyed[i].second;
+      prims_[i] = {box_of(mesh, f), f, mesh.triangles[f]};
       codes_[i] = keyed[i].first;
     });
-    prims_ = std::move(sorted);
   }
 
   // Splits where the highest differing Morton bit flips (Karras 2012), so children are compact
@@ -131,7 +147,7 @@ class FaceTree {
   }
 
   void visit_if_overlapping(const Prim& p, const Prim& q, const FacePairVisitor& visit) const {
-    if (overlap(p.box, q.box)) visit(std::min(p.face, q.face), std::max(p.face, q.face));
+    if (overlap(p.box, q.box) && !share_an_edge(p, q)) visit(std::min(p.face, q.face), std::max(p.face, q.face));
   }
 
   void self(std::uint32_t n, int depth, const FacePairVisitor& visit) const {

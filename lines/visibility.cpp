@@ -8,6 +8,7 @@
 #include <limits>
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
@@ -121,6 +122,7 @@ bool clip_segment(const Frustum& planes, const glm::dvec3& a, const glm::dvec3& 
 
 struct Segment2 {
   glm::dvec2 p, q;
+  double depth_p = 0, depth_q = 0;
   glm::dvec3 a, b;  // the occluder's own 3D end points, to recognise a feature that is itself
 };
 
@@ -163,6 +165,12 @@ Grid build_grid(const Camera& camera, std::span<const Segment2> segments) {
   // crosses about sqrt(n) * k cells, so cells hold a handful of segments each.
   const int cells_per_side = std::clamp(int(2.0 * std::sqrt(double(segments.size()))), 1, 2048);
   grid.cell = side / cells_per_side;
+  if (const char* env = std::getenv("LW_CELL")) {
+    double mean = 0;
+    for (const Segment2& s : segments) mean += glm::length(s.q - s.p);
+    mean /= std::max<std::size_t>(segments.size(), 1);
+    grid.cell = std::max(side / 4096, std::atof(env) * mean);
+  }
   grid.nx = std::max(1, int(std::ceil(camera.width / grid.cell)));
   grid.ny = std::max(1, int(std::ceil(camera.height / grid.cell)));
   const std::size_t cells = std::size_t(grid.nx) * std::size_t(grid.ny);
@@ -242,7 +250,7 @@ struct FeatureResult {
   bool in_view = false;
   double t_lo = 0, t_hi = 0;  // clipped interval
   std::vector<RawPiece> pieces;
-  std::size_t crossing_splits = 0, pierce_splits = 0, rays = 0, disagreements = 0;
+  std::size_t crossing_tests = 0, crossing_splits = 0, pierce_splits = 0, rays = 0, disagreements = 0;
 };
 
 struct Context {
@@ -259,7 +267,8 @@ struct Context {
   glm::dvec3 eye{0.0}, forward{0.0};
   double near_plane = 0;
   double origin_offset = 0, neighbor_ignore = 0;
-  double tol_px = 0;  // image-space tolerance for end points lying on a segment
+  double tol_px = 0;     // image-space tolerance for end points lying on a segment
+  double depth_tol = 0;  // orthographic: depths closer than this are the same
   int qi_cap = 1;     // QI is counted up to this
 };
 
@@ -270,8 +279,17 @@ struct IgnoreSets {
   std::vector<std::uint32_t> all;  // own faces and their vertex neighbours
 };
 
-IgnoreSets ignore_sets(const Context& ctx, const FeatureEdge& f) {
-  IgnoreSets s;
+// Per-thread buffers, reused from feature to feature.
+struct Scratch {
+  IgnoreSets ignore;
+  std::vector<double> ts;
+  std::vector<std::uint32_t> candidates;
+  std::vector<std::uint32_t> stamp;  // per occluder: 1 + the last feature that listed it
+};
+
+void fill_ignore_sets(const Context& ctx, const FeatureEdge& f, IgnoreSets& s) {
+  s.own.clear();
+  s.all.clear();
   if (f.edge != kNoEdge) {
     LW_CHECK(f.edge < ctx.topology.edges.size());
     const auto faces = ctx.topology.faces_of(f.edge);
@@ -288,7 +306,6 @@ IgnoreSets ignore_sets(const Context& ctx, const FeatureEdge& f) {
   });
   std::sort(s.all.begin(), s.all.end());
   s.all.erase(std::unique(s.all.begin(), s.all.end()), s.all.end());
-  return s;
 }
 
 // Quantitative invisibility of world point p (see the header for what is ignored).
@@ -324,8 +341,9 @@ int qi_at(const Context& ctx, const IgnoreSets& ignore, const glm::dvec3& p) {
 glm::dvec3 point_at(const FeatureEdge& f, double t) { return f.a + t * (f.b - f.a); }
 
 // Image-space splits of [lo, hi]: crossings with occluders and occluder ends lying on it.
-void add_crossing_splits(const Context& ctx, const FeatureEdge& f, double lo, double hi, std::vector<double>& ts,
-                         FeatureResult& result) {
+void add_crossing_splits(const Context& ctx, const FeatureEdge& f, std::uint32_t feature, double lo, double hi,
+                         Scratch& scratch, FeatureResult& result) {
+  std::vector<double>& ts = scratch.ts;
   if (ctx.occluders.empty()) return;
   const ImagePoint pa = ctx.projector(point_at(f, lo)), pb = ctx.projector(point_at(f, hi));
   const glm::dvec2 p0 = xy(pa), d = xy(pb) - xy(pa);
@@ -333,13 +351,18 @@ void add_crossing_splits(const Context& ctx, const FeatureEdge& f, double lo, do
   if (!(len > ctx.tol_px)) return;  // seen end-on: no room for a split that matters
   const double s_tol = ctx.tol_px / len;
 
-  std::vector<std::uint32_t> candidates;
+  std::vector<std::uint32_t>& candidates = scratch.candidates;
+  candidates.clear();
+  if (scratch.stamp.size() != ctx.occluders.size()) scratch.stamp.assign(ctx.occluders.size(), 0);
   ctx.grid.for_each_cell(xy(pa), xy(pb), [&](std::size_t c) {
-    for (std::uint32_t i = ctx.grid.offsets[c]; i < ctx.grid.offsets[c + 1]; ++i)
-      candidates.push_back(ctx.grid.items[i]);
+    for (std::uint32_t i = ctx.grid.offsets[c]; i < ctx.grid.offsets[c + 1]; ++i) {
+      const std::uint32_t o = ctx.grid.items[i];
+      if (scratch.stamp[o] == feature + 1) continue;
+      scratch.stamp[o] = feature + 1;
+      candidates.push_back(o);
+    }
   });
-  std::sort(candidates.begin(), candidates.end());
-  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  result.crossing_tests += candidates.size();
 
   // A fraction s of the image segment is a fraction u of the 3D one: perspective-correct, since
   // 1/depth interpolates linearly in the image.
@@ -359,6 +382,19 @@ void add_crossing_splits(const Context& ctx, const FeatureEdge& f, double lo, do
       const double s = cross2(w, e) / denom, r = cross2(w, d) / denom;
       const double r_tol = elen > 0 ? ctx.tol_px / elen : 0.0;
       if (s > s_tol && s < 1.0 - s_tol && r >= -r_tol && r <= 1.0 + r_tol) {
+        // An occluder behind the feature at the crossing cannot change what covers it: the
+        // sheets that end at that contour or border lie at its depth there.
+        // Perspective: 1 / depth is linear along an image segment; orthographic: depth is.
+        const double rc = std::clamp(r, 0.0, 1.0);
+        if (ctx.projector.perspective) {
+          const double inv_feature = (1.0 - s) / pa.depth + s / pb.depth;
+          const double inv_occluder = (1.0 - rc) / o.depth_p + rc / o.depth_q;
+          if (inv_occluder < inv_feature * (1.0 - 1e-9)) continue;
+        } else {
+          const double zf = (1.0 - s) * pa.depth + s * pb.depth;
+          const double zo = (1.0 - rc) * o.depth_p + rc * o.depth_q;
+          if (zo > zf + ctx.depth_tol) continue;
+        }
         ts.push_back(to_t(s));
         ++result.crossing_splits;
         continue;
@@ -460,16 +496,18 @@ void merge_pieces(std::vector<RawPiece>& pieces) {
   pieces = std::move(out);
 }
 
-FeatureResult process_feature(const Context& ctx, const FeatureEdge& f) {
+FeatureResult process_feature(const Context& ctx, const FeatureEdge& f, std::uint32_t feature, Scratch& scratch) {
   FeatureResult result;
   double lo, hi;
   if (f.a == f.b || !clip_segment(ctx.frustum, f.a, f.b, lo, hi)) return result;
   result.in_view = true;
   result.t_lo = lo, result.t_hi = hi;
-  const IgnoreSets ignore = ignore_sets(ctx, f);
+  const IgnoreSets& ignore = scratch.ignore;
+  fill_ignore_sets(ctx, f, scratch.ignore);
 
-  std::vector<double> ts{lo, hi};
-  add_crossing_splits(ctx, f, lo, hi, ts, result);
+  std::vector<double>& ts = scratch.ts;
+  ts.assign({lo, hi});
+  add_crossing_splits(ctx, f, feature, lo, hi, scratch, result);
   add_pierce_splits(ctx, f, ignore, lo, hi, ts, result);
   std::sort(ts.begin(), ts.end());
   // Splits closer than this (in t) would make pieces too short to matter or to ray-cast.
@@ -668,7 +706,8 @@ std::vector<Segment2> occluders_in_view(const Projector& projector, const Frustu
   for (const FeatureEdge& o : occluders) {
     double lo, hi;
     if (o.a == o.b || !clip_segment(frustum, o.a, o.b, lo, hi)) continue;
-    out.push_back({xy(projector(point_at(o, lo))), xy(projector(point_at(o, hi))), o.a, o.b});
+    const ImagePoint p = projector(point_at(o, lo)), q = projector(point_at(o, hi));
+    out.push_back({xy(p), xy(q), p.depth, q.depth, o.a, o.b});
   }
   return out;
 }
@@ -711,12 +750,17 @@ VisibilityResult resolve_visibility(const Mesh& mesh, const Topology& topology, 
               options.origin_offset_rel * radius,
               options.neighbor_ignore_rel * radius,
               1e-7 * std::max(camera.width, camera.height),
+              1e-9 * radius,
               int(std::min<long long>(std::max(1LL, (long long)options.max_qi + 1), 1 << 20))};
 
+  LW_CHECK(features.size() < kNone);
   std::vector<FeatureResult> results(features.size());
+  tbb::enumerable_thread_specific<Scratch> scratch;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, features.size(), 16),
                     [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t i = r.begin(); i != r.end(); ++i) results[i] = process_feature(ctx, features[i]);
+                      Scratch& local = scratch.local();
+                      for (std::size_t i = r.begin(); i != r.end(); ++i)
+                        results[i] = process_feature(ctx, features[i], std::uint32_t(i), local);
                     });
 
   VisibilityResult out;
@@ -725,6 +769,7 @@ VisibilityResult resolve_visibility(const Mesh& mesh, const Topology& topology, 
   stats.occluders_in_view = ctx.occluders.size();
   for (const FeatureResult& r : results) {
     stats.features_in_view += r.in_view;
+    stats.crossing_tests += r.crossing_tests;
     stats.crossing_splits += r.crossing_splits;
     stats.pierce_splits += r.pierce_splits;
     stats.rays += r.rays;

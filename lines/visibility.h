@@ -71,6 +71,7 @@ struct VisibilityStats {
   std::size_t features = 0;         // feature edges given
   std::size_t features_in_view = 0; // with a part inside the frustum and the image
   std::size_t occluders_in_view = 0;
+  std::size_t crossing_tests = 0;   // feature-occluder pairs tested (found through the grid)
   std::size_t crossing_splits = 0;  // image-space T-junction splits
   std::size_t pierce_splits = 0;    // where a feature passes through a triangle
   std::size_t rays = 0;             // visibility rays cast (midpoints, verification, bisection)

@@ -35,6 +35,7 @@ SampleContext make_sample_context(const Mesh& mesh, const RayScene& scene, const
   context.mesh = &mesh;
   context.scene = &scene;
   context.camera = camera;
+  context.rays = make_camera_rays(camera);
   context.camera_from_world = camera_from_world(camera);
   context.camera_from_world_rotation = glm::dmat3(context.camera_from_world);
   context.corner_normals = corner_normals;
@@ -78,6 +79,42 @@ Ray clipped_camera_ray(const Camera& camera, double x, double y) {
   return ray;
 }
 
+CameraRays make_camera_rays(const Camera& camera) {
+  CameraRays r;
+  r.projection = camera.projection;
+  r.world_from_camera_rotation = glm::dmat3(camera.world_from_camera);
+  r.eye = camera_eye(camera);
+  r.forward = camera_forward(camera);
+  if (camera.projection == Projection::perspective) {
+    r.half_height = std::tan(0.5 * camera.fov_y_degrees * 3.14159265358979323846 / 180.0);
+  } else {
+    r.half_height = 0.5 * camera.ortho_height;
+  }
+  r.half_width = r.half_height * camera.aspect();
+  r.inv_width = 1.0 / camera.width;
+  r.inv_height = 1.0 / camera.height;
+  r.near_plane = camera.near_plane;
+  r.far_plane = camera.far_plane;
+  return r;
+}
+
+Ray clipped_camera_ray(const CameraRays& r, double x, double y) {
+  // As camera.cpp: image -> NDC (y up) -> camera space -> world.
+  const double nx = 2.0 * x * r.inv_width - 1.0, ny = 1.0 - 2.0 * y * r.inv_height;
+  Ray ray;
+  if (r.projection == Projection::perspective) {
+    ray.origin = r.eye;
+    ray.direction = glm::normalize(r.world_from_camera_rotation * glm::dvec3(nx * r.half_width, ny * r.half_height, -1.0));
+  } else {
+    ray.origin = r.eye + r.world_from_camera_rotation * glm::dvec3(nx * r.half_width, ny * r.half_height, 0.0);
+    ray.direction = r.forward;
+  }
+  const double along = std::max(glm::dot(ray.direction, r.forward), 1e-9);
+  ray.tmin = r.near_plane / along;
+  ray.tmax = r.far_plane / along;
+  return ray;
+}
+
 std::optional<RayHit> hit_triangle_plane(const Mesh& mesh, const Ray& ray, std::uint32_t f) {
   const glm::dvec3 a = mesh.corner(f, 0), b = mesh.corner(f, 1), c = mesh.corner(f, 2);
   const glm::dvec3 n = glm::cross(b - a, c - a);
@@ -92,7 +129,7 @@ std::optional<RayHit> hit_triangle_plane(const Mesh& mesh, const Ray& ray, std::
 
 SurfaceSample trace_sample(const SampleContext& context, double x, double y,
                            bool with_differentials) {
-  const Ray ray = clipped_camera_ray(context.camera, x, y);
+  const Ray ray = clipped_camera_ray(context.rays, x, y);
   const std::optional<RayHit> hit = context.scene->intersect(ray);
   if (!hit) return {};
   return surface_from_hit(context, ray, *hit, x, y, with_differentials);
@@ -136,8 +173,8 @@ SurfaceSample surface_from_hit(const SampleContext& context, const Ray& ray, con
   if (mesh.has_uvs()) s.uv = interpolate_uv(mesh, f, {hit->u, hit->v});
 
   if (with_differentials) {
-    const Ray rx = camera_ray(context.camera, x + 1.0, y);
-    const Ray ry = camera_ray(context.camera, x, y + 1.0);
+    const Ray rx = clipped_camera_ray(context.rays, x + 1.0, y);
+    const Ray ry = clipped_camera_ray(context.rays, x, y + 1.0);
     const std::optional<glm::dvec3> px = hit_plane(rx, s.position, ng);
     const std::optional<glm::dvec3> py = hit_plane(ry, s.position, ng);
     if (px && py) {
@@ -172,8 +209,8 @@ glm::dvec2 sample_position(int px, int py, int k, int n, std::uint32_t seed) {
   if (n <= 1) return {px + 0.5, py + 0.5};
   const int cols = int(std::ceil(std::sqrt(double(n))));
   const int rows = (n + cols - 1) / cols;
-  const std::uint32_t h = hash32(std::uint32_t(px) * 0x9e3779b1u ^ hash32(std::uint32_t(py) ^ hash32(
-                                     std::uint32_t(k) * 0x85ebca6bu ^ seed)));
+  const std::uint32_t h = hash32(std::uint32_t(px) * 0x9e3779b1u ^ std::uint32_t(py) * 0x85ebca6bu ^
+                                 std::uint32_t(k) * 0xc2b2ae35u ^ hash32(seed));
   const double jx = unit_float(h), jy = unit_float(hash32(h));
   return {px + (double(k % cols) + jx) / cols, py + (double(k / cols) + jy) / rows};
 }
@@ -215,7 +252,7 @@ GBuffer build_gbuffer(const Mesh& mesh, const RayScene& scene, const Camera& cam
         int hits = 0;
         for (int k = 0; k < samples; ++k) {
           const glm::dvec2 p = sample_position(x, y, k, samples, seed);
-          hits += context.scene->intersect(clipped_camera_ray(camera, p.x, p.y)) ? 1 : 0;
+          hits += context.scene->intersect(clipped_camera_ray(context.rays, p.x, p.y)) ? 1 : 0;
         }
         g.coverage[i] = float(hits) / float(samples);
       }

@@ -97,10 +97,11 @@ struct ShadeOptions {
   float ambient = 0.2f;
   bool shadows = false;       // cast shadows by occlusion rays (adds a shadow band in toon)
   int samples = 4;            // samples per pixel (stratified, jittered with a fixed seed)
-  // Samples 1..n-1 of a pixel whose first sample and 4 neighbours' first samples see one
-  // continuous surface take the first sample's triangle when their ray meets it inside its
-  // edges, without a BVH query (about 3x fewer rays at 4 spp). A sub-pixel occluder inside
-  // such a pixel can be missed; false gives one full ray per sample.
+  // Fewer rays: the other samples of a pixel whose first sample and its 4 neighbours' first
+  // samples see one continuous surface take that triangle (or a neighbour's) when their ray
+  // meets it inside its edges, without a BVH query; a pixel whose first sample and its 8
+  // neighbours' all miss is background. Geometry thinner than a pixel between first samples
+  // can be missed; false gives one full ray per sample.
   bool reuse_hits = true;
   std::uint32_t seed = 1;
   glm::vec3 background{1.0f, 1.0f, 1.0f};   // linear RGB

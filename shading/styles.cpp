@@ -411,6 +411,18 @@ bool can_reuse_first_hit(const SurfaceSample& s, const std::array<const SurfaceS
   return true;
 }
 
+// A pixel whose first sample and all eight neighbours' first samples miss: open background,
+// where the other samples would (short of sub-pixel geometry) miss too.
+template <typename FirstAt>
+bool is_open_background(int x, int y, const FirstAt& first_at) {
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      const SurfaceSample* s = first_at(x + dx, y + dy);
+      if (s == nullptr || s->hit) return false;
+    }
+  return true;
+}
+
 }  // namespace
 
 Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
@@ -479,13 +491,17 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
         const SurfaceSample* s0 = reuse ? first_at(x, y) : nullptr;
         const bool lend = s0 != nullptr &&
                           can_reuse_first_hit(*s0, {first_at(x - 1, y), first_at(x + 1, y), first_at(x, y - 1), first_at(x, y + 1)});
+        if (s0 != nullptr && is_open_background(x, y, first_at)) {
+          image.at(x, y) = background;
+          continue;
+        }
         for (int k = 0; k < n; ++k) {
           const glm::dvec2 p = sample_position(x, y, k, n, options.seed);
           SurfaceSample s;
           if (k == 0 && s0 != nullptr) {
             s = *s0;
           } else if (lend) {
-            const Ray ray = clipped_camera_ray(camera, p.x, p.y);
+            const Ray ray = clipped_camera_ray(samples.rays, p.x, p.y);
             // This pixel's triangle, else a neighbour's (small triangles often straddle).
             std::optional<RayHit> hit = hit_triangle_plane(mesh, ray, s0->triangle);
             for (const SurfaceSample* nb : {first_at(x - 1, y), first_at(x + 1, y), first_at(x, y - 1), first_at(x, y + 1)})

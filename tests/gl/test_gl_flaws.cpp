@@ -62,9 +62,10 @@ TEST(GlFlaws, PctExtendClosesFeatheringGaps) {
   EXPECT_GT(without.covered_length_px, 0.9 * without.chain_length_px);
 }
 
-// A box floating a hair above a floor, seen from above: the box's bottom contour edges (side
-// face front facing, bottom face back facing) are visible, but their quads lie outside the box,
-// over the floor in front of them, and the depth test clips them (the report's section 2.3).
+// A box floating a hair (gap) above a floor, seen from above: the box's bottom contour edges
+// (side face front facing, bottom face back facing) are visible, but their quads lie outside
+// the box, over the floor in front of them, and the depth test clips them (the report's
+// section 2.3: "it falls behind the part of the mesh that is nearby").
 struct FloorScene {
   Mesh mesh;
   Topology topology;
@@ -73,7 +74,7 @@ struct FloorScene {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> top_edges;     // its contour against the sky
 };
 
-FloorScene make_floor_scene(double gap = 0.0005) {
+FloorScene make_floor_scene(double gap) {
   FloorScene s;
   s.mesh = make_plane(0.0, 0.0, 0.0, 6.0, 4);
   transform_mesh(s.mesh, glm::rotate(glm::dmat4(1.0), -0.5 * 3.14159265358979323846, glm::dvec3(1, 0, 0)));
@@ -92,23 +93,9 @@ FloorScene make_floor_scene(double gap = 0.0005) {
   return s;
 }
 
-TEST(GlFlaws, GapExperiment) {
-  for (double gap : {0.0, 0.00001, 0.0001, 0.0005}) {
-    const FloorScene s = make_floor_scene(gap);
-    const OffscreenGl gl(s.mesh, s.topology);
-    GlOptions o;
-    o.pct_extend = 0.0;
-    const LineMask standard = gl.render_lines(s.camera, o, EdgeDepthTest::standard);
-    const LineMask at_edge = gl.render_lines(s.camera, o, EdgeDepthTest::at_edge);
-    const std::vector<Polyline> bottom = gltest::chain_edges(s.mesh, s.camera, s.bottom_edges);
-    const DepthClipLoss l = depth_clip_loss(bottom, standard, at_edge);
-    std::printf("gap %g: bottom %.1f standard %.1f at_edge %.1f\n", gap, l.chain_length_px, l.covered_standard_px, l.covered_at_edge_px);
-  }
-}
-
 TEST(GlFlaws, DepthTestClipsQuadsOverNearbySurfaces) {
   ASSERT_TRUE(gltest::have_context());
-  const FloorScene s = make_floor_scene();
+  const FloorScene s = make_floor_scene(1e-4);
   ASSERT_EQ(s.bottom_edges.size(), 2u);  // the two bottom edges facing the camera
 
   // The exact path keeps these edges: a ray from each edge's midpoint to the eye, ignoring the
@@ -117,7 +104,7 @@ TEST(GlFlaws, DepthTestClipsQuadsOverNearbySurfaces) {
   for (const auto& [a, b] : s.bottom_edges) {
     const glm::dvec3 mid = 0.5 * (s.mesh.position(a) + s.mesh.position(b));
     const glm::dvec3 eye = camera_eye(s.camera);
-    Ray ray{mid, glm::normalize(eye - mid), 1e-6, glm::length(eye - mid)};
+    const Ray ray{mid, glm::normalize(eye - mid), 1e-6, glm::length(eye - mid)};
     std::vector<std::uint32_t> own;
     for (std::uint32_t f = 0; f < s.mesh.triangle_count(); ++f) {
       const glm::uvec3 t = s.mesh.triangles[f];
@@ -128,7 +115,8 @@ TEST(GlFlaws, DepthTestClipsQuadsOverNearbySurfaces) {
   }
 
   const OffscreenGl gl(s.mesh, s.topology);
-  const GlOptions o;
+  GlOptions o;
+  o.pct_extend = 0.0;  // the quads' depth is then exactly their edge's (see the next test)
   const LineMask standard = gl.render_lines(s.camera, o, EdgeDepthTest::standard);
   const LineMask at_edge = gl.render_lines(s.camera, o, EdgeDepthTest::at_edge);
   const std::vector<Polyline> bottom = gltest::chain_edges(s.mesh, s.camera, s.bottom_edges);
@@ -141,19 +129,40 @@ TEST(GlFlaws, DepthTestClipsQuadsOverNearbySurfaces) {
 
   const auto dir = testing::scratch_dir();
   const LineMask exact_mask = rasterize_polylines(bottom, s.camera.width, s.camera.height);
-  write_image(zoom(mask_image(standard), 2), dir / "standard.png");
-  write_image(zoom(gl.render(s.camera, o), 2), dir / "shaded.png");
-  write_image(zoom(mask_image(at_edge), 2), dir / "at_edge.png");
+  write_image(mask_image(standard), dir / "standard.png");
+  write_image(mask_image(at_edge), dir / "at_edge.png");
   write_image(zoom(line_difference_image(exact_mask, standard, 1, &at_edge), 2), dir / "bottom_diff.png");
+  write_image(gl.render(s.camera, o), dir / "shaded.png");
 
-  EXPECT_GT(bottom_loss.chain_length_px, 100.0);
-  // Most of the bottom line is lost to the depth test, and the edge-depth test brings it back.
-  EXPECT_GT(bottom_loss.lost_fraction, 0.7);
-  EXPECT_GT(bottom_loss.covered_at_edge_px, 0.9 * bottom_loss.chain_length_px);
-  // The contour against the sky loses nothing.
-  EXPECT_GT(top_loss.chain_length_px, 100.0);
+  ASSERT_GT(bottom_loss.chain_length_px, 100.0);
+  // Nearly all of the bottom line is lost to the depth test; the edge-depth test keeps it.
+  EXPECT_GT(bottom_loss.lost_fraction, 0.8);
+  EXPECT_GT(bottom_loss.covered_at_edge_px, 0.95 * bottom_loss.chain_length_px);
+  // The contour against the background loses nothing.
+  ASSERT_GT(top_loss.chain_length_px, 100.0);
   EXPECT_LT(top_loss.lost_fraction, 0.02);
   EXPECT_GT(top_loss.covered_standard_px, 0.95 * top_loss.chain_length_px);
+}
+
+// A side effect of the report's construction: A and B take e0's depth but sit ext beyond e0
+// (C and D likewise beyond e1), so an extended quad's depth along its edge is stretched: in
+// front of the edge at one end, behind it at the other. On the floor scene that brings part
+// of the clipped line back (and would clip other lines more): PctExtend changes visibility.
+TEST(GlFlaws, PctExtendSkewsQuadDepth) {
+  ASSERT_TRUE(gltest::have_context());
+  const FloorScene s = make_floor_scene(1e-4);
+  const OffscreenGl gl(s.mesh, s.topology);
+  const std::vector<Polyline> bottom = gltest::chain_edges(s.mesh, s.camera, s.bottom_edges);
+  const auto covered = [&](double pct) {
+    GlOptions o;
+    o.pct_extend = pct;
+    const LineMask standard = gl.render_lines(s.camera, o, EdgeDepthTest::standard);
+    const LineMask at_edge = gl.render_lines(s.camera, o, EdgeDepthTest::at_edge);
+    return depth_clip_loss(bottom, standard, at_edge).covered_standard_px;
+  };
+  const double straight = covered(0.0), stretched = covered(0.25);
+  std::printf("bottom line covered: %.1f px at PctExtend 0, %.1f px at 0.25\n", straight, stretched);
+  EXPECT_GT(stretched, straight + 20.0);
 }
 
 }  // namespace

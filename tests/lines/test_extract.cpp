@@ -191,7 +191,7 @@ TEST(ExtractCreases, ThresholdDecidesWhichEdgesAreCreases) {
 }
 
 TEST(ExtractCreases, CreaseSetDoesNotDependOnTheCamera) {
-  for (const Mesh& mesh : {make_l_prism(), make_icosphere({0, 0, 0}, 1.0, 1), make_torus(1.0, 0.3, 12, 6)}) {
+  for (const Mesh& mesh : {make_l_prism(), make_icosphere({0, 0, 0}, 1.0, 0), make_torus(1.0, 0.3, 12, 6)}) {
     const Topology topo = build_topology(mesh);
     ExtractOptions options;
     options.types = parse_line_types("crease");
@@ -405,7 +405,7 @@ TEST(ExtractOrder, TypeByTypeInEdgeOrderWithIntersectionsLast) {
   }
   EXPECT_TRUE(seen.count(LineType::intersection));
   EXPECT_TRUE(seen.count(LineType::border));
-  EXPECT_TRUE(seen.count(LineType::object));
+  EXPECT_TRUE(seen.count(LineType::ridge));
 }
 
 TEST(ExtractOptionsTest, EachTypeTogglesOnItsOwn) {

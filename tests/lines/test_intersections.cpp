@@ -193,15 +193,31 @@ TEST(Intersections, SpherePiercingABoxFaceDrawsACircle) {
   expect_segments_on_their_faces(mesh, segments);
 }
 
-TEST(Intersections, SelfIntersectingSpindleTorusWithinOneObject) {
-  // Minor radius over major radius: the torus passes through itself near its axis.
-  const Mesh torus = make_torus(0.5, 0.8, 24, 12);
-  const auto segments = intersections(torus);
-  ASSERT_FALSE(segments.empty());
+// A sheet folded through itself: the plane grid's x runs along the curve (sin 2t, 0.8 sin t) in
+// the xz-plane, t from -0.4 to pi + 0.4, which crosses itself at the origin (t = 0 and t = pi);
+// y stays. One connected mesh whose two far-apart parts cross along the y axis, length 2.
+Mesh folded_sheet() {
+  Mesh sheet = make_plane(0, 0, 0, 2.0, 20);
+  for (glm::vec3& p : sheet.positions) {
+    const double t = -0.4 + (double(p.x) + 1.0) / 2.0 * (kPi + 0.8);
+    p = glm::vec3(float(std::sin(2 * t)), p.y, float(0.8 * std::sin(t)));
+  }
+  return sheet;
+}
+
+TEST(Intersections, SheetFoldedThroughItselfWithinOneMesh) {
+  const Mesh sheet = folded_sheet();
+  const auto segments = intersections(sheet);
   const Curves c = curves_of(segments);
-  EXPECT_NEAR(c.length, reference_length(torus), 1e-9 * c.length);
-  EXPECT_EQ(c.odd_vertices, 0);  // every curve closes
-  expect_segments_on_their_faces(torus, segments);
+  EXPECT_NEAR(c.length, 2.0, 1e-6);
+  EXPECT_NEAR(c.length, reference_length(sheet), 1e-9);
+  EXPECT_EQ(c.components, 1);
+  EXPECT_EQ(c.odd_vertices, 2);  // one open curve from border to border
+  expect_segments_on_their_faces(sheet, segments);
+  for (const FeatureEdge& s : segments) {
+    EXPECT_NEAR(s.a.x, 0.0, 0.05);  // near the crossing of the polygonal curve
+    EXPECT_NEAR(s.b.z, 0.0, 0.05);
+  }
 }
 
 TEST(Intersections, PiercingFinGivesTwoOpenSegmentsOfKnownLength) {

@@ -237,6 +237,15 @@ double intersection_over_union(const std::vector<float>& coverage, const std::ve
   return either ? double(both) / double(either) : 1.0;
 }
 
+// Options for a canvas of the given size (designated initialisers would leave -Wextra
+// complaining about the members they skip).
+SvgOptions canvas(int width, int height) {
+  SvgOptions o;
+  o.width_px = width;
+  o.height_px = height;
+  return o;
+}
+
 std::vector<Stroke> test_scene() {
   std::vector<Stroke> s;
   s.push_back(make_stroke(circle({80, 80}, 50, 400), true, LineType::contour, true, 3));
@@ -251,7 +260,8 @@ std::vector<Stroke> test_scene() {
 
 TEST(Svg, LayersAndPathsParseBackWithTheChainsLength) {
   const std::vector<Stroke> strokes = test_scene();
-  SvgOptions options{.width_px = 300, .height_px = 300, .mm_per_px = 0.25};
+  SvgOptions options = canvas(300, 300);
+  options.mm_per_px = 0.25;
   const std::string svg = svg_document(strokes, options);
 
   EXPECT_NE(svg.find("xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\""), std::string::npos);
@@ -288,8 +298,10 @@ TEST(Svg, LayersAndPathsParseBackWithTheChainsLength) {
 TEST(Svg, IsValidXml) {
   if (!have("/usr/bin/xmllint")) GTEST_SKIP() << "xmllint not installed";
   const fs::path folder = lw::testing::scratch_dir();
-  SvgOptions options{.width_px = 300, .height_px = 300, .margin_mm = 5, .curve_tolerance_px = 0.2,
-                     .underlay_png = std::string("\x89PNG\r\n\x1a\n", 8)};
+  SvgOptions options = canvas(300, 300);
+  options.margin_mm = 5;
+  options.curve_tolerance_px = 0.2;
+  options.underlay_png = std::string("\x89PNG\r\n\x1a\n", 8);
   std::vector<Stroke> strokes = test_scene();
   options.widths_px.resize(strokes.size());
   options.widths_px[4].assign(strokes[4].line.points.size(), 3.0);
@@ -303,7 +315,7 @@ TEST(Svg, RsvgRenderingCoversTheStrokesPixels) {
   std::vector<Stroke> strokes = test_scene();
   strokes.pop_back();  // solid lines only: the mask knows no dashes
   for (Stroke& s : strokes) s.style.width_px = 4;
-  const std::string svg = svg_document(strokes, {.width_px = 300, .height_px = 300});
+  const std::string svg = svg_document(strokes, canvas(300, 300));
   const std::vector<float> rendered = render_svg(svg, lw::testing::scratch_dir(), "scene", 300, 300);
   ASSERT_EQ(rendered.size(), 300u * 300u);
   const double iou = intersection_over_union(rendered, geometric_mask(strokes, 300, 300));
@@ -316,7 +328,9 @@ TEST(Svg, BezierPathsCoverWhatThePolylinesCover) {
   std::vector<Stroke> strokes = test_scene();
   strokes.pop_back();
   const fs::path folder = lw::testing::scratch_dir();
-  const std::string curved = svg_document(strokes, {.width_px = 300, .height_px = 300, .curve_tolerance_px = 0.25});
+  SvgOptions curve_options = canvas(300, 300);
+  curve_options.curve_tolerance_px = 0.25;
+  const std::string curved = svg_document(strokes, curve_options);
   const std::vector<ParsedGroup> groups = parse_groups(curved);
   std::size_t paths = 0, curves = 0;
   for (const ParsedGroup& g : groups)
@@ -327,7 +341,7 @@ TEST(Svg, BezierPathsCoverWhatThePolylinesCover) {
   EXPECT_EQ(paths, strokes.size());
   EXPECT_EQ(curves, strokes.size());
   // Fewer bytes: a 400-point circle is a handful of curves.
-  const std::string straight = svg_document(strokes, {.width_px = 300, .height_px = 300});
+  const std::string straight = svg_document(strokes, canvas(300, 300));
   EXPECT_LT(curved.size(), straight.size());
   const std::vector<float> rendered = render_svg(curved, folder, "curved", 300, 300);
   ASSERT_EQ(rendered.size(), 300u * 300u);
@@ -338,7 +352,7 @@ TEST(Svg, DashedHiddenLineHasThePatternsDutyCycle) {
   if (!have("/usr/bin/rsvg-convert")) GTEST_SKIP() << "rsvg-convert not installed";
   // 6 on / 4 off, width 2, along y = 10.5: the ink along the line is 60% of its length.
   Stroke s = make_stroke({{20, 10.5}, {420, 10.5}}, false, LineType::contour, false, 2);
-  const std::string svg = svg_document({s}, {.width_px = 440, .height_px = 20});
+  const std::string svg = svg_document({s}, canvas(440, 20));
   const std::vector<float> alpha = render_svg(svg, lw::testing::scratch_dir(), "dash", 440, 20);
   ASSERT_EQ(alpha.size(), 440u * 20u);
   // Along the centre row the pen is down 60% of the way (each dash: 4 px + two caps of 1).
@@ -361,7 +375,7 @@ TEST(Svg, TaperedOutlineCoversTheIntegralOfItsWidth) {
     s.line.points.emplace_back(20 + 2 * i, 30.5, 1.0);
     widths.push_back(2.0 + 6.0 * i / 100.0);
   }
-  SvgOptions options{.width_px = 240, .height_px = 60};
+  SvgOptions options = canvas(240, 60);
   options.widths_px = {widths};
   const std::string svg = svg_document({s}, options);
   EXPECT_NE(svg.find("stroke=\"none\""), std::string::npos);
@@ -378,7 +392,9 @@ TEST(Svg, UnderlayIsEmbeddedAsBase64Png) {
   EXPECT_EQ(base64_encode("Ma"), "TWE=");
   EXPECT_EQ(base64_encode("M"), "TQ==");
   const std::string png("\x89PNG\r\n\x1a\nabc", 11);
-  const std::string svg = svg_document(test_scene(), {.width_px = 300, .height_px = 200, .underlay_png = png});
+  SvgOptions options = canvas(300, 200);
+  options.underlay_png = png;
+  const std::string svg = svg_document(test_scene(), options);
   const std::size_t image = svg.find("<image ");
   ASSERT_NE(image, std::string::npos);
   EXPECT_LT(image, svg.find("contour visible"));  // underneath the lines
@@ -387,7 +403,10 @@ TEST(Svg, UnderlayIsEmbeddedAsBase64Png) {
 }
 
 TEST(Svg, MarginWidensThePageAndTheViewBox) {
-  const std::string svg = svg_document(test_scene(), {.width_px = 400, .height_px = 200, .mm_per_px = 0.5, .margin_mm = 10});
+  SvgOptions options = canvas(400, 200);
+  options.mm_per_px = 0.5;
+  options.margin_mm = 10;
+  const std::string svg = svg_document(test_scene(), options);
   EXPECT_NE(svg.find("width=\"220mm\" height=\"120mm\""), std::string::npos);
   EXPECT_NE(svg.find("viewBox=\"-20 -20 440 240\""), std::string::npos);
 }

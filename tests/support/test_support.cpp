@@ -77,7 +77,10 @@ bool read_rgba8(const fs::path& path, Pixels& px) {
 
 CommandResult run_linework(const std::vector<std::string>& args) {
   std::string command = shell_quote(LINEWORK_BINARY);
-  for (const auto& a : args) command += " " + shell_quote(a);
+  for (const auto& a : args) {
+    command += ' ';
+    command += shell_quote(a);
+  }
   command += " 2>&1";
   CommandResult result;
   FILE* pipe = ::popen(command.c_str(), "r");

@@ -1,0 +1,31 @@
+#pragma once
+// The GL path's subcommands (built with LINEWORK_GL): `linework preview` (a GLFW window with
+// the report's geometry-shader outlines) and `linework compare` (the GL outlines measured
+// against the exact lines). apps/cli.cpp adds them when LINEWORK_HAVE_GL is defined.
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "geometry/camera.h"
+#include "geometry/mesh.h"
+#include "geometry/polyline.h"
+#include "geometry/ray_scene.h"
+#include "geometry/topology.h"
+#include "lines/extract.h"
+
+namespace lw {
+
+void add_preview_command(CLI::App& app);
+void add_compare_command(CLI::App& app);
+
+// The line types the GL technique draws, for comparing like with like: contours (the report's
+// front/back test) and borders (adjacency.h gives borders a degenerate neighbour).
+LineTypeSet gl_comparable_line_types();
+
+// The exact visible lines of `types` as image-space chains (apps/pipeline.h draw_lines with
+// the default visibility and chaining), for compare and the preview's overlay.
+std::vector<Polyline> exact_visible_lines(const Mesh& mesh, const Topology& topology, const RayScene& scene,
+                                          const Camera& camera, LineTypeSet types,
+                                          ContourMode contours = ContourMode::mesh);
+
+}  // namespace lw

@@ -1,0 +1,177 @@
+// The `linework` command as a user meets it: help, defaults, outputs, and clear errors.
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imageio.h>
+
+#include "geometry/export.h"
+#include "geometry/primitives.h"
+#include "test_support.h"
+
+namespace lw {
+namespace {
+
+namespace fs = std::filesystem;
+using lw::testing::run_linework;
+using lw::testing::scratch_dir;
+using lw::testing::write_file;
+
+fs::path write_box(const fs::path& dir) {
+  const fs::path path = dir / "box.obj";
+  write_obj(path, make_box({-1, -1, -1}, {1, 1, 1}));
+  return path;
+}
+
+bool folder_has_only(const fs::path& dir, std::vector<std::string> names) {
+  std::vector<std::string> found;
+  for (const auto& entry : fs::directory_iterator(dir)) found.push_back(entry.path().filename().string());
+  std::sort(found.begin(), found.end());
+  std::sort(names.begin(), names.end());
+  return found == names;
+}
+
+TEST(Cli, HelpAnswersForEverySubcommand) {
+  const auto top = run_linework({"--help"});
+  EXPECT_EQ(top.exit_code, 0);
+  for (const char* sub : {"render", "generate", "montage"}) EXPECT_NE(top.output.find(sub), std::string::npos) << sub;
+  const auto render = run_linework({"render", "--help"});
+  EXPECT_EQ(render.exit_code, 0);
+  for (const char* option : {"--size", "--style", "--view", "--eye", "--lines", "--hidden", "--page", "--dpi", "--plotter"})
+    EXPECT_NE(render.output.find(option), std::string::npos) << option;
+}
+
+TEST(Cli, RenderWritesAnImageOfTheRequestedSizeAndDpi) {
+  const fs::path dir = scratch_dir();
+  const fs::path mesh = write_box(dir);
+  const fs::path out = dir / "box.png";
+  const auto result = run_linework({"render", mesh.string(), "-o", out.string(), "--size", "320x200", "--dpi", "200",
+                                    "--samples", "1", "--quiet"});
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  auto in = OIIO::ImageInput::open(out.string());
+  ASSERT_TRUE(in);
+  EXPECT_EQ(in->spec().width, 320);
+  EXPECT_EQ(in->spec().height, 200);
+  EXPECT_NEAR(in->spec().get_float_attribute("XResolution"), 200.0f, 1e-3f);
+  // The box is drawn: the centre pixel is not the white background.
+  std::vector<unsigned char> pixels(320 * 200 * std::size_t(in->spec().nchannels));
+  ASSERT_TRUE(in->read_image(0, 0, 0, in->spec().nchannels, OIIO::TypeDesc::UINT8, pixels.data()));
+  const std::size_t centre = (100 * 320 + 160) * std::size_t(in->spec().nchannels);
+  EXPECT_LT(int(pixels[centre]) + pixels[centre + 1] + pixels[centre + 2], 3 * 250);
+  EXPECT_TRUE(folder_has_only(dir, {"box.obj", "box.png"}));
+}
+
+TEST(Cli, WidthAloneKeepsTheDefaultAspect) {
+  const fs::path dir = scratch_dir();
+  const fs::path mesh = write_box(dir);
+  const fs::path out = dir / "w.png";
+  ASSERT_EQ(run_linework({"render", mesh.string(), "-o", out.string(), "--width", "400", "--samples", "1"}).exit_code, 0);
+  auto in = OIIO::ImageInput::open(out.string());
+  ASSERT_TRUE(in);
+  EXPECT_EQ(in->spec().width, 400);
+  EXPECT_EQ(in->spec().height, 300);
+}
+
+struct BadInput {
+  const char* name;
+  const char* file;      // written into the scratch folder, or "" for none
+  const char* contents;
+  const char* expected;  // part of the message
+};
+
+class CliBadInput : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(CliBadInput, OneLineMessageExitTwoAndNoOutputFile) {
+  const BadInput& bad = GetParam();
+  const fs::path dir = scratch_dir();
+  const fs::path mesh = dir / bad.file;
+  if (*bad.contents) write_file(mesh, bad.contents);
+  const fs::path out = dir / "out.png";
+  const auto result = run_linework({"render", mesh.string(), "-o", out.string(), "--size", "64x64", "--quiet"});
+  EXPECT_EQ(result.exit_code, 2) << result.output;
+  EXPECT_NE(result.output.find(bad.expected), std::string::npos) << result.output;
+  EXPECT_FALSE(fs::exists(out));
+  for (const auto& entry : fs::directory_iterator(dir))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Errors, CliBadInput,
+    ::testing::Values(BadInput{"missing", "nothere.obj", "", "nothere.obj"},
+                      BadInput{"unknown_format", "mesh.xyz", "hello\n", "mesh.xyz"},
+                      BadInput{"empty", "empty.obj", "# nothing here\n", "empty.obj"},
+                      BadInput{"nan", "nan.obj", "v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n", "nan.obj"},
+                      BadInput{"index_out_of_range", "range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", "range.obj"}),
+    [](const ::testing::TestParamInfo<BadInput>& param_info) { return std::string(param_info.param.name); });
+
+TEST(Cli, UnwritableOutputFolderIsRefusedBeforeWork) {
+  const fs::path dir = scratch_dir();
+  const fs::path mesh = write_box(dir);
+  const auto result = run_linework({"render", mesh.string(), "-o", (dir / "no" / "such" / "out.png").string()});
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.output.find("does not exist"), std::string::npos) << result.output;
+}
+
+TEST(Cli, UnknownOutputFormatIsRefused) {
+  const fs::path dir = scratch_dir();
+  const fs::path mesh = write_box(dir);
+  const auto result = run_linework({"render", mesh.string(), "-o", (dir / "out.bmpx").string()});
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.output.find("unknown output format"), std::string::npos) << result.output;
+}
+
+TEST(Cli, BadOptionValuesNameTheOption) {
+  const fs::path dir = scratch_dir();
+  const fs::path mesh = write_box(dir);
+  const fs::path out = dir / "o.png";
+  const auto size = run_linework({"render", mesh.string(), "-o", out.string(), "--size", "12by5"});
+  EXPECT_EQ(size.exit_code, 2);
+  EXPECT_NE(size.output.find("--size"), std::string::npos) << size.output;
+  const auto eye = run_linework({"render", mesh.string(), "-o", out.string(), "--eye", "1,2"});
+  EXPECT_EQ(eye.exit_code, 2);
+  EXPECT_NE(eye.output.find("--eye"), std::string::npos) << eye.output;
+  const auto lines = run_linework({"render", mesh.string(), "-o", out.string(), "--lines", "contour,wiggles"});
+  EXPECT_EQ(lines.exit_code, 2);
+  EXPECT_NE(lines.output.find("wiggles"), std::string::npos) << lines.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, SeveralOutputsInOneRun) {
+  const fs::path dir = scratch_dir();
+  const fs::path mesh = write_box(dir);
+  const auto result = run_linework({"render", mesh.string(), "--size", "200x150", "--samples", "1", "-o",
+                                    (dir / "a.png").string(), "-o", (dir / "a.svg").string(), "-o",
+                                    (dir / "a.pdf").string(), "-o", (dir / "a.tif").string()});
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  for (const char* name : {"a.png", "a.svg", "a.pdf", "a.tif"}) EXPECT_GT(fs::file_size(dir / name), 100u) << name;
+  EXPECT_NE(lw::testing::read_file(dir / "a.svg").find("<path"), std::string::npos);
+  EXPECT_EQ(lw::testing::read_file(dir / "a.pdf").rfind("%PDF", 0), 0u);
+}
+
+TEST(Cli, ExactCameraPutsTheTargetAtTheImageCentre) {
+  // A small box at the target, seen from an exact eye: its pixels surround the image centre.
+  const fs::path dir = scratch_dir();
+  const fs::path mesh = dir / "small.obj";
+  Mesh two = make_box({2.9, -0.1, -0.1}, {3.1, 0.1, 0.1});
+  append_mesh(two, make_box({-3, -3, -3}, {-2.5, -2.5, -2.5}));
+  write_obj(mesh, two);
+  const fs::path out = dir / "c.png";
+  ASSERT_EQ(run_linework({"render", mesh.string(), "-o", out.string(), "--size", "101x101", "--samples", "1",
+                          "--eye", "3,0,5", "--target", "3,0,0", "--up", "0,1,0", "--fov", "10", "--style", "flat",
+                          "--lines", "none"})
+                .exit_code,
+            0);
+  auto in = OIIO::ImageInput::open(out.string());
+  ASSERT_TRUE(in);
+  const int channels = in->spec().nchannels;
+  std::vector<unsigned char> px(101 * 101 * std::size_t(channels));
+  ASSERT_TRUE(in->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, px.data()));
+  auto covered = [&](int x, int y) { return px[std::size_t((y * 101 + x) * channels)] < 250; };
+  // Half-width of the box on screen: 0.1 / (5 * tan(5 deg)) * 50.5 px = 11.5 px.
+  EXPECT_TRUE(covered(50, 50));
+  EXPECT_TRUE(covered(50 + 10, 50));
+  EXPECT_TRUE(covered(50 - 10, 50));
+  EXPECT_FALSE(covered(50 + 14, 50));
+  EXPECT_FALSE(covered(50, 50 - 14));
+}
+
+}  // namespace
+}  // namespace lw
