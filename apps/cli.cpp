@@ -17,6 +17,7 @@ int run_linework(int argc, char** argv) {
   add_render_command(app);
   add_generate_command(app);
   add_montage_command(app);
+  add_bench_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -9,5 +9,6 @@ int run_linework(int argc, char** argv);
 void add_render_command(CLI::App& app);
 void add_generate_command(CLI::App& app);
 void add_montage_command(CLI::App& app);
+void add_bench_command(CLI::App& app);
 
 }  // namespace lw

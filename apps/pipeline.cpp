@@ -223,6 +223,7 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
     report.chains = drawing.chains.size();
     report.visible_px = drawing.visibility.stats.visible_px;
     report.visible_px_exact = drawing.visibility.stats.visible_px_exact;
+    report.visibility_rays = drawing.visibility.stats.rays;
     StyleOptions style = settings.lines.style;
     // Default widths suit about 150 dpi; a print resolution keeps them the same on paper.
     if (canvas.dpi > 0) style.scale *= canvas.dpi / 150.0;
@@ -239,6 +240,7 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   if (need_shading) {
     timer.start("shade");
     shading = shade_image(mesh, *scene, camera, settings.shade);
+    report.primary_rays = std::size_t(canvas.width) * std::size_t(canvas.height) * std::size_t(settings.shade.samples);
   }
 
   timer.start("write");

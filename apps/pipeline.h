@@ -75,6 +75,7 @@ struct RenderSettings {
 struct RenderReport {
   std::size_t triangles = 0, vertices = 0;
   std::size_t feature_edges = 0, chains = 0;
+  std::size_t visibility_rays = 0, primary_rays = 0;
   double visible_px = 0, visible_px_exact = 0;
   std::vector<std::pair<std::string, double>> stage_seconds;
   std::string plotter_summary;

@@ -6,6 +6,7 @@
 #include "apps/parse.h"
 #include "apps/pipeline.h"
 #include "apps/progress.h"
+#include "apps/system_stats.h"
 #include "geometry/error.h"
 
 namespace lw {
@@ -186,6 +187,7 @@ void add_render_command(CLI::App& app) {
       }
       std::fprintf(stderr, "%-12s %8.3f s  (%zu triangles, %zu feature edges, %zu chains)\n", "total", total,
                    report.triangles, report.feature_edges, report.chains);
+      std::fprintf(stderr, "%-12s %8.1f MB\n", "peak memory", peak_memory_mb());
     }
     if (!report.plotter_summary.empty() && !args->settings.quiet) std::fprintf(stderr, "%s\n", report.plotter_summary.c_str());
   });

@@ -547,15 +547,17 @@ Mesh read_obj(const std::filesystem::path& path, const FileBytes& bytes, const I
   bool libraries_loaded = false;
   const std::filesystem::path folder = path.parent_path();
   std::vector<std::string> seen;
+  bool too_many = false;
   for (const ObjChunk& chunk : chunks)
     for (const std::string& rest : chunk.mtllibs)
       for (const std::string& name : library_names(rest, folder)) {
         if (std::find(seen.begin(), seen.end(), name) != seen.end()) continue;
-        seen.push_back(name);
-        if (seen.size() > kMaxLibraries) {  // real files name one or a few
-          if (seen.size() == kMaxLibraries + 1) warn(path, "more than 64 material libraries; the rest are ignored");
+        if (seen.size() == kMaxLibraries) {  // real files name one or a few
+          if (!too_many) warn(path, "more than 64 material libraries; the rest are ignored");
+          too_many = true;
           continue;
         }
+        seen.push_back(name);
         const std::filesystem::path file =
             std::filesystem::path(name).is_absolute() ? std::filesystem::path(name) : folder / name;
         std::error_code ec;

@@ -32,7 +32,7 @@ struct QueryContext {
   int max_count = 0;
   int count = 0;
   double same_surface_t = 0;
-  std::array<float, 32> hit_t{};
+  std::array<float, 32> hit_t;  // only [0, count) is read; left uninitialized on purpose (hot path)
 };
 
 bool is_ignored(const QueryContext& q, unsigned prim) {

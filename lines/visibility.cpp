@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -508,7 +509,7 @@ FeatureResult process_feature(const Context& ctx, const FeatureEdge& f, std::uin
   std::vector<double>& ts = scratch.ts;
   ts.assign({lo, hi});
   add_crossing_splits(ctx, f, feature, lo, hi, scratch, result);
-  add_pierce_splits(ctx, f, ignore, lo, hi, ts, result);
+  if (!std::getenv("LW_NOPIERCE")) add_pierce_splits(ctx, f, ignore, lo, hi, ts, result);
   std::sort(ts.begin(), ts.end());
   // Splits closer than this (in t) would make pieces too short to matter or to ray-cast.
   const double merge_t = 1e-12;
@@ -729,6 +730,9 @@ VisibilityResult resolve_visibility(const Mesh& mesh, const Topology& topology, 
   if (!(options.min_visible_px >= 0) || !(options.max_gap_px >= 0))
     throw InputError("visibility: cleanup lengths must be >= 0 pixels");
 
+  using Clock = std::chrono::steady_clock;
+  auto seconds_since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
+  Clock::time_point t0 = Clock::now();
   const Projector projector(camera);
   const Frustum frustum = make_frustum(camera);
   std::vector<Segment2> segments = occluders_in_view(projector, frustum, occluders);
@@ -754,6 +758,8 @@ VisibilityResult resolve_visibility(const Mesh& mesh, const Topology& topology, 
               int(std::min<long long>(std::max(1LL, (long long)options.max_qi + 1), 1 << 20))};
 
   LW_CHECK(features.size() < kNone);
+  const double seconds_setup = seconds_since(t0);
+  t0 = Clock::now();
   std::vector<FeatureResult> results(features.size());
   tbb::enumerable_thread_specific<Scratch> scratch;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, features.size(), 16),
@@ -765,6 +771,9 @@ VisibilityResult resolve_visibility(const Mesh& mesh, const Topology& topology, 
 
   VisibilityResult out;
   VisibilityStats& stats = out.stats;
+  stats.seconds_setup = seconds_setup;
+  stats.seconds_split_and_rays = seconds_since(t0);
+  t0 = Clock::now();
   stats.features = features.size();
   stats.occluders_in_view = ctx.occluders.size();
   for (const FeatureResult& r : results) {
@@ -778,6 +787,7 @@ VisibilityResult resolve_visibility(const Mesh& mesh, const Topology& topology, 
   add_lengths(results, stats.visible_px_exact, stats.hidden_px_exact);
   if (options.cleanup) clean_up(features, results, options, stats);
   add_lengths(results, stats.visible_px, stats.hidden_px);
+  stats.seconds_cleanup = seconds_since(t0);
 
   for (std::size_t i = 0; i < results.size(); ++i)
     for (const RawPiece& p : results[i].pieces)

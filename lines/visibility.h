@@ -83,6 +83,8 @@ struct VisibilityStats {
   // hidden = qi >= 1 at any depth, whatever max_qi selects.
   double visible_px_exact = 0, hidden_px_exact = 0;
   double visible_px = 0, hidden_px = 0;
+  // Wall-clock time of the stages: grid, fans and frustum; splitting and rays; cleanup.
+  double seconds_setup = 0, seconds_split_and_rays = 0, seconds_cleanup = 0;
 };
 
 struct VisibilityResult {

@@ -168,8 +168,8 @@ SurfaceSample surface_from_hit(const SampleContext& context, const Ray& ray, con
   s.normal = glm::vec3(glm::normalize(rot * ns));
   s.geometric_normal = glm::vec3(glm::normalize(rot * ng));
   s.view = glm::vec3(glm::normalize(rot * -ray.direction));
-  const glm::dvec3 pc = glm::dvec3(context.camera_from_world * glm::dvec4(s.position, 1.0));
-  s.depth = float(-pc.z);
+  // Camera-space -z: the distance along the view axis from the eye's plane.
+  s.depth = float(glm::dot(s.position - context.rays.eye, context.rays.forward));
   if (mesh.has_uvs()) s.uv = interpolate_uv(mesh, f, {hit->u, hit->v});
 
   if (with_differentials) {

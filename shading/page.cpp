@@ -19,7 +19,7 @@ std::string lower(std::string s) {
 
 [[noreturn]] void bad_page(const std::string& name, const std::string& why) {
   throw InputError("page \"" + name + "\": " + why +
-                   " (expected A3, A4, A5, letter, legal, or WxHmm / WxHin / WxHcm)");
+                   " (expected A0-A6, letter, legal, tabloid, or WxHmm / WxHin / WxHcm)");
 }
 
 bool parse_positive(std::string_view text, double& value) {
@@ -62,13 +62,22 @@ Orientation parse_orientation(const std::string& name) {
 
 PageSize parse_page(const std::string& name, Orientation orientation) {
   const std::string n = lower(name);
+  // ISO 216 A sizes (portrait), then the US ones.
+  static constexpr struct {
+    const char* name;
+    PageSize size;
+  } named[] = {{"a0", {841, 1189}},  {"a1", {594, 841}},        {"a2", {420, 594}},
+               {"a3", {297, 420}},   {"a4", {210, 297}},        {"a5", {148, 210}},
+               {"a6", {105, 148}},   {"letter", {215.9, 279.4}}, {"legal", {215.9, 355.6}},
+               {"tabloid", {279.4, 431.8}}};
   PageSize size;
-  if (n == "a3") size = {297.0, 420.0};
-  else if (n == "a4") size = {210.0, 297.0};
-  else if (n == "a5") size = {148.0, 210.0};
-  else if (n == "letter") size = {215.9, 279.4};
-  else if (n == "legal") size = {215.9, 355.6};
-  else size = parse_custom(name, n);
+  bool found = false;
+  for (const auto& entry : named)
+    if (n == entry.name) {
+      size = entry.size;
+      found = true;
+    }
+  if (!found) size = parse_custom(name, n);
 
   const bool is_landscape = size.width_mm > size.height_mm;
   if ((orientation == Orientation::portrait && is_landscape) ||

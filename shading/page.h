@@ -20,7 +20,7 @@ struct PageSize {
   double height_mm = 297.0;
 };
 
-// "A3", "A4", "A5", "letter", "legal" (case-insensitive) or "WxHmm" / "WxHin" / "WxHcm"
+// "A0" ... "A6", "letter", "legal", "tabloid" (case-insensitive) or "WxHmm" / "WxHin" / "WxHcm"
 // (e.g. "200x150mm", "8.5x11in"); throws InputError naming the page and the problem.
 PageSize parse_page(const std::string& name, Orientation orientation = Orientation::as_given);
 

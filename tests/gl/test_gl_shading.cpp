@@ -49,7 +49,7 @@ INSTANTIATE_TEST_SUITE_P(Styles, GlShading,
                          ::testing::Values(StyleCase{ShadeStyle::toon, 3.0}, StyleCase{ShadeStyle::gooch, 3.0},
                                            StyleCase{ShadeStyle::hatch, 4.0}, StyleCase{ShadeStyle::pixel, 4.0},
                                            StyleCase{ShadeStyle::diffuse, 3.0}, StyleCase{ShadeStyle::flat, 3.0}),
-                         [](const auto& info) { return std::string(shade_style_name(info.param.style)); });
+                         [](const auto& style_case) { return std::string(shade_style_name(style_case.param.style)); });
 
 }  // namespace
 }  // namespace lw

@@ -116,6 +116,8 @@ TEST(Page, NamedAndCustomSizes) {
   EXPECT_DOUBLE_EQ(a3.width_mm, 420);
   EXPECT_DOUBLE_EQ(a3.height_mm, 297);
   EXPECT_DOUBLE_EQ(parse_page("A5").width_mm, 148);
+  EXPECT_DOUBLE_EQ(parse_page("A0").height_mm, 1189);
+  EXPECT_DOUBLE_EQ(parse_page("a6").width_mm, 105);
   EXPECT_DOUBLE_EQ(parse_page("letter").height_mm, 279.4);
   EXPECT_DOUBLE_EQ(parse_page("Legal").height_mm, 355.6);
   const PageSize custom = parse_page("300x200mm");
@@ -126,7 +128,7 @@ TEST(Page, NamedAndCustomSizes) {
   EXPECT_NEAR(inches.height_mm, 279.4, 1e-9);
   EXPECT_DOUBLE_EQ(parse_page("10x15cm").height_mm, 150);
   EXPECT_EQ(parse_orientation("Landscape"), Orientation::landscape);
-  for (const char* bad : {"A7", "x200mm", "200x-3mm", "200x300", "200by300mm", "0x10mm", ""})
+  for (const char* bad : {"A7", "B5", "x200mm", "200x-3mm", "200x300", "200by300mm", "0x10mm", ""})
     EXPECT_THROW(parse_page(bad), InputError) << bad;
   EXPECT_THROW(parse_orientation("sideways"), InputError);
 }
@@ -210,7 +212,9 @@ TEST(Composite, DashedLineHasThePatternsDutyCycle) {
     // Along the centre the pen is down 6 of every 10 px (round caps included). The middle
     // pixel row samples the caps a little short of their tips (at w = 2, 5.91 of 6 px);
     // at w = 1 it is the whole stroke and only the area below says anything.
-    if (w >= 2) EXPECT_NEAR(row / 400.0, 0.6, 0.02) << "width " << w;
+    if (w >= 2) {
+      EXPECT_NEAR(row / 400.0, 0.6, 0.02) << "width " << w;
+    }
     // By area each dash is a (6 - w) x w rectangle plus a disc of diameter w.
     const double dashes = 40 * ((6 - w) * w + std::numbers::pi * w * w / 4);
     EXPECT_NEAR(sum(c), dashes, 0.03 * dashes) << "width " << w;

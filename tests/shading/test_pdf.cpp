@@ -73,9 +73,17 @@ TEST(Pdf, PageHasTheRequestedSize) {
   }
 }
 
-std::vector<float> darkness(const Image& image) {
+// Ink coverage over white. The raster blends in linear light, so its coverage is the linear
+// darkness; PDF renderers blend anti-aliased edges in sRGB, so there coverage is the sRGB one
+// (comparing both in linear would count poppler's edges about twice as dark).
+std::vector<float> linear_darkness(const Image& image) {
   std::vector<float> d(image.pixels.size());
-  for (std::size_t i = 0; i < d.size(); ++i) d[i] = 1.0f - image.pixels[i].g;  // over white
+  for (std::size_t i = 0; i < d.size(); ++i) d[i] = 1.0f - image.pixels[i].g;
+  return d;
+}
+std::vector<float> srgb_darkness(const Image& image) {
+  std::vector<float> d(image.pixels.size());
+  for (std::size_t i = 0; i < d.size(); ++i) d[i] = 1.0f - srgb_from_linear(image.pixels[i].g);
   return d;
 }
 
@@ -104,7 +112,7 @@ TEST(Pdf, LinesLandWhereTheRasterPutsThemAndTheShadingIsUnderneath) {
                                        make_stroke({{20, 20}, {280, 40}, {260, 180}}, false, 3)};
   write_pdf(folder / "page.pdf", shading, strokes, options);
 
-  const std::string command = "/usr/bin/pdftoppm -r 127 -png -singlefile '" + (folder / "page.pdf").string() +
+  const std::string command = "/usr/bin/pdftoppm -scale-to-x 300 -scale-to-y 200 -png -singlefile '" + (folder / "page.pdf").string() +
                               "' '" + (folder / "page").string() + "'";
   ASSERT_EQ(std::system(command.c_str()), 0);
   const Image page = read_image(folder / "page.png");
@@ -114,10 +122,12 @@ TEST(Pdf, LinesLandWhereTheRasterPutsThemAndTheShadingIsUnderneath) {
   composite_strokes(raster, strokes);
   write_image(raster, folder / "raster.png");
   // Lines: the same dark pixels (the red block is dark in green too, so compare outside it).
-  std::vector<float> a = darkness(page), b = darkness(raster);
+  std::vector<float> a = srgb_darkness(page), b = linear_darkness(raster);
   for (int y = h / 2 - 3; y < h; ++y)
     for (int x = w / 2 - 3; x < w; ++x) a[std::size_t(y) * std::size_t(w) + std::size_t(x)] = b[std::size_t(y) * std::size_t(w) + std::size_t(x)] = 0;
-  EXPECT_GE(iou(a, b), 0.9);
+  const double score = iou(a, b);
+  EXPECT_GE(score, 0.95);
+  std::cout << "pdf (pdftoppm) vs raster IoU " << score << "\n";
   // Shading: the red block is there, and red.
   const glm::vec4 red = page.at(w - 10, h - 10);
   EXPECT_GT(red.r, 0.9f);

@@ -1,0 +1,218 @@
+// `linework bench`: the whole command as a user feels it (separate processes, wall time and
+// peak memory) and stage by stage (in process), on generated meshes of growing size and on
+// any meshes given. Medians of several runs, with the spread, because the machine is shared.
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <fstream>
+#include <sstream>
+
+#include "apps/commands.h"
+#include "apps/parse.h"
+#include "apps/pipeline.h"
+#include "apps/progress.h"
+#include "geometry/error.h"
+#include "geometry/export.h"
+#include "geometry/primitives.h"
+
+extern char** environ;
+
+namespace lw {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct BenchArgs {
+  std::vector<std::uint64_t> sizes{10'000, 100'000, 1'000'000};
+  std::vector<std::string> meshes;
+  int runs = 5;
+  std::string image = "2048x2048";
+  std::string work_dir;
+  std::string json;
+};
+
+struct Spread {
+  double median = 0, min = 0, max = 0;
+};
+
+Spread spread(std::vector<double> v) {
+  if (v.empty()) return {};
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  const double median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  return {median, v.front(), v.back()};
+}
+
+struct ProcessRun {
+  double seconds = 0;
+  double peak_mb = 0;
+  int exit_code = -1;
+};
+
+// Runs this same executable with the arguments; wall time and the child's peak memory.
+ProcessRun run_self(const std::vector<std::string>& args) {
+  std::vector<std::string> argv_strings = {"/proc/self/exe"};
+  argv_strings.insert(argv_strings.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& s : argv_strings) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  char self[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
+  if (n <= 0) throw InputError("bench: cannot find its own executable");
+  self[n] = 0;
+  const auto start = std::chrono::steady_clock::now();
+  pid_t pid;
+  if (::posix_spawn(&pid, self, nullptr, nullptr, argv.data(), environ) != 0)
+    throw InputError("bench: cannot start a render process");
+  int status = 0;
+  rusage usage{};
+  ::wait4(pid, &status, 0, &usage);
+  ProcessRun run;
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  run.peak_mb = double(usage.ru_maxrss) / 1024.0;
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return run;
+}
+
+struct CaseResult {
+  std::string name;
+  std::size_t triangles = 0;
+  Spread lines_svg, toon_png, peak_mb;
+  std::map<std::string, Spread> stages;  // in-process, lines + toon, one run's stages
+  double primary_rays_per_s = 0, visibility_rays_per_s = 0;
+};
+
+std::string fmt(const Spread& s, const char* unit = "s") {
+  char buffer[96];
+  std::snprintf(buffer, sizeof buffer, "%.3f %s (%.3f-%.3f)", s.median, unit, s.min, s.max);
+  return buffer;
+}
+
+CaseResult bench_mesh(const std::string& name, const fs::path& mesh_path, const BenchArgs& args, const fs::path& dir) {
+  CaseResult result;
+  result.name = name;
+  const fs::path svg = dir / "bench-out.svg", png = dir / "bench-out.png";
+  const std::vector<std::string> lines_cmd = {"render", mesh_path.string(), "--style", "none", "--lines",
+                                              "contour,crease,border", "--size", args.image, "-o", svg.string(), "--quiet"};
+  const std::vector<std::string> toon_cmd = {"render", mesh_path.string(), "--style", "toon", "--samples", "4",
+                                             "--lines", "contour,crease,border", "--size", args.image, "-o",
+                                             png.string(), "--quiet"};
+  std::vector<double> lines_s, toon_s, peak;
+  for (int r = 0; r < args.runs; ++r) {
+    const ProcessRun a = run_self(lines_cmd);
+    const ProcessRun b = run_self(toon_cmd);
+    if (a.exit_code != 0 || b.exit_code != 0) throw InputError(mesh_path.string() + ": bench: the render failed");
+    lines_s.push_back(a.seconds);
+    toon_s.push_back(b.seconds);
+    peak.push_back(std::max(a.peak_mb, b.peak_mb));
+  }
+  result.lines_svg = spread(lines_s);
+  result.toon_png = spread(toon_s);
+  result.peak_mb = spread(peak);
+
+  // Stage by stage, in this process (same settings as the toon run).
+  RenderSettings settings;
+  settings.meshes = {mesh_path};
+  settings.outputs = {png};
+  const ImageSize size = parse_size("--size", args.image);
+  settings.width = size.width;
+  settings.height = size.height;
+  settings.shade.samples = 4;
+  settings.lines.extract.types = parse_line_types("contour,crease,border");
+  std::map<std::string, std::vector<double>> stage_runs;
+  double primary = 0, visibility = 0, shade_s = 0, lines_stage_s = 0;
+  for (int r = 0; r < args.runs; ++r) {
+    Progress quiet(false);
+    const RenderReport report = render(settings, quiet);
+    result.triangles = report.triangles;
+    for (const auto& [stage, seconds] : report.stage_seconds) {
+      stage_runs[stage].push_back(seconds);
+      if (stage == "shade") shade_s += seconds;
+      if (stage == "lines") lines_stage_s += seconds;
+    }
+    primary += double(report.primary_rays);
+    visibility += double(report.visibility_rays);
+  }
+  for (auto& [stage, runs] : stage_runs) result.stages[stage] = spread(runs);
+  result.primary_rays_per_s = shade_s > 0 ? primary / shade_s : 0;
+  result.visibility_rays_per_s = lines_stage_s > 0 ? visibility / lines_stage_s : 0;
+  fs::remove(svg);
+  fs::remove(png);
+  return result;
+}
+
+void print_result(const CaseResult& r) {
+  std::printf("%-28s %9zu tris  lines->SVG %s  toon 4spp->PNG %s  peak %.0f MB\n", r.name.c_str(), r.triangles,
+              fmt(r.lines_svg).c_str(), fmt(r.toon_png).c_str(), r.peak_mb.max);
+  std::printf("%-28s stages (median s):", "");
+  for (const auto& [stage, s] : r.stages) std::printf(" %s %.3f", stage.c_str(), s.median);
+  std::printf("\n%-28s primary rays %.1f M/s, visibility rays %.2f M/s\n", "", r.primary_rays_per_s / 1e6,
+              r.visibility_rays_per_s / 1e6);
+  std::fflush(stdout);
+}
+
+nlohmann::json to_json(const CaseResult& r) {
+  auto s = [](const Spread& x) { return nlohmann::json{{"median", x.median}, {"min", x.min}, {"max", x.max}}; };
+  nlohmann::json stages;
+  for (const auto& [stage, x] : r.stages) stages[stage] = s(x);
+  return {{"name", r.name},           {"triangles", r.triangles},     {"lines_svg_seconds", s(r.lines_svg)},
+          {"toon_png_seconds", s(r.toon_png)}, {"peak_mb", s(r.peak_mb)}, {"stages_seconds", stages},
+          {"primary_rays_per_second", r.primary_rays_per_s}, {"visibility_rays_per_second", r.visibility_rays_per_s}};
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "bench", "Time whole renders (median of runs, separate processes) and each stage, on generated and given meshes.");
+  cmd->add_option("--sizes", args->sizes, "Generated blob sizes in triangles (default 10000 100000 1000000)");
+  cmd->add_option("--mesh", args->meshes, "Also benchmark these mesh files");
+  cmd->add_option("--runs", args->runs, "Runs per case (default 5)")->check(CLI::Range(1, 100));
+  cmd->add_option("--size", args->image, "Image size (default 2048x2048)");
+  cmd->add_option("--work-dir", args->work_dir, "Where generated meshes are kept (default: a temporary folder)");
+  cmd->add_option("--json", args->json, "Also write the results as JSON");
+  cmd->callback([args]() {
+    const bool temporary = args->work_dir.empty();
+    const fs::path dir = temporary ? fs::temp_directory_path() / ("linework-bench-" + std::to_string(::getpid()))
+                                   : fs::path(args->work_dir);
+    fs::create_directories(dir);
+    std::printf("linework bench: %s, %d runs per case, %ld cores\n", args->image.c_str(), args->runs,
+                ::sysconf(_SC_NPROCESSORS_ONLN));
+    nlohmann::json all = nlohmann::json::array();
+    for (std::uint64_t n : args->sizes) {
+      const fs::path obj = dir / ("blob-" + std::to_string(n) + ".obj");
+      const fs::path ply = dir / ("blob-" + std::to_string(n) + ".ply");
+      if (!fs::exists(obj) || !fs::exists(ply)) {
+        const Mesh blob = make_blob(n, 1);
+        write_obj(obj, blob);
+        write_ply(ply, blob);
+      }
+      for (const fs::path& path : {obj, ply}) {
+        const CaseResult r = bench_mesh(path.filename().string(), path, *args, dir);
+        print_result(r);
+        all.push_back(to_json(r));
+      }
+    }
+    for (const std::string& mesh : args->meshes) {
+      const CaseResult r = bench_mesh(fs::path(mesh).filename().string(), mesh, *args, dir);
+      print_result(r);
+      all.push_back(to_json(r));
+    }
+    if (!args->json.empty()) {
+      std::ofstream out(args->json);
+      out << all.dump(2) << "\n";
+    }
+    if (temporary) fs::remove_all(dir);
+  });
+}
+
+}  // namespace lw

@@ -1,0 +1,16 @@
+#include "apps/system_stats.h"
+
+#include <fstream>
+#include <string>
+
+namespace lw {
+
+double peak_memory_mb() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;  // kB
+  return 0.0;
+}
+
+}  // namespace lw
