@@ -3,6 +3,9 @@
 #include <new>
 
 #include "apps/commands.h"
+#ifdef LINEWORK_HAVE_GL
+#include "apps/gl_commands.h"
+#endif
 #include "geometry/error.h"
 
 namespace lw {
@@ -18,6 +21,10 @@ int run_linework(int argc, char** argv) {
   add_generate_command(app);
   add_montage_command(app);
   add_bench_command(app);
+#ifdef LINEWORK_HAVE_GL
+  add_preview_command(app);
+  add_compare_command(app);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

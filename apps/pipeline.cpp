@@ -1,5 +1,6 @@
 #include "apps/pipeline.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <optional>
@@ -16,6 +17,9 @@
 #include "shading/image.h"
 #include "shading/page.h"
 #include "shading/pdf.h"
+#ifdef LINEWORK_HAVE_GL
+#include "shading/gl/render_gl.h"
+#endif
 
 namespace lw {
 namespace fs = std::filesystem;
@@ -96,6 +100,24 @@ Canvas make_canvas(const RenderSettings& s) {
   return canvas;
 }
 
+// Memory grows with width x height (float RGBA buffers: about 35 bytes a pixel in all), time with
+// the samples too; a typo such as --dpi 30000 must be refused, not start a 50 GB allocation.
+void check_image_size(const Canvas& canvas, const RenderSettings& s) {
+  const std::uint64_t pixels = std::uint64_t(canvas.width) * std::uint64_t(canvas.height);
+  const std::string size = std::to_string(canvas.width) + "x" + std::to_string(canvas.height);
+  char gigabytes[32];
+  std::snprintf(gigabytes, sizeof gigabytes, "%.1f", double(pixels) * 35.0 / double(1u << 30));
+  if (pixels > s.max_pixels)
+    throw InputError("image size " + size + " is " + std::to_string(pixels) + " pixels, over --max-pixels " +
+                     std::to_string(s.max_pixels) + " (it would need about " + gigabytes +
+                     " GB): use a smaller --size, --dpi or --page, or raise --max-pixels");
+  const std::uint64_t samples = pixels * std::uint64_t(std::max(1, s.shade.samples));
+  if (s.shading && samples > 16 * s.max_pixels)
+    throw InputError("image size " + size + " with --samples " + std::to_string(s.shade.samples) + " is " +
+                     std::to_string(samples) + " samples, over 16 x --max-pixels " + std::to_string(s.max_pixels) +
+                     ": use fewer --samples or a smaller image, or raise --max-pixels");
+}
+
 PageLayout layout_for(const Canvas& canvas) {
   if (canvas.page) return *canvas.page;
   PageLayout layout;
@@ -157,10 +179,58 @@ Camera make_camera(const CameraSettings& s, const Mesh& mesh, int width, int hei
   return camera;
 }
 
+namespace {
+
+// Moves a file's mesh into the scene and resolves its looks to ids of the combined mesh
+// (append_mesh numbers a file's objects after those already there).
+void place_mesh(Mesh& scene, Mesh part, bool first, const MeshPlacement& placement,
+                std::vector<ObjectShade>& object_shades, std::vector<std::string>& matched_somewhere) {
+  if (placement.world_from_file != glm::dmat4(1.0)) transform_mesh(part, placement.world_from_file);
+  const auto offset = first ? std::uint32_t(0) : std::uint32_t(scene.object_names.size());
+  for (const ObjectLook& look : placement.looks) {
+    bool found = false;
+    for (std::uint32_t id = 0; id < part.object_names.size(); ++id)
+      if (look.object.empty() || part.object_names[id] == look.object) {
+        object_shades.push_back(look.shade);
+        object_shades.back().object_id = offset + id;
+        found = true;
+      }
+    if (found && look.any_file) matched_somewhere.push_back(look.where + look.object);
+    if (!found && !look.any_file) {
+      std::string names;
+      for (const std::string& name : part.object_names) names += (names.empty() ? "" : ", ") + name;
+      throw InputError(look.where + ": " + part.source.filename().string() + " has no object named '" + look.object +
+                       "' (it has: " + names + ")");
+    }
+  }
+  if (first)
+    scene = std::move(part);
+  else
+    append_mesh(scene, part);
+}
+
+}  // namespace
+
 Mesh load_meshes(const RenderSettings& settings) {
+  std::vector<ObjectShade> object_shades;
+  return load_meshes(settings, object_shades);
+}
+
+Mesh load_meshes(const RenderSettings& settings, std::vector<ObjectShade>& object_shades) {
   if (settings.meshes.empty()) throw InputError("no mesh given");
-  Mesh mesh = load_mesh(settings.meshes[0], settings.import);
-  for (std::size_t i = 1; i < settings.meshes.size(); ++i) append_mesh(mesh, load_mesh(settings.meshes[i], settings.import));
+  LW_CHECK(settings.placements.empty() || settings.placements.size() == settings.meshes.size());
+  Mesh mesh;
+  std::vector<std::string> matched;
+  for (std::size_t i = 0; i < settings.meshes.size(); ++i)
+    place_mesh(mesh, load_mesh(settings.meshes[i], settings.import), i == 0,
+               settings.placements.empty() ? MeshPlacement{} : settings.placements[i], object_shades, matched);
+  for (const MeshPlacement& placement : settings.placements)
+    for (const ObjectLook& look : placement.looks)
+      if (look.any_file && std::find(matched.begin(), matched.end(), look.where + look.object) == matched.end()) {
+        std::string names;
+        for (const std::string& name : mesh.object_names) names += (names.empty() ? "" : ", ") + name;
+        throw InputError(look.where + ": no mesh has an object named '" + look.object + "' (there are: " + names + ")");
+      }
   if (!settings.texture.empty()) {
     if (!fs::is_regular_file(settings.texture))
       throw InputError(settings.texture.string() + ": --texture: no such file");
@@ -193,6 +263,7 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   StageTimer timer(report, progress);
   check_outputs(settings.outputs);  // before the long work, so a typo costs nothing
   const Canvas canvas = make_canvas(settings);
+  check_image_size(canvas, settings);  // before any allocation
 
   bool need_shading = false, need_lines = settings.lines.enabled;
   for (const fs::path& out : settings.outputs) {
@@ -201,7 +272,8 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   }
 
   timer.start("import");
-  const Mesh mesh = load_meshes(settings);
+  ShadeOptions shade = settings.shade;  // plus the scene's per-object looks
+  const Mesh mesh = load_meshes(settings, shade.objects);
   report.triangles = mesh.triangle_count();
   report.vertices = mesh.vertex_count();
 
@@ -216,7 +288,7 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   std::vector<Stroke> strokes;
   std::vector<std::vector<double>> widths;
   std::vector<std::vector<glm::dvec2>> curves;
-  if (need_lines) {
+  if (need_lines && settings.backend == Backend::cpu) {
     timer.start("lines");
     const LineDrawing drawing = draw_lines(mesh, *topology, *scene, camera, settings.lines);
     report.feature_edges = drawing.features.size();
@@ -236,10 +308,35 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
     }
   }
 
+  if (settings.backend == Backend::gl) {
+    // The report's technique: geometry-shader quads on contour edges, over GL shading.
+    timer.start("gl");
+    for (const fs::path& out : settings.outputs)
+      if (*output_kind(out) != OutputKind::raster)
+        throw InputError(out.string() + ": --backend gl writes raster images only (.png, .tif, .exr, .jpg)");
+#ifdef LINEWORK_HAVE_GL
+    GlOptions gl;
+    gl.shade = settings.shade;
+    gl.outlines = need_lines;
+    const Image image = render_gl(mesh, *topology, camera, gl);
+    timer.start("write");
+    ImageWriteOptions write;
+    write.dpi = canvas.dpi;
+    write.bits = settings.output.bits;
+    write.alpha = settings.shade.transparent;
+    for (const fs::path& out : settings.outputs) write_image(image, out, write);
+    timer.stop();
+    progress.finish();
+    return report;
+#else
+    throw InputError("--backend gl: this linework was built without the OpenGL path (LINEWORK_GL=OFF)");
+#endif
+  }
+
   Image shading;
   if (need_shading) {
     timer.start("shade");
-    shading = shade_image(mesh, *scene, camera, settings.shade);
+    shading = shade_image(mesh, *scene, camera, shade);
     report.primary_rays = std::size_t(canvas.width) * std::size_t(canvas.height) * std::size_t(settings.shade.samples);
   }
 

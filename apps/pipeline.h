@@ -37,7 +37,9 @@ struct LineSettings {
   bool enabled = true;                 // false: shading only (--lines none)
   ExtractOptions extract;              // types, crease angle, mesh or smooth contours
   VisibilityOptions visibility;        // cleanup, QI range
-  ChainOptions chain;
+  // Mesh contours of fine meshes run as overlapping branches a pixel apart; joining ends within
+  // a pixel gives the long strokes people and plotters want.
+  ChainOptions chain{1.0};
   StyleOptions style;
   double curve_tolerance_px = 0.0;     // > 0: strokes drawn as fitted cubic Beziers
 };
@@ -57,8 +59,23 @@ struct OutputSettings {
 // "cpu": exact lines over CPU shading; "gl": the report's geometry-shader technique.
 enum class Backend { cpu, gl };
 
+// Where one mesh file goes in a scene and how its objects look (scene files, apps/scene.h;
+// the command line leaves files where they are). Looks name objects of this file
+// (Mesh::object_names, e.g. OBJ `o` groups); an empty name means every object of the file.
+struct ObjectLook {
+  std::string object;
+  ObjectShade shade;    // object_id is set when the meshes are loaded
+  std::string where;    // prefix for errors, e.g. "scene.json:14: meshes[0].objects.ball"
+  bool any_file = false;  // may be missing from this file if another file has it (scene-wide looks)
+};
+struct MeshPlacement {
+  glm::dmat4 world_from_file{1.0};
+  std::vector<ObjectLook> looks;  // later entries win
+};
+
 struct RenderSettings {
   std::vector<std::filesystem::path> meshes;
+  std::vector<MeshPlacement> placements;  // empty, or one per mesh (same order)
   std::vector<std::filesystem::path> outputs;
   ImportOptions import;
   std::filesystem::path texture;       // overrides the materials' diffuse texture
@@ -70,6 +87,9 @@ struct RenderSettings {
   OutputSettings output;
   Backend backend = Backend::cpu;
   bool quiet = false;
+  // Refused above this: width x height (memory: about 35 bytes a pixel), and width x height x
+  // samples above 16 times it (time).
+  std::uint64_t max_pixels = 150'000'000;
 };
 
 struct RenderReport {
@@ -87,6 +107,10 @@ Camera make_camera(const CameraSettings& settings, const Mesh& mesh, int width, 
 
 // Loads every mesh of the settings into one, ids renumbered per file.
 Mesh load_meshes(const RenderSettings& settings);
+// The same, placing each file by settings.placements and appending their object looks,
+// resolved to object ids of the combined mesh, to `object_shades`. Throws InputError for a
+// look naming an object its file does not have.
+Mesh load_meshes(const RenderSettings& settings, std::vector<ObjectShade>& object_shades);
 
 // Throws InputError for an output whose format is unknown or whose folder does not exist,
 // before any work is done.

@@ -45,6 +45,7 @@ struct PreviewArgs {
   double edge_width = GlOptions{}.edge_width_px;
   bool overlay = false;
   std::string screenshot;
+  int screenshot_frames = 3;  // the first frame pays for llvmpipe's shader compilation
 };
 
 // The orbiting camera: eye on a sphere around the target.
@@ -337,6 +338,7 @@ void run_preview(PreviewArgs& a) {
     // GL objects live inside this scope, so they go before the context does.
     const GlRenderer renderer(mesh, topology, s.options.shade);
     Overlay overlay;
+    int frames = 0;
     while (!glfwWindowShouldClose(window)) {
       if (!s.redraw && a.screenshot.empty()) glfwWaitEvents();
       glfwPollEvents();
@@ -373,6 +375,10 @@ void run_preview(PreviewArgs& a) {
       s.frame_ms = 1000.0 * seconds_since(t);
       update_title(window, s);
 
+      if (!a.screenshot.empty() && ++frames < a.screenshot_frames) {
+        glfwSwapBuffers(window);
+        continue;
+      }
       if (!a.screenshot.empty()) {
         Image shot = read_framebuffer(0, width, height);
         // The default framebuffer holds the sRGB-encoded bytes; Image is linear.
@@ -404,7 +410,9 @@ void add_preview_command(CLI::App& app) {
   cmd->add_option("--edge-width", a.edge_width, "EdgeWidth in pixels (default 2)")->check(CLI::Range(0.1, 100.0));
   cmd->add_option("--samples", s.shade.samples, "MSAA samples (default 4)")->check(CLI::Range(1, 16));
   cmd->add_flag("--overlay", a.overlay, "Start with the exact lines overlaid (key X)");
-  cmd->add_option("--screenshot", a.screenshot, "Draw one frame, write it to this image file and exit");
+  cmd->add_option("--screenshot", a.screenshot, "Draw a few frames, write the last to this image file and exit");
+  cmd->add_option("--screenshot-frames", a.screenshot_frames, "Frames drawn before the screenshot (default 3)")
+      ->check(CLI::Range(1, 1000));
   auto* camera = cmd->add_option_group("Camera", "Starting view (default iso)");
   camera->add_option("--view", s.camera.view, "Named view: front, back, left, right, top, bottom, iso")
       ->check(CLI::IsMember({"front", "back", "left", "right", "top", "bottom", "iso"}));

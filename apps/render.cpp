@@ -1,11 +1,16 @@
 // `linework render MESH... -o OUT`: the drawing, with defaults that do the right thing.
+#include <algorithm>
 #include <cstdio>
 #include <memory>
+#include <optional>
+
+#include <tbb/global_control.h>
 
 #include "apps/commands.h"
 #include "apps/parse.h"
 #include "apps/pipeline.h"
 #include "apps/progress.h"
+#include "apps/scene.h"
 #include "apps/system_stats.h"
 #include "geometry/error.h"
 
@@ -22,8 +27,9 @@ struct RenderCommandArgs {
   std::string lines = "default", contours = "mesh", pens = "one";
   bool hidden = false, exact_visibility = false, no_hidden_dash = false;
   std::optional<int> qi_max;
-  std::string texture;
+  std::string texture, backend = "cpu";
   bool timings = false;
+  std::optional<int> threads;  // --threads: cores the whole run may use
 };
 
 UpAxis parse_up_axis(const std::string& text) {
@@ -78,17 +84,21 @@ void apply(RenderCommandArgs& a) {
   if (a.exact_visibility) s.lines.visibility.cleanup = false;
   s.output.plotter_options.pens = parse_pen_layers(a.pens);
   if (!a.texture.empty()) s.texture = a.texture;
+  s.backend = a.backend == "gl" ? Backend::gl : Backend::cpu;
   if (!s.shading && !s.lines.enabled) throw InputError("--style none with --lines none draws nothing");
 }
 
 }  // namespace
 
-void add_render_command(CLI::App& app) {
-  auto args = std::make_shared<RenderCommandArgs>();
+namespace {
+
+// The options of `linework render`, bound to `args`. Also parses each job of a scene file
+// (parse_render_arguments), so a scene file knows every option the command line does.
+CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandArgs>& args) {
   RenderSettings& s = args->settings;
   CLI::App* cmd = app.add_subcommand("render", "Draw a mesh: exact lines over shading, to PNG, TIFF, EXR, JPEG, SVG or PDF.");
-  cmd->add_option("mesh", args->meshes, "Mesh file(s): " + supported_mesh_formats() + "; several are drawn together")
-      ->required()
+  cmd->add_option("mesh", args->meshes,
+                  "Mesh file(s): " + supported_mesh_formats() + "; several are drawn together (or use --scene)")
       ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", args->outputs, "Output file(s), format by extension (default: MESH-NAME.png)");
   auto* size = cmd->add_option("--size", args->size, "Image size WIDTHxHEIGHT in pixels (default 1600x1200)");
@@ -122,6 +132,9 @@ void add_render_command(CLI::App& app) {
       ->check(CLI::Range(0, 1000));
   lines->add_flag("--exact-visibility", args->exact_visibility,
                   "Keep sub-pixel visibility flips along contours (no cleanup of specks and gaps)");
+  lines->add_option("--join", s.lines.chain.join_distance_px,
+                    "Join chain ends closer than this many pixels (default 1; 0 = only ends that meet exactly)")
+      ->check(CLI::Range(0.0, 100.0));
   lines->add_option("--line-scale", s.lines.style.scale, "Multiply every line width (default 1)")
       ->check(CLI::Range(0.01, 100.0));
   lines->add_option("--curves", s.lines.curve_tolerance_px,
@@ -166,16 +179,72 @@ void add_render_command(CLI::App& app) {
       ->check(CLI::Range(1.0, 100000.0));
   output->add_option("--margin", s.output.margin_mm, "Page margin in mm (with --page)")->check(CLI::Range(0.0, 1000.0));
   output->add_option("--bits", s.output.bits, "Bits per channel for PNG/TIFF: 8 or 16")->check(CLI::IsMember({8, 16}));
+  output->add_option("--max-pixels", s.max_pixels,
+                     "Refuse images over this many pixels, width x height (default 150000000, about 5 GB), "
+                     "or over 16 times it in width x height x samples")
+      ->check(CLI::PositiveNumber);
   output->add_flag("--svg-shading", s.output.svg_shading, "Embed the shading under the SVG line art");
   output->add_flag("--plotter", s.output.plotter,
                    "Plotter-ready SVG: chains merged, duplicates removed, simplified, ordered to cut pen-up travel");
   output->add_option("--pens", args->pens, "Plotter pen layers: one, type, type-visibility or colour");
   output->add_option("--pen-width", s.output.pen_width_mm, "Plotter pen width in mm (default 0.3)")
       ->check(CLI::Range(0.01, 10.0));
+  cmd->add_option("--backend", args->backend,
+                  "cpu: exact lines over CPU shading (default); gl: the report's OpenGL geometry-shader "
+                  "outlines, headless (raster outputs only)")
+      ->check(CLI::IsMember({"cpu", "gl"}));
   cmd->add_flag("-q,--quiet", s.quiet, "No progress line on stderr");
   cmd->add_flag("--timings", args->timings, "Print the time of each stage on stderr at the end");
+  cmd->add_option("--threads", args->threads, "Use at most N threads (default: every core); the output is the same")
+      ->check(CLI::Range(1, 4096));
+  return cmd;
+}
 
-  cmd->callback([args]() {
+}  // namespace
+
+RenderSettings parse_render_arguments(const std::vector<std::string>& arguments) {
+  CLI::App app;
+  auto args = std::make_shared<RenderCommandArgs>();
+  add_render_options(app, args);
+  std::vector<std::string> reversed{"render"};
+  reversed.insert(reversed.end(), arguments.begin(), arguments.end());
+  std::reverse(reversed.begin(), reversed.end());  // CLI11 takes them last first
+  try {
+    app.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    throw InputError(e.what());
+  }
+  if (args->meshes.empty()) throw InputError("no mesh given");
+  apply(*args);
+  return args->settings;
+}
+
+std::vector<RenderOptionInfo> render_options() {
+  CLI::App app;
+  const CLI::App* cmd = add_render_options(app, std::make_shared<RenderCommandArgs>());
+  std::vector<RenderOptionInfo> options;
+  for (const CLI::Option* option : command_options(*cmd)) {
+    if (option->get_positional() || option->get_lnames().empty() || option->get_lnames()[0] == "help") continue;
+    options.push_back({option->get_lnames()[0], option->get_expected_max() == 0, option->get_items_expected_max() > 1});
+  }
+  return options;
+}
+
+void add_render_command(CLI::App& app) {
+  auto args = std::make_shared<RenderCommandArgs>();
+  CLI::App* cmd = add_render_options(app, args);
+  auto scene = std::make_shared<SceneCommandArgs>();
+  add_scene_options(*cmd, *scene);
+
+  cmd->callback([args, scene, cmd]() {
+    // TBB (and Embree's BVH build, which runs on TBB) use at most this many threads while it lives.
+    std::optional<tbb::global_control> threads;
+    if (args->threads) threads.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(*args->threads));
+    if (!scene->scene.empty()) {
+      run_scene_command(*cmd, *scene);
+      return;
+    }
+    if (args->meshes.empty()) throw InputError("render: no mesh given (give MESH files, or --scene FILE)");
     apply(*args);
     Progress progress(!args->settings.quiet && stderr_is_terminal());
     const RenderReport report = render(args->settings, progress);

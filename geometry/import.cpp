@@ -198,9 +198,9 @@ void triangulate_polygon(std::span<const glm::vec3> points, std::vector<glm::uve
   ear_clip(p, out);
 }
 
-Mesh mesh_from_polygons(const PolygonSoup& soup) {
+Mesh mesh_from_polygons(PolygonSoup soup) {
   Mesh mesh;
-  mesh.positions = soup.positions;
+  mesh.positions = std::move(soup.positions);
   std::size_t triangle_count = 0;
   for (std::uint32_t s : soup.sizes) triangle_count += s >= 3 ? s - 2 : 0;
   mesh.triangles.reserve(triangle_count);
@@ -219,7 +219,7 @@ Mesh mesh_from_polygons(const PolygonSoup& soup) {
       local.push_back({0, 1, 2});
     } else {
       points.resize(size);
-      for (std::uint32_t k = 0; k < size; ++k) points[k] = soup.positions[ring[k]];
+      for (std::uint32_t k = 0; k < size; ++k) points[k] = mesh.positions[ring[k]];
       triangulate_polygon(points, local);
     }
     for (const glm::uvec3& t : local) {

@@ -153,7 +153,7 @@ struct PolygonSoup {
   std::vector<std::uint32_t> sizes;    // corners per polygon (>= 3)
   std::vector<glm::vec2> corner_uvs;   // one per entry of `corners`, or empty
 };
-Mesh mesh_from_polygons(const PolygonSoup& soup);
+Mesh mesh_from_polygons(PolygonSoup soup);
 
 // ---- readers --------------------------------------------------------------------------
 

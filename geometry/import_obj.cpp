@@ -62,7 +62,7 @@ class ChunkParser {
   void parse(const char* begin, const char* end) {
     if (const void* nul = std::memchr(begin, '\0', std::size_t(end - begin))) {
       const char* at = static_cast<const char*>(nul);
-      c_.lines = std::size_t(std::count(begin, at, '\n'));
+      c_.lines = std::size_t(std::count(begin, at, '\n')) + 1;  // the line holding it
       return error("binary data (a NUL byte) in a text file");
     }
     // Generous reservations cost only address space: pages are touched as they fill.
@@ -120,8 +120,9 @@ class ChunkParser {
 
   bool number(const char*& p, const char* e, float& out, const char* what) {
     p = skip_blanks(p, e);
+    const char* start = p;
     if (!parse_float(p, e, out) || !ends_token(p, e)) {
-      error(std::string("bad ") + what + " " + quote(next_word(p, e)));
+      error(std::string("bad ") + what + " " + quote(next_word(start, e)));
       return false;
     }
     if (!std::isfinite(out)) {
@@ -496,13 +497,17 @@ class ChunkEmitter {
   const std::vector<glm::vec2>& uvs_;
 };
 
+// Concatenates one per-chunk list (one memcpy per chunk; no zero-filling first).
 template <typename T>
-void gather(std::vector<T>& out, const std::vector<ObjChunk>& chunks, std::vector<T> ObjChunk::*member,
-            const std::vector<Offsets>& offsets, std::size_t Offsets::*offset) {
-  tbb::parallel_for(std::size_t(0), chunks.size(), [&](std::size_t c) {
-    const std::vector<T>& part = chunks[c].*member;
-    std::copy(part.begin(), part.end(), out.begin() + std::ptrdiff_t(offsets[c].*offset));
-  });
+std::vector<T> concatenate(std::vector<ObjChunk>& chunks, std::vector<T> ObjChunk::*member, std::size_t total) {
+  std::vector<T> out;
+  out.reserve(total);
+  for (ObjChunk& chunk : chunks) {
+    std::vector<T>& part = chunk.*member;
+    out.insert(out.end(), part.begin(), part.end());
+    std::vector<T>().swap(part);  // give the memory back early
+  }
+  return out;
 }
 
 }  // namespace
@@ -573,12 +578,9 @@ Mesh read_obj(const std::filesystem::path& path, const FileBytes& bytes, const I
   const std::string stem = path.stem().string().empty() ? "mesh" : path.stem().string();
   const auto runs = assign_runs(chunks, ids, stem);
 
-  mesh.positions.resize(total.v);
-  std::vector<glm::vec3> normals(total.n);
-  std::vector<glm::vec2> uvs(total.t);
-  gather(mesh.positions, chunks, &ObjChunk::positions, offsets, &Offsets::v);
-  gather(normals, chunks, &ObjChunk::normals, offsets, &Offsets::n);
-  gather(uvs, chunks, &ObjChunk::uvs, offsets, &Offsets::t);
+  mesh.positions = concatenate(chunks, &ObjChunk::positions, total.v);
+  const std::vector<glm::vec3> normals = concatenate(chunks, &ObjChunk::normals, total.n);
+  const std::vector<glm::vec2> uvs = concatenate(chunks, &ObjChunk::uvs, total.t);
   const auto triangles = std::size_t(total.triangles);
   mesh.triangles.resize(triangles);
   mesh.object_ids.resize(triangles);

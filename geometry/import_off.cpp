@@ -180,7 +180,7 @@ Mesh read_off(const std::filesystem::path& path, const FileBytes& bytes, const I
     soup.sizes.push_back(std::uint32_t(n));
   }
   if (soup.sizes.empty()) fail(path, "no triangles (no faces with 3 or more corners)");
-  return mesh_from_polygons(soup);
+  return mesh_from_polygons(std::move(soup));
 }
 
 }  // namespace lw::import_detail

@@ -410,7 +410,7 @@ Mesh read_ply(const std::filesystem::path& path, const FileBytes& bytes, const I
       header.format == PlyFormat::ascii
           ? read_body(path, header, AsciiCursor(data, bytes.end()), options)
           : read_body(path, header, BinaryCursor(data, bytes.end(), header.format == PlyFormat::binary_be), options);
-  return mesh_from_polygons(soup);
+  return mesh_from_polygons(std::move(soup));
 }
 
 }  // namespace lw::import_detail

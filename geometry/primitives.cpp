@@ -182,7 +182,8 @@ Mesh make_blob(std::uint64_t triangles, std::uint32_t seed) {
     const std::uint64_t h = mix_bits(std::uint64_t(std::llround(d.x * 1e7)) * 73856093ULL ^
                                      std::uint64_t(std::llround(d.y * 1e7)) * 19349663ULL ^
                                      std::uint64_t(std::llround(d.z * 1e7)) * 83492791ULL ^ seed);
-    const double noise = 0.002 * (double(h % 10000) / 10000.0 - 0.5);
+    // Noise of a few percent of an edge: a scanned look without turning edges into creases.
+    const double noise = 0.06 / n * (double(h % 10000) / 10000.0 - 0.5);
     return 1.0 + bumps + noise;
   };
   // Vertices are shared along cube edges through a map from integer grid points on the cube.

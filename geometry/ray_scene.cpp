@@ -78,18 +78,28 @@ struct RayScene::Impl {
     if (device) rtcReleaseDevice(device);
   }
 
-  RTCRay to_embree(const Ray& ray) const {
+  // Scene-space ray with a unit direction, and k = scene t per world t: the direction is
+  // normalized here because a world ray over a 1e-30 mesh would otherwise become 1e30 long in
+  // scene units (Embree needs finite squared lengths).
+  struct EmbreeRay {
+    RTCRay ray;
+    double t_scale;
+  };
+  EmbreeRay to_embree(const Ray& ray) const {
     RTCRay r{};
     const glm::dvec3 o = (ray.origin - center) / scale;
-    const glm::dvec3 d = ray.direction / scale;
+    const double length = glm::length(ray.direction);
+    const glm::dvec3 d = length > 0.0 ? ray.direction / length : glm::dvec3(0.0, 0.0, -1.0);
+    const double k = length > 0.0 ? length / scale : 1.0;
     r.org_x = float(o.x), r.org_y = float(o.y), r.org_z = float(o.z);
     r.dir_x = float(d.x), r.dir_y = float(d.y), r.dir_z = float(d.z);
-    r.tnear = float(std::max(ray.tmin, 0.0));
-    r.tfar = float(std::min(ray.tmax, double(std::numeric_limits<float>::max())));
+    const double max_t = double(std::numeric_limits<float>::max());
+    r.tnear = float(std::min(std::max(ray.tmin, 0.0) * k, max_t));
+    r.tfar = float(std::min(ray.tmax * k, max_t));
     r.mask = 0xffffffffu;
     r.flags = 0;
     r.time = 0.0f;
-    return r;
+    return {r, k};
   }
 };
 
@@ -134,12 +144,13 @@ std::optional<RayHit> RayScene::intersect(const Ray& ray, std::span<const std::u
   q.ignore = ignore;
   if (!ignore.empty()) q.embree.filter = filter_hits;
   RTCRayHit rh{};
-  rh.ray = impl_->to_embree(ray);
+  const Impl::EmbreeRay er = impl_->to_embree(ray);
+  rh.ray = er.ray;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(impl_->scene, &q.embree, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-  return RayHit{double(rh.ray.tfar), rh.hit.primID, double(rh.hit.u), double(rh.hit.v)};
+  return RayHit{double(rh.ray.tfar) / er.t_scale, rh.hit.primID, double(rh.hit.u), double(rh.hit.v)};
 }
 
 bool RayScene::occluded(const Ray& ray, std::span<const std::uint32_t> ignore) const {
@@ -147,7 +158,7 @@ bool RayScene::occluded(const Ray& ray, std::span<const std::uint32_t> ignore) c
   rtcInitIntersectContext(&q.embree);
   q.ignore = ignore;
   if (!ignore.empty()) q.embree.filter = filter_hits;
-  RTCRay r = impl_->to_embree(ray);
+  RTCRay r = impl_->to_embree(ray).ray;
   rtcOccluded1(impl_->scene, &q.embree, &r);
   return r.tfar < 0.0f;  // Embree sets tfar to -inf on a hit
 }
@@ -159,10 +170,11 @@ int RayScene::count_hits(const Ray& ray, std::span<const std::uint32_t> ignore, 
   q.ignore = ignore;
   q.counting = true;
   q.max_count = max_count;
-  // Hits closer than this (relative to the scene, in units of t for this ray) are one surface.
-  q.same_surface_t = 1e-6 / std::max(glm::length(ray.direction / impl_->scale), 1e-300);
+  // Hits closer than this along the ray (scene units: the ray is unit length there) are one
+  // surface.
+  q.same_surface_t = 1e-6;
   q.embree.filter = filter_hits;
-  RTCRay r = impl_->to_embree(ray);
+  RTCRay r = impl_->to_embree(ray).ray;
   rtcOccluded1(impl_->scene, &q.embree, &r);
   return std::min(q.count, max_count);
 }

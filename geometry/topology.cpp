@@ -4,37 +4,60 @@
 #include <cmath>
 
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
 
 namespace lw {
 
 namespace {
 
 struct CornerEdge {
-  std::uint64_t key;   // (min vertex << 32) | max vertex
+  std::uint32_t hi;     // the larger vertex (the smaller is the bucket this entry sits in)
   std::uint32_t face;
-  std::uint8_t corner; // edge from corner k to corner k+1
-  bool forward;        // traversed from the smaller to the larger vertex
-
-  bool operator<(const CornerEdge& o) const {
-    return key != o.key ? key < o.key : (face != o.face ? face < o.face : corner < o.corner);
-  }
+  std::uint8_t corner;  // edge from corner k to corner k+1
+  bool forward;         // traversed from the smaller to the larger vertex
 };
 
-std::vector<CornerEdge> collect_corner_edges(const Mesh& mesh) {
+// Corner edges bucketed by their smaller vertex (a counting sort: linear, no comparison sort
+// over millions of entries), each bucket ordered by (larger vertex, face, corner).
+struct BucketedCorners {
+  std::vector<std::uint32_t> offsets;  // #V + 1
   std::vector<CornerEdge> corners;
-  corners.reserve(mesh.triangles.size() * 3);
+};
+
+BucketedCorners bucket_corner_edges(const Mesh& mesh) {
+  BucketedCorners b;
+  const std::size_t vertex_count = mesh.positions.size();
+  b.offsets.assign(vertex_count + 1, 0);
+  for (const glm::uvec3& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = t[k], c = t[(k + 1) % 3];
+      if (a != c) ++b.offsets[std::min(a, c) + 1];
+    }
+  for (std::size_t v = 0; v < vertex_count; ++v) b.offsets[v + 1] += b.offsets[v];
+  b.corners.resize(b.offsets[vertex_count]);
+  std::vector<std::uint32_t> fill(b.offsets.begin(), b.offsets.end() - 1);
   for (std::uint32_t f = 0; f < mesh.triangles.size(); ++f) {
     const glm::uvec3& t = mesh.triangles[f];
     for (std::uint8_t k = 0; k < 3; ++k) {
-      const std::uint32_t a = t[k], b = t[(k + 1) % 3];
-      if (a == b) continue;
-      const std::uint32_t lo = std::min(a, b), hi = std::max(a, b);
-      corners.push_back({(std::uint64_t(lo) << 32) | hi, f, k, a < b});
+      const std::uint32_t a = t[k], c = t[(k + 1) % 3];
+      if (a == c) continue;
+      b.corners[fill[std::min(a, c)]++] = {std::max(a, c), f, k, a < c};
     }
   }
-  tbb::parallel_sort(corners.begin(), corners.end());
-  return corners;
+  // Entries went in by face order, so a stable sort by the larger vertex gives the full order.
+  // Buckets hold a handful of entries: insertion sort (stable, no allocation), falling back to
+  // std::stable_sort for the rare huge fan so hostile input stays n log n.
+  auto by_hi = [](const CornerEdge& x, const CornerEdge& y) { return x.hi < y.hi; };
+  tbb::parallel_for(std::size_t(0), vertex_count, [&](std::size_t v) {
+    CornerEdge* first = b.corners.data() + b.offsets[v];
+    CornerEdge* last = b.corners.data() + b.offsets[v + 1];
+    if (last - first > 32) {
+      std::stable_sort(first, last, by_hi);
+      return;
+    }
+    for (CornerEdge* i = first + 1; i < last; ++i)
+      for (CornerEdge* j = i; j > first && by_hi(*j, *(j - 1)); --j) std::swap(*j, *(j - 1));
+  });
+  return b;
 }
 
 // Dihedral angle and convexity of a manifold edge from its two face normals. When the two
@@ -67,30 +90,47 @@ Topology build_topology(const Mesh& mesh) {
   tbb::parallel_for(std::size_t(0), face_count,
                     [&](std::size_t f) { topo.face_normals[f] = face_normal(mesh, std::uint32_t(f)); });
 
-  const std::vector<CornerEdge> corners = collect_corner_edges(mesh);
+  const BucketedCorners b = bucket_corner_edges(mesh);
+  const std::size_t vertex_count = mesh.positions.size();
+  // Distinct edges per bucket, then a prefix sum, so every bucket fills its own slice of the
+  // edge arrays in parallel.
+  std::vector<std::uint32_t> first_edge(vertex_count + 1, 0);
+  tbb::parallel_for(std::size_t(0), vertex_count, [&](std::size_t v) {
+    std::uint32_t distinct = 0;
+    for (std::uint32_t i = b.offsets[v]; i < b.offsets[v + 1]; ++i)
+      if (i == b.offsets[v] || b.corners[i].hi != b.corners[i - 1].hi) ++distinct;
+    first_edge[v + 1] = distinct;
+  });
+  for (std::size_t v = 0; v < vertex_count; ++v) first_edge[v + 1] += first_edge[v];
+  const std::size_t edge_count = first_edge[vertex_count];
+  topo.edges.resize(edge_count);
+  topo.edge_face_offsets.resize(edge_count + 1);
+  topo.edge_faces.resize(b.corners.size());
   topo.face_edges.assign(face_count, {kNoEdge, kNoEdge, kNoEdge});
-  topo.edge_faces.reserve(corners.size());
-  topo.edge_face_offsets.reserve(corners.size() / 2 + 2);
-  for (std::size_t i = 0; i < corners.size();) {
-    std::size_t j = i;
-    while (j < corners.size() && corners[j].key == corners[i].key) ++j;
-    const auto e = std::uint32_t(topo.edges.size());
-    TopoEdge edge;
-    edge.v0 = std::uint32_t(corners[i].key >> 32);
-    edge.v1 = std::uint32_t(corners[i].key & 0xffffffffu);
-    edge.face_count = std::uint32_t(j - i);
-    edge.face0 = corners[i].face;
-    if (edge.face_count >= 2) edge.face1 = corners[i + 1].face;
-    edge.consistent = edge.face_count != 2 || corners[i].forward != corners[i + 1].forward;
-    topo.edge_face_offsets.push_back(std::uint32_t(topo.edge_faces.size()));
-    for (std::size_t k = i; k < j; ++k) {
-      topo.edge_faces.push_back(corners[k].face);
-      topo.face_edges[corners[k].face][corners[k].corner] = e;
+  tbb::parallel_for(std::size_t(0), vertex_count, [&](std::size_t v) {
+    std::uint32_t e = first_edge[v];
+    for (std::uint32_t i = b.offsets[v]; i < b.offsets[v + 1];) {
+      std::uint32_t j = i;
+      while (j < b.offsets[v + 1] && b.corners[j].hi == b.corners[i].hi) ++j;
+      TopoEdge edge;
+      edge.v0 = std::uint32_t(v);
+      edge.v1 = b.corners[i].hi;
+      edge.face_count = j - i;
+      edge.face0 = b.corners[i].face;
+      if (edge.face_count >= 2) edge.face1 = b.corners[i + 1].face;
+      edge.consistent = edge.face_count != 2 || b.corners[i].forward != b.corners[i + 1].forward;
+      // Corner entries and edge faces line up one to one (both ordered by bucket).
+      topo.edge_face_offsets[e] = i;
+      for (std::uint32_t k = i; k < j; ++k) {
+        topo.edge_faces[k] = b.corners[k].face;
+        // Each (face, corner) slot is written by exactly one edge: no race.
+        topo.face_edges[b.corners[k].face][b.corners[k].corner] = e;
+      }
+      topo.edges[e++] = edge;
+      i = j;
     }
-    topo.edges.push_back(edge);
-    i = j;
-  }
-  topo.edge_face_offsets.push_back(std::uint32_t(topo.edge_faces.size()));
+  });
+  topo.edge_face_offsets[edge_count] = std::uint32_t(b.corners.size());
 
   tbb::parallel_for(std::size_t(0), topo.edges.size(), [&](std::size_t e) {
     if (topo.edges[e].is_manifold()) set_dihedral(mesh, topo.face_normals, topo.edges[e]);

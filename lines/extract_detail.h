@@ -41,12 +41,18 @@ std::vector<FeatureEdge> find_smooth_contours(const Mesh& mesh, const Camera& ca
 
 namespace lw::detail {
 
+// Per vertex, 1 when the given faces around it form one fan that, seen along some direction,
+// winds around it once without overlapping: two faces sharing only such a vertex cannot cross.
+// Conservative: 0 whenever rounding could matter, or for non-manifold and inconsistent fans.
+std::vector<std::uint8_t> simple_fan_vertices(const Mesh& mesh, std::span<const std::uint32_t> faces);
+
 // Broad phase for intersection lines: calls visit(f, g), f < g, once for every pair of the
-// given faces whose closed bounding boxes overlap and that share at most one vertex. Faces are grouped in a bounding-volume
+// given faces whose closed bounding boxes overlap, that share at most one vertex, and whose
+// one shared vertex (if any) is not marked in skip_shared (#V flags, or empty). Faces are grouped in a bounding-volume
 // hierarchy over their centroids' Morton order and the tree is collided with itself, so the
 // cost is O(n log n + pairs). visit is called from several threads at once.
 using FacePairVisitor = std::function<void(std::uint32_t f, std::uint32_t g)>;
 void for_each_box_overlap(const Mesh& mesh, std::span<const std::uint32_t> faces,
-                          const FacePairVisitor& visit);
+                          std::span<const std::uint8_t> skip_shared, const FacePairVisitor& visit);
 
 }  // namespace lw::detail

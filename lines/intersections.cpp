@@ -75,18 +75,24 @@ Corners corners_of(const Mesh& mesh, std::uint32_t f) {
   return {{mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2)}};
 }
 
+double squared(const glm::dvec3& v) { return glm::dot(v, v); }
+
+// Is |value| certainly above tolerance * sqrt(scale2)? Squares avoid square roots in the hot path.
+bool beyond(double value, double scale2) {
+  return value * value > kFilterTolerance * kFilterTolerance * scale2;
+}
+
 // Are all of u's corners strictly on one side of t's plane?
 bool strictly_one_side(const Corners& t, const Corners& u) {
   const glm::dvec3 e1 = t.p[1] - t.p[0], e2 = t.p[2] - t.p[0];
   const glm::dvec3 n = glm::cross(e1, e2);
-  const double scale = kFilterTolerance * glm::length(e1) * glm::length(e2);
+  const double scale2 = squared(e1) * squared(e2);
   int above = 0, below = 0;
   for (const glm::dvec3& q : u.p) {
     const glm::dvec3 d = q - t.p[0];
     const double side = glm::dot(n, d);
-    const double margin = scale * glm::length(d);
-    above += side > margin;
-    below += side < -margin;
+    if (!beyond(side, scale2 * squared(d))) return false;
+    (side > 0 ? above : below) += 1;
   }
   return above == 3 || below == 3;
 }
@@ -124,27 +130,24 @@ bool shadows_apart(const Corners& t, const Corners& u) {
 
 // Triangles t = (A, B, C) and u = (A, D, E) share only corner A (t.p[0], u.p[0]). Seen along a
 // direction m, each spans an angular sector around A; if a line through A separates the
-// sectors, the faces meet only at A. s(p, q) = m.(p x q) > 0 when q is anticlockwise of p.
+// sectors, the faces meet only at A. Any m works as long as both sectors certainly turn
+// anticlockwise about it (so each is narrower than half a turn); the sum of the two normals is
+// one. s(p, q) = m.(p x q) > 0 when q is anticlockwise of p.
 bool sectors_apart(const Corners& t, const Corners& u) {
   const glm::dvec3 b = t.p[1] - t.p[0], c = t.p[2] - t.p[0];
   const glm::dvec3 d = u.p[1] - u.p[0], e = u.p[2] - u.p[0];
-  const glm::dvec3 nt = glm::cross(b, c), nu = glm::cross(d, e);
-  const double lt = glm::length(nt), lu = glm::length(nu);
-  if (lt == 0.0 || lu == 0.0) return false;
-  const glm::dvec3 m = nt / lt + nu / lu;
-  const double lm = glm::length(m);
-  const auto s = [&](const glm::dvec3& p, const glm::dvec3& q, double sign) {
-    // +1 / -1 when certainly anticlockwise / clockwise (times sign), 0 when unsure.
+  const glm::dvec3 m = glm::cross(b, c) + glm::cross(d, e);
+  const double m2 = squared(m), b2 = squared(b), c2 = squared(c), d2 = squared(d), e2 = squared(e);
+  // Certainly anticlockwise (sign = 1) or clockwise (sign = -1).
+  const auto turns = [&](const glm::dvec3& p, double p2, const glm::dvec3& q, double q2, double sign) {
     const double v = sign * glm::dot(m, glm::cross(p, q));
-    const double margin = kFilterTolerance * lm * glm::length(p) * glm::length(q);
-    return v > margin;
+    return v > 0 && beyond(v, m2 * p2 * q2);
   };
-  // Both sectors must certainly turn anticlockwise about m (each narrower than half a turn).
-  if (!s(b, c, 1) || !s(d, e, 1)) return false;
-  return (s(c, d, 1) && s(c, e, 1)) ||    // u anticlockwise of t's far side
-         (s(b, d, -1) && s(b, e, -1)) ||  // u clockwise of t's near side
-         (s(e, b, 1) && s(e, c, 1)) ||    // t anticlockwise of u's far side
-         (s(d, b, -1) && s(d, c, -1));    // t clockwise of u's near side
+  if (!turns(b, b2, c, c2, 1) || !turns(d, d2, e, e2, 1)) return false;
+  return (turns(c, c2, d, d2, 1) && turns(c, c2, e, e2, 1)) ||    // u anticlockwise of t's far side
+         (turns(b, b2, d, d2, -1) && turns(b, b2, e, e2, -1)) ||  // u clockwise of t's near side
+         (turns(e, e2, b, b2, 1) && turns(e, e2, c, c2, 1)) ||    // t anticlockwise of u's far side
+         (turns(d, d2, b, b2, -1) && turns(d, d2, c, c2, -1));    // t clockwise of u's near side
 }
 
 // Rotates the corners so corner k comes first (keeping the winding).
@@ -233,8 +236,9 @@ using FacePair = std::pair<std::uint32_t, std::uint32_t>;
 
 std::vector<FacePair> crossing_candidates(const Mesh& mesh) {
   const std::vector<std::uint32_t> faces = proper_faces(mesh);
+  const std::vector<std::uint8_t> simple_fans = detail::simple_fan_vertices(mesh, faces);
   tbb::enumerable_thread_specific<std::vector<FacePair>> found;
-  detail::for_each_box_overlap(mesh, faces, [&](std::uint32_t f, std::uint32_t g) {
+  detail::for_each_box_overlap(mesh, faces, simple_fans, [&](std::uint32_t f, std::uint32_t g) {
     if (may_cross(mesh, f, g)) found.local().emplace_back(f, g);
   });
   std::vector<FacePair> pairs;

@@ -1,8 +1,10 @@
 #include "lines/svg.h"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
+#include <string_view>
 
 #include "geometry/atomic_file.h"
 #include "geometry/error.h"

@@ -36,13 +36,19 @@ struct Prim {
   glm::uvec3 vertices{0u};
 };
 
-// Faces sharing an edge (or all three corners) meet only along it unless coplanar, and
-// coplanar overlap draws no curve: such pairs never reach the visitor.
-bool share_an_edge(const Prim& p, const Prim& q) {
+// Pairs the visitor never needs to see: faces sharing an edge (or all three corners) meet only
+// along it unless coplanar, and coplanar overlap draws no curve; faces sharing one vertex
+// whose fan is simple meet only there.
+bool skipped(const Prim& p, const Prim& q, std::span<const std::uint8_t> skip_shared) {
   int shared = 0;
+  std::uint32_t vertex = 0;
   for (int i = 0; i < 3; ++i)
-    shared += (p.vertices[i] == q.vertices[0]) + (p.vertices[i] == q.vertices[1]) + (p.vertices[i] == q.vertices[2]);
-  return shared >= 2;
+    for (int j = 0; j < 3; ++j)
+      if (p.vertices[i] == q.vertices[j]) {
+        ++shared;
+        vertex = p.vertices[i];
+      }
+  return shared >= 2 || (shared == 1 && !skip_shared.empty() && skip_shared[vertex]);
 }
 
 struct Node {
@@ -73,7 +79,8 @@ class FaceTree {
     }
   }
 
-  void collide_with_itself(const FacePairVisitor& visit) const {
+  void collide_with_itself(std::span<const std::uint8_t> skip_shared, const FacePairVisitor& visit) {
+    skip_shared_ = skip_shared;
     if (!nodes_.empty()) self(0, 0, visit);
   }
 
@@ -81,6 +88,7 @@ class FaceTree {
   std::vector<Prim> prims_;
   std::vector<std::uint64_t> codes_;  // parallel to prims_
   std::vector<Node> nodes_;
+  std::span<const std::uint8_t> skip_shared_;
 
   static Box box_of(const Mesh& mesh, std::uint32_t f) {
     const glm::uvec3& t = mesh.triangles[f];
@@ -147,7 +155,7 @@ class FaceTree {
   }
 
   void visit_if_overlapping(const Prim& p, const Prim& q, const FacePairVisitor& visit) const {
-    if (overlap(p.box, q.box) && !share_an_edge(p, q)) visit(std::min(p.face, q.face), std::max(p.face, q.face));
+    if (overlap(p.box, q.box) && !skipped(p, q, skip_shared_)) visit(std::min(p.face, q.face), std::max(p.face, q.face));
   }
 
   void self(std::uint32_t n, int depth, const FacePairVisitor& visit) const {
@@ -194,9 +202,9 @@ class FaceTree {
 }  // namespace
 
 void for_each_box_overlap(const Mesh& mesh, std::span<const std::uint32_t> faces,
-                          const FacePairVisitor& visit) {
-  const FaceTree tree(mesh, faces);
-  tree.collide_with_itself(visit);
+                          std::span<const std::uint8_t> skip_shared, const FacePairVisitor& visit) {
+  FaceTree tree(mesh, faces);
+  tree.collide_with_itself(skip_shared, visit);
 }
 
 }  // namespace lw::detail

@@ -11,6 +11,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 #include <tbb/parallel_sort.h>
 
 #include "geometry/error.h"
@@ -162,26 +163,28 @@ struct Grid {
 Grid build_grid(const Camera& camera, std::span<const Segment2> segments) {
   Grid grid;
   const double side = std::max(camera.width, camera.height);
-  // About one cell per occluder along the longer side squared: a curve of n short segments
-  // crosses about sqrt(n) * k cells, so cells hold a handful of segments each.
-  const int cells_per_side = std::clamp(int(2.0 * std::sqrt(double(segments.size()))), 1, 2048);
-  grid.cell = side / cells_per_side;
-  if (const char* env = std::getenv("LW_CELL")) {
-    double mean = 0;
-    for (const Segment2& s : segments) mean += glm::length(s.q - s.p);
-    mean /= std::max<std::size_t>(segments.size(), 1);
-    grid.cell = std::max(side / 4096, std::atof(env) * mean);
-  }
+  // Cells of half the mean occluder length: a feature then meets only the occluders that pass
+  // close to it (measured on a dense contour: 0.5 tests a third as many pairs as 2). But no
+  // more than about 8 cells per occluder: fresh memory is slow to touch, and a sparse set of
+  // occluders gains nothing from tiny cells.
+  double mean = 0;
+  for (const Segment2& s : segments) mean += glm::length(s.q - s.p);
+  mean /= double(std::max<std::size_t>(segments.size(), 1));
+  const double min_cell = std::sqrt(double(camera.width) * camera.height / (8.0 * double(segments.size()) + 1024.0));
+  grid.cell = std::clamp(0.5 * mean, std::max(min_cell, side / 4096), side / 4);
   grid.nx = std::max(1, int(std::ceil(camera.width / grid.cell)));
   grid.ny = std::max(1, int(std::ceil(camera.height / grid.cell)));
   const std::size_t cells = std::size_t(grid.nx) * std::size_t(grid.ny);
-  std::vector<std::uint32_t> counts(cells + 1, 0);
-  for (const Segment2& s : segments) grid.for_each_cell(s.p, s.q, [&](std::size_t c) { ++counts[c + 1]; });
-  for (std::size_t c = 0; c < cells; ++c) counts[c + 1] += counts[c];
-  grid.offsets = counts;
-  grid.items.resize(counts[cells]);
+  // Counting sort into CSR: count, prefix sum, fill (offsets[c] runs ahead, then shifts back).
+  std::vector<std::uint32_t>& offsets = grid.offsets;
+  offsets.assign(cells + 1, 0);
+  for (const Segment2& s : segments) grid.for_each_cell(s.p, s.q, [&](std::size_t c) { ++offsets[c + 1]; });
+  for (std::size_t c = 0; c < cells; ++c) offsets[c + 1] += offsets[c];
+  grid.items.resize(offsets[cells]);
   for (std::size_t i = 0; i < segments.size(); ++i)
-    grid.for_each_cell(segments[i].p, segments[i].q, [&](std::size_t c) { grid.items[counts[c]++] = std::uint32_t(i); });
+    grid.for_each_cell(segments[i].p, segments[i].q, [&](std::size_t c) { grid.items[offsets[c]++] = std::uint32_t(i); });
+  for (std::size_t c = cells; c > 0; --c) offsets[c] = offsets[c - 1];
+  offsets[0] = 0;
   return grid;
 }
 
@@ -252,6 +255,7 @@ struct FeatureResult {
   double t_lo = 0, t_hi = 0;  // clipped interval
   std::vector<RawPiece> pieces;
   std::size_t crossing_tests = 0, crossing_splits = 0, pierce_splits = 0, rays = 0, disagreements = 0;
+  std::size_t skipped = 0;  // known hidden without a ray
 };
 
 struct Context {
@@ -271,6 +275,10 @@ struct Context {
   double tol_px = 0;     // image-space tolerance for end points lying on a segment
   double depth_tol = 0;  // orthographic: depths closer than this are the same
   int qi_cap = 1;     // QI is counted up to this
+  // Only visible/hidden is asked for, and every mesh is closed, consistently wound and wholly
+  // beyond the near plane: then a ray leaving an edge into the back of all its faces starts
+  // inside a solid and must leave it again before reaching the eye, so the edge is hidden.
+  bool hidden_when_back_facing = false;
 };
 
 // The faces a feature's rays ignore outright, and the neighbour faces ignored only near the
@@ -483,18 +491,34 @@ void resolve_piece(const Context& ctx, const FeatureEdge& f, const IgnoreSets& i
 
 // Joins neighbouring pieces of equal QI and drops those marked qi < 0.
 void merge_pieces(std::vector<RawPiece>& pieces) {
-  std::vector<RawPiece> out;
-  out.reserve(pieces.size());
-  for (const RawPiece& p : pieces) {
+  std::size_t n = 0;  // in place: pieces[0, n) is the merged prefix
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    const RawPiece p = pieces[i];
     if (p.qi < 0) continue;
-    if (!out.empty() && out.back().qi == p.qi && out.back().t1 == p.t0) {
-      out.back().t1 = p.t1;
-      out.back().length_px += p.length_px;
+    if (n > 0 && pieces[n - 1].qi == p.qi && pieces[n - 1].t1 == p.t0) {
+      pieces[n - 1].t1 = p.t1;
+      pieces[n - 1].length_px += p.length_px;
     } else {
-      out.push_back(p);
+      pieces[n++] = p;
     }
   }
-  pieces = std::move(out);
+  pieces.resize(n);
+}
+
+// A mesh edge whose faces all face away from the eye, seen from anywhere along it.
+bool faces_away(const Context& ctx, const FeatureEdge& f) {
+  if (f.edge == kNoEdge) return false;
+  const TopoEdge& e = ctx.topology.edges[f.edge];
+  if (!e.is_manifold() || !e.consistent) return false;
+  for (const std::uint32_t face : ctx.topology.faces_of(f.edge)) {
+    const glm::dvec3& n = ctx.topology.face_normals[face];
+    if (n == glm::dvec3(0.0)) return false;
+    // The face's plane, not the edge, decides: dot(n, p - eye) is the same for all its points.
+    const double away = ctx.projector.perspective ? glm::dot(n, ctx.mesh.corner(face, 0) - ctx.eye)
+                                                  : glm::dot(n, ctx.forward);
+    if (!(away > 0)) return false;
+  }
+  return true;
 }
 
 FeatureResult process_feature(const Context& ctx, const FeatureEdge& f, std::uint32_t feature, Scratch& scratch) {
@@ -503,13 +527,18 @@ FeatureResult process_feature(const Context& ctx, const FeatureEdge& f, std::uin
   if (f.a == f.b || !clip_segment(ctx.frustum, f.a, f.b, lo, hi)) return result;
   result.in_view = true;
   result.t_lo = lo, result.t_hi = hi;
+  if (ctx.hidden_when_back_facing && faces_away(ctx, f)) {
+    result.pieces.push_back({lo, hi, 1, length_px(ctx, f, lo, hi)});
+    ++result.skipped;
+    return result;
+  }
   const IgnoreSets& ignore = scratch.ignore;
   fill_ignore_sets(ctx, f, scratch.ignore);
 
   std::vector<double>& ts = scratch.ts;
   ts.assign({lo, hi});
   add_crossing_splits(ctx, f, feature, lo, hi, scratch, result);
-  if (!std::getenv("LW_NOPIERCE")) add_pierce_splits(ctx, f, ignore, lo, hi, ts, result);
+  if (ctx.options.pierce_rays) add_pierce_splits(ctx, f, ignore, lo, hi, ts, result);
   std::sort(ts.begin(), ts.end());
   // Splits closer than this (in t) would make pieces too short to matter or to ray-cast.
   const double merge_t = 1e-12;
@@ -700,6 +729,26 @@ void add_lengths(const std::vector<FeatureResult>& results, double& visible, dou
     for (const RawPiece& p : r.pieces) (p.qi == 0 ? visible : hidden) += p.length_px;
 }
 
+bool closed_and_beyond_near_plane(const Mesh& mesh, const Topology& topology, const Camera& camera) {
+  const bool closed = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, topology.edges.size(), 4096), true,
+      [&](const tbb::blocked_range<std::size_t>& r, bool ok) {
+        for (std::size_t e = r.begin(); ok && e != r.end(); ++e)
+          ok = topology.edges[e].is_manifold() && topology.edges[e].consistent;
+        return ok;
+      },
+      [](bool a, bool b) { return a && b; });
+  if (!closed || mesh.triangle_count() == 0) return false;
+  const Bounds3 bounds = mesh_bounds(mesh);
+  const glm::dvec3 eye = camera_eye(camera), forward = camera_forward(camera);
+  for (int i = 0; i < 8; ++i) {
+    const glm::dvec3 corner((i & 1) ? bounds.hi.x : bounds.lo.x, (i & 2) ? bounds.hi.y : bounds.lo.y,
+                            (i & 4) ? bounds.hi.z : bounds.lo.z);
+    if (!(glm::dot(forward, corner - eye) > effective_near(camera))) return false;
+  }
+  return true;
+}
+
 std::vector<Segment2> occluders_in_view(const Projector& projector, const Frustum& frustum,
                                         std::span<const FeatureEdge> occluders) {
   std::vector<Segment2> out;
@@ -756,6 +805,7 @@ VisibilityResult resolve_visibility(const Mesh& mesh, const Topology& topology, 
               1e-7 * std::max(camera.width, camera.height),
               1e-9 * radius,
               int(std::min<long long>(std::max(1LL, (long long)options.max_qi + 1), 1 << 20))};
+  ctx.hidden_when_back_facing = ctx.qi_cap == 1 && closed_and_beyond_near_plane(mesh, topology, camera);
 
   LW_CHECK(features.size() < kNone);
   const double seconds_setup = seconds_since(t0);
@@ -783,6 +833,7 @@ VisibilityResult resolve_visibility(const Mesh& mesh, const Topology& topology, 
     stats.pierce_splits += r.pierce_splits;
     stats.rays += r.rays;
     stats.disagreements += r.disagreements;
+    stats.known_hidden += r.skipped;
   }
   add_lengths(results, stats.visible_px_exact, stats.hidden_px_exact);
   if (options.cleanup) clean_up(features, results, options, stats);

@@ -13,9 +13,12 @@
 //               found through a uniform grid over the image, so the work is near-linear), at
 //               occluder end points lying on the feature, and where the segment pierces a
 //               triangle (rays cast along the segment itself)
-//   3. QI       one ray per piece from its midpoint; with verify_ends, two more rays at 10% and
-//               90% of the piece, and bisection where they disagree (a fallback for
-//               occluders the caller did not pass, or numerical trouble)
+//               Crossings where the occluder is behind the feature are skipped: the sheets
+//               that end at a contour or border lie at its depth, so they cannot cover it.
+//   3. QI       one ray per piece from its midpoint; with verify_ends, two more rays near the
+//               piece's ends (9% and 91%) for pieces longer than verify_min_px, and bisection
+//               where they disagree (a fallback for occluders the caller did not pass, or
+//               numerical trouble); each part then takes the QI of its own midpoint ray
 //   4. cleanup  (on by default) along strands of features of one type joined end to end at
 //               degree-2 vertices: hidden gaps shorter than max_gap_px between visible runs
 //               become visible; visible specks shorter than min_visible_px between hidden runs
@@ -58,10 +61,13 @@ struct VisibilityOptions {
   // than that are reported as max_qi + 1 internally and never returned.
   int min_qi = 0;
   int max_qi = 0;
-  // Extra rays at 10% and 90% of every piece longer than verify_min_px, bisecting where they
-  // disagree with the midpoint ray.
+  // Extra rays near both ends (at 9% and 91%) of every piece longer than verify_min_px,
+  // bisecting where they disagree with the midpoint ray.
   bool verify_ends = true;
-  double verify_min_px = 2.0;
+  double verify_min_px = 8.0;
+  // Rays along each feature to find where it passes through a surface. Redundant (and can be
+  // turned off to save one ray per feature) when `occluders` include all intersection lines.
+  bool pierce_rays = true;
   // Self-occlusion tolerances, relative to RayScene::scene_radius() (see the header comment).
   double origin_offset_rel = 1e-5;
   double neighbor_ignore_rel = 1e-4;
@@ -76,6 +82,7 @@ struct VisibilityStats {
   std::size_t pierce_splits = 0;    // where a feature passes through a triangle
   std::size_t rays = 0;             // visibility rays cast (midpoints, verification, bisection)
   std::size_t disagreements = 0;    // pieces whose verification rays disagreed (bisected)
+  std::size_t known_hidden = 0;     // features hidden without a ray (see resolve_visibility)
   std::size_t gaps_bridged = 0;
   std::size_t specks_hidden = 0;    // relabelled hidden
   std::size_t specks_dropped = 0;   // removed (no hidden neighbour)
@@ -97,6 +104,9 @@ struct VisibilityResult {
 // non-manifold edges, when there are any), whether or not those types are drawn: visibility
 // only changes where a feature crosses one of them in the image. `features` may overlap it.
 // Pieces refer to `features` by index; parts outside the frustum or the image are not returned.
+// Shortcut: when only visible lines are asked for (max_qi = 0) and the mesh is closed and
+// consistently wound (every edge manifold and consistent) and wholly beyond the near plane, a
+// mesh edge all of whose faces face away from the eye is hidden (QI >= 1) without a ray.
 VisibilityResult resolve_visibility(const Mesh& mesh, const Topology& topology, const RayScene& scene,
                                     const Camera& camera, std::span<const FeatureEdge> features,
                                     std::span<const FeatureEdge> occluders,

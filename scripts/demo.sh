@@ -9,14 +9,11 @@ scripts/build.sh
 out=${1:-out}
 mkdir -p "$out"
 linework=${LINEWORK_BUILD_DIR:-build}/apps/linework
-scene=data/demo/demo.obj
-view=(--azimuth 20 --elevation 28 --size 1600x1000)
-for style in toon gooch hatch pixel; do
-  "$linework" render "$scene" "${view[@]}" --style "$style" -o "$out/demo-$style.png"
-done
-"$linework" render "$scene" "${view[@]}" --style none --hidden -o "$out/demo-lines.svg" -o "$out/demo-lines.png"
-"$linework" render "$scene" "${view[@]}" --style toon --page A4 --orientation landscape --dpi 150 --margin 10 \
-  -o "$out/demo-a4.pdf"
-"$linework" montage "$out"/demo-{toon,gooch,hatch,pixel,lines}.png --columns 3 --cell-width 640 \
+# The scene file holds every render of the demo as one job each: the four styles, one with
+# per-object looks (toon, but the ball Gooch, the nut hatched, the rod blue), the lines alone
+# (SVG and PNG), and an A4 PDF. One of them as a plain command, for comparison:
+#   linework render data/demo/demo.obj --azimuth 20 --elevation 28 --size 1600x1000 --style toon -o demo-toon.png
+"$linework" render --scene data/demo/demo.json --output-dir "$out"
+"$linework" montage "$out"/demo-{toon,gooch,hatch,pixel,mixed,lines}.png --columns 3 --cell-width 640 \
   -o "$out/contact-sheet.png"
 echo "demo written to $out/: $(cd "$out" && ls | tr '\n' ' ')"

@@ -13,7 +13,9 @@
 //   lit(intensity) = ambient + (1 - ambient) * intensity   (in [ambient, 1])
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -91,6 +93,21 @@ struct PixelateParams {
 };
 inline constexpr int kDefaultPixelBlock = 8;
 
+// Another look for the triangles of one object (scene files: "toon on one object, Gooch on
+// another, a colour"): its style and that style's parameters replace the image-wide ones, and
+// `color`, when set, replaces the material's diffuse colour and texture (linear RGB). Light,
+// ambient, shadows, samples and the screen-space pixel pass stay image-wide (the pixel pass
+// runs when the image-wide style is pixel or block_px > 0; an object styled pixel alone gets
+// texture-space snapping only).
+struct ObjectShade {
+  std::uint32_t object_id = 0;   // Mesh::object_ids value
+  ShadeStyle style = ShadeStyle::toon;
+  std::optional<glm::vec3> color;
+  ToonParams toon;
+  GoochParams gooch;
+  HatchParams hatch;
+};
+
 struct ShadeOptions {
   ShadeStyle style = ShadeStyle::toon;
   glm::vec3 light_dir{-0.5f, 0.6f, 0.62f};  // camera space, towards the light: upper left, front
@@ -112,6 +129,8 @@ struct ShadeOptions {
   GoochParams gooch;
   HatchParams hatch;
   PixelateParams pixelate;
+  // Per-object looks; an object listed twice takes the last entry. Empty: one look for all.
+  std::vector<ObjectShade> objects;
 };
 
 // Shades the mesh seen by the camera. `scene` must be built from `mesh`. Throws InputError

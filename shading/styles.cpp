@@ -273,6 +273,22 @@ void pixelate_image(Image& image, int block, PixelateMode mode, int palette_colo
 
 namespace {
 
+// One object's look: the image-wide style and parameters, or an ObjectShade's.
+struct Look {
+  ShadeStyle style = ShadeStyle::toon;
+  const ToonParams* toon = nullptr;
+  const GoochParams* gooch = nullptr;
+  const HatchParams* hatch = nullptr;
+  const glm::vec3* color = nullptr;  // replaces the material colour and texture
+  HatchSpace hatch_space = HatchSpace::triplanar;  // resolved (never automatic)
+};
+
+HatchSpace resolve_hatch_space(HatchSpace space, bool mesh_has_uvs) {
+  if (space == HatchSpace::automatic) return HatchSpace::triplanar;
+  if (space == HatchSpace::uv && !mesh_has_uvs) return HatchSpace::triplanar;
+  return space;
+}
+
 // Everything a sample's shader reads, resolved once per image.
 struct StyleContext {
   const Mesh* mesh = nullptr;
@@ -282,21 +298,26 @@ struct StyleContext {
   glm::vec3 light{0.0f, 0.0f, 1.0f}; // camera space, unit, towards the light
   glm::dvec3 light_world{0.0, 0.0, 1.0};
   glm::dmat3 world_from_camera_rotation{1.0};
-  HatchSpace hatch_space = HatchSpace::uv;
+  Look look;                         // image-wide
+  std::vector<Look> object_looks;    // by object id; empty when no object has its own look
   const TonalArtMap* tam = nullptr;
   glm::dvec3 bounds_center{0.0};
   double bounds_radius = 1.0;
-  float footprint_scale = 1.0f;      // pixel footprint -> TAM level with strokes stroke_width_px wide
   double shadow_offset = 1e-6;
 };
 
-glm::vec3 base_color(const StyleContext& c, const SurfaceSample& s) {
+const Look& look_of(const StyleContext& c, const SurfaceSample& s) {
+  return s.object_id < c.object_looks.size() ? c.object_looks[s.object_id] : c.look;
+}
+
+glm::vec3 base_color(const StyleContext& c, const SurfaceSample& s, const Look& look) {
+  if (look.color != nullptr) return *look.color;
   const Material& m = c.mesh->materials[std::min<std::size_t>(s.material_id, c.mesh->materials.size() - 1)];
   const Image& texture = c.textures[std::min<std::size_t>(s.material_id, c.textures.size() - 1)];
   glm::vec3 kd = m.has_diffuse ? m.diffuse : palette_color(s.object_id);
   if (texture.width > 0) {
     glm::vec4 t;
-    if (c.options->style == ShadeStyle::pixel) {
+    if (look.style == ShadeStyle::pixel) {
       // The report's pixelation: eq. (8) on texel coordinates, then the block's first texel.
       const glm::vec2 size(float(texture.width), float(texture.height));
       const glm::vec2 snapped = pixelate_texcoord(s.uv, size, float(std::max(c.options->pixelate.texel_size, 1)));
@@ -322,10 +343,12 @@ float shadow_visibility(const StyleContext& c, const SurfaceSample& s) {
   return c.scene->occluded(ray, self) ? 0.0f : 1.0f;
 }
 
-HatchTexel hatch_tones(const StyleContext& c, const SurfaceSample& s, const glm::dvec2& pixel) {
-  const HatchParams& p = c.options->hatch;
-  const float k = c.footprint_scale;
-  switch (c.hatch_space) {
+HatchTexel hatch_tones(const StyleContext& c, const SurfaceSample& s, const glm::dvec2& pixel, const Look& look) {
+  const HatchParams& p = *look.hatch;
+  // The level is picked from the whole pixel's footprint (not the sample's), so strokes keep
+  // their width on screen at any sample count; the samples then anti-alias them.
+  const float k = p.stroke_width_px / kTamStrokeWidthTexels;
+  switch (look.hatch_space) {
     case HatchSpace::screen: {
       const float inv = 1.0f / p.screen_tile_px;
       return sample_tam_footprint(*c.tam, glm::vec2(pixel) * inv, {k * inv, 0.0f}, {0.0f, k * inv});
@@ -361,27 +384,29 @@ HatchTexel hatch_tones(const StyleContext& c, const SurfaceSample& s, const glm:
 
 glm::vec3 shade_sample(const StyleContext& c, const SurfaceSample& s, const glm::dvec2& pixel) {
   const ShadeOptions& o = *c.options;
-  if (o.style == ShadeStyle::gooch) {
+  const Look& look = look_of(c, s);
+  if (look.style == ShadeStyle::gooch) {
     // The paper's model has no cast shadows: the cool side is its shadow.
-    return glm::clamp(gooch_color(s.normal, c.light, s.view, base_color(c, s), o.gooch), 0.0f, 1.0f);
+    return glm::clamp(gooch_color(s.normal, c.light, s.view, base_color(c, s, look), *look.gooch), 0.0f, 1.0f);
   }
-  if (o.style == ShadeStyle::flat) return base_color(c, s);
+  if (look.style == ShadeStyle::flat) return base_color(c, s, look);
   const float visibility = glm::dot(s.normal, c.light) > 0.0f ? shadow_visibility(c, s) : 1.0f;
   const float intensity = light_intensity(s.normal, c.light, visibility);
-  switch (o.style) {
+  switch (look.style) {
     case ShadeStyle::toon:
-      return toon_color(base_color(c, s), s.normal, c.light, s.view, visibility, o.ambient, o.toon);
+      return toon_color(base_color(c, s, look), s.normal, c.light, s.view, visibility, o.ambient, *look.toon);
     case ShadeStyle::hatch: {
-      const HatchTexel h = hatch_tones(c, s, pixel);
+      const HatchParams& hatch = *look.hatch;
+      const HatchTexel h = hatch_tones(c, s, pixel, look);
       const float paper = hatch_blend(lit(intensity, o.ambient), h);
-      const glm::vec3 paper_color = o.hatch.tint ? o.hatch.paper * base_color(c, s) : o.hatch.paper;
-      return glm::mix(o.hatch.ink, paper_color, paper);
+      const glm::vec3 paper_color = hatch.tint ? hatch.paper * base_color(c, s, look) : hatch.paper;
+      return glm::mix(hatch.ink, paper_color, paper);
     }
     case ShadeStyle::pixel:
-      return o.pixelate.lit ? base_color(c, s) * lit(intensity, o.ambient) : base_color(c, s);
+      return o.pixelate.lit ? base_color(c, s, look) * lit(intensity, o.ambient) : base_color(c, s, look);
     case ShadeStyle::diffuse:
     default:
-      return base_color(c, s) * lit(intensity, o.ambient);
+      return base_color(c, s, look) * lit(intensity, o.ambient);
   }
 }
 
@@ -391,6 +416,13 @@ void validate(const ShadeOptions& o, const Camera& camera) {
                      std::to_string(camera.height) + ")");
   if (o.samples < 1) throw InputError("--samples must be at least 1 (got " + std::to_string(o.samples) + ")");
   if (o.toon.levels < 2) throw InputError("toon levels must be at least 2 (got " + std::to_string(o.toon.levels) + ")");
+  for (const ObjectShade& object : o.objects) {
+    if (object.toon.levels < 2)
+      throw InputError("toon levels must be at least 2 (got " + std::to_string(object.toon.levels) + ")");
+    if (object.hatch.uv_repeats <= 0 || object.hatch.screen_tile_px <= 0 || object.hatch.triplanar_tiles <= 0 ||
+        object.hatch.stroke_width_px <= 0)
+      throw InputError("hatch scale must be positive");
+  }
   if (!(glm::length(o.light_dir) > 0.0f)) throw InputError("light direction must not be zero");
   if (o.pixelate.block_px < 0 || o.pixelate.texel_size < 1)
     throw InputError("pixel size must be at least 1");
@@ -444,25 +476,34 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
   c.mesh = &mesh;
   c.scene = &scene;
   c.options = &options;
-  const bool needs_color = options.style != ShadeStyle::hatch || options.hatch.tint;
+  c.look = {options.style, &options.toon, &options.gooch, &options.hatch, nullptr,
+            resolve_hatch_space(options.hatch.space, mesh.has_uvs())};
+  // Objects with their own look; the others keep the image-wide one.
+  std::size_t look_count = 0;
+  for (const ObjectShade& object : options.objects) look_count = std::max<std::size_t>(look_count, object.object_id + 1u);
+  if (!options.objects.empty()) c.object_looks.assign(std::max(look_count, mesh.object_names.size()), c.look);
+  for (const ObjectShade& object : options.objects)
+    c.object_looks[object.object_id] = {object.style, &object.toon, &object.gooch, &object.hatch,
+                                        object.color ? &*object.color : nullptr,
+                                        resolve_hatch_space(object.hatch.space, mesh.has_uvs())};
+  bool needs_color = false, hatch = false;
+  const auto note = [&](const Look& look) {
+    needs_color = needs_color || look.style != ShadeStyle::hatch || look.hatch->tint;
+    hatch = hatch || look.style == ShadeStyle::hatch;
+  };
+  note(c.look);
+  for (const Look& look : c.object_looks) note(look);
   c.textures = needs_color ? load_material_textures(mesh) : std::vector<Image>(mesh.materials.size());
   if (c.textures.empty()) c.textures.resize(1);
   c.light = glm::normalize(options.light_dir);
   c.world_from_camera_rotation = glm::dmat3(camera.world_from_camera);
   c.light_world = glm::normalize(c.world_from_camera_rotation * glm::dvec3(c.light));
-  c.hatch_space = options.hatch.space;
-  if (c.hatch_space == HatchSpace::automatic) c.hatch_space = HatchSpace::triplanar;
-  if (c.hatch_space == HatchSpace::uv && !mesh.has_uvs()) c.hatch_space = HatchSpace::triplanar;
   const Bounds3 bounds = mesh_bounds(mesh);
   c.bounds_center = bounds.center();
   c.bounds_radius = std::max(bounds.radius(), 1e-30);
   c.shadow_offset = 1e-5 * std::max(scene.scene_radius(), 1e-30);
-  const bool hatch = options.style == ShadeStyle::hatch;
   if (hatch) c.tam = &default_tonal_art_map();
   const int n = options.samples;
-  // The level is picked from the whole pixel's footprint (not the sample's), so strokes keep
-  // their width on screen at any sample count; the samples then anti-alias them.
-  c.footprint_scale = options.hatch.stroke_width_px / kTamStrokeWidthTexels;
 
   const glm::vec4 background = options.transparent ? glm::vec4(0.0f) : glm::vec4(options.background, 1.0f);
   Image image(camera.width, camera.height);

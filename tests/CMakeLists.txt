@@ -1,6 +1,5 @@
 # One GoogleTest binary per source folder; every TEST is its own CTest entry.
 find_package(GTest REQUIRED)
-include(GoogleTest)
 add_library(lw_testing STATIC support/test_support.cpp)
 target_include_directories(lw_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(lw_testing PUBLIC lw_geometry GTest::gtest PRIVATE lw_warnings OpenImageIO::OpenImageIO)
@@ -19,7 +18,16 @@ function(linework_test_folder folder)
   if(folder STREQUAL "apps")
     add_dependencies(${target} linework)
   endif()
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # A process start costs about a second here (OpenImageIO and assimp bring ~260 shared
+  # libraries), so CTest runs each binary in a few gtest shards rather than one process per
+  # TEST. A failing shard's output names the failing tests.
+  set(shards 3)
+  math(EXPR last "${shards} - 1")
+  foreach(shard RANGE ${last})
+    add_test(NAME ${target}.shard${shard} COMMAND ${target} --gtest_brief=1)
+    set_tests_properties(${target}.shard${shard} PROPERTIES TIMEOUT 600
+      ENVIRONMENT "GTEST_TOTAL_SHARDS=${shards};GTEST_SHARD_INDEX=${shard}")
+  endforeach()
 endfunction()
 
 linework_test_folder(geometry lw_geometry)

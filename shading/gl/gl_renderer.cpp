@@ -165,9 +165,10 @@ void GlRenderer::Impl::set_style_uniforms(const Camera& camera, const ShadeOptio
   set("GoochBeta", o.gooch.beta);
   set("GoochSpecular", o.gooch.specular);
   set("GoochShininess", o.gooch.shininess);
-  // shade_image's choice of hatch space: automatic is uv with uvs, triplanar without.
+  // shade_image's choice of hatch space (styles.cpp resolve_hatch_space): automatic is
+  // triplanar, and uv falls back to triplanar on a mesh without uvs.
   HatchSpace space = o.hatch.space;
-  if (space == HatchSpace::automatic) space = has_uvs ? HatchSpace::uv : HatchSpace::triplanar;
+  if (space == HatchSpace::automatic) space = HatchSpace::triplanar;
   if (space == HatchSpace::uv && !has_uvs) space = HatchSpace::triplanar;
   set("HatchSpace", int(space));
   set("HatchUvRepeats", o.hatch.uv_repeats);
@@ -178,7 +179,9 @@ void GlRenderer::Impl::set_style_uniforms(const Camera& camera, const ShadeOptio
   set("HatchInk", o.hatch.ink);
   set("HatchPaper", o.hatch.paper);
   set("HatchTint", o.hatch.tint);
-  set("FootprintScale", 1.0f / std::sqrt(float(std::max(o.samples, 1))));
+  // The tonal art map level comes from the whole pixel's footprint scaled so strokes look
+  // stroke_width_px wide (styles.cpp hatch_tones), whatever the sample count.
+  set("FootprintScale", o.hatch.stroke_width_px / kTamStrokeWidthTexels);
   set("PixelTexelSize", float(std::max(o.pixelate.texel_size, 1)));
   set("PixelLit", o.pixelate.lit);
 }

@@ -199,7 +199,7 @@ uniform mat3 WorldFromCamera;
 uniform vec3 HatchInk;
 uniform vec3 HatchPaper;
 uniform bool HatchTint;
-uniform float FootprintScale;       // 1 / sqrt(samples), as the CPU shader's footprint
+uniform float FootprintScale;       // stroke_width_px / kTamStrokeWidthTexels, as the CPU shader's
 uniform sampler2DArray Tam;         // the six tones, mip-mapped
 uniform float TamSize;              // finest level, texels
 uniform bool HasTexture;            // the material's diffuse texture

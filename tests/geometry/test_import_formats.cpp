@@ -313,7 +313,9 @@ std::string square_buffer() {
   const float p[4][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
   for (const auto& v : p) b.put(v[0]), b.put(v[1]), b.put(v[2]);
   for (int i : {0, 1, 2, 0, 2, 3}) b.put(std::uint16_t(i));
-  return b.data;  // 48 + 12 bytes
+  const float uv[4][2] = {{0.0f, 0.125f}, {1.0f, 0.25f}, {1.0f, 0.5f}, {0.0f, 0.75f}};
+  for (const auto& t : uv) b.put(t[0]), b.put(t[1]);
+  return b.data;  // 48 + 12 + 32 bytes
 }
 
 std::string square_gltf_json(const std::string& buffer_uri) {
@@ -321,13 +323,15 @@ std::string square_gltf_json(const std::string& buffer_uri) {
   return R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],
   "nodes":[{"name":"root","translation":[0,5,0],"children":[1]},
            {"name":"quad_node","mesh":0,"translation":[10,0,0],"scale":[2,2,2]}],
-  "meshes":[{"name":"quad","primitives":[{"attributes":{"POSITION":0},"indices":1,"material":0}]}],
+  "meshes":[{"name":"quad","primitives":[{"attributes":{"POSITION":0,"TEXCOORD_0":2},"indices":1,"material":0}]}],
   "materials":[{"name":"paint","pbrMetallicRoughness":{"baseColorFactor":[0.2,0.4,0.6,1.0]}}],
-  "buffers":[{"byteLength":60)" + uri + R"(}],
+  "buffers":[{"byteLength":92)" + uri + R"(}],
   "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":48,"target":34962},
-                 {"buffer":0,"byteOffset":48,"byteLength":12,"target":34963}],
+                 {"buffer":0,"byteOffset":48,"byteLength":12,"target":34963},
+                 {"buffer":0,"byteOffset":60,"byteLength":32,"target":34962}],
   "accessors":[{"bufferView":0,"componentType":5126,"count":4,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},
-               {"bufferView":1,"componentType":5123,"count":6,"type":"SCALAR"}]})";
+               {"bufferView":1,"componentType":5123,"count":6,"type":"SCALAR"},
+               {"bufferView":2,"componentType":5126,"count":4,"type":"VEC2"}]})";
 }
 
 std::string square_glb() {
@@ -353,6 +357,15 @@ void expect_square(const Mesh& mesh) {
   EXPECT_EQ(bounds.hi, glm::dvec3(12, 7, 0));
   for (std::uint32_t f = 0; f < 2; ++f) EXPECT_NEAR(face_normal(mesh, f).z, 1.0, 1e-9);
   EXPECT_EQ(mesh.object_names, std::vector<std::string>{"quad_node"});
+  // glTF puts the uv origin top-left; corner uvs use OBJ's bottom-left origin: v -> 1 - v.
+  ASSERT_TRUE(mesh.has_uvs());
+  EXPECT_FALSE(mesh.has_normals());
+  for (std::uint32_t c = 0; c < 6; ++c) {
+    const glm::vec3 p = mesh.positions[mesh.triangles[c / 3][c % 3]];
+    const int i = p.x == 10 ? (p.y == 5 ? 0 : 3) : (p.y == 5 ? 1 : 2);
+    const float file_v[4] = {0.125f, 0.25f, 0.5f, 0.75f};
+    EXPECT_EQ(mesh.corner_uvs[c], glm::vec2(i == 1 || i == 2 ? 1.0f : 0.0f, 1.0f - file_v[i])) << "corner " << c;
+  }
   const Material& m = mesh.materials.at(mesh.material_ids[0]);
   EXPECT_EQ(m.name, "paint");
   EXPECT_TRUE(m.has_diffuse);

@@ -46,7 +46,7 @@ TEST(GlFlaws, PctExtendClosesFeatheringGaps) {
     o.pct_extend = pct;
     o.edge_width_px = 4.0;
     const LineMask gl = render_gl_lines(mesh, topology, camera, o);
-    write_image(zoom(mask_image(gl), 4), dir / ("pct_" + std::to_string(pct) + ".png"));
+    write_image(zoom(mask_image(gl), 2), dir / ("pct_" + std::to_string(pct) + ".png"));
     GapOptions g;
     g.band_width_px = o.edge_width_px;
     return find_gaps(exact, gl, g);

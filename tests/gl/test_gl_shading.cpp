@@ -46,9 +46,9 @@ TEST_P(GlShading, MatchesCpuShading) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Styles, GlShading,
-                         ::testing::Values(StyleCase{ShadeStyle::toon, 3.0}, StyleCase{ShadeStyle::gooch, 3.0},
-                                           StyleCase{ShadeStyle::hatch, 4.0}, StyleCase{ShadeStyle::pixel, 4.0},
-                                           StyleCase{ShadeStyle::diffuse, 3.0}, StyleCase{ShadeStyle::flat, 3.0}),
+                         ::testing::Values(StyleCase{ShadeStyle::toon, 2.0}, StyleCase{ShadeStyle::gooch, 2.0},
+                                           StyleCase{ShadeStyle::hatch, 2.0}, StyleCase{ShadeStyle::pixel, 2.0},
+                                           StyleCase{ShadeStyle::diffuse, 2.0}, StyleCase{ShadeStyle::flat, 2.0}),
                          [](const auto& style_case) { return std::string(shade_style_name(style_case.param.style)); });
 
 }  // namespace

@@ -1,6 +1,7 @@
 // Intersection lines: analytic lengths, closed loops, a brute-force reference, determinism,
 // and speed on a large clean mesh.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
@@ -220,6 +221,25 @@ TEST(Intersections, SheetFoldedThroughItselfWithinOneMesh) {
   }
 }
 
+TEST(Intersections, FacesSharingOneVertexCanStillCross) {
+  // T1 lies in z = 0; T2 shares its corner A = 0 and dips through T1's plane: they cross from
+  // A to the midpoint of T2's far edge, (0.4, 0.4, 0), inside T1.
+  Mesh mesh;
+  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.6f, 0.2f, -0.5f}, {0.2f, 0.6f, 0.5f}};
+  mesh.triangles = {{0, 1, 2}, {0, 3, 4}};
+  mesh.object_ids = {0, 0};
+  mesh.material_ids = {0, 0};
+  mesh.object_names = {"fold"};
+  mesh.materials = {Material{}};
+  const auto segments = intersections(mesh);
+  ASSERT_EQ(segments.size(), 1u);
+  EXPECT_EQ(segments[0].a, glm::dvec3(0.0));
+  EXPECT_NEAR(segments[0].b.x, 0.4, 1e-7);
+  EXPECT_NEAR(segments[0].b.y, 0.4, 1e-7);
+  EXPECT_EQ(segments[0].b.z, 0.0);
+  EXPECT_EQ(segments[0].faces, (std::array<std::uint32_t, 2>{0, 1}));
+}
+
 TEST(Intersections, PiercingFinGivesTwoOpenSegmentsOfKnownLength) {
   // A quad in the plane y = 0.5 through the cube's -x and +x faces, z in [0.25, 0.75].
   Mesh mesh = make_box({0, 0, 0}, {1, 1, 1});
@@ -300,16 +320,28 @@ TEST(Intersections, ExtractAppendsThemLastWhenAsked) {
     EXPECT_NE(fe.type, LineType::intersection);
 }
 
+double process_cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
 TEST(Intersections, MillionTriangleCleanBlobIsFast) {
   const Mesh blob = make_blob(1'000'000);
   ASSERT_GT(blob.triangle_count(), 900'000u);
   const Topology topo = build_topology(blob);
   const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = process_cpu_seconds();
   const auto segments = find_intersection_lines(blob, topo);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("find_intersection_lines: %zu triangles in %.3f s\n", blob.triangle_count(), seconds);
+  const double cpu = process_cpu_seconds() - cpu_start;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("find_intersection_lines: %zu triangles, %.3f s wall, %.3f s cpu\n", blob.triangle_count(),
+              wall, cpu);
   EXPECT_TRUE(segments.empty());
-  EXPECT_LT(seconds, 4.0);  // about 0.5 s on 2 shared cores; a quadratic path would take hours
+  // CPU time, not wall time: the build machine is shared. About 0.7 s here; the pairwise
+  // narrow phase without the fan shortcut took twice that, and a quadratic path would take hours.
+  EXPECT_LT(cpu, 3.0);
 }
 
 }  // namespace

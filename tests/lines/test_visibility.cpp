@@ -338,10 +338,24 @@ TEST(Visibility, SelectsQiLevels) {
   EXPECT_THROW(resolve_visibility(s.mesh, s.topology, s.rays, camera, f.creases, f.occluders, bad), InputError);
 }
 
-// Cleanup on a finely tessellated smooth mesh: the exact drawing flickers in sub-pixel bits,
+// A finely tessellated sphere with per-vertex radial noise of a third of an edge: its mesh
+// contour zigzags and folds over itself, as scanned meshes do.
+Mesh noisy_sphere(int rings, int segments, double noise_per_edge) {
+  Mesh m = make_uv_sphere({0, 0, 0}, 1.0, rings, segments);
+  const double edge = 3.14159265358979323846 / rings;
+  for (std::size_t i = 0; i < m.positions.size(); ++i) {
+    std::uint64_t h = (i + 1) * 0x9e3779b97f4a7c15ULL;
+    h ^= h >> 31, h *= 0xbf58476d1ce4e5b9ULL, h ^= h >> 29;
+    const double u = double(h % 100000) / 100000.0 - 0.5;
+    m.positions[i] = glm::vec3(glm::dvec3(m.positions[i]) * (1.0 + noise_per_edge * edge * u));
+  }
+  return m;
+}
+
+// Cleanup on a finely tessellated noisy mesh: the exact drawing flickers in sub-pixel bits,
 // the cleaned one has fewer pieces, and the lengths differ by less than the events removed.
 TEST(Visibility, CleanupRemovesSubPixelFlickerOnFineMeshes) {
-  const Scene s(make_blob(200000, 5));
+  const Scene s(noisy_sphere(120, 240, 0.35));
   const Camera camera = frame_bounds(mesh_bounds(s.mesh), {20, 15}, testing::perspective_intrinsics(1024, 1024));
   const auto f = test_features(s.mesh, s.topology, camera);
   VisibilityOptions exact = exact_all_levels();
@@ -350,7 +364,7 @@ TEST(Visibility, CleanupRemovesSubPixelFlickerOnFineMeshes) {
   const VisibilityResult a = resolve_visibility(s.mesh, s.topology, s.rays, camera, f.contours, f.occluders, exact);
   const VisibilityResult b = resolve_visibility(s.mesh, s.topology, s.rays, camera, f.contours, f.occluders, clean);
   const std::size_t events = b.stats.gaps_bridged + b.stats.specks_hidden + b.stats.specks_dropped;
-  EXPECT_GT(events, 0u);
+  EXPECT_GT(events, 10u);
   EXPECT_LT(b.pieces.size(), a.pieces.size());
   EXPECT_LE(std::abs(b.stats.visible_px - b.stats.visible_px_exact), 0.5 * double(events));
   EXPECT_EQ(b.stats.visible_px_exact, a.stats.visible_px_exact);
@@ -361,7 +375,7 @@ TEST(Visibility, CleanupRemovesSubPixelFlickerOnFineMeshes) {
       EXPECT_GE(piece_length_px(camera, f.contours[q.feature], q), 0.5);
     }
   }
-  std::printf("blob 200k contours: %zu pieces exact, %zu cleaned; visible %.1f px exact, %.1f px cleaned; "
+  std::printf("noisy sphere contours: %zu pieces exact, %zu cleaned; visible %.1f px exact, %.1f px cleaned; "
               "%zu gaps bridged, %zu specks hidden, %zu dropped\n",
               a.pieces.size(), b.pieces.size(), a.stats.visible_px_exact, b.stats.visible_px, b.stats.gaps_bridged,
               b.stats.specks_hidden, b.stats.specks_dropped);

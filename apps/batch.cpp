@@ -1,0 +1,541 @@
+// Batches from a scene file: jobs as layered option lists (scene, camera, output, command
+// line) parsed by the render command's own parser, turntables at one framing distance, file
+// name patterns, slicing for array schedulers, and a progress bar over the batch.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <optional>
+#include <set>
+#include <tuple>
+
+#include "apps/progress.h"
+#include "apps/scene.h"
+#include "geometry/error.h"
+#include "shading/page.h"
+
+namespace lw {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+double radians(double degrees) { return degrees * kPi / 180.0; }
+double degrees(double radians) { return radians * 180.0 / kPi; }
+
+// ---- layering ----
+
+// A layer that sets one of these takes the whole group from the layers below: an output that
+// says "size" is not also given the scene's "page"; a camera with a "view" drops the scene's
+// "azimuth" (which would otherwise turn the view).
+const std::map<std::string, std::vector<std::string>>& replaced_below() {
+  static const std::map<std::string, std::vector<std::string>> table = {
+      {"size", {"width", "height", "page"}},
+      {"width", {"size", "height", "page"}},
+      {"height", {"size", "width", "page"}},
+      {"page", {"size", "width", "height"}},
+      {"view", {"azimuth", "elevation", "eye", "target"}},
+      {"azimuth", {"eye", "target"}},
+      {"elevation", {"eye", "target"}},
+      {"eye", {"view", "azimuth", "elevation"}},
+  };
+  return table;
+}
+
+std::vector<SceneOption> merge_layers(const std::vector<const std::vector<SceneOption>*>& layers) {
+  std::vector<SceneOption> merged;
+  for (const std::vector<SceneOption>* layer : layers) {
+    std::set<std::string> replaced;
+    for (const SceneOption& option : *layer) {
+      replaced.insert(option.name);
+      const auto it = replaced_below().find(option.name);
+      if (it != replaced_below().end()) replaced.insert(it->second.begin(), it->second.end());
+    }
+    std::erase_if(merged, [&](const SceneOption& o) { return replaced.count(o.name) > 0; });
+    for (const SceneOption& option : *layer) {
+      std::erase_if(merged, [&](const SceneOption& o) { return o.name == option.name; });  // last one wins
+      merged.push_back(option);
+    }
+  }
+  return merged;
+}
+
+std::vector<std::string> to_arguments(const std::vector<SceneOption>& options, const std::vector<fs::path>& meshes) {
+  std::vector<std::string> args;
+  for (const SceneOption& option : options)
+    for (const std::string& value : option.values) args.push_back("--" + option.name + "=" + value);
+  args.push_back("--");  // mesh paths after this are never taken for options
+  for (const fs::path& mesh : meshes) args.push_back(mesh.string());
+  return args;
+}
+
+// Which option an error message is about: the longest "--name" it mentions.
+const SceneOption* option_named_in(const std::string& message, const std::vector<SceneOption>& options) {
+  const SceneOption* found = nullptr;
+  for (const SceneOption& option : options) {
+    const std::string flag = "--" + option.name;
+    for (std::size_t at = message.find(flag); at != std::string::npos; at = message.find(flag, at + 1)) {
+      const std::size_t end = at + flag.size();
+      const bool whole = end == message.size() || !(std::isalnum(static_cast<unsigned char>(message[end])) || message[end] == '-');
+      if (whole && (found == nullptr || option.name.size() > found->name.size())) found = &option;
+    }
+  }
+  return found;
+}
+
+RenderSettings parse_job(const std::vector<SceneOption>& options, const std::vector<fs::path>& meshes,
+                         const std::string& context) {
+  try {
+    return parse_render_arguments(to_arguments(options, meshes));
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    const SceneOption* culprit = option_named_in(message, options);
+    if (culprit == nullptr) throw InputError(context + ": " + message);
+    if (culprit->where.empty()) throw;  // from the command line: the message says it all
+    throw InputError(culprit->where + ": key '" + culprit->name + "': " + message);
+  }
+}
+
+// ---- what options cannot say: placements, looks, line sets, light ----
+
+ObjectShade object_shade(const RenderSettings& settings, const SceneLook* mesh_look, const SceneLook& look) {
+  ObjectShade shade;
+  shade.style = look.style ? *look.style : (mesh_look && mesh_look->style) ? *mesh_look->style : settings.shade.style;
+  if (look.color)
+    shade.color = look.color;
+  else if (mesh_look && mesh_look->color)
+    shade.color = mesh_look->color;
+  shade.toon = settings.shade.toon;
+  if (look.levels)
+    shade.toon.levels = *look.levels;
+  else if (mesh_look && mesh_look->levels)
+    shade.toon.levels = *mesh_look->levels;
+  shade.gooch = settings.shade.gooch;
+  shade.hatch = settings.shade.hatch;
+  return shade;
+}
+
+void apply_scene(RenderSettings& settings, const Scene& scene, const SceneOutput& output, bool scene_meshes,
+                 bool command_line_lines) {
+  // Scene-wide and per-output looks name objects of any mesh: each must be in one of them.
+  const auto add_named_looks = [&](MeshPlacement& placement, const std::vector<SceneLook>& looks) {
+    for (const SceneLook& look : looks)
+      placement.looks.push_back({look.object, object_shade(settings, nullptr, look), look.where, true});
+  };
+  settings.placements.clear();
+  const std::size_t mesh_count = scene_meshes ? scene.meshes.size() : settings.meshes.size();
+  for (std::size_t i = 0; i < mesh_count; ++i) {
+    MeshPlacement placement;
+    add_named_looks(placement, scene.looks);
+    if (scene_meshes) {
+      const SceneMesh& mesh = scene.meshes[i];
+      placement.world_from_file = mesh.world_from_file;
+      const SceneLook* mesh_look = nullptr;
+      for (const SceneLook& look : mesh.looks) {
+        if (look.object.empty()) mesh_look = &look;
+        placement.looks.push_back({look.object, object_shade(settings, look.object.empty() ? nullptr : mesh_look, look),
+                                   look.where, false});
+      }
+    }
+    add_named_looks(placement, output.looks);
+    settings.placements.push_back(std::move(placement));
+  }
+  if (scene.light_direction) settings.shade.light_dir = *scene.light_direction;
+  if (scene.ambient) settings.shade.ambient = *scene.ambient;
+  if (command_line_lines) return;  // --lines on the command line replaces the line sets
+  for (const SceneLineSet& set : scene.line_sets)
+    for (int t = 0; t < kLineTypeCount; ++t) {
+      if (!set.types.has(LineType(t))) continue;
+      StrokeStyle& style = settings.lines.style.table.style(LineType(t), !set.hidden);
+      if (set.color) style.color = *set.color;
+      if (set.width_px) style.width_px = *set.width_px;
+      if (set.dash_px) style.dash_px = *set.dash_px;
+    }
+}
+
+// The image size the settings ask for (a page decides it when given), as render() does.
+std::pair<int, int> canvas_size(const RenderSettings& s) {
+  if (s.output.page.empty()) return {s.width, s.height};
+  const PageLayout layout = page_layout(parse_page(s.output.page, parse_orientation(s.output.orientation)),
+                                        s.output.dpi > 0 ? s.output.dpi : 300.0, s.output.margin_mm);
+  return {layout.width_px, layout.height_px};
+}
+
+std::string style_name(const RenderSettings& s) { return s.shading ? shade_style_name(s.shade.style) : "none"; }
+
+glm::dvec3 direction_for(double azimuth_degrees, double elevation_degrees) {
+  const double az = radians(azimuth_degrees), el = radians(elevation_degrees);
+  return {std::sin(az) * std::cos(el), std::sin(el), std::cos(az) * std::cos(el)};
+}
+
+// World +Y, except looking straight down or up (as geometry/camera.cpp's orbit views).
+glm::dvec3 up_for(double azimuth_degrees, double elevation_degrees) {
+  if (std::abs(elevation_degrees) < 89.999) return {0.0, 1.0, 0.0};
+  const glm::dvec3 toward_front = direction_for(azimuth_degrees, 0.0);
+  return elevation_degrees > 0 ? -toward_front : toward_front;
+}
+
+struct ViewFit {
+  double distance = 0;      // perspective: eye distance from the pivot that fits every point
+  double ortho_height = 0;  // orthographic: view height that fits every point
+  double depth = 0;         // farthest point towards the eye, from the pivot
+};
+
+// The camera at pivot + d * toward_eye looking at the pivot: what fits the points with the
+// margin (the pinhole bound of frame_points, but about a fixed pivot instead of the view's
+// own centre, so every frame of a turntable turns about the same axis).
+ViewFit fit_view(const Mesh& mesh, const glm::dvec3& pivot, const glm::dvec3& toward_eye, const glm::dvec3& up,
+                 const CameraSettings& camera, double aspect) {
+  const glm::dvec3 back = glm::normalize(toward_eye);
+  const glm::dvec3 right = glm::normalize(glm::cross(up, back));
+  const glm::dvec3 true_up = glm::cross(back, right);
+  const double usable = std::max(1e-3, 1.0 - 2.0 * camera.margin);
+  const double ty = std::tan(0.5 * radians(camera.fov_y_degrees)) * usable, tx = ty * aspect;
+  ViewFit fit;
+  double half_height = 0;
+  fit.depth = -1e300;
+  for (const glm::vec3& p : mesh.positions) {
+    const glm::dvec3 q = glm::dvec3(p) - pivot;
+    const double x = glm::dot(q, right), y = glm::dot(q, true_up), z = glm::dot(q, back);
+    fit.distance = std::max({fit.distance, z + std::abs(x) / tx, z + std::abs(y) / ty});
+    half_height = std::max({half_height, std::abs(y), std::abs(x) / aspect});
+    fit.depth = std::max(fit.depth, z);
+  }
+  fit.ortho_height = std::max(2.0 * half_height / usable, 1e-30);
+  return fit;
+}
+
+// ---- patterns ----
+
+std::string pad(int value, int width) {
+  std::string digits = std::to_string(std::abs(value));
+  if (int(digits.size()) < width) digits.insert(0, std::size_t(width) - digits.size(), '0');
+  return (value < 0 ? "-" : "") + digits;
+}
+
+}  // namespace
+
+std::string expand_pattern(const std::string& pattern, const std::string& camera, int frame, const std::string& style) {
+  std::string out;
+  for (std::size_t i = 0; i < pattern.size(); ++i) {
+    if (pattern[i] == '}') throw InputError(pattern + ": unmatched '}' in the file name pattern");
+    if (pattern[i] != '{') {
+      out += pattern[i];
+      continue;
+    }
+    const std::size_t close = pattern.find('}', i);
+    if (close == std::string::npos) throw InputError(pattern + ": unmatched '{' in the file name pattern");
+    const std::string field = pattern.substr(i + 1, close - i - 1);
+    if (field == "camera") {
+      out += camera;
+    } else if (field == "style") {
+      out += style;
+    } else if (field == "frame") {
+      out += std::to_string(frame);
+    } else if (field.rfind("frame:", 0) == 0 && field.size() >= 8 && field[6] == '0' && field.back() == 'd' &&
+               std::all_of(field.begin() + 7, field.end() - 1, [](char c) { return std::isdigit(static_cast<unsigned char>(c)); })) {
+      out += pad(frame, std::stoi(field.substr(7, field.size() - 8)));
+    } else {
+      throw InputError(pattern + ": unknown field {" + field + "} (use {camera}, {frame}, {frame:04d} or {style})");
+    }
+    i = close;
+  }
+  return out;
+}
+
+void check_slice(int job, int jobs) {
+  if (jobs < 1) throw InputError("--jobs " + std::to_string(jobs) + ": must be at least 1");
+  if (job < 0 || job >= jobs)
+    throw InputError("--job " + std::to_string(job) + ": must be in 0.." + std::to_string(jobs - 1) + " (with --jobs " +
+                     std::to_string(jobs) + ")");
+}
+
+bool in_slice(std::size_t index, int job, int jobs) { return index % std::size_t(jobs) == std::size_t(job); }
+
+std::vector<CameraSettings> turntable_cameras(const CameraSettings& camera, const Mesh& mesh, int width, int height,
+                                              int frames) {
+  LW_CHECK(frames >= 1 && width > 0 && height > 0);
+  const double aspect = double(width) / double(height);
+  glm::dvec3 pivot = mesh_bounds(mesh).center();
+  double azimuth = 0, elevation = 0, distance = 0;
+  glm::dvec3 up;
+  if (camera.eye) {
+    if (camera.target) pivot = *camera.target;
+    const glm::dvec3 offset = *camera.eye - pivot;
+    distance = glm::length(offset);
+    if (!(distance > 0)) throw InputError("--turntable: the eye is at the target");
+    azimuth = degrees(std::atan2(offset.x, offset.z));
+    elevation = degrees(std::atan2(offset.y, std::hypot(offset.x, offset.z)));
+    up = camera.up;
+  } else {
+    ViewAngles angles = named_view(camera.view);
+    if (camera.azimuth_degrees) angles.azimuth_degrees = *camera.azimuth_degrees;
+    if (camera.elevation_degrees) angles.elevation_degrees = *camera.elevation_degrees;
+    azimuth = angles.azimuth_degrees;
+    elevation = angles.elevation_degrees;
+  }
+  // One distance (and ortho height) for all frames: the largest any frame needs.
+  double fitted_distance = 0, ortho_height = 0, depth = 0;
+  for (int f = 0; f < frames; ++f) {
+    const double a = azimuth + 360.0 * f / frames;
+    const ViewFit fit = fit_view(mesh, pivot, direction_for(a, elevation), camera.eye ? up : up_for(a, elevation), camera, aspect);
+    fitted_distance = std::max(fitted_distance, fit.distance);
+    ortho_height = std::max(ortho_height, fit.ortho_height);
+    depth = std::max(depth, fit.depth);
+  }
+  const bool ortho = camera.projection == Projection::orthographic;
+  if (!camera.eye) distance = ortho ? depth + 2.0 * std::max(mesh_bounds(mesh).radius(), 1e-30) : fitted_distance;
+  std::vector<CameraSettings> cameras;
+  for (int f = 0; f < frames; ++f) {
+    const double a = azimuth + 360.0 * f / frames;
+    CameraSettings c = camera;
+    c.eye = pivot + distance * direction_for(a, elevation);
+    c.target = pivot;
+    c.up = camera.eye ? up : up_for(a, elevation);
+    c.azimuth_degrees.reset();
+    c.elevation_degrees.reset();
+    if (ortho && camera.ortho_height <= 0) c.ortho_height = ortho_height;
+    cameras.push_back(c);
+  }
+  return cameras;
+}
+
+std::vector<RenderJob> plan_batch(const Scene& scene, const BatchOptions& options) {
+  const std::string file = scene.file.string();
+  std::vector<SceneCamera> cameras = scene.cameras;
+  if (cameras.empty()) cameras.push_back({"default", {}, file});
+
+  const bool scene_meshes = options.meshes.empty();
+  std::vector<fs::path> meshes;
+  for (const std::string& m : options.meshes) meshes.emplace_back(m);
+  if (scene_meshes)
+    for (const SceneMesh& m : scene.meshes) meshes.push_back(m.file);
+  if (meshes.empty()) throw InputError(file + ": no meshes (add \"meshes\": [\"model.obj\"], or give mesh files)");
+
+  const int turntable = options.turntable > 0 ? options.turntable : scene.turntable;
+  const bool command_line_style = std::any_of(options.command_line.begin(), options.command_line.end(),
+                                              [](const SceneOption& o) { return o.name == "style"; });
+  const bool command_line_lines = std::any_of(options.command_line.begin(), options.command_line.end(),
+                                              [](const SceneOption& o) { return o.name == "lines"; });
+
+  // Outputs: the command line's -o, else the scene's, else one PNG per camera (and frame).
+  const fs::path scene_folder = scene.file.parent_path();
+  std::vector<SceneOutput> outputs;
+  fs::path output_base = scene_folder;
+  if (!options.outputs.empty()) {
+    outputs.push_back({options.outputs, {}, {}, {}, "command line"});
+    output_base.clear();
+  } else if (!scene.outputs.empty()) {
+    outputs = scene.outputs;
+    if (!options.output_dir.empty()) output_base = options.output_dir;
+  } else {
+    std::string pattern = scene.file.stem().string();
+    if (cameras.size() > 1) pattern += "-{camera}";
+    if (turntable > 0) pattern += "-{frame:04d}";
+    outputs.push_back({{pattern + ".png"}, {}, {}, {}, file});
+    output_base = options.output_dir;
+  }
+
+  struct Planned {
+    std::size_t camera, frame, output, style;
+    RenderJob job;
+  };
+  std::vector<Planned> planned;
+  std::optional<Mesh> framing_mesh;  // loaded once, only for turntables
+  for (std::size_t ci = 0; ci < cameras.size(); ++ci)
+    for (std::size_t oi = 0; oi < outputs.size(); ++oi) {
+      const SceneOutput& output = outputs[oi];
+      std::vector<std::string> styles = output.styles;
+      if (styles.empty() || command_line_style) styles = {""};
+      for (std::size_t si = 0; si < styles.size(); ++si) {
+        std::vector<SceneOption> style_layer;
+        if (!styles[si].empty()) style_layer.push_back({"style", {styles[si]}, output.where});
+        const std::vector<SceneOption> merged =
+            merge_layers({&scene.options, &cameras[ci].options, &output.options, &style_layer, &options.command_line});
+        RenderSettings settings = parse_job(merged, meshes, cameras[ci].where + ": camera '" + cameras[ci].name + "'");
+        apply_scene(settings, scene, output, scene_meshes, command_line_lines);
+        std::vector<CameraSettings> views{settings.camera};
+        if (turntable > 0) {
+          if (!framing_mesh) framing_mesh = load_meshes(settings);
+          const auto [width, height] = canvas_size(settings);
+          views = turntable_cameras(settings.camera, *framing_mesh, width, height, turntable);
+        }
+        for (std::size_t f = 0; f < views.size(); ++f) {
+          RenderJob job;
+          job.camera = cameras[ci].name;
+          job.frame = turntable > 0 ? int(f) : int(ci);
+          job.style = style_name(settings);
+          job.settings = settings;
+          job.settings.camera = views[f];
+          job.settings.outputs.clear();
+          for (const std::string& pattern : output.files) {
+            const fs::path expanded = expand_pattern(pattern, job.camera, job.frame, job.style);
+            job.settings.outputs.push_back(expanded.is_absolute() || output_base.empty() ? expanded : output_base / expanded);
+          }
+          planned.push_back({ci, f, oi, si, std::move(job)});
+        }
+      }
+    }
+  std::stable_sort(planned.begin(), planned.end(), [](const Planned& a, const Planned& b) {
+    return std::tie(a.camera, a.frame, a.output, a.style) < std::tie(b.camera, b.frame, b.output, b.style);
+  });
+
+  std::vector<RenderJob> jobs;
+  std::map<std::string, std::size_t> writer;  // output file -> job writing it
+  for (Planned& p : planned) {
+    RenderJob& job = jobs.emplace_back(std::move(p.job));
+    job.index = jobs.size() - 1;
+    check_outputs(job.settings.outputs);
+    for (const fs::path& out : job.settings.outputs) {
+      const std::string key = out.lexically_normal().string();
+      const auto [it, fresh] = writer.emplace(key, job.index);
+      if (!fresh)
+        throw InputError(file + ": jobs " + std::to_string(it->second) + " and " + std::to_string(job.index) +
+                         " would both write " + key + " (put {camera}, {frame} or {style} in the file name)");
+    }
+  }
+  return jobs;
+}
+
+namespace {
+
+// One line on stderr over the whole batch, redrawn as jobs start and finish.
+class BatchProgress {
+ public:
+  BatchProgress(bool enabled, std::size_t total)
+      : enabled_(enabled && total > 0), total_(total), start_(std::chrono::steady_clock::now()) {}
+  ~BatchProgress() { finish(); }
+  void draw(std::size_t done, const std::string& label) {
+    if (!enabled_) return;
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    constexpr int kWidth = 24;
+    const int filled = int(double(kWidth) * double(done) / double(total_));
+    std::string bar = std::string(std::size_t(filled), '#') + std::string(std::size_t(kWidth - filled), '.');
+    char eta[48] = "";
+    if (done > 0 && done < total_)
+      std::snprintf(eta, sizeof eta, ", ~%.0f s left", seconds / double(done) * double(total_ - done));
+    std::fprintf(stderr, "\r\033[Klinework: [%s] %zu/%zu  %s  (%.1f s%s)", bar.c_str(), done, total_, label.c_str(),
+                 seconds, eta);
+    std::fflush(stderr);
+    drawn_ = true;
+  }
+  void finish() {
+    if (enabled_ && drawn_) std::fprintf(stderr, "\r\033[K");
+    drawn_ = false;
+  }
+
+ private:
+  bool enabled_;
+  bool drawn_ = false;
+  std::size_t total_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+std::string job_label(const RenderJob& job) {
+  return job.camera + " #" + std::to_string(job.frame) + " " + job.style;
+}
+
+}  // namespace
+
+std::size_t run_batch(const std::vector<RenderJob>& jobs, int job, int jobs_total, bool progress, bool timings) {
+  check_slice(job, jobs_total);
+  std::vector<const RenderJob*> mine;
+  for (const RenderJob& j : jobs)
+    if (in_slice(j.index, job, jobs_total)) mine.push_back(&j);
+  BatchProgress bar(progress, mine.size());
+  std::vector<std::string> times;
+  double total = 0;
+  for (std::size_t i = 0; i < mine.size(); ++i) {
+    bar.draw(i, job_label(*mine[i]));
+    Progress silent(false);  // the batch bar speaks for the job
+    const RenderReport report = render(mine[i]->settings, silent);
+    bar.draw(i + 1, job_label(*mine[i]));
+    double seconds = 0;
+    for (const auto& stage : report.stage_seconds) seconds += stage.second;
+    total += seconds;
+    char line[256];
+    std::snprintf(line, sizeof line, "job %-4zu %-28s %8.3f s", mine[i]->index, job_label(*mine[i]).c_str(), seconds);
+    times.push_back(line);
+  }
+  bar.finish();
+  if (timings) {
+    for (const std::string& line : times) std::fprintf(stderr, "%s\n", line.c_str());
+    std::fprintf(stderr, "%zu jobs %32.3f s\n", mine.size(), total);
+  }
+  return mine.size();
+}
+
+std::vector<const CLI::Option*> command_options(const CLI::App& command) {
+  std::vector<const CLI::Option*> options = command.get_options();
+  // Option groups are nameless subcommands holding their own options.
+  for (const CLI::App* group : command.get_subcommands([](const CLI::App* sub) { return sub->get_name().empty(); })) {
+    const std::vector<const CLI::Option*> inner = command_options(*group);
+    options.insert(options.end(), inner.begin(), inner.end());
+  }
+  return options;
+}
+
+void add_scene_options(CLI::App& render, SceneCommandArgs& a) {
+  auto* group = render.add_option_group("Scenes and batches", "A scene file holds meshes, cameras, lights, line sets and outputs");
+  auto* scene = group->add_option("--scene", a.scene,
+                                  "Scene file (JSON) to render; options given here override it, mesh files and -o "
+                                  "replace its meshes and outputs")
+                    ->check(CLI::ExistingFile);
+  group->add_option("--turntable", a.turntable,
+                    "Render N azimuths evenly around each camera's view, all at one framing distance")
+      ->check(CLI::Range(1, 100000))
+      ->needs(scene);
+  group->add_option("--job", a.job, "Render only the batch jobs i with i % JOBS == JOB (0-based; e.g. $SLURM_ARRAY_TASK_ID)")
+      ->check(CLI::NonNegativeNumber)
+      ->needs(scene);
+  group->add_option("--jobs", a.jobs, "Number of slices the batch is split into (default 1)")
+      ->check(CLI::PositiveNumber)
+      ->needs(scene);
+  group->add_option("--output-dir", a.output_dir,
+                    "Write the scene's relative output files here instead of beside the scene file (created)")
+      ->needs(scene);
+  group->add_flag("--list-jobs", a.list_jobs, "Print this slice's jobs (index, camera, frame, style, files) and exit")
+      ->needs(scene);
+}
+
+void run_scene_command(const CLI::App& render, const SceneCommandArgs& args) {
+  check_slice(args.job, args.jobs);
+  const Scene scene = read_scene(args.scene);
+  BatchOptions batch;
+  batch.turntable = args.turntable;
+  batch.output_dir = args.output_dir;
+  bool quiet = false, timings = false;
+  static const std::set<std::string> kSceneOnly = {"help", "scene", "turntable", "job", "jobs", "output-dir", "list-jobs"};
+  for (const CLI::Option* option : command_options(render)) {
+    if (option->count() == 0) continue;
+    if (option->get_positional()) {
+      batch.meshes.insert(batch.meshes.end(), option->results().begin(), option->results().end());
+      continue;
+    }
+    const std::string name = option->get_lnames().empty() ? option->get_name() : option->get_lnames()[0];
+    if (kSceneOnly.count(name)) continue;
+    if (name == "output") {
+      batch.outputs = option->results();
+      continue;
+    }
+    if (name == "quiet") quiet = option->as<bool>();
+    if (name == "timings") timings = option->as<bool>();
+    batch.command_line.push_back({name, option->results(), ""});
+  }
+  if (!batch.output_dir.empty()) fs::create_directories(batch.output_dir);
+  const std::vector<RenderJob> jobs = plan_batch(scene, batch);
+  if (args.list_jobs) {
+    for (const RenderJob& job : jobs) {
+      if (!in_slice(job.index, args.job, args.jobs)) continue;
+      std::printf("%zu\t%s\t%d\t%s\t", job.index, job.camera.c_str(), job.frame, job.style.c_str());
+      for (std::size_t i = 0; i < job.settings.outputs.size(); ++i)
+        std::printf("%s%s", i ? " " : "", job.settings.outputs[i].string().c_str());
+      std::printf("\n");
+    }
+    return;
+  }
+  run_batch(jobs, args.job, args.jobs, !quiet && stderr_is_terminal(), timings);
+}
+
+}  // namespace lw

@@ -1,0 +1,708 @@
+// Scene files: JSON read with the line of every key kept, so each error names file, line and
+// key; then the sections (meshes, cameras, light, lines, outputs, render options) checked
+// against what they may hold and turned into a Scene.
+#include "apps/scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <sstream>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
+
+#include "geometry/error.h"
+#include "shading/image.h"
+
+namespace lw {
+namespace fs = std::filesystem;
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// ---- JSON with key lines ----
+
+// Byte offset -> 1-based line, by binary search over the line starts.
+class LineIndex {
+ public:
+  explicit LineIndex(const std::string& text) : text_(text) {
+    starts_.push_back(0);
+    for (std::size_t i = 0; i < text.size(); ++i)
+      if (text[i] == '\n') starts_.push_back(i + 1);
+  }
+  int line_of(std::size_t offset) const {
+    const auto it = std::upper_bound(starts_.begin(), starts_.end(), offset);
+    return int(it - starts_.begin());
+  }
+  // The line of the last character before `end` that is not white space: where the token the
+  // parser just read ends (the lexer may have read one character past a number).
+  int line_of_token_before(std::size_t end) const {
+    std::size_t i = std::min(end, text_.size());
+    while (i > 0 && std::isspace(static_cast<unsigned char>(text_[i - 1]))) --i;
+    return line_of(i == 0 ? 0 : i - 1);
+  }
+
+ private:
+  const std::string& text_;
+  std::vector<std::size_t> starts_;
+};
+
+// A char iterator that remembers how far the parser has read, so SAX events know where they
+// are (nlohmann's SAX interface passes no position except for errors).
+struct TrackingIterator {
+  using iterator_category = std::input_iterator_tag;
+  using value_type = char;
+  using difference_type = std::ptrdiff_t;
+  using pointer = const char*;
+  using reference = const char&;
+  const char* at = nullptr;
+  const char** furthest = nullptr;
+  reference operator*() const { return *at; }
+  TrackingIterator& operator++() {
+    ++at;
+    if (at > *furthest) *furthest = at;
+    return *this;
+  }
+  TrackingIterator operator++(int) {
+    TrackingIterator old = *this;
+    ++*this;
+    return old;
+  }
+  bool operator==(const TrackingIterator& other) const { return at == other.at; }
+  bool operator!=(const TrackingIterator& other) const { return at != other.at; }
+};
+
+std::string pointer_token(const std::string& key) {
+  std::string out;
+  for (char c : key) {
+    if (c == '~') out += "~0";
+    else if (c == '/') out += "~1";
+    else out += c;
+  }
+  return out;
+}
+
+struct LocatedJson {
+  Json root;
+  std::map<std::string, int> lines;  // JSON pointer ("/lines/0/color") -> line of its key or value
+};
+
+// Builds the document like nlohmann's own DOM parser, recording the line of every key and
+// array element, and refusing duplicate keys (JSON allows them; a scene almost never means it).
+class LocatingSax {
+ public:
+  LocatingSax(LocatedJson& out, const LineIndex& lines, const char* begin, const char** furthest,
+              const std::string& file)
+      : out_(out), lines_(lines), begin_(begin), furthest_(furthest), file_(file) {}
+
+  bool null() { return value(Json(nullptr)); }
+  bool boolean(bool v) { return value(Json(v)); }
+  bool number_integer(Json::number_integer_t v) { return value(Json(v)); }
+  bool number_unsigned(Json::number_unsigned_t v) { return value(Json(v)); }
+  bool number_float(Json::number_float_t v, const std::string&) { return value(Json(v)); }
+  bool string(std::string& v) { return value(Json(v)); }
+  bool binary(Json::binary_t&) { return value(Json()); }
+  bool start_object(std::size_t) { return open(Json::object()); }
+  bool start_array(std::size_t) { return open(Json::array()); }
+  bool end_object() { return close(); }
+  bool end_array() { return close(); }
+  bool key(std::string& k) {
+    Json& object = *stack_.back();
+    const std::string pointer = paths_.back() + "/" + pointer_token(k);
+    if (object.contains(k))
+      throw InputError(file_ + ":" + std::to_string(line_now()) + ": duplicate key '" + k + "'");
+    key_ = k;
+    out_.lines[pointer] = line_now();
+    return true;
+  }
+  bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& e) {
+    // nlohmann's message starts "[json.exception.parse_error.101] parse error at line L, column
+    // C: "; keep what follows, with our own file:line in front.
+    std::string message = e.what();
+    const std::size_t column = message.find("column ");
+    if (column != std::string::npos) {
+      const std::size_t colon = message.find(": ", column);
+      if (colon != std::string::npos) message = message.substr(colon + 2);
+    }
+    // The token the parser stopped at ends at `position`; at the end of the text that is the
+    // last line with something on it.
+    throw InputError(file_ + ":" + std::to_string(lines_.line_of_token_before(position)) + ": JSON syntax error: " +
+                     message);
+  }
+
+ private:
+  int line_now() const { return lines_.line_of_token_before(std::size_t(*furthest_ - begin_)); }
+
+  // Places v in the open container (or as the root); returns its slot and pointer.
+  std::pair<Json*, std::string> place(Json v) {
+    if (stack_.empty()) {
+      out_.root = std::move(v);
+      out_.lines[""] = line_now();
+      return {&out_.root, ""};
+    }
+    Json& parent = *stack_.back();
+    if (parent.is_array()) {
+      parent.push_back(std::move(v));
+      const std::string pointer = paths_.back() + "/" + std::to_string(parent.size() - 1);
+      out_.lines[pointer] = line_now();
+      return {&parent.back(), pointer};
+    }
+    parent[key_] = std::move(v);
+    return {&parent[key_], paths_.back() + "/" + pointer_token(key_)};
+  }
+  bool value(Json v) {
+    place(std::move(v));
+    return true;
+  }
+  bool open(Json container) {
+    auto [slot, pointer] = place(std::move(container));
+    stack_.push_back(slot);
+    paths_.push_back(pointer);
+    return true;
+  }
+  bool close() {
+    stack_.pop_back();
+    paths_.pop_back();
+    return true;
+  }
+
+  LocatedJson& out_;
+  const LineIndex& lines_;
+  const char* begin_;
+  const char** furthest_;
+  std::string file_;
+  std::vector<Json*> stack_;
+  std::vector<std::string> paths_;
+  std::string key_;
+};
+
+LocatedJson parse_located_json(const std::string& text, const std::string& file) {
+  LocatedJson out;
+  const LineIndex lines(text);
+  const char* furthest = text.data();
+  LocatingSax sax(out, lines, text.data(), &furthest, file);
+  TrackingIterator first{text.data(), &furthest}, last{text.data() + text.size(), &furthest};
+  Json::sax_parse(first, last, &sax, nlohmann::detail::input_format_t::json, true, /*ignore_comments=*/true);
+  return out;
+}
+
+// ---- walking the document ----
+
+// A value in the document with its place: JSON pointer (for the line), and the path as a
+// reader writes it ("lines[0].color").
+struct Node {
+  const Json& value;
+  std::string pointer;
+  std::string path;
+};
+
+class SceneReader {
+ public:
+  SceneReader(const LocatedJson& doc, std::string file) : doc_(doc), file_(std::move(file)) {}
+
+  std::string where(const Node& node) const {
+    // An element's own line, else the nearest enclosing one that has a line.
+    std::string pointer = node.pointer;
+    while (true) {
+      const auto it = doc_.lines.find(pointer);
+      if (it != doc_.lines.end()) return file_ + ":" + std::to_string(it->second);
+      const std::size_t slash = pointer.rfind('/');
+      if (slash == std::string::npos) return file_;
+      pointer = pointer.substr(0, slash);
+    }
+  }
+  [[noreturn]] void fail(const Node& node, const std::string& message) const {
+    throw InputError(where(node) + ": " + message);
+  }
+
+  Node child(const Node& node, const std::string& key) const {
+    return {node.value.at(key), node.pointer + "/" + pointer_token(key),
+            node.path.empty() ? key : node.path + "." + key};
+  }
+  Node element(const Node& node, std::size_t i) const {
+    return {node.value.at(i), node.pointer + "/" + std::to_string(i), node.path + "[" + std::to_string(i) + "]"};
+  }
+
+  static const char* type_name(const Json& v) {
+    if (v.is_null()) return "null";
+    if (v.is_boolean()) return "true/false";
+    if (v.is_number()) return "a number";
+    if (v.is_string()) return "a string";
+    if (v.is_array()) return "a list";
+    return "an object";
+  }
+  [[noreturn]] void wrong_type(const Node& node, const std::string& expected) const {
+    fail(node, label(node) + ": expected " + expected + ", got " + type_name(node.value));
+  }
+  static std::string label(const Node& node) { return node.path.empty() ? "the scene" : node.path; }
+
+  void expect_object(const Node& node) const {
+    if (!node.value.is_object()) wrong_type(node, "an object {...}");
+  }
+  double number(const Node& node) const {
+    if (!node.value.is_number()) wrong_type(node, "a number");
+    return node.value.get<double>();
+  }
+  std::string string(const Node& node) const {
+    if (!node.value.is_string()) wrong_type(node, "a string");
+    return node.value.get<std::string>();
+  }
+  bool boolean(const Node& node) const {
+    if (!node.value.is_boolean()) wrong_type(node, "true or false");
+    return node.value.get<bool>();
+  }
+  glm::dvec3 vec3(const Node& node) const {
+    if (!node.value.is_array() || node.value.size() != 3) wrong_type(node, "a list of three numbers [x, y, z]");
+    glm::dvec3 v;
+    for (std::size_t i = 0; i < 3; ++i) v[int(i)] = number(element(node, i));
+    return v;
+  }
+  std::vector<std::string> strings(const Node& node) const {  // "a" or ["a", "b"]
+    if (node.value.is_string()) return {node.value.get<std::string>()};
+    if (!node.value.is_array()) wrong_type(node, "a string or a list of strings");
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < node.value.size(); ++i) out.push_back(string(element(node, i)));
+    return out;
+  }
+
+  // Refuses keys outside `known`, suggesting the nearest known key.
+  void check_keys(const Node& node, const std::vector<std::string>& known) const;
+
+  const std::string& file() const { return file_; }
+
+ private:
+  const LocatedJson& doc_;
+  std::string file_;
+};
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) == std::tolower(static_cast<unsigned char>(b[j - 1]));
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// "frame_margin" and "frame-margin" are one key.
+std::string canonical_key(std::string key) {
+  std::replace(key.begin(), key.end(), '_', '-');
+  return key;
+}
+
+void SceneReader::check_keys(const Node& node, const std::vector<std::string>& known) const {
+  for (const auto& item : node.value.items()) {
+    const std::string key = canonical_key(item.key());
+    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+    std::string best;
+    std::size_t best_distance = SIZE_MAX;
+    for (const std::string& k : known) {
+      const std::size_t d = edit_distance(key, k);
+      if (d < best_distance) best = k, best_distance = d;
+    }
+    if (best_distance > 2 || best_distance >= key.size()) best.clear();  // only close matches
+    std::string message = "unknown key '" + item.key() + "'";
+    if (!node.path.empty()) message += " in " + node.path;
+    if (!best.empty()) message += " (did you mean '" + best + "'?)";
+    fail(child(node, item.key()), message);
+  }
+}
+
+// ---- values ----
+
+std::string number_text(const Json& v) {
+  if (v.is_number_integer() || v.is_number_unsigned()) return v.dump();
+  const double d = v.get<double>();
+  if (d == std::floor(d) && std::abs(d) < 1e15) return std::to_string(static_cast<long long>(d));
+  return v.dump();
+}
+
+std::string scalar_text(const SceneReader& r, const Node& node) {
+  if (node.value.is_string()) return node.value.get<std::string>();
+  if (node.value.is_number()) return number_text(node.value);
+  if (node.value.is_boolean()) return node.value.get<bool>() ? "true" : "false";
+  r.wrong_type(node, "a string, a number or true/false");
+}
+
+const std::vector<RenderOptionInfo>& option_table() {
+  static const std::vector<RenderOptionInfo> table = render_options();
+  return table;
+}
+
+const RenderOptionInfo* find_option(const std::string& key) {
+  for (const RenderOptionInfo& o : option_table())
+    if (o.name == key) return &o;
+  return nullptr;
+}
+
+std::vector<std::string> option_names() {
+  std::vector<std::string> names;
+  for (const RenderOptionInfo& o : option_table()) names.push_back(o.name);
+  return names;
+}
+
+// A scene value as the command line's words for option `info`: flags take true/false; lists
+// become one word per value for options given several times (-o), else "a,b,c" (vectors,
+// line types) or "WxH" for size; "ortho": true means --ortho 0 (fit), false perspective.
+std::optional<SceneOption> option_from_json(const SceneReader& r, const Node& node, const RenderOptionInfo& info) {
+  SceneOption option{info.name, {}, r.where(node)};
+  const Json& v = node.value;
+  if (info.flag) {
+    option.values.push_back(r.boolean(node) ? "true" : "false");
+    return option;
+  }
+  if (info.name == "ortho" && v.is_boolean()) {
+    if (v.get<bool>()) option.values.push_back("0");  // false: no value, but still beats layers below
+    return option;
+  }
+  if (v.is_array()) {
+    if (info.multiple) {
+      for (std::size_t i = 0; i < v.size(); ++i) option.values.push_back(scalar_text(r, r.element(node, i)));
+    } else {
+      std::string joined;
+      const char* separator = info.name == "size" ? "x" : ",";
+      for (std::size_t i = 0; i < v.size(); ++i) joined += (i ? separator : "") + scalar_text(r, r.element(node, i));
+      option.values.push_back(joined);
+    }
+    return option;
+  }
+  if (v.is_boolean()) r.wrong_type(node, "a value for --" + info.name);
+  option.values.push_back(scalar_text(r, node));
+  return option;
+}
+
+// Reads every key of `node` that is a render option into `out` (the caller checked the keys).
+void read_options(const SceneReader& r, const Node& node, const std::vector<std::string>& skip,
+                  std::vector<SceneOption>& out) {
+  for (const auto& item : node.value.items()) {
+    const std::string key = canonical_key(item.key());
+    if (std::find(skip.begin(), skip.end(), key) != skip.end()) continue;
+    const RenderOptionInfo* info = find_option(key);
+    if (info == nullptr) continue;
+    if (auto option = option_from_json(r, r.child(node, item.key()), *info)) out.push_back(std::move(*option));
+  }
+}
+
+fs::path resolve(const fs::path& base, const std::string& path) {
+  const fs::path p(path);
+  return p.is_absolute() || base.empty() ? p : base / p;
+}
+
+glm::vec4 color_from_json(const SceneReader& r, const Node& node) {
+  if (node.value.is_string()) return parse_scene_color(node.value.get<std::string>(), r.where(node) + ": " + node.path);
+  if (!node.value.is_array() || (node.value.size() != 3 && node.value.size() != 4))
+    r.wrong_type(node, "a colour \"#rrggbb\" or [r, g, b] in 0..1");
+  glm::vec4 c(1.0f);
+  for (std::size_t i = 0; i < node.value.size(); ++i) {
+    const double x = r.number(r.element(node, i));
+    if (!(x >= 0.0 && x <= 1.0)) r.fail(r.element(node, i), node.path + ": colour components must be in 0..1");
+    c[int(i)] = i < 3 ? linear_from_srgb(float(x)) : float(x);
+  }
+  return c;
+}
+
+ShadeStyle style_from_json(const SceneReader& r, const Node& node) {
+  const std::string name = r.string(node);
+  try {
+    return parse_shade_style(name.c_str());
+  } catch (const InputError&) {
+    r.fail(node, node.path + ": unknown style '" + name + "' (expected toon, gooch, hatch, pixel, flat or diffuse)");
+  }
+}
+
+// ---- sections ----
+
+const std::vector<std::string> kLookKeys = {"style", "color", "levels"};
+
+SceneLook read_look(const SceneReader& r, const Node& node, std::string object) {
+  SceneLook look;
+  look.object = std::move(object);
+  look.where = r.where(node) + ": " + node.path;
+  if (node.value.contains("style")) look.style = style_from_json(r, r.child(node, "style"));
+  if (node.value.contains("color")) look.color = glm::vec3(color_from_json(r, r.child(node, "color")));
+  if (node.value.contains("levels")) {
+    const Node levels = r.child(node, "levels");
+    const double n = r.number(levels);
+    if (n != std::floor(n) || n < 2 || n > 64) r.fail(levels, levels.path + ": expected a whole number from 2 to 64");
+    look.levels = int(n);
+  }
+  return look;
+}
+
+glm::dmat4 transform_from_json(const SceneReader& r, const Node& node) {
+  glm::dmat4 m(1.0);
+  if (node.value.contains("translate")) m = glm::translate(m, r.vec3(r.child(node, "translate")));
+  if (node.value.contains("rotate")) {
+    const glm::dvec3 degrees = r.vec3(r.child(node, "rotate"));
+    // Rotate about X first, then Y, then Z: world_from_file = T * Rz * Ry * Rx * S.
+    m = glm::rotate(m, glm::radians(degrees.z), glm::dvec3(0, 0, 1));
+    m = glm::rotate(m, glm::radians(degrees.y), glm::dvec3(0, 1, 0));
+    m = glm::rotate(m, glm::radians(degrees.x), glm::dvec3(1, 0, 0));
+  }
+  if (node.value.contains("scale")) {
+    const Node scale = r.child(node, "scale");
+    const glm::dvec3 s = scale.value.is_number() ? glm::dvec3(r.number(scale)) : r.vec3(scale);
+    if (!(s.x != 0 && s.y != 0 && s.z != 0)) r.fail(scale, scale.path + ": scale must not be zero");
+    m = glm::scale(m, s);
+  }
+  return m;
+}
+
+// "objects": {"name": {"style": ..., "color": ..., "levels": ...}, ...}
+void read_object_looks(const SceneReader& r, const Node& objects, std::vector<SceneLook>& out) {
+  r.expect_object(objects);
+  for (const auto& item : objects.value.items()) {
+    const Node object = r.child(objects, item.key());
+    r.expect_object(object);
+    r.check_keys(object, kLookKeys);
+    out.push_back(read_look(r, object, item.key()));
+  }
+}
+
+SceneMesh read_mesh(const SceneReader& r, const Node& node, const fs::path& base) {
+  SceneMesh mesh;
+  mesh.where = r.where(node) + ": " + node.path;
+  if (node.value.is_string()) {
+    mesh.file = resolve(base, node.value.get<std::string>());
+  } else {
+    r.expect_object(node);
+    r.check_keys(node, {"file", "translate", "rotate", "scale", "style", "color", "levels", "objects"});
+    if (!node.value.contains("file")) r.fail(node, node.path + ": missing key 'file'");
+    mesh.file = resolve(base, r.string(r.child(node, "file")));
+    mesh.world_from_file = transform_from_json(r, node);
+    if (node.value.contains("style") || node.value.contains("color") || node.value.contains("levels"))
+      mesh.looks.push_back(read_look(r, node, ""));
+    if (node.value.contains("objects")) read_object_looks(r, r.child(node, "objects"), mesh.looks);
+  }
+  if (!fs::is_regular_file(mesh.file)) r.fail(node, node.path + ": no such mesh file " + mesh.file.string());
+  return mesh;
+}
+
+const std::vector<std::string> kCameraKeys = {"name", "view", "azimuth", "elevation", "fov", "ortho",
+                                              "eye", "target", "up", "frame-margin"};
+
+SceneCamera read_camera(const SceneReader& r, const Node& node, std::string name) {
+  r.expect_object(node);
+  r.check_keys(node, kCameraKeys);
+  SceneCamera camera;
+  camera.where = r.where(node);
+  camera.name = std::move(name);
+  if (node.value.contains("name")) camera.name = r.string(r.child(node, "name"));
+  if (camera.name.empty() || camera.name.find_first_of("/\\{}") != std::string::npos)
+    r.fail(node, node.path + ": a camera needs a name without / \\ { } (it goes into file names)");
+  read_options(r, node, {"name"}, camera.options);
+  return camera;
+}
+
+SceneOutput read_output(const SceneReader& r, const Node& node) {
+  SceneOutput output;
+  output.where = r.where(node) + ": " + node.path;
+  const auto add_files = [&](const Node& files) {
+    for (const std::string& f : r.strings(files)) output.files.push_back(f);
+  };
+  if (node.value.is_string()) {
+    add_files(node);
+    return output;
+  }
+  r.expect_object(node);
+  std::vector<std::string> known = option_names();
+  known.erase(std::remove(known.begin(), known.end(), "output"), known.end());
+  known.insert(known.end(), {"file", "files", "objects"});
+  r.check_keys(node, known);
+  if (node.value.contains("objects")) read_object_looks(r, r.child(node, "objects"), output.looks);
+  if (node.value.contains("file")) add_files(r.child(node, "file"));
+  if (node.value.contains("files")) add_files(r.child(node, "files"));
+  if (output.files.empty()) r.fail(node, node.path + ": an output needs 'file' (or 'files')");
+  if (node.value.contains("style")) {
+    const Node style = r.child(node, "style");
+    output.styles = r.strings(style);
+    for (const std::string& s : output.styles)
+      if (s != "none") style_from_json(r, Node{Json(s), style.pointer, style.path});
+  }
+  read_options(r, node, {"style"}, output.options);
+  return output;
+}
+
+SceneLineSet read_line_set(const SceneReader& r, const Node& node) {
+  r.expect_object(node);
+  r.check_keys(node, {"types", "color", "width", "dash", "hidden"});
+  SceneLineSet set;
+  set.where = r.where(node) + ": " + node.path;
+  if (!node.value.contains("types")) r.fail(node, node.path + ": a line set needs 'types', e.g. \"contour,border\"");
+  const Node types = r.child(node, "types");
+  std::string list;
+  for (const std::string& t : r.strings(types)) list += (list.empty() ? "" : ",") + t;
+  try {
+    set.types = parse_line_types(list);
+  } catch (const InputError& e) {
+    r.fail(types, types.path + ": " + e.what());
+  }
+  if (node.value.contains("color")) set.color = color_from_json(r, r.child(node, "color"));
+  if (node.value.contains("width")) {
+    const Node width = r.child(node, "width");
+    set.width_px = r.number(width);
+    if (!(*set.width_px > 0 && *set.width_px < 1000)) r.fail(width, width.path + ": width must be in (0, 1000) px");
+  }
+  if (node.value.contains("dash")) {
+    const Node dash = r.child(node, "dash");
+    if (!dash.value.is_array()) r.wrong_type(dash, "a list of lengths [on, off, ...] in px");
+    std::vector<double> lengths;
+    for (std::size_t i = 0; i < dash.value.size(); ++i) {
+      lengths.push_back(r.number(r.element(dash, i)));
+      if (!(lengths.back() > 0)) r.fail(r.element(dash, i), dash.path + ": dash lengths must be positive");
+    }
+    set.dash_px = lengths;
+  }
+  if (node.value.contains("hidden")) set.hidden = r.boolean(r.child(node, "hidden"));
+  return set;
+}
+
+std::string line_type_list(LineTypeSet types) {
+  std::string list;
+  for (int t = 0; t < kLineTypeCount; ++t)
+    if (types.has(LineType(t))) list += (list.empty() ? "" : ",") + std::string(line_type_name(LineType(t)));
+  return list;
+}
+
+}  // namespace
+
+glm::vec4 parse_scene_color(const std::string& text, const std::string& where) {
+  const auto hex = [](char c) -> int {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+  };
+  if ((text.size() == 7 || text.size() == 9) && text[0] == '#') {
+    glm::vec4 c(1.0f);
+    bool ok = true;
+    for (std::size_t i = 0; i + 1 < text.size(); i += 2) {
+      const int hi = hex(text[i + 1]), lo = hex(text[i + 2]);
+      ok = ok && hi >= 0 && lo >= 0;
+      const float v = float(hi * 16 + lo) / 255.0f;
+      c[int(i / 2)] = i / 2 < 3 ? linear_from_srgb(v) : v;
+    }
+    if (ok) return c;
+  }
+  throw InputError(where + ": bad colour '" + text + "' (use \"#rrggbb\" or [r, g, b] in 0..1)");
+}
+
+Scene parse_scene(const std::string& text, const fs::path& file) {
+  const std::string name = file.string();
+  const LocatedJson doc = parse_located_json(text, name);
+  const SceneReader r(doc, name);
+  const Node root{doc.root, "", ""};
+  r.expect_object(root);
+  const fs::path base = file.parent_path();
+
+  std::vector<std::string> known = option_names();
+  known.insert(known.end(), {"meshes", "cameras", "light", "outputs", "turntable", "objects"});
+  r.check_keys(root, known);
+
+  Scene scene;
+  scene.file = file;
+  if (root.value.contains("meshes")) {
+    const Node meshes = r.child(root, "meshes");
+    if (meshes.value.is_string() || meshes.value.is_object()) {
+      scene.meshes.push_back(read_mesh(r, meshes, base));
+    } else {
+      if (!meshes.value.is_array()) r.wrong_type(meshes, "a list of mesh files or {\"file\": ...} objects");
+      for (std::size_t i = 0; i < meshes.value.size(); ++i) scene.meshes.push_back(read_mesh(r, r.element(meshes, i), base));
+    }
+  }
+  if (root.value.contains("objects")) read_object_looks(r, r.child(root, "objects"), scene.looks);
+  if (root.value.contains("cameras")) {
+    const Node cameras = r.child(root, "cameras");
+    if (cameras.value.is_object()) {
+      for (const auto& item : cameras.value.items()) scene.cameras.push_back(read_camera(r, r.child(cameras, item.key()), item.key()));
+    } else {
+      if (!cameras.value.is_array()) r.wrong_type(cameras, "a list of cameras or an object {name: camera}");
+      for (std::size_t i = 0; i < cameras.value.size(); ++i)
+        scene.cameras.push_back(read_camera(r, r.element(cameras, i), "camera" + std::to_string(i)));
+    }
+    for (std::size_t i = 0; i < scene.cameras.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (scene.cameras[i].name == scene.cameras[j].name)
+          throw InputError(scene.cameras[i].where + ": two cameras are named '" + scene.cameras[i].name + "'");
+  }
+  if (root.value.contains("light")) {
+    const Node light = r.child(root, "light");
+    r.expect_object(light);
+    r.check_keys(light, {"direction", "ambient", "shadows"});
+    if (light.value.contains("direction")) {
+      const Node direction = r.child(light, "direction");
+      scene.light_direction = glm::vec3(r.vec3(direction));
+      if (!(glm::length(*scene.light_direction) > 0)) r.fail(direction, direction.path + ": must not be zero");
+    }
+    if (light.value.contains("ambient")) {
+      const Node ambient = r.child(light, "ambient");
+      scene.ambient = float(r.number(ambient));
+      if (!(*scene.ambient >= 0 && *scene.ambient <= 1)) r.fail(ambient, ambient.path + ": must be in 0..1");
+    }
+    if (light.value.contains("shadows"))
+      scene.options.push_back({"shadows", {r.boolean(r.child(light, "shadows")) ? "true" : "false"}, r.where(r.child(light, "shadows"))});
+  }
+  if (root.value.contains("lines") && root.value.at("lines").is_array()) {
+    const Node lines = r.child(root, "lines");
+    LineTypeSet all;
+    bool hidden = false;
+    for (std::size_t i = 0; i < lines.value.size(); ++i) {
+      scene.line_sets.push_back(read_line_set(r, r.element(lines, i)));
+      all.bits |= scene.line_sets.back().types.bits;
+      hidden = hidden || scene.line_sets.back().hidden;
+    }
+    // The sets' types are what is drawn: the same as --lines, so the command line can override.
+    if (!scene.line_sets.empty()) scene.options.push_back({"lines", {line_type_list(all)}, r.where(lines)});
+    if (hidden) scene.options.push_back({"hidden", {"true"}, r.where(lines)});
+  }
+  for (const char* key : {"outputs", "output"}) {
+    if (!root.value.contains(key)) continue;
+    if (!scene.outputs.empty()) r.fail(r.child(root, key), "give either 'outputs' or 'output', not both");
+    const Node outputs = r.child(root, key);
+    if (outputs.value.is_array()) {
+      for (std::size_t i = 0; i < outputs.value.size(); ++i) scene.outputs.push_back(read_output(r, r.element(outputs, i)));
+    } else {
+      scene.outputs.push_back(read_output(r, outputs));
+    }
+  }
+  if (root.value.contains("turntable")) {
+    const Node turntable = r.child(root, "turntable");
+    const double n = r.number(turntable);
+    if (n != std::floor(n) || n < 1 || n > 100000) r.fail(turntable, "turntable: expected a whole number of frames, 1 or more");
+    scene.turntable = int(n);
+    scene.turntable_where = r.where(turntable);
+  }
+  // Every other top-level key is a render option; paths in them resolve against the file.
+  std::vector<SceneOption> options;
+  read_options(r, root, {"lines", "output", "outputs"}, options);
+  if (root.value.contains("lines") && !root.value.at("lines").is_array()) {
+    const RenderOptionInfo* info = find_option("lines");
+    if (info != nullptr)
+      if (auto option = option_from_json(r, r.child(root, "lines"), *info)) options.push_back(*option);
+  }
+  for (SceneOption& option : options)
+    if (option.name == "texture")
+      for (std::string& v : option.values) v = resolve(base, v).string();
+  scene.options.insert(scene.options.begin(), options.begin(), options.end());
+  return scene;
+}
+
+Scene read_scene(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string() + ": cannot read the scene file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scene(text.str(), file);
+}
+
+}  // namespace lw

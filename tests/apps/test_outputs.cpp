@@ -1,0 +1,92 @@
+// The outputs of one render agree with each other: the raster lines and the SVG (rendered by
+// rsvg-convert) cover the same pixels; the PDF page has the requested size.
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imageio.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <regex>
+
+#include "geometry/export.h"
+#include "geometry/primitives.h"
+#include "test_support.h"
+
+namespace lw {
+namespace {
+
+namespace fs = std::filesystem;
+using lw::testing::run_linework;
+using lw::testing::scratch_dir;
+
+std::vector<bool> ink_mask(const fs::path& png, int& width, int& height) {
+  auto in = OIIO::ImageInput::open(png.string());
+  if (!in) return {};
+  width = in->spec().width;
+  height = in->spec().height;
+  const int channels = in->spec().nchannels;
+  std::vector<unsigned char> px(std::size_t(width) * std::size_t(height) * std::size_t(channels));
+  in->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, px.data());
+  std::vector<bool> mask(std::size_t(width) * std::size_t(height));
+  auto linear = [](unsigned char v) {
+    const double c = v / 255.0;
+    return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+  };
+  for (std::size_t i = 0; i < mask.size(); ++i) {
+    const unsigned char* p = &px[i * std::size_t(channels)];
+    // Ink in linear light over white paper (rsvg leaves the background transparent and the
+    // raster is already over white): the same coverage test for both.
+    const double alpha = channels == 4 ? p[3] / 255.0 : 1.0;
+    const double value = alpha * (linear(p[0]) + linear(p[1]) + linear(p[2])) / 3.0 + (1.0 - alpha);
+    mask[i] = value < 0.5;
+  }
+  return mask;
+}
+
+TEST(Outputs, RasterLinesAndSvgCoverTheSamePixels) {
+  const fs::path dir = scratch_dir();
+  const fs::path mesh = dir / "scene.obj";
+  Mesh scene = make_hex_nut(1.0, 0.5, 0.6, 6);
+  append_mesh(scene, make_uv_sphere({2.5, 0.5, 0}, 0.8, 24, 48));
+  write_obj(mesh, scene);
+  const auto result = run_linework({"render", mesh.string(), "--style", "none", "--hidden", "--size", "600x400",
+                                    "-o", (dir / "lines.png").string(), "-o", (dir / "lines.svg").string()});
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const std::string convert = "rsvg-convert -w 600 -h 400 '" + (dir / "lines.svg").string() + "' -o '" +
+                              (dir / "rsvg.png").string() + "'";
+  ASSERT_EQ(std::system(convert.c_str()), 0) << "rsvg-convert (librsvg2-bin) is needed: run scripts/install-deps.sh";
+  int w1 = 0, h1 = 0, w2 = 0, h2 = 0;
+  const auto raster = ink_mask(dir / "lines.png", w1, h1);
+  const auto svg = ink_mask(dir / "rsvg.png", w2, h2);
+  ASSERT_EQ(w1, w2);
+  ASSERT_EQ(h1, h2);
+  std::size_t both = 0, either = 0;
+  for (std::size_t i = 0; i < raster.size(); ++i) {
+    both += raster[i] && svg[i];
+    either += raster[i] || svg[i];
+  }
+  ASSERT_GT(either, 2000u);  // there are lines to compare
+  EXPECT_GE(double(both) / double(either), 0.95) << both << " / " << either;
+}
+
+TEST(Outputs, PdfPageHasTheRequestedSizeAndRasterTheRequestedDpi) {
+  const fs::path dir = scratch_dir();
+  const fs::path mesh = dir / "box.obj";
+  write_obj(mesh, make_box({-1, -1, -1}, {1, 1, 1}));
+  const auto result = run_linework({"render", mesh.string(), "--page", "A5", "--orientation", "landscape", "--dpi",
+                                    "72", "--margin", "5", "--samples", "1", "-o", (dir / "a5.pdf").string(), "-o",
+                                    (dir / "a5.tif").string()});
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const std::string pdf = lw::testing::read_file(dir / "a5.pdf");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(pdf, m, std::regex(R"(/MediaBox \[\s*0 0 ([0-9.]+) ([0-9.]+)\s*\])")));
+  EXPECT_NEAR(std::stod(m[1]), 210.0 / 25.4 * 72.0, 0.05);  // A5 landscape: 210 x 148 mm
+  EXPECT_NEAR(std::stod(m[2]), 148.0 / 25.4 * 72.0, 0.05);
+  auto in = OIIO::ImageInput::open((dir / "a5.tif").string());
+  ASSERT_TRUE(in);
+  EXPECT_NEAR(in->spec().get_float_attribute("XResolution"), 72.0f, 1e-3f);
+  EXPECT_EQ(in->spec().width, int(std::lround((210.0 - 10.0) / 25.4 * 72.0)));
+}
+
+}  // namespace
+}  // namespace lw
