@@ -1,6 +1,9 @@
 #include "geometry/mesh.h"
 
 #include <algorithm>
+#include <array>
+
+#include <tbb/parallel_sort.h>
 
 namespace lw {
 
@@ -20,6 +23,26 @@ glm::dvec3 face_normal(const Mesh& mesh, std::uint32_t f) {
 double face_area(const Mesh& mesh, std::uint32_t f) {
   const glm::dvec3 a = mesh.corner(f, 0), b = mesh.corner(f, 1), c = mesh.corner(f, 2);
   return 0.5 * glm::length(glm::cross(b - a, c - a));
+}
+
+std::vector<std::uint8_t> duplicate_triangles(const Mesh& mesh) {
+  const std::size_t n = mesh.triangles.size();
+  std::vector<std::uint8_t> duplicate(n, 0);
+  struct Key {
+    std::array<std::uint32_t, 3> v;
+    std::uint32_t face;
+  };
+  std::vector<Key> keys(n);
+  for (std::uint32_t f = 0; f < n; ++f) {
+    std::array<std::uint32_t, 3> v{mesh.triangles[f][0], mesh.triangles[f][1], mesh.triangles[f][2]};
+    std::sort(v.begin(), v.end());
+    keys[f] = {v, f};
+  }
+  tbb::parallel_sort(keys.begin(), keys.end(),
+                     [](const Key& a, const Key& b) { return a.v != b.v ? a.v < b.v : a.face < b.face; });
+  for (std::size_t i = 1; i < n; ++i)
+    if (keys[i].v == keys[i - 1].v) duplicate[keys[i].face] = 1;
+  return duplicate;
 }
 
 namespace {

@@ -60,6 +60,12 @@ Bounds3 mesh_bounds(const Mesh& mesh);
 glm::dvec3 face_normal(const Mesh& mesh, std::uint32_t f);
 double face_area(const Mesh& mesh, std::uint32_t f);
 
+// Marks (1) every triangle whose three welded vertices are those of an earlier triangle, in
+// any order: a stacked copy of the same surface. Ray queries and the intersection search skip
+// them, because a ray through a stack of a million copies would test every one; drawing and
+// shading are unchanged (the first copy stands for them all).
+std::vector<std::uint8_t> duplicate_triangles(const Mesh& mesh);
+
 // Appends b to a (ids renumbered after a's), for scenes with several meshes.
 void append_mesh(Mesh& a, const Mesh& b);
 

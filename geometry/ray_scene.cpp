@@ -124,8 +124,11 @@ RayScene::RayScene(const Mesh& mesh) : impl_(std::make_unique<Impl>()) {
   }
   auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
       geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.triangles.size()));
+  // Stacked copies become degenerate (never hit): the first copy answers for all of them.
+  const std::vector<std::uint8_t> duplicate = duplicate_triangles(mesh);
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
-    for (int k = 0; k < 3; ++k) indices[3 * f + std::size_t(k)] = mesh.triangles[f][k];
+    for (int k = 0; k < 3; ++k)
+      indices[3 * f + std::size_t(k)] = duplicate[f] ? mesh.triangles[f][0] : mesh.triangles[f][k];
   rtcCommitGeometry(geometry);
   rtcAttachGeometry(impl_->scene, geometry);
   rtcReleaseGeometry(geometry);

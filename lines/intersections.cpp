@@ -49,9 +49,12 @@ bool is_degenerate(const Mesh& mesh, std::uint32_t f) {
 // cross anything along a curve and would trip CGAL's preconditions.
 std::vector<std::uint32_t> proper_faces(const Mesh& mesh) {
   const std::size_t face_count = mesh.triangle_count();
+  // Stacked copies of a triangle cannot cross anything their first copy does not, and a stack
+  // of them would make the broad phase quadratic.
+  const std::vector<std::uint8_t> duplicate = duplicate_triangles(mesh);
   std::vector<std::uint8_t> keep(face_count, 0);
   tbb::parallel_for(std::size_t(0), face_count,
-                    [&](std::size_t f) { keep[f] = !is_degenerate(mesh, std::uint32_t(f)); });
+                    [&](std::size_t f) { keep[f] = !duplicate[f] && !is_degenerate(mesh, std::uint32_t(f)); });
   std::vector<std::uint32_t> faces;
   faces.reserve(face_count);
   for (std::uint32_t f = 0; f < face_count; ++f)

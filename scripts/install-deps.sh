@@ -14,6 +14,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libgbm1 libepoxy-dev libglfw3-dev xvfb xauth
   librsvg2-bin poppler-utils
+  clang libclang-rt-14-dev libcgal-demo assimp-testmodels  # fuzzing (libFuzzer); real meshes for the corpus test
 )
 missing=()
 for p in "${packages[@]}"; do
