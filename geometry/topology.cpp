@@ -50,6 +50,7 @@ BucketedCorners bucket_corner_edges(const Mesh& mesh) {
   tbb::parallel_for(std::size_t(0), vertex_count, [&](std::size_t v) {
     CornerEdge* first = b.corners.data() + b.offsets[v];
     CornerEdge* last = b.corners.data() + b.offsets[v + 1];
+    if (last - first < 2) return;  // also keeps first + 1 off a null pointer (no edges at all)
     if (last - first > 32) {
       std::stable_sort(first, last, by_hi);
       return;

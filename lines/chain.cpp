@@ -150,6 +150,8 @@ std::vector<Polyline> join_near_ends(std::vector<Polyline> chains, double distan
     }
     if (joined.closed && joined.points.size() > 1 && joined.points.back() == joined.points.front())
       joined.points.pop_back();
+    // Two short pieces joined at both ends within the distance enclose no area: a segment.
+    if (joined.closed && joined.points.size() < 3) joined.closed = false;
     out.push_back(std::move(joined));
   }
   return out;

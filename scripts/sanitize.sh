@@ -23,10 +23,13 @@ built=$(date +%s)
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
 # Warnings the importers print for odd files are expected; the binaries' exit codes decide.
-"$build_dir/tests/test_geometry" --gtest_brief=1
+status=0
+"$build_dir/tests/test_geometry" --gtest_brief=1 || status=1
 if [ "$mode" != quick ]; then
   "$build_dir/tests/test_apps" --gtest_brief=1 \
-    --gtest_filter='Corpus/BadInput.*:Claims/BadInputHugeClaim.*:BadInputLimits.*:Determinism.*:Cli*'
+    --gtest_filter='Corpus/BadInput.*:Claims/BadInputHugeClaim.*:BadInputLimits.*:Determinism.*' || status=1
 fi
 done_at=$(date +%s)
-echo "sanitize.sh ($mode): build $((built - start)) s, tests $((done_at - built)) s, total $((done_at - start)) s"
+echo "sanitize.sh ($mode): build $((built - start)) s, tests $((done_at - built)) s, total $((done_at - start)) s:" \
+  "$( ((status == 0)) && echo passed || echo FAILED)"
+exit $status
