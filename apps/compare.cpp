@@ -242,6 +242,17 @@ void run_compare(CompareArgs& a) {
 
 }  // namespace
 
+void add_orbit_camera_options(CLI::App* cmd, RenderSettings& s, const std::string& description) {
+  auto* camera = cmd->add_option_group("Camera", description);
+  camera->add_option("--view", s.camera.view, "Named view: front, back, left, right, top, bottom, iso")
+      ->check(CLI::IsMember({"front", "back", "left", "right", "top", "bottom", "iso"}));
+  camera->add_option("--azimuth", s.camera.azimuth_degrees, "Orbit angle about +Y in degrees");
+  camera->add_option("--elevation", s.camera.elevation_degrees, "Orbit elevation in degrees")->check(CLI::Range(-90.0, 90.0));
+  camera->add_option("--fov", s.camera.fov_y_degrees, "Vertical field of view in degrees (default 30)")
+      ->check(CLI::Range(0.1, 179.0));
+  cmd->add_option("--scale", s.import.scale, "Scale the mesh uniformly")->check(CLI::PositiveNumber);
+}
+
 void add_compare_command(CLI::App& app) {
   auto args = std::make_shared<CompareArgs>();
   CompareArgs& a = *args;
@@ -270,14 +281,7 @@ void add_compare_command(CLI::App& app) {
                   "clipping, blue GL pixels away from any exact line");
   cmd->add_option("--gl-image", a.gl_path, "Write the GL image (first style, with outlines)");
   cmd->add_option("--shading-diff", a.shading_diff_prefix, "Write PREFIX<style>.png shading difference images");
-  auto* camera = cmd->add_option_group("Camera", "Default: the iso view, auto-framed with a 5% margin");
-  camera->add_option("--view", s.camera.view, "Named view: front, back, left, right, top, bottom, iso")
-      ->check(CLI::IsMember({"front", "back", "left", "right", "top", "bottom", "iso"}));
-  camera->add_option("--azimuth", s.camera.azimuth_degrees, "Orbit angle about +Y in degrees");
-  camera->add_option("--elevation", s.camera.elevation_degrees, "Orbit elevation in degrees")->check(CLI::Range(-90.0, 90.0));
-  camera->add_option("--fov", s.camera.fov_y_degrees, "Vertical field of view in degrees (default 30)")
-      ->check(CLI::Range(0.1, 179.0));
-  cmd->add_option("--scale", s.import.scale, "Scale the mesh uniformly")->check(CLI::PositiveNumber);
+  add_orbit_camera_options(cmd, s, "Default: the iso view, auto-framed with a 5% margin");
   cmd->callback([args]() { run_compare(*args); });
 }
 

@@ -11,12 +11,16 @@
 #include "geometry/polyline.h"
 #include "geometry/ray_scene.h"
 #include "geometry/topology.h"
+#include "apps/pipeline.h"
 #include "lines/extract.h"
 
 namespace lw {
 
 void add_preview_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
+
+// The camera options preview and compare share (named view, orbit angles, fov) and --scale.
+void add_orbit_camera_options(CLI::App* cmd, RenderSettings& settings, const std::string& description);
 
 // The line types the GL technique draws, for comparing like with like: contours (the report's
 // front/back test) and borders (adjacency.h gives borders a degenerate neighbour).

@@ -413,14 +413,7 @@ void add_preview_command(CLI::App& app) {
   cmd->add_option("--screenshot", a.screenshot, "Draw a few frames, write the last to this image file and exit");
   cmd->add_option("--screenshot-frames", a.screenshot_frames, "Frames drawn before the screenshot (default 3)")
       ->check(CLI::Range(1, 1000));
-  auto* camera = cmd->add_option_group("Camera", "Starting view (default iso)");
-  camera->add_option("--view", s.camera.view, "Named view: front, back, left, right, top, bottom, iso")
-      ->check(CLI::IsMember({"front", "back", "left", "right", "top", "bottom", "iso"}));
-  camera->add_option("--azimuth", s.camera.azimuth_degrees, "Orbit angle about +Y in degrees");
-  camera->add_option("--elevation", s.camera.elevation_degrees, "Orbit elevation in degrees")->check(CLI::Range(-90.0, 90.0));
-  camera->add_option("--fov", s.camera.fov_y_degrees, "Vertical field of view in degrees (default 30)")
-      ->check(CLI::Range(0.1, 179.0));
-  cmd->add_option("--scale", s.import.scale, "Scale the mesh uniformly")->check(CLI::PositiveNumber);
+  add_orbit_camera_options(cmd, s, "Starting view (default iso)");
   cmd->callback([args]() { run_preview(*args); });
 }
 
