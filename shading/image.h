@@ -1,6 +1,7 @@
 #pragma once
 // Image: a float RGBA buffer in linear colour with premultiplied alpha, row 0 at the top.
 // 8-bit files get the sRGB transfer curve on write; EXR keeps the linear floats.
+#include <cstdint>
 #include <filesystem>
 #include <vector>
 
@@ -32,11 +33,25 @@ float srgb_from_linear(float linear);
 float linear_from_srgb(float srgb);
 
 // Writes PNG, TIFF, EXR or JPEG (by extension) atomically; throws InputError on failure.
+// PNG is written natively; the other formats load the OpenImageIO plugin on first use.
 void write_image(const Image& image, const std::filesystem::path& path,
                  const ImageWriteOptions& options = {});
 
-// Reads any image OpenImageIO knows into linear premultiplied RGBA (8-bit files are taken as
-// sRGB). Throws InputError naming the file.
+// Reads PNG (natively) or any image OpenImageIO knows (through its plugin, loaded on first
+// use) into linear premultiplied RGBA; integer files are taken as sRGB. Throws InputError
+// naming the file.
 Image read_image(const std::filesystem::path& path);
+
+// What an image file stores, without colour conversion, scaled to 8 bits: for tools and tests
+// that compare files.
+struct StoredImage {
+  int width = 0;
+  int height = 0;
+  int channels = 0;  // 1 grey, 2 grey+alpha, 3 RGB, 4 RGBA
+  int bits = 8;      // the file's sample size
+  double dpi = 0;    // 0 when the file does not say
+  std::vector<std::uint8_t> samples;  // width*height*channels, row-major from the top
+};
+StoredImage read_image_samples8(const std::filesystem::path& path);
 
 }  // namespace lw

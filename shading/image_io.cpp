@@ -3,11 +3,19 @@
 #include <cstdint>
 #include <string>
 
-#include <OpenImageIO/imageio.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <dlfcn.h>
+#include <unistd.h>
+
+#include <mutex>
 
 #include "geometry/atomic_file.h"
 #include "geometry/error.h"
 #include "shading/image.h"
+#include "shading/oiio/oiio_plugin.h"
+#include "shading/png_io.h"
 
 namespace lw {
 namespace fs = std::filesystem;
@@ -48,78 +56,221 @@ template <typename T>
 std::vector<T> quantize(const Image& image, bool keep_alpha, float max_value) {
   const int channels = keep_alpha ? 4 : 3;
   std::vector<T> data(image.pixels.size() * std::size_t(channels));
-  for (std::size_t i = 0; i < image.pixels.size(); ++i) {
-    const glm::vec4 v = display_value(image.pixels[i], keep_alpha);
-    for (int c = 0; c < channels; ++c) data[i * std::size_t(channels) + std::size_t(c)] = T(std::lround(v[c] * max_value));
-  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, image.pixels.size(), 1 << 14), [&](const auto& range) {
+    for (std::size_t i = range.begin(); i != range.end(); ++i) {
+      const glm::vec4 v = display_value(image.pixels[i], keep_alpha);
+      for (int c = 0; c < channels; ++c)
+        data[i * std::size_t(channels) + std::size_t(c)] = T(std::lround(v[c] * max_value));
+    }
+  });
   return data;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The OpenImageIO plugin, loaded on first use (see oiio_plugin.h for why).
+
+struct OiioPlugin {
+  decltype(&lw_oiio_write) write = nullptr;
+  decltype(&lw_oiio_read) read = nullptr;
+  decltype(&lw_oiio_free) free = nullptr;
+  std::string error;  // why it could not be loaded, when `write` is null
+};
+
+fs::path executable_folder() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::path() : self.parent_path();
+}
+
+// Where the plugin can be: named by LINEWORK_OIIO_PLUGIN, beside the executable (the build
+// tree), in ../lib/linework (an install), or where this build put it.
+std::vector<fs::path> plugin_candidates() {
+  std::vector<fs::path> paths;
+  if (const char* env = std::getenv("LINEWORK_OIIO_PLUGIN"); env && *env) paths.emplace_back(env);
+  const fs::path exe = executable_folder();
+  if (!exe.empty()) {
+    paths.push_back(exe / "liblw_oiio.so");
+    paths.push_back(exe.parent_path() / "lib" / "linework" / "liblw_oiio.so");
+  }
+#ifdef LW_OIIO_PLUGIN_BUILD_PATH
+  paths.emplace_back(LW_OIIO_PLUGIN_BUILD_PATH);
+#endif
+  return paths;
+}
+
+OiioPlugin load_plugin() {
+  OiioPlugin plugin;
+  std::string tried;
+  for (const fs::path& candidate : plugin_candidates()) {
+    std::error_code ec;
+    if (!fs::exists(candidate, ec)) {
+      tried += (tried.empty() ? "" : ", ") + candidate.string();
+      continue;
+    }
+    void* handle = dlopen(candidate.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!handle) {
+      plugin.error = candidate.string() + " does not load: " + dlerror();
+      return plugin;
+    }
+    plugin.write = reinterpret_cast<decltype(&lw_oiio_write)>(dlsym(handle, "lw_oiio_write"));
+    plugin.read = reinterpret_cast<decltype(&lw_oiio_read)>(dlsym(handle, "lw_oiio_read"));
+    plugin.free = reinterpret_cast<decltype(&lw_oiio_free)>(dlsym(handle, "lw_oiio_free"));
+    if (!plugin.write || !plugin.read || !plugin.free) {
+      plugin = {};
+      plugin.error = candidate.string() + " is not Linework's OpenImageIO plugin";
+    }
+    return plugin;
+  }
+  plugin.error = "liblw_oiio.so was not found (looked in " + tried + "; set LINEWORK_OIIO_PLUGIN)";
+  return plugin;
+}
+
+// Throws InputError naming `file` when the plugin is missing.
+const OiioPlugin& oiio_plugin(const fs::path& file, const std::string& what) {
+  static const OiioPlugin plugin = load_plugin();
+  if (!plugin.write) throw InputError(file.string() + ": " + what + " needs OpenImageIO, but " + plugin.error);
+  return plugin;
+}
+
+constexpr std::int64_t kMaxImagePixels = std::int64_t(1) << 28;
+constexpr std::size_t kErrorSize = 512;
+
+Image image_from_samples(int width, int height, int channels, bool is_float, auto&& sample) {
+  const bool has_alpha = channels == 2 || channels >= 4;
+  Image image(width, height);
+  for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+    const std::size_t p = i * std::size_t(channels);
+    glm::vec3 rgb = channels >= 3 ? glm::vec3(sample(p), sample(p + 1), sample(p + 2)) : glm::vec3(sample(p));
+    const float a = has_alpha ? sample(p + std::size_t(channels >= 4 ? 3 : 1)) : 1.0f;
+    if (!is_float) {
+      // Integer files are sRGB with straight alpha; float (EXR) is linear and premultiplied.
+      rgb = {linear_from_srgb(rgb.r), linear_from_srgb(rgb.g), linear_from_srgb(rgb.b)};
+      rgb *= a;
+    }
+    image.pixels[i] = glm::vec4(rgb, a);
+  }
+  return image;
 }
 
 }  // namespace
 
 void write_image(const Image& image, const fs::path& path, const ImageWriteOptions& options) {
   const std::string ext = lower_extension(path);
+  const bool png = ext == ".png";
   const bool exr = ext == ".exr";
   const bool jpeg = ext == ".jpg" || ext == ".jpeg";
-  if (ext != ".png" && ext != ".tif" && ext != ".tiff" && !exr && !jpeg)
+  if (!png && ext != ".tif" && ext != ".tiff" && !exr && !jpeg)
     throw InputError(path.string() + ": unknown image format '" + ext + "' (use .png, .tif, .exr or .jpg)");
   if (image.width <= 0 || image.height <= 0) throw InputError(path.string() + ": cannot write an empty image");
   const bool keep_alpha = options.alpha && !jpeg;
   const int bits = (options.bits == 16 && !jpeg) ? 16 : 8;
+  const int channels = exr ? 4 : (keep_alpha ? 4 : 3);
 
-  write_atomically(path, [&](const fs::path& tmp) {
-    auto out = OIIO::ImageOutput::create(tmp.string());
-    if (!out) throw InputError(path.string() + ": cannot write: " + OIIO::geterror());
-    const int channels = exr ? 4 : (keep_alpha ? 4 : 3);
-    const OIIO::TypeDesc type = exr ? OIIO::TypeDesc::HALF : (bits == 16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8);
-    OIIO::ImageSpec spec(image.width, image.height, channels, type);
-    if (channels == 4) spec.alpha_channel = 3;
-    if (options.dpi > 0) {
-      spec.attribute("XResolution", float(options.dpi));
-      spec.attribute("YResolution", float(options.dpi));
-      spec.attribute("ResolutionUnit", "inch");
-    }
-    spec.attribute("oiio:ColorSpace", exr ? "Linear" : "sRGB");
-    spec.attribute("Software", "Linework");
-    if (exr) spec.attribute("compression", "zip");
-    if (!out->open(tmp.string(), spec)) throw InputError(path.string() + ": cannot write: " + out->geterror());
-    bool ok;
-    if (exr) {
-      ok = out->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data());  // linear, premultiplied
-    } else if (bits == 16) {
-      const auto data = quantize<std::uint16_t>(image, keep_alpha, 65535.0f);
-      ok = out->write_image(OIIO::TypeDesc::UINT16, data.data());
+  if (png) {
+    RawImage raw;
+    raw.width = image.width;
+    raw.height = image.height;
+    raw.channels = channels;
+    raw.bits = bits;
+    if (bits == 16) {
+      raw.bytes16 = quantize<std::uint16_t>(image, keep_alpha, 65535.0f);
     } else {
-      const auto data = quantize<std::uint8_t>(image, keep_alpha, 255.0f);
-      ok = out->write_image(OIIO::TypeDesc::UINT8, data.data());
+      raw.bytes8 = quantize<std::uint8_t>(image, keep_alpha, 255.0f);
     }
-    if (!ok || !out->close()) throw InputError(path.string() + ": cannot write: " + out->geterror());
+    PngWriteOptions png_options;
+    png_options.dpi = options.dpi;
+    write_atomically(path, [&](const fs::path& tmp) { write_png(raw, tmp, png_options); });
+    return;
+  }
+
+  const OiioPlugin& plugin = oiio_plugin(path, "writing " + ext.substr(1));
+  std::vector<std::uint8_t> bytes8;
+  std::vector<std::uint16_t> bytes16;
+  LwOiioWriteRequest request{};
+  request.width = image.width;
+  request.height = image.height;
+  request.channels = channels;
+  request.dpi = options.dpi;
+  request.colour_space = exr ? "Linear" : "sRGB";
+  if (exr) {
+    request.sample_type = lw_oiio_float;  // linear, premultiplied
+    request.pixels = image.pixels.data();
+    request.file_half = 1;
+    request.compression = "zip";
+  } else if (bits == 16) {
+    bytes16 = quantize<std::uint16_t>(image, keep_alpha, 65535.0f);
+    request.sample_type = lw_oiio_u16;
+    request.pixels = bytes16.data();
+  } else {
+    bytes8 = quantize<std::uint8_t>(image, keep_alpha, 255.0f);
+    request.sample_type = lw_oiio_u8;
+    request.pixels = bytes8.data();
+  }
+  write_atomically(path, [&](const fs::path& tmp) {
+    const std::string tmp_name = tmp.string();
+    request.path = tmp_name.c_str();
+    char error[kErrorSize] = {};
+    if (!plugin.write(&request, error, sizeof error)) throw InputError(path.string() + ": cannot write: " + error);
   });
 }
 
 Image read_image(const fs::path& path) {
-  auto in = OIIO::ImageInput::open(path.string());
-  if (!in) throw InputError(path.string() + ": cannot read image: " + OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
-  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 ||
-      std::int64_t(spec.width) * spec.height > (std::int64_t(1) << 28))
-    throw InputError(path.string() + ": unsupported image size");
-  const int channels = spec.nchannels;
-  std::vector<float> data(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(channels));
-  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, data.data()))
-    throw InputError(path.string() + ": cannot read image: " + in->geterror());
-  const bool is_float = spec.format == OIIO::TypeDesc::FLOAT || spec.format == OIIO::TypeDesc::HALF;
-  const bool has_alpha = channels == 2 || channels >= 4;
-  Image image(spec.width, spec.height);
-  for (std::size_t i = 0; i < image.pixels.size(); ++i) {
-    const float* p = &data[i * std::size_t(channels)];
-    glm::vec3 rgb = channels >= 3 ? glm::vec3(p[0], p[1], p[2]) : glm::vec3(p[0]);
-    const float a = has_alpha ? p[channels >= 4 ? 3 : 1] : 1.0f;
-    if (!is_float) rgb = {linear_from_srgb(rgb.r), linear_from_srgb(rgb.g), linear_from_srgb(rgb.b)};
-    if (!is_float) rgb *= a;  // integer files store straight alpha; float (EXR) is premultiplied
-    image.pixels[i] = glm::vec4(rgb, a);
+  if (has_png_signature(path)) {
+    const RawImage raw = read_png(path, kMaxImagePixels);
+    const float scale = raw.bits == 16 ? 1.0f / 65535.0f : 1.0f / 255.0f;
+    return image_from_samples(raw.width, raw.height, raw.channels, false, [&](std::size_t i) {
+      return raw.bits == 16 ? float(raw.bytes16[i]) * scale : float(raw.bytes8[i]) * scale;
+    });
   }
-  return image;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path.string() + ": cannot read image: no such file");
+  const OiioPlugin& plugin = oiio_plugin(path, "reading this image format");
+  LwOiioImage raw{};
+  char error[kErrorSize] = {};
+  if (!plugin.read(path.c_str(), kMaxImagePixels, &raw, error, sizeof error))
+    throw InputError(path.string() + ": cannot read image: " + error);
+  struct Release {
+    const OiioPlugin& plugin;
+    float* pixels;
+    ~Release() { plugin.free(pixels); }
+  } release{plugin, raw.pixels};
+  return image_from_samples(raw.width, raw.height, raw.channels, raw.is_float != 0,
+                            [&](std::size_t i) { return raw.pixels[i]; });
+}
+
+StoredImage read_image_samples8(const fs::path& path) {
+  StoredImage out;
+  if (has_png_signature(path)) {
+    const RawImage raw = read_png(path, kMaxImagePixels);
+    out.width = raw.width;
+    out.height = raw.height;
+    out.channels = raw.channels;
+    out.bits = raw.bits;
+    out.dpi = raw.dpi;
+    if (raw.bits == 8) {
+      out.samples = raw.bytes8;
+    } else {
+      out.samples.resize(raw.bytes16.size());
+      for (std::size_t i = 0; i < raw.bytes16.size(); ++i) out.samples[i] = std::uint8_t((raw.bytes16[i] + 128u) / 257u);
+    }
+    return out;
+  }
+  const OiioPlugin& plugin = oiio_plugin(path, "reading this image format");
+  LwOiioImage raw{};
+  char error[kErrorSize] = {};
+  if (!plugin.read(path.c_str(), kMaxImagePixels, &raw, error, sizeof error))
+    throw InputError(path.string() + ": cannot read image: " + error);
+  out.width = raw.width;
+  out.height = raw.height;
+  out.channels = raw.channels;
+  out.bits = raw.file_bits;
+  out.dpi = raw.dpi;
+  const std::size_t count = std::size_t(raw.width) * std::size_t(raw.height) * std::size_t(raw.channels);
+  out.samples.resize(count);
+  for (std::size_t i = 0; i < count; ++i)
+    out.samples[i] = std::uint8_t(std::lround(std::clamp(raw.pixels[i], 0.0f, 1.0f) * 255.0f));
+  plugin.free(raw.pixels);
+  return out;
 }
 
 }  // namespace lw

@@ -2,7 +2,7 @@
 find_package(GTest REQUIRED)
 add_library(lw_testing STATIC support/test_support.cpp)
 target_include_directories(lw_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(lw_testing PUBLIC lw_geometry GTest::gtest PRIVATE lw_warnings OpenImageIO::OpenImageIO)
+target_link_libraries(lw_testing PUBLIC lw_geometry lw_shading GTest::gtest PRIVATE lw_warnings)
 target_compile_definitions(lw_testing PUBLIC LINEWORK_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output"
   LINEWORK_BINARY="$<TARGET_FILE:linework>" LINEWORK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -5,7 +5,6 @@
 // output or temporary file left behind by a refusal.
 #include <gtest/gtest.h>
 
-#include <OpenImageIO/imageio.h>
 
 #include <functional>
 
@@ -66,27 +65,12 @@ std::vector<std::string> render_args(const fs::path& mesh, const fs::path& out, 
   return args;
 }
 
-struct Pixels {
-  int width = 0, height = 0, channels = 0;
-  std::vector<unsigned char> data;
-};
-
-Pixels read_png(const fs::path& path) {
-  Pixels px;
-  auto in = OIIO::ImageInput::open(path.string());
-  if (!in) return px;
-  px.width = in->spec().width;
-  px.height = in->spec().height;
-  px.channels = in->spec().nchannels;
-  px.data.resize(std::size_t(px.width) * std::size_t(px.height) * std::size_t(px.channels));
-  if (!in->read_image(0, 0, 0, px.channels, OIIO::TypeDesc::UINT8, px.data.data())) px.data.clear();
-  return px;
-}
+using lw::testing::Rgba8;
 
 // Pixels whose colour is not the white paper.
-std::size_t inked_pixels(const Pixels& px) {
+std::size_t inked_pixels(const Rgba8& px) {
   std::size_t n = 0;
-  for (std::size_t i = 0; i + 2 < px.data.size(); i += std::size_t(px.channels))
+  for (std::size_t i = 0; i + 2 < px.data.size(); i += 4)
     if (px.data[i] < 240 || px.data[i + 1] < 240 || px.data[i + 2] < 240) ++n;
   return n;
 }
@@ -117,7 +101,7 @@ TEST_P(BadInput, RefusedClearlyOrDrawnCorrectly) {
 
   ASSERT_EQ(run.exit_code, 0) << run.describe();
   ASSERT_TRUE(fs::exists(out));
-  const Pixels drawing = read_png(out);
+  const Rgba8 drawing = lw::testing::read_rgba8(out);
   ASSERT_EQ(drawing.width, 120);
   ASSERT_EQ(drawing.height, 90);
   switch (c.outcome) {
@@ -134,7 +118,7 @@ TEST_P(BadInput, RefusedClearlyOrDrawnCorrectly) {
       const fs::path reference = dir / "reference.png";
       const RunResult ref = run_linework_limited(render_args(reference_mesh, reference, c.extra_args));
       ASSERT_EQ(ref.exit_code, 0) << ref.describe();
-      EXPECT_GT(inked_pixels(read_png(reference)), 20u);
+      EXPECT_GT(inked_pixels(lw::testing::read_rgba8(reference)), 20u);
       EXPECT_EQ(lw::testing::compare_png_files(out, reference), "");
       break;
     }

@@ -2,7 +2,6 @@
 // slices that cover a batch exactly once, and the command line beating the scene file.
 #include <gtest/gtest.h>
 
-#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <set>
@@ -35,25 +34,10 @@ fs::path write_two_boxes(const fs::path& dir) {
   return path;
 }
 
-struct Rgba8 {
-  int width = 0, height = 0, channels = 0;
-  std::vector<unsigned char> pixels;
-  glm::ivec3 at(int x, int y) const {
-    const std::size_t i = (std::size_t(y) * std::size_t(width) + std::size_t(x)) * std::size_t(channels);
-    return {pixels[i], pixels[i + 1], pixels[i + 2]};
-  }
-};
-
-Rgba8 read_png(const fs::path& path) {
-  Rgba8 image;
-  auto in = OIIO::ImageInput::open(path.string());
-  if (!in) return image;
-  image.width = in->spec().width;
-  image.height = in->spec().height;
-  image.channels = in->spec().nchannels;
-  image.pixels.resize(std::size_t(image.width) * std::size_t(image.height) * std::size_t(image.channels));
-  in->read_image(0, 0, 0, image.channels, OIIO::TypeDesc::UINT8, image.pixels.data());
-  return image;
+// The stored RGB of one pixel of a drawing.
+glm::ivec3 rgb_at(const lw::testing::Rgba8& image, int x, int y) {
+  const unsigned char* p = image.at(x, y);
+  return {p[0], p[1], p[2]};
 }
 
 std::set<std::string> files_in(const fs::path& dir) {
@@ -77,12 +61,12 @@ TEST(Batch, TwoCamerasTimesTwoOutputsWriteFourFilesOfTheirSizes) {
   EXPECT_EQ(files_in(dir), (std::set<std::string>{"scene.json", "two.obj", "two.mtl", "front-small.png", "front-wide.png",
                                                   "top-small.png", "top-wide.png"}));
   for (const char* name : {"front-small.png", "top-small.png"}) {
-    const Rgba8 image = read_png(dir / name);
+    const lw::testing::Rgba8 image = lw::testing::read_rgba8(dir / name);
     EXPECT_EQ(image.width, 120) << name;
     EXPECT_EQ(image.height, 90) << name;
   }
   for (const char* name : {"front-wide.png", "top-wide.png"}) {
-    const Rgba8 image = read_png(dir / name);
+    const lw::testing::Rgba8 image = lw::testing::read_rgba8(dir / name);
     EXPECT_EQ(image.width, 200) << name;
     EXPECT_EQ(image.height, 100) << name;
   }
@@ -106,7 +90,7 @@ TEST(Batch, PerObjectLooksShowInTheirPixels) {
   const std::vector<RenderJob> jobs = plan_batch(scene, {});
   ASSERT_EQ(jobs.size(), 1u);
   ASSERT_EQ(run_batch(jobs, 0, 1, false), 1u);
-  const Rgba8 image = read_png(dir / "looks.png");
+  const lw::testing::Rgba8 image = lw::testing::read_rgba8(dir / "looks.png");
   ASSERT_EQ(image.width, 200);
 
   // Where the face centres land, from the job's own camera.
@@ -121,13 +105,13 @@ TEST(Batch, PerObjectLooksShowInTheirPixels) {
   const glm::vec3 toon = toon_color({0, 1, 0}, n, l, v, 1.0f, 0.2f, ToonParams{});
   const int toon_green = int(std::lround(srgb_from_linear(toon.g) * 255.0f));
   EXPECT_EQ(toon_green, 222);  // 0.2 + 0.8 * 2/3 = 0.7333 linear, sRGB 0.872
-  const glm::ivec3 l_px = image.at(int(left.x), int(left.y)), r_px = image.at(int(right.x), int(right.y));
+  const glm::ivec3 l_px = rgb_at(image, int(left.x), int(left.y)), r_px = rgb_at(image, int(right.x), int(right.y));
   EXPECT_LE(l_px.r, 1);
   EXPECT_NEAR(l_px.g, toon_green, 1);
   EXPECT_LE(l_px.b, 1);
   EXPECT_EQ(r_px, glm::ivec3(255, 128, 0));
   // The background between them is paper white.
-  EXPECT_EQ(image.at(100, int(left.y)), glm::ivec3(255, 255, 255));
+  EXPECT_EQ(rgb_at(image, 100, int(left.y)), glm::ivec3(255, 255, 255));
 }
 
 TEST(Batch, OutputLooksApplyToTheirFilesOnly) {
@@ -146,13 +130,13 @@ TEST(Batch, OutputLooksApplyToTheirFilesOnly) {
   const Mesh mesh = load_meshes(jobs[0].settings);
   const Camera camera = make_camera(jobs[0].settings.camera, mesh, 200, 100);
   const ImagePoint left = project(camera, {-1.25, 0.0, 0.75}), right = project(camera, {1.25, 0.0, 0.75});
-  const Rgba8 plain = read_png(dir / "plain.png"), mixed = read_png(dir / "mixed.png");
+  const lw::testing::Rgba8 plain = lw::testing::read_rgba8(dir / "plain.png"), mixed = lw::testing::read_rgba8(dir / "mixed.png");
   // The scene-wide look is in both; the output's own only in its file. The material colour
   // (0.8 linear) is sRGB 231.
-  EXPECT_EQ(plain.at(int(left.x), int(left.y)), glm::ivec3(0, 0, 255));
-  EXPECT_EQ(mixed.at(int(left.x), int(left.y)), glm::ivec3(0, 0, 255));
-  EXPECT_EQ(plain.at(int(right.x), int(right.y)), glm::ivec3(231, 231, 231));
-  EXPECT_EQ(mixed.at(int(right.x), int(right.y)), glm::ivec3(255, 128, 0));
+  EXPECT_EQ(rgb_at(plain, int(left.x), int(left.y)), glm::ivec3(0, 0, 255));
+  EXPECT_EQ(rgb_at(mixed, int(left.x), int(left.y)), glm::ivec3(0, 0, 255));
+  EXPECT_EQ(rgb_at(plain, int(right.x), int(right.y)), glm::ivec3(231, 231, 231));
+  EXPECT_EQ(rgb_at(mixed, int(right.x), int(right.y)), glm::ivec3(255, 128, 0));
   // An object no mesh has is named with its line, before anything is written.
   write_file(dir / "bad.json", "{\"meshes\": [\"two.obj\"], \"outputs\": [\"bad.png\"],\n \"objects\": {\n  \"middle\": {\"color\": \"#ffffff\"}}}");
   const auto result = run_linework({"render", "--scene", (dir / "bad.json").string(), "--quiet"});
@@ -172,7 +156,7 @@ TEST(Batch, CommandLineOverridesTheSceneFile) {
   const auto result = run_linework({"render", "--scene", (dir / "scene.json").string(), "--size", "90x60", "--style",
                                     "flat", "--quiet"});
   ASSERT_EQ(result.exit_code, 0) << result.output;
-  const Rgba8 image = read_png(dir / "a-flat.png");
+  const lw::testing::Rgba8 image = lw::testing::read_rgba8(dir / "a-flat.png");
   EXPECT_EQ(image.width, 90);
   EXPECT_EQ(image.height, 60);
   EXPECT_FALSE(fs::exists(dir / "a-toon.png"));
@@ -180,7 +164,7 @@ TEST(Batch, CommandLineOverridesTheSceneFile) {
   const auto o = run_linework({"render", "--scene", (dir / "scene.json").string(), "--width", "50", "-o",
                                (dir / "o-{camera}.png").string(), "--quiet"});
   ASSERT_EQ(o.exit_code, 0) << o.output;
-  const Rgba8 small = read_png(dir / "o-default.png");
+  const lw::testing::Rgba8 small = lw::testing::read_rgba8(dir / "o-default.png");
   EXPECT_EQ(small.width, 50);
   EXPECT_EQ(small.height, 38);  // --width alone keeps the default 4:3 aspect, as on the command line
 }

@@ -1,7 +1,6 @@
 // The `linework` command as a user meets it: help, defaults, outputs, and clear errors.
 #include <gtest/gtest.h>
 
-#include <OpenImageIO/imageio.h>
 
 #include "geometry/export.h"
 #include "geometry/primitives.h"
@@ -46,16 +45,14 @@ TEST(Cli, RenderWritesAnImageOfTheRequestedSizeAndDpi) {
   const auto result = run_linework({"render", mesh.string(), "-o", out.string(), "--size", "320x200", "--dpi", "200",
                                     "--samples", "1", "--quiet"});
   ASSERT_EQ(result.exit_code, 0) << result.output;
-  auto in = OIIO::ImageInput::open(out.string());
-  ASSERT_TRUE(in);
-  EXPECT_EQ(in->spec().width, 320);
-  EXPECT_EQ(in->spec().height, 200);
-  EXPECT_NEAR(in->spec().get_float_attribute("XResolution"), 200.0f, 1e-3f);
+  const lw::testing::Rgba8 image = lw::testing::read_rgba8(out);
+  ASSERT_TRUE(image.ok());
+  EXPECT_EQ(image.width, 320);
+  EXPECT_EQ(image.height, 200);
+  EXPECT_NEAR(image.dpi, 200.0, 0.01);  // pHYs stores pixels per metre: 7874 -> 199.9996
   // The box is drawn: the centre pixel is not the white background.
-  std::vector<unsigned char> pixels(320 * 200 * std::size_t(in->spec().nchannels));
-  ASSERT_TRUE(in->read_image(0, 0, 0, in->spec().nchannels, OIIO::TypeDesc::UINT8, pixels.data()));
-  const std::size_t centre = (100 * 320 + 160) * std::size_t(in->spec().nchannels);
-  EXPECT_LT(int(pixels[centre]) + pixels[centre + 1] + pixels[centre + 2], 3 * 250);
+  const unsigned char* centre = image.at(160, 100);
+  EXPECT_LT(int(centre[0]) + centre[1] + centre[2], 3 * 250);
   EXPECT_TRUE(folder_has_only(dir, {"box.obj", "box.png"}));
 }
 
@@ -64,10 +61,9 @@ TEST(Cli, WidthAloneKeepsTheDefaultAspect) {
   const fs::path mesh = write_box(dir);
   const fs::path out = dir / "w.png";
   ASSERT_EQ(run_linework({"render", mesh.string(), "-o", out.string(), "--width", "400", "--samples", "1"}).exit_code, 0);
-  auto in = OIIO::ImageInput::open(out.string());
-  ASSERT_TRUE(in);
-  EXPECT_EQ(in->spec().width, 400);
-  EXPECT_EQ(in->spec().height, 300);
+  const lw::testing::Rgba8 image = lw::testing::read_rgba8(out);
+  EXPECT_EQ(image.width, 400);
+  EXPECT_EQ(image.height, 300);
 }
 
 struct BadInput {
@@ -159,12 +155,9 @@ TEST(Cli, ExactCameraPutsTheTargetAtTheImageCentre) {
                           "--lines", "none"})
                 .exit_code,
             0);
-  auto in = OIIO::ImageInput::open(out.string());
-  ASSERT_TRUE(in);
-  const int channels = in->spec().nchannels;
-  std::vector<unsigned char> px(101 * 101 * std::size_t(channels));
-  ASSERT_TRUE(in->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, px.data()));
-  auto covered = [&](int x, int y) { return px[std::size_t((y * 101 + x) * channels)] < 250; };
+  const lw::testing::Rgba8 image = lw::testing::read_rgba8(out);
+  ASSERT_EQ(image.width, 101);
+  auto covered = [&](int x, int y) { return image.at(x, y)[0] < 250; };
   // Half-width of the box on screen: 0.1 / (5 * tan(5 deg)) * 50.5 px = 11.5 px.
   EXPECT_TRUE(covered(50, 50));
   EXPECT_TRUE(covered(50 + 10, 50));

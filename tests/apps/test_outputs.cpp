@@ -2,7 +2,6 @@
 // rsvg-convert) cover the same pixels; the PDF page has the requested size.
 #include <gtest/gtest.h>
 
-#include <OpenImageIO/imageio.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -20,23 +19,20 @@ using lw::testing::run_linework;
 using lw::testing::scratch_dir;
 
 std::vector<bool> ink_mask(const fs::path& png, int& width, int& height) {
-  auto in = OIIO::ImageInput::open(png.string());
-  if (!in) return {};
-  width = in->spec().width;
-  height = in->spec().height;
-  const int channels = in->spec().nchannels;
-  std::vector<unsigned char> px(std::size_t(width) * std::size_t(height) * std::size_t(channels));
-  in->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, px.data());
+  const lw::testing::Rgba8 image = lw::testing::read_rgba8(png);
+  if (!image.ok()) return {};
+  width = image.width;
+  height = image.height;
   std::vector<bool> mask(std::size_t(width) * std::size_t(height));
   auto linear = [](unsigned char v) {
     const double c = v / 255.0;
     return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
   };
   for (std::size_t i = 0; i < mask.size(); ++i) {
-    const unsigned char* p = &px[i * std::size_t(channels)];
+    const unsigned char* p = &image.data[i * 4];
     // Ink in linear light over white paper (rsvg leaves the background transparent and the
     // raster is already over white): the same coverage test for both.
-    const double alpha = channels == 4 ? p[3] / 255.0 : 1.0;
+    const double alpha = p[3] / 255.0;
     const double value = alpha * (linear(p[0]) + linear(p[1]) + linear(p[2])) / 3.0 + (1.0 - alpha);
     mask[i] = value < 0.5;
   }
@@ -82,10 +78,10 @@ TEST(Outputs, PdfPageHasTheRequestedSizeAndRasterTheRequestedDpi) {
   ASSERT_TRUE(std::regex_search(pdf, m, std::regex(R"(/MediaBox \[\s*0 0 ([0-9.]+) ([0-9.]+)\s*\])")));
   EXPECT_NEAR(std::stod(m[1]), 210.0 / 25.4 * 72.0, 0.05);  // A5 landscape: 210 x 148 mm
   EXPECT_NEAR(std::stod(m[2]), 148.0 / 25.4 * 72.0, 0.05);
-  auto in = OIIO::ImageInput::open((dir / "a5.tif").string());
-  ASSERT_TRUE(in);
-  EXPECT_NEAR(in->spec().get_float_attribute("XResolution"), 72.0f, 1e-3f);
-  EXPECT_EQ(in->spec().width, int(std::lround((210.0 - 10.0) / 25.4 * 72.0)));
+  const lw::testing::Rgba8 tiff = lw::testing::read_rgba8(dir / "a5.tif");
+  ASSERT_TRUE(tiff.ok());
+  EXPECT_NEAR(tiff.dpi, 72.0, 1e-3);
+  EXPECT_EQ(tiff.width, int(std::lround((210.0 - 10.0) / 25.4 * 72.0)));
 }
 
 }  // namespace

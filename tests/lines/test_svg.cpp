@@ -10,7 +10,6 @@
 #include <random>
 #include <sstream>
 
-#include <OpenImageIO/imageio.h>
 
 #include "geometry/error.h"
 #include "lines/bezier.h"
@@ -168,19 +167,16 @@ bool have(const char* program) { return fs::exists(program); }
 
 // Alpha (coverage) of a PNG file, row-major from the top.
 std::vector<float> read_alpha(const fs::path& path, int& width, int& height) {
-  auto in = OIIO::ImageInput::open(path.string());
-  if (!in) {
+  const lw::testing::Rgba8 image = lw::testing::read_rgba8(path);
+  if (!image.ok()) {
     ADD_FAILURE() << "cannot read " << path;
     return {};
   }
-  const OIIO::ImageSpec& spec = in->spec();
-  width = spec.width;
-  height = spec.height;
-  std::vector<float> data(std::size_t(width) * std::size_t(height) * std::size_t(spec.nchannels));
-  in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, data.data());
+  width = image.width;
+  height = image.height;
   std::vector<float> alpha(std::size_t(width) * std::size_t(height));
   for (std::size_t i = 0; i < alpha.size(); ++i)
-    alpha[i] = spec.nchannels == 4 ? data[i * 4 + 3] : 1.0f - data[i * std::size_t(spec.nchannels)];
+    alpha[i] = image.file_channels == 4 ? float(image.data[i * 4 + 3]) / 255.0f : 1.0f - float(image.data[i * 4]) / 255.0f;
   return alpha;
 }
 

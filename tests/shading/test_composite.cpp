@@ -9,7 +9,6 @@
 #include <numbers>
 #include <random>
 
-#include <OpenImageIO/imageio.h>
 
 #include "geometry/error.h"
 #include "shading/composite.h"
@@ -307,15 +306,6 @@ TEST(Composite, CoversWhatRsvgCoversForTheSameStrokes) {
 
 // --- Files -------------------------------------------------------------------------------------
 
-float read_resolution(const fs::path& path, std::string& unit) {
-  auto in = OIIO::ImageInput::open(path.string());
-  if (!in) {
-    ADD_FAILURE() << "cannot open " << path;
-    return 0;
-  }
-  unit = in->spec().get_string_attribute("ResolutionUnit");
-  return in->spec().get_float_attribute("XResolution");
-}
 
 TEST(Composite, DpiReadsBackFromPngAndTiff) {
   const fs::path folder = lw::testing::scratch_dir();
@@ -327,9 +317,10 @@ TEST(Composite, DpiReadsBackFromPngAndTiff) {
       options.dpi = 300;
       options.bits = bits;
       write_image(image, folder / name, options);
-      std::string unit;
-      EXPECT_NEAR(read_resolution(folder / name, unit), 300.0f, 0.01f) << name << " " << bits << " bit";
-      EXPECT_TRUE(unit == "inch" || unit == "in") << name << ": unit " << unit;
+      const lw::testing::Rgba8 back = lw::testing::read_rgba8(folder / name);
+      ASSERT_TRUE(back.ok()) << name;
+      EXPECT_NEAR(back.dpi, 300.0, 0.01) << name << " " << bits << " bit";
+      EXPECT_EQ(back.file_bits, bits) << name;
     }
 }
 
@@ -342,19 +333,15 @@ TEST(Composite, EncodesPngInSrgb) {
   ASSERT_GT(png.size(), 8u);
   EXPECT_EQ(png.substr(1, 3), "PNG");
   lw::testing::write_file(folder / "encoded.png", png);
-  auto in = OIIO::ImageInput::open((folder / "encoded.png").string());
-  ASSERT_TRUE(in);
-  ASSERT_EQ(in->spec().width, 8);
-  std::vector<unsigned char> pixels(8 * 4 * std::size_t(in->spec().nchannels));
-  in->read_image(0, 0, 0, in->spec().nchannels, OIIO::TypeDesc::UINT8, pixels.data());
-  const std::size_t n = std::size_t(in->spec().nchannels);
-  ASSERT_EQ(n, 4u);
-  EXPECT_NEAR(int(pixels[0]), 128, 1);  // sRGB 0.5
-  EXPECT_EQ(int(pixels[3]), 255);
-  // Straight sRGB 0.5 in the file; OpenImageIO associates alpha when reading: 0.5 * 128.
-  EXPECT_NEAR(int(pixels[n + 0]), 64, 2);
-  EXPECT_NEAR(int(pixels[n + 3]), 128, 1);
-  EXPECT_EQ(int(pixels[2 * n + 3]), 0);
+  const lw::testing::Rgba8 back = lw::testing::read_rgba8(folder / "encoded.png");
+  ASSERT_EQ(back.width, 8);
+  ASSERT_EQ(back.file_channels, 4);
+  EXPECT_NEAR(int(back.at(0, 0)[0]), 128, 1);  // sRGB 0.5
+  EXPECT_EQ(int(back.at(0, 0)[3]), 255);
+  // Straight (unassociated) sRGB 0.5 is what the file stores: linear 0.107 / 0.5 = 0.214.
+  EXPECT_NEAR(int(back.at(1, 0)[0]), 128, 2);
+  EXPECT_NEAR(int(back.at(1, 0)[3]), 128, 1);
+  EXPECT_EQ(int(back.at(2, 0)[3]), 0);
 }
 
 }  // namespace

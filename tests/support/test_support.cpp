@@ -6,8 +6,11 @@
 #include <fstream>
 #include <sstream>
 
-#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
+
+#include "geometry/error.h"
+#include "shading/image.h"
+#include "shading/png_io.h"
 
 namespace lw::testing {
 namespace fs = std::filesystem;
@@ -49,31 +52,37 @@ std::string shell_quote(const std::string& s) {
   return out + "'";
 }
 
-struct Pixels {
-  int width = 0, height = 0, channels = 0;
-  std::vector<unsigned char> data;
-};
-
-bool read_rgba8(const fs::path& path, Pixels& px) {
-  auto in = OIIO::ImageInput::open(path.string());
-  if (!in) return false;
-  const auto& spec = in->spec();
-  px.width = spec.width;
-  px.height = spec.height;
-  px.channels = 4;
-  std::vector<unsigned char> raw(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(spec.nchannels));
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, raw.data())) return false;
-  px.data.assign(std::size_t(spec.width) * std::size_t(spec.height) * 4, 255);
-  for (std::size_t i = 0; i < std::size_t(spec.width) * std::size_t(spec.height); ++i)
-    for (int c = 0; c < 4; ++c) {
-      const int src = spec.nchannels >= 3 ? std::min(c, spec.nchannels - 1) : 0;
-      if (c == 3 && spec.nchannels != 4 && spec.nchannels != 2) continue;
-      px.data[i * 4 + std::size_t(c)] = raw[i * std::size_t(spec.nchannels) + std::size_t(c == 3 ? spec.nchannels - 1 : src)];
-    }
-  return true;
-}
-
 }  // namespace
+
+Rgba8 read_rgba8(const fs::path& path) {
+  Rgba8 px;
+  StoredImage stored;
+  try {
+    stored = read_image_samples8(path);
+  } catch (const InputError&) {
+    return px;
+  }
+  px.width = stored.width;
+  px.height = stored.height;
+  px.file_channels = stored.channels;
+  px.file_bits = stored.bits;
+  px.dpi = stored.dpi;
+  const std::size_t n = std::size_t(stored.width) * std::size_t(stored.height);
+  const auto channels = std::size_t(stored.channels);
+  px.data.assign(n * 4, 255);
+  for (std::size_t i = 0; i < n; ++i) {
+    const unsigned char* in = stored.samples.data() + i * channels;
+    unsigned char* out = px.data.data() + i * 4;
+    if (channels >= 3) {
+      out[0] = in[0], out[1] = in[1], out[2] = in[2];
+    } else {
+      out[0] = out[1] = out[2] = in[0];
+    }
+    if (channels == 4) out[3] = in[3];
+    if (channels == 2) out[3] = in[1];
+  }
+  return px;
+}
 
 CommandResult run_linework(const std::vector<std::string>& args) {
   std::string command = shell_quote(LINEWORK_BINARY);
@@ -94,9 +103,9 @@ CommandResult run_linework(const std::vector<std::string>& args) {
 }
 
 std::string compare_png_files(const fs::path& actual, const fs::path& expected, const ImageCompareOptions& options) {
-  Pixels a, e;
-  if (!read_rgba8(actual, a)) return "cannot read " + actual.string();
-  if (!read_rgba8(expected, e)) return "cannot read reference " + expected.string();
+  const Rgba8 a = read_rgba8(actual), e = read_rgba8(expected);
+  if (!a.ok()) return "cannot read " + actual.string();
+  if (!e.ok()) return "cannot read reference " + expected.string();
   if (a.width != e.width || a.height != e.height)
     return "size " + std::to_string(a.width) + "x" + std::to_string(a.height) + " differs from reference " +
            std::to_string(e.width) + "x" + std::to_string(e.height);
@@ -122,12 +131,15 @@ std::string compare_png_files(const fs::path& actual, const fs::path& expected, 
   if (mean <= options.mean_tolerance && bad_fraction <= options.max_bad_fraction) return "";
   fs::path diff_path = actual;
   diff_path.replace_extension(".diff.png");
-  if (auto out = OIIO::ImageOutput::create(diff_path.string())) {
-    OIIO::ImageSpec spec(a.width, a.height, 3, OIIO::TypeDesc::UINT8);
-    if (out->open(diff_path.string(), spec)) {
-      out->write_image(OIIO::TypeDesc::UINT8, diff.data());
-      out->close();
-    }
+  RawImage diff_image;
+  diff_image.width = a.width;
+  diff_image.height = a.height;
+  diff_image.channels = 3;
+  diff_image.bytes8 = std::move(diff);
+  try {
+    write_png(diff_image, diff_path);
+  } catch (const InputError&) {
+    diff_path = "(could not be written)";
   }
   std::ostringstream msg;
   msg << actual.string() << " differs from " << expected.string() << ": mean difference " << mean

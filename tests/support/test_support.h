@@ -16,6 +16,19 @@ std::filesystem::path scratch_dir();
 void write_file(const std::filesystem::path& path, const std::string& text);
 std::string read_file(const std::filesystem::path& path);
 
+// An image file (PNG, or any format through the OpenImageIO plugin) as 8-bit RGBA rows: grey
+// expanded, opaque alpha added where the file has none. Empty (ok() false) when unreadable.
+struct Rgba8 {
+  int width = 0, height = 0;
+  int file_channels = 0;  // what the file stores: 1 to 4
+  int file_bits = 0;      // 8 or 16 (for PNG/TIFF)
+  double dpi = 0;         // 0 when the file does not say
+  std::vector<unsigned char> data;  // width*height*4
+  bool ok() const { return width > 0 && height > 0; }
+  const unsigned char* at(int x, int y) const { return data.data() + (std::size_t(y) * std::size_t(width) + std::size_t(x)) * 4; }
+};
+Rgba8 read_rgba8(const std::filesystem::path& path);
+
 struct CommandResult {
   int exit_code = -1;
   std::string output;  // stdout and stderr together

@@ -1,0 +1,37 @@
+#pragma once
+// The C interface of liblw_oiio, the OpenImageIO plugin that lw_shading loads with dlopen only
+// when a run needs a format other than PNG (TIFF, EXR, JPEG output; any other texture format).
+// OpenImageIO links ~260 shared libraries, and loading them costs about half a second per
+// process: every run that only writes PNG or SVG saves that.
+#include <cstddef>
+#include <cstdint>
+
+extern "C" {
+
+enum LwOiioSampleType { lw_oiio_u8 = 0, lw_oiio_u16 = 1, lw_oiio_float = 2 };
+
+struct LwOiioWriteRequest {
+  const char* path;      // the (temporary) file; the format is chosen by its extension
+  int width, height, channels;
+  int sample_type;       // LwOiioSampleType of `pixels`
+  const void* pixels;    // interleaved, row-major from the top
+  int file_half;         // 1: store as half floats (EXR)
+  double dpi;            // 0: unset
+  const char* colour_space;  // "sRGB" or "Linear"
+  const char* compression;   // null: the format's default
+};
+
+struct LwOiioImage {
+  int width, height, channels;
+  int is_float;  // the file holds float or half samples (linear); otherwise integers (sRGB)
+  int file_bits; // bits per stored sample
+  double dpi;    // 0 when the file does not say
+  float* pixels; // interleaved samples, 0..1 for integer files; free with lw_oiio_free
+};
+
+// Both return 1 on success, or 0 with a message in error[0..error_size).
+int lw_oiio_write(const LwOiioWriteRequest* request, char* error, std::size_t error_size);
+int lw_oiio_read(const char* path, std::int64_t max_pixels, LwOiioImage* image, char* error,
+                 std::size_t error_size);
+void lw_oiio_free(float* pixels);
+}

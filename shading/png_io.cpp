@@ -1,0 +1,315 @@
+#include "shading/png_io.h"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <csetjmp>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <string>
+
+#include <png.h>
+#include <tbb/parallel_for.h>
+#include <zlib.h>
+
+#include "geometry/error.h"
+
+namespace lw {
+namespace fs = std::filesystem;
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Writing
+
+constexpr std::array<std::uint8_t, 8> kSignature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+// Rows per independently compressed band: enough that a band's deflate stream is efficient,
+// few enough that 2048 rows make 32 tasks. Fixed, so the bytes do not depend on thread count.
+constexpr int kRowsPerBand = 64;
+constexpr std::size_t kWindow = 32768;  // deflate's dictionary: each band is primed with it
+
+void put_u32(std::vector<std::uint8_t>& out, std::uint32_t v) {
+  out.push_back(std::uint8_t(v >> 24));
+  out.push_back(std::uint8_t(v >> 16));
+  out.push_back(std::uint8_t(v >> 8));
+  out.push_back(std::uint8_t(v));
+}
+
+void put_chunk(std::vector<std::uint8_t>& out, const char type[4], const std::uint8_t* data, std::size_t size) {
+  put_u32(out, std::uint32_t(size));
+  const std::size_t start = out.size();
+  out.insert(out.end(), type, type + 4);
+  out.insert(out.end(), data, data + size);
+  const uLong crc = crc32(0L, out.data() + start, uInt(out.size() - start));
+  put_u32(out, std::uint32_t(crc));
+}
+
+int paeth(int a, int b, int c) {
+  const int p = a + b - c;
+  const int pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
+  return (pa <= pb && pa <= pc) ? a : (pb <= pc ? b : c);
+}
+
+// libpng's heuristic: the filter whose output, read as signed bytes, has the smallest sum of
+// magnitudes. out holds the filter type byte then the filtered row.
+void filter_row(const std::uint8_t* row, const std::uint8_t* above, std::size_t n, std::size_t bpp,
+                std::uint8_t* out, std::vector<std::uint8_t>& scratch) {
+  scratch.resize(4 * n);
+  std::uint8_t* sub = scratch.data();
+  std::uint8_t* up = sub + n;
+  std::uint8_t* avg = up + n;
+  std::uint8_t* pth = avg + n;
+  std::array<std::uint64_t, 5> cost{};
+  for (std::size_t i = 0; i < n; ++i) {
+    const int x = row[i];
+    const int a = i >= bpp ? row[i - bpp] : 0;
+    const int b = above ? above[i] : 0;
+    const int c = (above && i >= bpp) ? above[i - bpp] : 0;
+    sub[i] = std::uint8_t(x - a);
+    up[i] = std::uint8_t(x - b);
+    avg[i] = std::uint8_t(x - ((a + b) >> 1));
+    pth[i] = std::uint8_t(x - paeth(a, b, c));
+    const auto mag = [](std::uint8_t v) { return std::uint64_t(v < 128 ? v : 256 - v); };
+    cost[0] += mag(row[i]);
+    cost[1] += mag(sub[i]);
+    cost[2] += mag(up[i]);
+    cost[3] += mag(avg[i]);
+    cost[4] += mag(pth[i]);
+  }
+  const auto best = std::size_t(std::min_element(cost.begin(), cost.end()) - cost.begin());
+  out[0] = std::uint8_t(best);
+  const std::uint8_t* chosen = best == 0 ? row : scratch.data() + (best - 1) * n;
+  std::memcpy(out + 1, chosen, n);
+}
+
+struct Band {
+  std::vector<std::uint8_t> deflated;
+  uLong adler = 1;
+  std::size_t raw_size = 0;
+};
+
+// One raw deflate stream per band, primed with the previous band's last 32 KiB, ending on a
+// byte boundary (Z_SYNC_FLUSH) so the streams concatenate into one; the last one finishes it.
+void deflate_band(const std::uint8_t* raw, std::size_t size, const std::uint8_t* dictionary, std::size_t dictionary_size,
+                  bool last, int level, Band& band) {
+  z_stream z{};
+  if (deflateInit2(&z, level, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK) throw std::bad_alloc();
+  if (dictionary_size > 0) deflateSetDictionary(&z, dictionary, uInt(dictionary_size));
+  band.deflated.resize(deflateBound(&z, uLong(size)) + 16);
+  z.next_in = const_cast<Bytef*>(raw);
+  z.avail_in = uInt(size);
+  z.next_out = band.deflated.data();
+  z.avail_out = uInt(band.deflated.size());
+  const int status = deflate(&z, last ? Z_FINISH : Z_SYNC_FLUSH);
+  const bool ok = last ? status == Z_STREAM_END : (status == Z_OK && z.avail_in == 0);
+  band.deflated.resize(band.deflated.size() - z.avail_out);
+  deflateEnd(&z);
+  if (!ok) throw std::runtime_error("deflate failed");
+  band.adler = adler32(1L, raw, uInt(size));
+  band.raw_size = size;
+}
+
+// Big-endian sample bytes of one row, as PNG stores them.
+void row_bytes(const RawImage& image, int y, std::uint8_t* out) {
+  const std::size_t samples = std::size_t(image.width) * std::size_t(image.channels);
+  if (image.bits == 8) {
+    std::memcpy(out, image.bytes8.data() + std::size_t(y) * samples, samples);
+    return;
+  }
+  const std::uint16_t* in = image.bytes16.data() + std::size_t(y) * samples;
+  for (std::size_t i = 0; i < samples; ++i) {
+    out[2 * i] = std::uint8_t(in[i] >> 8);
+    out[2 * i + 1] = std::uint8_t(in[i]);
+  }
+}
+
+std::vector<std::uint8_t> encode_png(const RawImage& image, const PngWriteOptions& options) {
+  const std::size_t bpp = std::size_t(image.channels) * std::size_t(image.bits / 8);
+  const std::size_t row_size = std::size_t(image.width) * bpp;
+  const std::size_t stride = row_size + 1;
+  const int band_count = (image.height + kRowsPerBand - 1) / kRowsPerBand;
+
+  // Filtering needs each row and the one above: do it per band, then deflate per band.
+  std::vector<std::uint8_t> filtered(stride * std::size_t(image.height));
+  std::vector<Band> bands{std::size_t(band_count)};
+  tbb::parallel_for(0, band_count, [&](int b) {
+    std::vector<std::uint8_t> current(row_size), above(row_size), scratch;
+    const int y0 = b * kRowsPerBand, y1 = std::min(image.height, y0 + kRowsPerBand);
+    if (y0 > 0) row_bytes(image, y0 - 1, above.data());
+    for (int y = y0; y < y1; ++y) {
+      row_bytes(image, y, current.data());
+      filter_row(current.data(), y > 0 ? above.data() : nullptr, row_size, bpp,
+                 filtered.data() + std::size_t(y) * stride, scratch);
+      std::swap(current, above);
+    }
+  });
+  tbb::parallel_for(0, band_count, [&](int b) {
+    const std::size_t begin = std::size_t(b) * kRowsPerBand * stride;
+    const std::size_t end = std::min(filtered.size(), begin + kRowsPerBand * stride);
+    const std::size_t dictionary = std::min(begin, kWindow);
+    deflate_band(filtered.data() + begin, end - begin, filtered.data() + begin - dictionary, dictionary,
+                 b + 1 == band_count, options.compression, bands[std::size_t(b)]);
+  });
+
+  std::vector<std::uint8_t> out(kSignature.begin(), kSignature.end());
+  std::vector<std::uint8_t> header;
+  put_u32(header, std::uint32_t(image.width));
+  put_u32(header, std::uint32_t(image.height));
+  header.push_back(std::uint8_t(image.bits));
+  header.push_back(image.channels == 4 ? 6 : 2);  // colour type: RGBA or RGB
+  header.insert(header.end(), {0, 0, 0});         // deflate, adaptive filtering, no interlace
+  put_chunk(out, "IHDR", header.data(), header.size());
+  if (options.srgb) {
+    const std::uint8_t intent = 0;  // perceptual
+    put_chunk(out, "sRGB", &intent, 1);
+    std::vector<std::uint8_t> gamma;
+    put_u32(gamma, 45455);  // what the PNG specification asks to write beside sRGB
+    put_chunk(out, "gAMA", gamma.data(), gamma.size());
+  }
+  if (options.dpi > 0) {
+    std::vector<std::uint8_t> phys;
+    const auto per_metre = std::uint32_t(std::lround(options.dpi / 0.0254));
+    put_u32(phys, per_metre);
+    put_u32(phys, per_metre);
+    phys.push_back(1);  // unit: metre
+    put_chunk(out, "pHYs", phys.data(), phys.size());
+  }
+  const std::string software = std::string("Software") + '\0' + "Linework";
+  put_chunk(out, "tEXt", reinterpret_cast<const std::uint8_t*>(software.data()), software.size());
+
+  // The zlib stream: header, the bands' deflate data, the Adler-32 of everything.
+  uLong adler = 1;
+  for (const Band& band : bands) adler = adler32_combine(adler, band.adler, z_off_t(band.raw_size));
+  std::vector<std::uint8_t> first = {0x78, 0x9c};
+  first.insert(first.end(), bands.front().deflated.begin(), bands.front().deflated.end());
+  bands.front().deflated = std::move(first);
+  put_u32(bands.back().deflated, std::uint32_t(adler));
+  for (const Band& band : bands) put_chunk(out, "IDAT", band.deflated.data(), band.deflated.size());
+  put_chunk(out, "IEND", nullptr, 0);
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reading. libpng reports errors by longjmp: the functions that call it hold no C++ objects
+// with destructors, and the error text goes into the reader that outlives them.
+
+struct PngReader {
+  std::FILE* file = nullptr;
+  png_structp png = nullptr;
+  png_infop info = nullptr;
+  char error[256] = {};
+  std::jmp_buf jump;
+};
+
+void on_png_error(png_structp png, png_const_charp message) {
+  auto* reader = static_cast<PngReader*>(png_get_error_ptr(png));
+  std::snprintf(reader->error, sizeof reader->error, "%s", message);
+  std::longjmp(reader->jump, 1);
+}
+
+void on_png_warning(png_structp, png_const_charp) {}  // e.g. unknown chunks: not the user's problem
+
+struct PngHeader {
+  png_uint_32 width = 0, height = 0;
+  int channels = 0, bits = 0;
+  double dpi = 0;
+};
+
+bool read_header(PngReader& r, PngHeader& h) {
+  if (setjmp(r.jump)) return false;
+  png_init_io(r.png, r.file);
+  png_set_user_limits(r.png, 1u << 20, 1u << 20);
+  png_read_info(r.png, r.info);
+  const int colour = png_get_color_type(r.png, r.info);
+  if (colour == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(r.png);
+  if (colour == PNG_COLOR_TYPE_GRAY && png_get_bit_depth(r.png, r.info) < 8) png_set_expand_gray_1_2_4_to_8(r.png);
+  if (png_get_valid(r.png, r.info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(r.png);
+  if (png_get_bit_depth(r.png, r.info) == 16 && std::endian::native == std::endian::little) png_set_swap(r.png);
+  png_set_interlace_handling(r.png);
+  png_read_update_info(r.png, r.info);
+  h.width = png_get_image_width(r.png, r.info);
+  h.height = png_get_image_height(r.png, r.info);
+  h.channels = png_get_channels(r.png, r.info);
+  h.bits = png_get_bit_depth(r.png, r.info);
+  png_uint_32 x_per_unit = 0, y_per_unit = 0;
+  int unit = 0;
+  if (png_get_pHYs(r.png, r.info, &x_per_unit, &y_per_unit, &unit) && unit == PNG_RESOLUTION_METER)
+    h.dpi = double(x_per_unit) * 0.0254;
+  return true;
+}
+
+bool read_rows(PngReader& r, png_bytepp rows) {
+  if (setjmp(r.jump)) return false;
+  png_read_image(r.png, rows);
+  png_read_end(r.png, nullptr);
+  return true;
+}
+
+}  // namespace
+
+void write_png(const RawImage& image, const fs::path& path, const PngWriteOptions& options) {
+  LW_CHECK(image.channels == 3 || image.channels == 4);
+  LW_CHECK(image.bits == 8 || image.bits == 16);
+  LW_CHECK(image.width > 0 && image.height > 0);
+  const std::vector<std::uint8_t> bytes = encode_png(image, options);
+  std::ofstream out(path, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+  out.close();
+  if (!out) throw InputError(path.string() + ": cannot write the file (disk full or not writable?)");
+}
+
+bool has_png_signature(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::array<char, 8> head{};
+  in.read(head.data(), head.size());
+  return in.gcount() == 8 && std::memcmp(head.data(), kSignature.data(), 8) == 0;
+}
+
+RawImage read_png(const fs::path& path, std::int64_t max_pixels) {
+  PngReader r;
+  r.file = std::fopen(path.c_str(), "rb");
+  if (!r.file) throw InputError(path.string() + ": cannot open the image");
+  r.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &r, on_png_error, on_png_warning);
+  if (r.png) r.info = png_create_info_struct(r.png);
+  const auto close = [&] {
+    png_destroy_read_struct(&r.png, r.info ? &r.info : nullptr, nullptr);
+    std::fclose(r.file);
+  };
+  PngHeader h;
+  if (!r.png || !r.info || !read_header(r, h)) {
+    close();
+    throw InputError(path.string() + ": not a readable PNG: " + (r.error[0] ? r.error : "out of memory"));
+  }
+  if (std::int64_t(h.width) * std::int64_t(h.height) > max_pixels) {
+    close();
+    throw InputError(path.string() + ": the image is too large (" + std::to_string(h.width) + "x" +
+                     std::to_string(h.height) + ")");
+  }
+  RawImage image;
+  image.width = int(h.width);
+  image.height = int(h.height);
+  image.channels = h.channels;
+  image.bits = h.bits == 16 ? 16 : 8;
+  image.dpi = h.dpi;
+  const std::size_t samples = std::size_t(h.width) * std::size_t(h.height) * std::size_t(h.channels);
+  std::uint8_t* base;
+  if (image.bits == 16) {
+    image.bytes16.resize(samples);
+    base = reinterpret_cast<std::uint8_t*>(image.bytes16.data());
+  } else {
+    image.bytes8.resize(samples);
+    base = image.bytes8.data();
+  }
+  const std::size_t row = std::size_t(h.width) * std::size_t(h.channels) * std::size_t(image.bits / 8);
+  std::vector<png_bytep> rows(h.height);
+  for (std::size_t y = 0; y < h.height; ++y) rows[y] = base + y * row;
+  const bool ok = read_rows(r, rows.data());
+  close();
+  if (!ok) throw InputError(path.string() + ": damaged PNG: " + r.error);
+  return image;
+}
+
+}  // namespace lw

@@ -1,0 +1,42 @@
+#pragma once
+// PNG without OpenImageIO: OpenImageIO brings ~260 shared libraries whose loading costs about
+// half a second per process, and PNG is what nearly every run writes. The writer compresses
+// bands of rows on all cores (pigz-style: independent deflate streams joined with sync flushes),
+// so a 2048x2048 drawing does not wait on one core's zlib.
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+namespace lw {
+
+// Interleaved 8- or 16-bit samples as stored in a file (no colour conversion): 1 to 4
+// channels, row-major from the top; 16-bit samples in host order.
+struct RawImage {
+  int width = 0;
+  int height = 0;
+  int channels = 0;
+  int bits = 8;
+  double dpi = 0;  // read from pHYs; 0 when absent
+  std::vector<std::uint8_t> bytes8;    // bits == 8
+  std::vector<std::uint16_t> bytes16;  // bits == 16
+};
+
+struct PngWriteOptions {
+  double dpi = 0;       // 0: no pHYs chunk
+  bool srgb = true;     // write the sRGB chunk (the samples are sRGB-encoded)
+  int compression = 6;  // zlib level 1..9
+};
+
+// Writes `image` (channels 3 or 4, bits 8 or 16) to `path` directly (not atomically: callers
+// wrap it). Byte-identical output for any thread count. Throws InputError naming the file.
+void write_png(const RawImage& image, const std::filesystem::path& path, const PngWriteOptions& options = {});
+
+// Reads a PNG into its stored samples, palette and low bit depths expanded to 8 bits, grey
+// kept as 1 or 2 channels, tRNS turned into an alpha channel. Refuses more than max_pixels.
+// Throws InputError naming the file.
+RawImage read_png(const std::filesystem::path& path, std::int64_t max_pixels);
+
+// True when the file starts with the PNG signature.
+bool has_png_signature(const std::filesystem::path& path);
+
+}  // namespace lw
