@@ -82,11 +82,12 @@ fs::path executable_folder() {
   return ec ? fs::path() : self.parent_path();
 }
 
-// Where the plugin can be: named by LINEWORK_OIIO_PLUGIN, beside the executable (the build
-// tree), in ../lib/linework (an install), or where this build put it.
+// Where the plugin can be: named by LINEWORK_OIIO_PLUGIN, or else beside the executable (the
+// build tree), in ../lib/linework (an install), or where this build put it.
 std::vector<fs::path> plugin_candidates() {
   std::vector<fs::path> paths;
-  if (const char* env = std::getenv("LINEWORK_OIIO_PLUGIN"); env && *env) paths.emplace_back(env);
+  // A path the user names is the only one tried: a wrong setting should be reported, not masked.
+  if (const char* env = std::getenv("LINEWORK_OIIO_PLUGIN"); env && *env) return {fs::path(env)};
   const fs::path exe = executable_folder();
   if (!exe.empty()) {
     paths.push_back(exe / "liblw_oiio.so");

@@ -168,3 +168,27 @@ TEST(Cli, ExactCameraPutsTheTargetAtTheImageCentre) {
 
 }  // namespace
 }  // namespace lw
+
+namespace lw {
+namespace {
+
+// The OpenImageIO plugin is loaded only for formats other than PNG: without it, PNG and SVG
+// still work, and a TIFF is refused with a message that names the file and the plugin.
+TEST(Cli, MissingImagePluginOnlyAffectsFormatsThatNeedIt) {
+  const fs::path dir = scratch_dir();
+  const fs::path mesh = write_box(dir);
+  ::setenv("LINEWORK_OIIO_PLUGIN", (dir / "no-such-plugin.so").c_str(), 1);
+  const auto png = run_linework({"render", mesh.string(), "-o", (dir / "ok.png").string(), "-o",
+                                 (dir / "ok.svg").string(), "--size", "64x48", "--quiet"});
+  const auto tiff = run_linework({"render", mesh.string(), "-o", (dir / "page.tif").string(), "--size", "64x48",
+                                  "--quiet"});
+  ::unsetenv("LINEWORK_OIIO_PLUGIN");
+  EXPECT_EQ(png.exit_code, 0) << png.output;
+  EXPECT_EQ(tiff.exit_code, 2) << tiff.output;
+  EXPECT_NE(tiff.output.find("page.tif"), std::string::npos) << tiff.output;
+  EXPECT_NE(tiff.output.find("no-such-plugin.so"), std::string::npos) << tiff.output;
+  EXPECT_TRUE(folder_has_only(dir, {"box.obj", "ok.png", "ok.svg"}));
+}
+
+}  // namespace
+}  // namespace lw
