@@ -104,7 +104,9 @@ struct RayScene::Impl {
 };
 
 RayScene::RayScene(const Mesh& mesh) : impl_(std::make_unique<Impl>()) {
-  impl_->device = rtcNewDevice(nullptr);
+  // Huge pages for the BVH: fewer page faults and TLB misses (Embree falls back when the
+  // system has none).
+  impl_->device = rtcNewDevice("hugepages=1");
   LW_CHECK(impl_->device != nullptr);
   rtcSetDeviceErrorFunction(impl_->device, embree_error, nullptr);
 
