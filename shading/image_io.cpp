@@ -52,6 +52,45 @@ glm::vec4 display_value(const glm::vec4& premultiplied, bool keep_alpha) {
   return {srgb_from_linear(rgb.r), srgb_from_linear(rgb.g), srgb_from_linear(rgb.b), std::clamp(a, 0.0f, 1.0f)};
 }
 
+// 8-bit sRGB encoding by table: powf for 12 million channels costs more than the PNG's
+// compression. 2^16 buckets over [0, 1]: the curve's steepest slope (12.92) moves the exact
+// result by at most 0.05 of a level across a bucket, so a bucket's value is the exact encoding
+// of its centre, at most one level off right at a rounding boundary.
+std::uint8_t srgb_byte(float linear) {
+  static const std::vector<std::uint8_t> table = [] {
+    std::vector<std::uint8_t> t(65536);
+    for (std::size_t i = 0; i < t.size(); ++i)
+      t[i] = std::uint8_t(std::lround(srgb_from_linear(float(i) / 65535.0f) * 255.0f));
+    return t;
+  }();
+  const float c = std::clamp(linear, 0.0f, 1.0f);  // NaN becomes 0 below
+  return table[c > 0.0f ? std::size_t(c * 65535.0f + 0.5f) : 0];
+}
+
+std::vector<std::uint8_t> quantize8(const Image& image, bool keep_alpha) {
+  const int channels = keep_alpha ? 4 : 3;
+  std::vector<std::uint8_t> data(image.pixels.size() * std::size_t(channels));
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, image.pixels.size(), 1 << 14), [&](const auto& range) {
+    for (std::size_t i = range.begin(); i != range.end(); ++i) {
+      const glm::vec4& pm = image.pixels[i];
+      glm::vec3 rgb(pm);
+      float a = pm.a;
+      if (!keep_alpha) {
+        rgb += glm::vec3(1.0f - a);
+        a = 1.0f;
+      } else if (a > 0.0f) {
+        rgb /= a;
+      }
+      std::uint8_t* out = &data[i * std::size_t(channels)];
+      out[0] = srgb_byte(rgb.r);
+      out[1] = srgb_byte(rgb.g);
+      out[2] = srgb_byte(rgb.b);
+      if (keep_alpha) out[3] = std::uint8_t(std::lround(std::clamp(a, 0.0f, 1.0f) * 255.0f));
+    }
+  });
+  return data;
+}
+
 template <typename T>
 std::vector<T> quantize(const Image& image, bool keep_alpha, float max_value) {
   const int channels = keep_alpha ? 4 : 3;
@@ -176,7 +215,7 @@ void write_image(const Image& image, const fs::path& path, const ImageWriteOptio
     if (bits == 16) {
       raw.bytes16 = quantize<std::uint16_t>(image, keep_alpha, 65535.0f);
     } else {
-      raw.bytes8 = quantize<std::uint8_t>(image, keep_alpha, 255.0f);
+      raw.bytes8 = quantize8(image, keep_alpha);
     }
     PngWriteOptions png_options;
     png_options.dpi = options.dpi;
@@ -203,7 +242,7 @@ void write_image(const Image& image, const fs::path& path, const ImageWriteOptio
     request.sample_type = lw_oiio_u16;
     request.pixels = bytes16.data();
   } else {
-    bytes8 = quantize<std::uint8_t>(image, keep_alpha, 255.0f);
+    bytes8 = quantize8(image, keep_alpha);
     request.sample_type = lw_oiio_u8;
     request.pixels = bytes8.data();
   }

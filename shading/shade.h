@@ -120,6 +120,13 @@ struct ShadeOptions {
   // neighbours' all miss is background. Geometry thinner than a pixel between first samples
   // can be missed; false gives one full ray per sample.
   bool reuse_hits = true;
+  // Fewer shadings (with reuse_hits): where a pixel's first-sample colour and its 8
+  // neighbours' agree within flat_tolerance (linear, per channel), the other samples that land
+  // on the pixel's triangle take that colour instead of being shaded again. Band interiors of
+  // toon and flat areas are then shaded once per pixel; band edges, texture detail and
+  // silhouettes keep one shading per sample.
+  bool shade_once_where_flat = true;
+  float flat_tolerance = 1.0f / 1024.0f;
   std::uint32_t seed = 1;
   glm::vec3 background{1.0f, 1.0f, 1.0f};   // linear RGB
   bool transparent = false;   // true: background alpha 0

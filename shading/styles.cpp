@@ -71,14 +71,34 @@ float toon_band(float intensity, int levels, float edge_width) {
   return index / (n - 1.0f);
 }
 
+namespace {
+
+// (n.h) below which (n.h)^shininess < lower: one pow per parameter set, not per sample.
+float specular_cutoff(float lower, float shininess) {
+  if (!(lower > 0.0f) || !(shininess > 0.0f)) return 0.0f;
+  thread_local float cached_lower = -1.0f, cached_shininess = -1.0f, cached_cutoff = 0.0f;
+  if (lower != cached_lower || shininess != cached_shininess) {
+    cached_lower = lower;
+    cached_shininess = shininess;
+    // A hair below the exact root, so rounding can only make us compute a pow we did not need.
+    cached_cutoff = std::pow(lower, 1.0f / shininess) * (1.0f - 1e-5f);
+  }
+  return cached_cutoff;
+}
+
+}  // namespace
+
 glm::vec3 toon_color(const glm::vec3& kd, const glm::vec3& n, const glm::vec3& l,
                      const glm::vec3& v, float visibility, float ambient, const ToonParams& p) {
   const float intensity = light_intensity(n, l, visibility);
   glm::vec3 color = kd * lit(toon_band(intensity, p.levels, p.edge_width), ambient);
   if (p.specular && intensity > 0.0f) {
     const glm::vec3 h = glm::normalize(l + v);
-    const float s = std::pow(std::max(0.0f, glm::dot(n, h)), p.shininess);
     const float half = 0.5f * p.edge_width;
+    const float nh = std::max(0.0f, glm::dot(n, h));
+    // Far from the highlight (most samples) the power cannot reach the band: skip it.
+    if (nh < specular_cutoff(p.specular_threshold - half, p.shininess)) return color;
+    const float s = std::pow(nh, p.shininess);
     const float w = half > 0.0f ? smoothstep(p.specular_threshold - half, p.specular_threshold + half, s)
                                 : (s > p.specular_threshold ? 1.0f : 0.0f);
     color = glm::mix(color, p.specular_color, w);
@@ -443,6 +463,17 @@ bool can_reuse_first_hit(const SurfaceSample& s, const std::array<const SurfaceS
   return true;
 }
 
+// True when every neighbour's first-sample colour is within `tolerance` of `colour` in every
+// channel (a negative tolerance: never).
+bool same_colour(const glm::vec4& colour, const std::array<const glm::vec4*, 8>& neighbours, float tolerance) {
+  for (const glm::vec4* n : neighbours) {
+    if (n == nullptr) return false;
+    const glm::vec4 d = glm::abs(*n - colour);
+    if (!(std::max(std::max(d.r, d.g), std::max(d.b, d.a)) <= tolerance)) return false;
+  }
+  return true;
+}
+
 // A pixel whose first sample and all eight neighbours' first samples miss: open background,
 // where the other samples would (short of sub-pixel geometry) miss too.
 template <typename FirstAt>
@@ -507,45 +538,73 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
 
   const glm::vec4 background = options.transparent ? glm::vec4(0.0f) : glm::vec4(options.background, 1.0f);
   Image image(camera.width, camera.height);
-  constexpr int kTile = 16;
+  // Tiles of 32: the first samples of a one-pixel border are traced twice (by both tiles),
+  // 13% extra at 32 against 27% at 16.
+  constexpr int kTile = 32;
+  const float flat_tolerance = options.shade_once_where_flat ? options.flat_tolerance : -1.0f;
   tbb::parallel_for(tbb::blocked_range2d<int>(0, camera.height, kTile, 0, camera.width, kTile),
                     [&](const tbb::blocked_range2d<int>& r) {
-    // First samples of the tile and a one-pixel border (one allocation per tile).
+    // First samples of the tile and a one-pixel border, with their colours (one allocation per
+    // tile).
     const int bx0 = std::max(r.cols().begin() - 1, 0), bx1 = std::min(r.cols().end() + 1, camera.width);
     const int by0 = std::max(r.rows().begin() - 1, 0), by1 = std::min(r.rows().end() + 1, camera.height);
     const int bw = bx1 - bx0;
     const bool reuse = options.reuse_hits && n > 1;
-    std::vector<SurfaceSample> first(reuse ? std::size_t(bw) * std::size_t(by1 - by0) : 0);
+    const std::size_t border_count = reuse ? std::size_t(bw) * std::size_t(by1 - by0) : 0;
+    std::vector<SurfaceSample> first(border_count);
+    std::vector<glm::vec4> first_colour(border_count);
+    const auto slot = [&](int x, int y) { return std::size_t(y - by0) * std::size_t(bw) + std::size_t(x - bx0); };
     const auto first_at = [&](int x, int y) -> const SurfaceSample* {
       if (x < bx0 || x >= bx1 || y < by0 || y >= by1) return nullptr;
-      return &first[std::size_t(y - by0) * std::size_t(bw) + std::size_t(x - bx0)];
+      return &first[slot(x, y)];
+    };
+    const auto colour_at = [&](int x, int y) -> const glm::vec4* {
+      if (x < bx0 || x >= bx1 || y < by0 || y >= by1) return nullptr;
+      return &first_colour[slot(x, y)];
     };
     if (reuse)
       for (int y = by0; y < by1; ++y)
         for (int x = bx0; x < bx1; ++x) {
           const glm::dvec2 p = sample_position(x, y, 0, n, options.seed);
-          first[std::size_t(y - by0) * std::size_t(bw) + std::size_t(x - bx0)] = trace_sample(samples, p.x, p.y, hatch);
+          SurfaceSample& s = first[slot(x, y)];
+          s = trace_sample(samples, p.x, p.y, hatch);
+          first_colour[slot(x, y)] = s.hit ? glm::vec4(shade_sample(c, s, p), 1.0f) : background;
         }
     for (int y = r.rows().begin(); y < r.rows().end(); ++y)
       for (int x = r.cols().begin(); x < r.cols().end(); ++x) {
         glm::vec4 sum(0.0f);
         const SurfaceSample* s0 = reuse ? first_at(x, y) : nullptr;
-        const bool lend = s0 != nullptr &&
-                          can_reuse_first_hit(*s0, {first_at(x - 1, y), first_at(x + 1, y), first_at(x, y - 1), first_at(x, y + 1)});
+        const std::array<const SurfaceSample*, 4> around = {first_at(x - 1, y), first_at(x + 1, y), first_at(x, y - 1),
+                                                            first_at(x, y + 1)};
+        const bool lend = s0 != nullptr && can_reuse_first_hit(*s0, around);
         if (s0 != nullptr && is_open_background(x, y, first_at)) {
           image.at(x, y) = background;
           continue;
         }
+        const glm::vec4 colour0 = s0 != nullptr ? *colour_at(x, y) : glm::vec4(0.0f);
+        // All 8 neighbours: with only 4, a band edge clipping a pixel's corner goes unseen.
+        const bool flat = lend && same_colour(colour0, {colour_at(x - 1, y), colour_at(x + 1, y), colour_at(x, y - 1),
+                                                         colour_at(x, y + 1), colour_at(x - 1, y - 1), colour_at(x + 1, y - 1),
+                                                         colour_at(x - 1, y + 1), colour_at(x + 1, y + 1)},
+                                              flat_tolerance);
         for (int k = 0; k < n; ++k) {
+          if (k == 0 && s0 != nullptr) {
+            sum += colour0;
+            continue;
+          }
           const glm::dvec2 p = sample_position(x, y, k, n, options.seed);
           SurfaceSample s;
-          if (k == 0 && s0 != nullptr) {
-            s = *s0;
-          } else if (lend) {
+          if (lend) {
             const Ray ray = clipped_camera_ray(samples.rays, p.x, p.y);
             // This pixel's triangle, else a neighbour's (small triangles often straddle).
             std::optional<RayHit> hit = hit_triangle_plane(mesh, ray, s0->triangle);
-            for (const SurfaceSample* nb : {first_at(x - 1, y), first_at(x + 1, y), first_at(x, y - 1), first_at(x, y + 1)})
+            if (hit && flat) {
+              // The colour cannot change across this triangle's part of the pixel by more
+              // than the tolerance: its neighbours' first samples all have it.
+              sum += colour0;
+              continue;
+            }
+            for (const SurfaceSample* nb : around)
               if (!hit && nb->triangle != s0->triangle) hit = hit_triangle_plane(mesh, ray, nb->triangle);
             s = hit ? surface_from_hit(samples, ray, *hit, p.x, p.y, hatch) : trace_sample(samples, p.x, p.y, hatch);
           } else {

@@ -424,3 +424,35 @@ TEST(ShadeImage, ReusedHitsMatchOneRayPerSample) {
 
 }  // namespace
 }  // namespace lw
+
+namespace lw {
+namespace {
+
+// Shading once per pixel where the neighbourhood is flat must not be visible: toon and Gooch
+// against one shading per sample, in 8-bit sRGB as written.
+TEST(ShadeImage, ShadingOnceWhereFlatMatchesShadingEverySample) {
+  const Mesh sphere = make_icosphere({0, 0, 0}, 1.0, 4);
+  const RayScene scene(sphere);
+  for (ShadeStyle style : {ShadeStyle::toon, ShadeStyle::gooch}) {
+    ShadeOptions o;
+    o.style = style;
+    o.samples = 4;
+    const Image once = shade_image(sphere, scene, front_camera(160, 160), o);
+    o.shade_once_where_flat = false;
+    const Image every = shade_image(sphere, scene, front_camera(160, 160), o);
+    double total = 0;
+    int worst = 0;
+    for (std::size_t i = 0; i < once.pixels.size(); ++i)
+      for (int c = 0; c < 3; ++c) {
+        const int d = std::abs(int(std::lround(255 * srgb_from_linear(once.pixels[i][c]))) -
+                               int(std::lround(255 * srgb_from_linear(every.pixels[i][c]))));
+        total += d;
+        worst = std::max(worst, d);
+      }
+    EXPECT_LE(worst, 2) << int(style);
+    EXPECT_LT(total / double(3 * once.pixels.size()), 0.05) << int(style);
+  }
+}
+
+}  // namespace
+}  // namespace lw
