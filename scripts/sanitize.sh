@@ -10,6 +10,9 @@ cd "$(dirname "$0")/.."
 mode=${1:-full}
 build_dir=${LINEWORK_SANITIZE_BUILD_DIR:-build-sanitize}
 export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache}
+# As build.sh: hash paths relative to the checkout, so another clone (CI's) hits the cache.
+export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
+export CCACHE_NOHASHDIR=true
 start=$(date +%s)
 
 # -O1: instrumented code at -O3 takes much longer to compile and barely runs faster under ASan.

@@ -1,6 +1,6 @@
 # One GoogleTest binary per source folder; every TEST is its own CTest entry.
 find_package(GTest REQUIRED)
-add_library(lw_testing STATIC support/test_support.cpp)
+add_library(lw_testing STATIC support/test_support.cpp support/stroke_fixtures.cpp)
 target_include_directories(lw_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(lw_testing PUBLIC lw_geometry lw_shading GTest::gtest PRIVATE lw_warnings)
 target_compile_definitions(lw_testing PUBLIC LINEWORK_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output"

@@ -12,29 +12,18 @@
 #include "shading/composite.h"
 #include "shading/image.h"
 #include "shading/pdf.h"
+#include "tests/support/stroke_fixtures.h"
 #include "tests/support/test_support.h"
 
 namespace lw {
 namespace {
 
 namespace fs = std::filesystem;
+using lw::testing::circle;
+using lw::testing::geometric_mask;
+using lw::testing::make_stroke;
+using lw::testing::segment_distance;
 
-Stroke make_stroke(const std::vector<glm::dvec2>& points, bool closed, double width) {
-  Stroke s;
-  for (const glm::dvec2& p : points) s.line.points.emplace_back(p, 1.0);
-  s.line.closed = closed;
-  s.style.width_px = width;
-  return s;
-}
-
-std::vector<glm::dvec2> circle(glm::dvec2 c, double r, int n) {
-  std::vector<glm::dvec2> p;
-  for (int i = 0; i < n; ++i) {
-    const double a = 2 * std::numbers::pi * i / n;
-    p.push_back(c + r * glm::dvec2(std::cos(a), std::sin(a)));
-  }
-  return p;
-}
 
 // The first /MediaBox [x0 y0 x1 y1] of the file, in points.
 std::vector<double> media_box(const fs::path& pdf) {
