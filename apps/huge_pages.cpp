@@ -37,4 +37,9 @@ void reexec_with_huge_pages_if_large(int argc, char** argv, unsigned long long m
   }
 }
 
+bool heap_uses_huge_pages() {
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  return tunables && std::string(tunables).find("glibc.malloc.hugetlb=1") != std::string::npos;
+}
+
 }  // namespace lw

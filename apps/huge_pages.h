@@ -13,4 +13,7 @@ namespace lw {
 // or if the exec fails.
 void reexec_with_huge_pages_if_large(int argc, char** argv, unsigned long long min_input_bytes = 8ull << 20);
 
+// True when this process runs with the huge-page heap (after the re-exec, or set by the user).
+bool heap_uses_huge_pages();
+
 }  // namespace lw

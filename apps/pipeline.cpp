@@ -254,7 +254,8 @@ LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScen
     if (settings.extract.types.has(f.type)) drawing.features.push_back(f);
   }
   drawing.visibility = resolve_visibility(mesh, topology, scene, camera, drawing.features, occluders, settings.visibility);
-  drawing.chains = chain_pieces(camera, drawing.features, drawing.visibility.pieces, settings.chain);
+  drawing.chains = chain_pieces(camera, drawing.features, drawing.visibility.pieces, settings.chain,
+                                &drawing.tidy);
   return drawing;
 }
 
@@ -293,6 +294,8 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
     const LineDrawing drawing = draw_lines(mesh, *topology, *scene, camera, settings.lines);
     report.feature_edges = drawing.features.size();
     report.chains = drawing.chains.size();
+    report.chain_stats = chain_statistics(drawing.chains);
+    report.tidy = drawing.tidy;
     report.visible_px = drawing.visibility.stats.visible_px;
     report.visible_px_exact = drawing.visibility.stats.visible_px_exact;
     report.visibility_rays = drawing.visibility.stats.rays;

@@ -37,9 +37,9 @@ struct LineSettings {
   bool enabled = true;                 // false: shading only (--lines none)
   ExtractOptions extract;              // types, crease angle, mesh or smooth contours
   VisibilityOptions visibility;        // cleanup, QI range
-  // Mesh contours of fine meshes run as overlapping branches a pixel apart; joining ends within
-  // a pixel gives the long strokes people and plotters want.
-  ChainOptions chain{1.0};
+  // Mesh contours of fine meshes fold into overlapping branches 0.7-2 px apart: tidying within
+  // 2 px (less than a default line's width) gives the long strokes people and plotters want.
+  ChainOptions chain{2.0};
   StyleOptions style;
   double curve_tolerance_px = 0.0;     // > 0: strokes drawn as fitted cubic Beziers
 };
@@ -97,6 +97,8 @@ struct RenderReport {
   std::size_t feature_edges = 0, chains = 0;
   std::size_t visibility_rays = 0, primary_rays = 0;
   double visible_px = 0, visible_px_exact = 0;
+  std::vector<ChainStats> chain_stats;  // per line type and visibility (--line-stats)
+  TidyReport tidy;
   std::vector<std::pair<std::string, double>> stage_seconds;
   std::string plotter_summary;
 };
@@ -121,6 +123,7 @@ struct LineDrawing {
   std::vector<FeatureEdge> features;
   VisibilityResult visibility;
   std::vector<Polyline> chains;
+  TidyReport tidy;  // what drawing cleanup of the chains did (--join)
 };
 LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScene& scene,
                        const Camera& camera, const LineSettings& settings);

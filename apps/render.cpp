@@ -8,6 +8,7 @@
 
 #include "apps/commands.h"
 #include "apps/parse.h"
+#include "apps/huge_pages.h"
 #include "apps/pipeline.h"
 #include "apps/progress.h"
 #include "apps/scene.h"
@@ -28,7 +29,7 @@ struct RenderCommandArgs {
   bool hidden = false, exact_visibility = false, no_hidden_dash = false;
   std::optional<int> qi_max;
   std::string texture, backend = "cpu";
-  bool timings = false;
+  bool timings = false, line_stats = false;
   std::optional<int> threads;  // --threads: cores the whole run may use
 };
 
@@ -133,7 +134,10 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
   lines->add_flag("--exact-visibility", args->exact_visibility,
                   "Keep sub-pixel visibility flips along contours (no cleanup of specks and gaps)");
   lines->add_option("--join", s.lines.chain.join_distance_px,
-                    "Join chain ends closer than this many pixels (default 1; 0 = only ends that meet exactly)")
+                    "Tidy chains for drawing within this many pixels (default 2): strand ends lying along "
+                    "another strand are cut back, strands lying wholly along others dropped, ends this close "
+                    "(twice this when the gap runs straight on) joined; 0 = exact chains, joined only where "
+                    "pieces meet")
       ->check(CLI::Range(0.0, 100.0));
   lines->add_option("--line-scale", s.lines.style.scale, "Multiply every line width (default 1)")
       ->check(CLI::Range(0.01, 100.0));
@@ -195,6 +199,9 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
       ->check(CLI::IsMember({"cpu", "gl"}));
   cmd->add_flag("-q,--quiet", s.quiet, "No progress line on stderr");
   cmd->add_flag("--timings", args->timings, "Print the time of each stage on stderr at the end");
+  cmd->add_flag("--line-stats", args->line_stats,
+                "Print chain figures per line type on stderr at the end: chains, closed chains, total, median "
+                "and longest length in pixels, and the share of the length in chains longer than 50 px");
   cmd->add_option("--threads", args->threads, "Use at most N threads (default: every core); the output is the same")
       ->check(CLI::Range(1, 4096));
   return cmd;
@@ -257,6 +264,16 @@ void add_render_command(CLI::App& app) {
       std::fprintf(stderr, "%-12s %8.3f s  (%zu triangles, %zu feature edges, %zu chains)\n", "total", total,
                    report.triangles, report.feature_edges, report.chains);
       std::fprintf(stderr, "%-12s %8.1f MB\n", "peak memory", peak_memory_mb());
+      std::fprintf(stderr, "%-12s %s\n", "huge pages", heap_uses_huge_pages() ? "on (large input)" : "off");
+    }
+    if (args->line_stats) {
+      std::fprintf(stderr, "%s", describe(report.chain_stats).c_str());
+      const TidyReport& t = report.tidy;
+      std::fprintf(stderr,
+                   "visible length %.1f px (exact %.1f px); tidying: %zu ends trimmed (%.1f px), %zu chains "
+                   "dropped (%.1f px), %zu joins (%.1f px), %.3f s\n",
+                   report.visible_px, report.visible_px_exact, t.trimmed_ends, t.trimmed_px, t.dropped_chains,
+                   t.dropped_px, t.joins, t.joined_px, t.seconds);
     }
     if (!report.plotter_summary.empty() && !args->settings.quiet) std::fprintf(stderr, "%s\n", report.plotter_summary.c_str());
   });

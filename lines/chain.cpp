@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <tuple>
 
 #include <tbb/parallel_for.h>
@@ -56,9 +57,32 @@ glm::dvec2 leaving_direction(const std::vector<ImageEnds>& ends, std::uint32_t e
   return len > 0 ? d / len : glm::dvec2(0.0);
 }
 
+// Above this many ends at one point (a fan of feature edges around one vertex), all pairs would
+// cost too much: ends are paired across the fan by angle instead.
+constexpr std::size_t kMaxJunctionForPairs = 32;
+
+// Pairs the ends of a big junction: sorted by the angle they leave at, each with the one half
+// way round, which for a fan is the straightest continuation. O(k log k).
+void pair_fan(std::span<const EndRecord> at, const std::vector<ImageEnds>& ends, std::vector<std::int64_t>& partner) {
+  std::vector<std::pair<double, std::uint32_t>> by_angle;
+  by_angle.reserve(at.size());
+  for (const EndRecord& r : at) {
+    const glm::dvec2 d = leaving_direction(ends, r.end);
+    by_angle.push_back({std::atan2(d.y, d.x), r.end});
+  }
+  std::sort(by_angle.begin(), by_angle.end());
+  const std::size_t half = by_angle.size() / 2;
+  for (std::size_t i = 0; i < half; ++i) {
+    const std::uint32_t a = by_angle[i].second, b = by_angle[i + half].second;
+    if (a / 2 == b / 2) continue;  // a piece's own two ends: not a continuation
+    partner[a] = b, partner[b] = a;
+  }
+}
+
 // Pairs the ends meeting at a junction: straightest continuations first.
 void pair_junction(std::span<const EndRecord> at, const std::vector<ImageEnds>& ends,
                    std::vector<std::int64_t>& partner) {
+  if (at.size() > kMaxJunctionForPairs) return pair_fan(at, ends, partner);
   struct Candidate {
     double dot;
     std::size_t i, j;
@@ -81,80 +105,6 @@ void pair_junction(std::span<const EndRecord> at, const std::vector<ImageEnds>& 
 
 void append_point(std::vector<glm::dvec3>& points, const glm::dvec3& p) {
   if (points.empty() || points.back() != p) points.push_back(p);
-}
-
-// Joins open chain ends of one group that lie within `distance` in the image.
-std::vector<Polyline> join_near_ends(std::vector<Polyline> chains, double distance) {
-  struct End {
-    std::int64_t cx, cy;
-    std::uint32_t end;  // 2 * chain + (0 = first point, 1 = last point)
-    bool operator<(const End& o) const { return std::tie(cx, cy, end) < std::tie(o.cx, o.cy, o.end); }
-  };
-  auto point_of = [&](std::uint32_t end) -> const glm::dvec3& {
-    const Polyline& c = chains[end / 2];
-    return (end & 1) ? c.points.back() : c.points.front();
-  };
-  std::vector<End> ends;
-  for (std::size_t c = 0; c < chains.size(); ++c) {
-    if (chains[c].closed || chains[c].points.empty()) continue;
-    for (std::uint32_t e = 0; e < 2; ++e) {
-      const glm::dvec3& p = point_of(std::uint32_t(2 * c + e));
-      ends.push_back({std::int64_t(std::floor(p.x / distance)), std::int64_t(std::floor(p.y / distance)),
-                      std::uint32_t(2 * c + e)});
-    }
-  }
-  std::sort(ends.begin(), ends.end());
-  struct Candidate {
-    double d;
-    std::uint32_t a, b;
-  };
-  std::vector<Candidate> candidates;
-  for (const End& e : ends)
-    for (std::int64_t dy = -1; dy <= 1; ++dy)
-      for (std::int64_t dx = -1; dx <= 1; ++dx) {
-        const End lo{e.cx + dx, e.cy + dy, 0};
-        for (auto it = std::lower_bound(ends.begin(), ends.end(), lo);
-             it != ends.end() && it->cx == lo.cx && it->cy == lo.cy; ++it) {
-          if (it->end <= e.end) continue;  // each pair once, never an end with itself
-          const Polyline &ca = chains[e.end / 2], &cb = chains[it->end / 2];
-          if (ca.type != cb.type || ca.qi != cb.qi) continue;
-          if (e.end / 2 == it->end / 2 && ca.points.size() < 3) continue;  // closing needs an area
-          const double d = glm::length(glm::dvec2(point_of(e.end)) - glm::dvec2(point_of(it->end)));
-          if (d <= distance) candidates.push_back({d, e.end, it->end});
-        }
-      }
-  if (candidates.empty()) return chains;
-  std::sort(candidates.begin(), candidates.end(),
-            [](const Candidate& x, const Candidate& y) { return std::tie(x.d, x.a, x.b) < std::tie(y.d, y.a, y.b); });
-  std::vector<std::int64_t> partner(2 * chains.size(), -1);
-  for (const Candidate& c : candidates) {
-    if (partner[c.a] >= 0 || partner[c.b] >= 0) continue;
-    partner[c.a] = c.b, partner[c.b] = c.a;
-  }
-  std::vector<Polyline> out;
-  for (const detail::LinkChain& meta : detail::walk_links(partner)) {
-    if (meta.steps.size() == 1 && !meta.closed) {
-      out.push_back(std::move(chains[meta.steps[0].item]));
-      continue;
-    }
-    Polyline joined;
-    joined.type = chains[meta.steps[0].item].type;
-    joined.qi = chains[meta.steps[0].item].qi;
-    joined.closed = meta.closed;
-    for (const detail::LinkStep& step : meta.steps) {
-      const std::vector<glm::dvec3>& pts = chains[step.item].points;
-      if (step.reversed)
-        for (auto it = pts.rbegin(); it != pts.rend(); ++it) append_point(joined.points, *it);
-      else
-        for (const glm::dvec3& p : pts) append_point(joined.points, p);
-    }
-    if (joined.closed && joined.points.size() > 1 && joined.points.back() == joined.points.front())
-      joined.points.pop_back();
-    // Two short pieces joined at both ends within the distance enclose no area: a segment.
-    if (joined.closed && joined.points.size() < 3) joined.closed = false;
-    out.push_back(std::move(joined));
-  }
-  return out;
 }
 
 }  // namespace
@@ -206,7 +156,8 @@ std::vector<LinkChain> walk_links(std::span<const std::int64_t> partner) {
 }  // namespace detail
 
 std::vector<Polyline> chain_pieces(const Camera& camera, std::span<const FeatureEdge> features,
-                                   std::span<const EdgePiece> pieces, const ChainOptions& options) {
+                                   std::span<const EdgePiece> pieces, const ChainOptions& options,
+                                   TidyReport* report) {
   if (!(options.join_distance_px >= 0))
     throw InputError("chaining: join distance must be >= 0 pixels");
   for (const EdgePiece& p : pieces) LW_CHECK(p.feature < features.size() && p.t0 <= p.t1);
@@ -252,8 +203,54 @@ std::vector<Polyline> chain_pieces(const Camera& camera, std::span<const Feature
     if (line.closed && line.points.size() > 1 && line.points.back() == line.points.front()) line.points.pop_back();
     chains.push_back(std::move(line));
   }
-  if (options.join_distance_px > 0) chains = join_near_ends(std::move(chains), options.join_distance_px);
-  return chains;
+  return tidy_chains(std::move(chains), options.join_distance_px, report);
+}
+
+std::vector<ChainStats> chain_statistics(std::span<const Polyline> chains, double long_px) {
+  std::vector<ChainStats> out;
+  std::vector<double> lengths;
+  for (int t = 0; t < kLineTypeCount; ++t)
+    for (const bool visible : {true, false}) {
+      ChainStats s;
+      s.type = LineType(t);
+      s.visible = visible;
+      lengths.clear();
+      double long_total = 0;
+      for (const Polyline& c : chains) {
+        if (c.type != s.type || c.visible() != visible) continue;
+        const double length = polyline_length_2d(c);
+        lengths.push_back(length);
+        s.closed += c.closed;
+        s.total_px += length;
+        s.longest_px = std::max(s.longest_px, length);
+        if (length > long_px) long_total += length;
+      }
+      if (lengths.empty()) continue;
+      s.chains = lengths.size();
+      std::sort(lengths.begin(), lengths.end());
+      const std::size_t n = lengths.size();
+      s.median_px = n % 2 ? lengths[n / 2] : 0.5 * (lengths[n / 2 - 1] + lengths[n / 2]);
+      s.long_share = s.total_px > 0 ? long_total / s.total_px : 0.0;
+      out.push_back(s);
+    }
+  return out;
+}
+
+std::string describe(std::span<const ChainStats> stats, double long_px) {
+  std::string text;
+  char line[200];
+  char share[32];
+  std::snprintf(share, sizeof share, "in >%.0f px", long_px);
+  std::snprintf(line, sizeof line, "%-22s %7s %7s %10s %10s %11s %11s\n", "lines", "chains", "closed", "total px",
+                "median px", "longest px", share);
+  text += line;
+  for (const ChainStats& s : stats) {
+    const std::string name = std::string(line_type_name(s.type)) + (s.visible ? " visible" : " hidden");
+    std::snprintf(line, sizeof line, "%-22s %7zu %7zu %10.1f %10.1f %11.1f %10.1f%%\n", name.c_str(), s.chains,
+                  s.closed, s.total_px, s.median_px, s.longest_px, 100.0 * s.long_share);
+    text += line;
+  }
+  return text;
 }
 
 }  // namespace lw

@@ -19,7 +19,7 @@ start=$(date +%s)
 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1" \
   -DLINEWORK_SANITIZE=ON -DLINEWORK_GL=OFF -DLINEWORK_TESTS=ON >/dev/null
 targets=(test_geometry)
-[ "$mode" = quick ] || targets+=(linework test_apps)
+[ "$mode" = quick ] || targets+=(linework test_bad_input)
 cmake --build "$build_dir" --target "${targets[@]}" -j"$(nproc)"
 built=$(date +%s)
 
@@ -29,7 +29,7 @@ export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
 status=0
 "$build_dir/tests/test_geometry" --gtest_brief=1 || status=1
 if [ "$mode" != quick ]; then
-  "$build_dir/tests/test_apps" --gtest_brief=1 \
+  "$build_dir/tests/test_bad_input" --gtest_brief=1 \
     --gtest_filter='Corpus/BadInput.*:Claims/BadInputHugeClaim.*:BadInputLimits.*:Determinism.*' || status=1
 fi
 done_at=$(date +%s)

@@ -555,11 +555,11 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
     std::vector<glm::vec4> first_colour(border_count);
     const auto slot = [&](int x, int y) { return std::size_t(y - by0) * std::size_t(bw) + std::size_t(x - bx0); };
     const auto first_at = [&](int x, int y) -> const SurfaceSample* {
-      if (x < bx0 || x >= bx1 || y < by0 || y >= by1) return nullptr;
+      if (!reuse || x < bx0 || x >= bx1 || y < by0 || y >= by1) return nullptr;
       return &first[slot(x, y)];
     };
     const auto colour_at = [&](int x, int y) -> const glm::vec4* {
-      if (x < bx0 || x >= bx1 || y < by0 || y >= by1) return nullptr;
+      if (!reuse || x < bx0 || x >= bx1 || y < by0 || y >= by1) return nullptr;
       return &first_colour[slot(x, y)];
     };
     if (reuse)

@@ -37,3 +37,12 @@ linework_test_folder(apps lw_app)
 if(LINEWORK_GL)
   linework_test_folder(gl lw_gl)
 endif()
+
+# The sanitizer run (scripts/sanitize.sh) needs only the bad-input corpus of the command's
+# tests: a binary of just those files builds in a third of the time of test_apps.
+if(LINEWORK_SANITIZE)
+  file(GLOB bad_input_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/test_bad_input*.cpp)
+  add_executable(test_bad_input ${bad_input_sources})
+  target_link_libraries(test_bad_input PRIVATE lw_app lw_testing GTest::gtest_main lw_warnings)
+  add_dependencies(test_bad_input linework)
+endif()

@@ -192,3 +192,33 @@ TEST(Cli, MissingImagePluginOnlyAffectsFormatsThatNeedIt) {
 
 }  // namespace
 }  // namespace lw
+
+namespace lw {
+namespace {
+
+// Large inputs run with the huge-page heap (apps/huge_pages.h), small ones do not pay for the
+// second exec. A box padded with comments past 8 MiB is a large input.
+TEST(Cli, LargeInputsRunWithHugePages) {
+  const fs::path dir = scratch_dir();
+  const fs::path small = write_box(dir);
+  std::string padded = lw::testing::read_file(small);
+  const std::string comment = "# " + std::string(1000, 'x') + "\n";
+  while (padded.size() < (9u << 20)) padded += comment;
+  lw::testing::write_file(dir / "padded.obj", padded);
+  const std::vector<std::string> common = {"--style", "none", "--size", "64x48", "--quiet", "--timings"};
+  auto run = [&](const fs::path& mesh, const std::string& out) {
+    std::vector<std::string> args = {"render", mesh.string(), "-o", (dir / out).string()};
+    args.insert(args.end(), common.begin(), common.end());
+    return run_linework(args);
+  };
+  const auto large = run(dir / "padded.obj", "large.svg");
+  const auto plain = run(small, "small.svg");
+  EXPECT_EQ(large.exit_code, 0) << large.output;
+  EXPECT_NE(large.output.find("huge pages   on"), std::string::npos) << large.output;
+  EXPECT_NE(plain.output.find("huge pages   off"), std::string::npos) << plain.output;
+  // The drawings are the same: the padding is only comments.
+  EXPECT_EQ(lw::testing::read_file(dir / "large.svg"), lw::testing::read_file(dir / "small.svg"));
+}
+
+}  // namespace
+}  // namespace lw
