@@ -20,6 +20,7 @@
 #include <tbb/parallel_sort.h>
 
 #include "geometry/import_detail.h"
+#include "geometry/triangulate_polygon.h"
 
 namespace lw {
 
@@ -120,8 +121,9 @@ float to_float_saturated(double d) {
 
 namespace {
 
-// Above this many corners a concave polygon is fanned: ear clipping is quadratic or worse, and
-// hostile files must not make it hang.
+// Above this many corners a concave polygon goes to the constrained Delaunay triangulation
+// (O(n log n)) instead: ear clipping is quadratic or worse, and hostile files must not make it
+// hang. A fan there would be wrong (triangles outside the polygon, flipped slivers).
 constexpr std::size_t kMaxEarClipCorners = 64;
 
 double cross2(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
@@ -194,8 +196,11 @@ void triangulate_polygon(std::span<const glm::vec3> points, std::vector<glm::uve
   bool convex = true;
   for (std::size_t i = 0; i < n && convex; ++i)
     convex = cross2(p[(i + n - 1) % n], p[i], p[(i + 1) % n]) >= 0.0;
-  if (convex || n > kMaxEarClipCorners) return fan(ring, out);
-  ear_clip(p, out);
+  if (convex) return fan(ring, out);
+  if (n <= kMaxEarClipCorners) return ear_clip(p, out);
+  // Not a simple polygon (self-intersecting, repeated corners): no triangulation is right, and
+  // a fan at least keeps every corner and n-2 triangles.
+  if (!triangulate_simple_polygon(p, out)) fan(ring, out);
 }
 
 Mesh mesh_from_polygons(PolygonSoup soup) {

@@ -140,8 +140,9 @@ inline bool all_finite(const glm::vec3& v) {
 // ---- polygons -------------------------------------------------------------------------
 
 // Triangulates the polygon points[0..n) (n >= 3) into n-2 triangles of local corner indices,
-// appended to `out`: a fan when convex, ear clipping when concave (up to a size where that
-// stays cheap; larger concave polygons fall back to a fan).
+// appended to `out`: a fan when convex, ear clipping when concave up to 64 corners, a
+// constrained Delaunay triangulation above (geometry/triangulate_polygon.h); a polygon that
+// crosses itself or repeats a point is fanned.
 void triangulate_polygon(std::span<const glm::vec3> points, std::vector<glm::uvec3>& out);
 
 // Polygons over indexed vertices, as PLY and OFF store them.

@@ -5,8 +5,13 @@
 // neighbours that only share a vertex; the survivors are intersected with exact constructions
 // (Epeck), and endpoints are rounded from the exact values, so the same geometric point found
 // through two triangle pairs rounds to the same double and the curves chain exactly.
+// The broad phase has a work budget (intersections.h): a valid mesh can still hold
+// quadratically many overlapping boxes (a hundred thousand long slivers crossing each other),
+// and the search must end; when it stops early it says so.
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <cstdio>
 #include <optional>
 #include <tuple>
 
@@ -19,6 +24,8 @@
 #include "geometry/error.h"
 #include "lines/extract.h"
 #include "lines/extract_detail.h"
+#include "lines/intersections.h"
+#include "lines/triangle_bvh.h"
 
 namespace lw {
 namespace {
@@ -237,17 +244,39 @@ std::optional<FeatureEdge> crossing_segment(const Mesh& mesh, std::uint32_t f, s
 
 using FacePair = std::pair<std::uint32_t, std::uint32_t>;
 
-std::vector<FacePair> crossing_candidates(const Mesh& mesh) {
+struct Candidates {
+  std::vector<FacePair> pairs;
+  IntersectionStats stats;
+};
+
+Candidates crossing_candidates(const Mesh& mesh, const IntersectionOptions& options) {
+  Candidates out;
   const std::vector<std::uint32_t> faces = proper_faces(mesh);
   const std::vector<std::uint8_t> simple_fans = detail::simple_fan_vertices(mesh, faces);
+  IntersectionStats& stats = out.stats;
+  stats.faces = faces.size();
+  stats.work_budget = std::max(options.min_work, options.work_per_face * faces.size());
   tbb::enumerable_thread_specific<std::vector<FacePair>> found;
-  detail::for_each_box_overlap(mesh, faces, simple_fans, [&](std::uint32_t f, std::uint32_t g) {
-    if (may_cross(mesh, f, g)) found.local().emplace_back(f, g);
-  });
-  std::vector<FacePair> pairs;
-  for (const auto& local : found) pairs.insert(pairs.end(), local.begin(), local.end());
-  std::sort(pairs.begin(), pairs.end());  // thread order is arbitrary; face order is not
-  return pairs;
+  auto search = [&](bool parallel) {
+    return detail::for_each_box_overlap_within(mesh, faces, simple_fans, stats.work_budget, parallel,
+                                               [&](std::uint32_t f, std::uint32_t g) {
+                                                 if (may_cross(mesh, f, g)) found.local().emplace_back(f, g);
+                                               });
+  };
+  detail::BoxOverlapSearch broad = search(true);
+  if (!broad.complete) {
+    // Which pairs a parallel search reached before it stopped depends on the threads: redo it
+    // in one fixed order, so the drawing does not change from run to run.
+    for (auto& local : found) local.clear();
+    broad = search(false);
+  }
+  stats.work = broad.work;
+  stats.box_pairs = broad.visited;
+  stats.budget_exhausted = !broad.complete;
+  for (const auto& local : found) out.pairs.insert(out.pairs.end(), local.begin(), local.end());
+  std::sort(out.pairs.begin(), out.pairs.end());  // thread order is arbitrary; face order is not
+  stats.crossing_pairs = out.pairs.size();
+  return out;
 }
 
 bool canonical_less(const FeatureEdge& p, const FeatureEdge& q) {
@@ -256,11 +285,15 @@ bool canonical_less(const FeatureEdge& p, const FeatureEdge& q) {
   return p.faces < q.faces;
 }
 
+std::atomic<std::size_t> budget_warnings{0};
+
 }  // namespace
 
-std::vector<FeatureEdge> find_intersection_lines(const Mesh& mesh, const Topology& topology) {
+IntersectionSearch search_intersection_lines(const Mesh& mesh, const Topology& topology,
+                                             const IntersectionOptions& options) {
   LW_CHECK(topology.face_normals.size() == mesh.triangle_count());
-  const std::vector<FacePair> pairs = crossing_candidates(mesh);
+  Candidates candidates = crossing_candidates(mesh, options);
+  const std::vector<FacePair>& pairs = candidates.pairs;
   std::vector<std::optional<FeatureEdge>> segments(pairs.size());
   tbb::parallel_for(std::size_t(0), pairs.size(), [&](std::size_t i) {
     segments[i] = crossing_segment(mesh, pairs[i].first, pairs[i].second);
@@ -273,7 +306,24 @@ std::vector<FeatureEdge> find_intersection_lines(const Mesh& mesh, const Topolog
   out.erase(std::unique(out.begin(), out.end(),
                         [](const FeatureEdge& p, const FeatureEdge& q) { return p.a == q.a && p.b == q.b; }),
             out.end());
-  return out;
+  return {std::move(out), candidates.stats};
+}
+
+std::string intersection_budget_warning(const IntersectionStats& stats) {
+  return "intersection lines may be incomplete: the search stopped after " + std::to_string(stats.work) +
+         " box tests on " + std::to_string(stats.faces) +
+         " triangles whose bounding boxes overlap a lot (leave them out with --lines contour,border,crease)";
+}
+
+std::size_t intersection_budget_warnings() { return budget_warnings.load(); }
+
+std::vector<FeatureEdge> find_intersection_lines(const Mesh& mesh, const Topology& topology) {
+  IntersectionSearch search = search_intersection_lines(mesh, topology);
+  if (search.stats.budget_exhausted) {
+    budget_warnings.fetch_add(1);
+    std::fprintf(stderr, "linework: warning: %s\n", intersection_budget_warning(search.stats).c_str());
+  }
+  return std::move(search.lines);
 }
 
 }  // namespace lw

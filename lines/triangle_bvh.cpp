@@ -2,14 +2,24 @@
 // Morton order of the centroids and collided with itself. CGAL's box_self_intersection_d did
 // the same job about ten times slower on a 1M-triangle mesh (its segment tree is built for
 // arbitrary boxes; mesh triangles are small and spatially coherent).
+//
+// Work is bounded two ways. Each node knows the vertices all of its faces share (at most
+// three): two nodes whose faces all share an edge, or all share one vertex with a simple fan,
+// hold no pair the visitor needs, so a fan of 100k slivers around one corner (whose boxes all
+// overlap) is skipped at the root instead of pair by pair; so are two nodes lying in one
+// axis-aligned plane. And a budget of work units (node pairs and face pairs compared) stops
+// the search on inputs that really have quadratically many overlapping boxes.
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <bit>
+#include <limits>
 
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 #include <tbb/parallel_sort.h>
 
-#include "lines/extract_detail.h"
+#include "lines/triangle_bvh.h"
 
 namespace lw::detail {
 namespace {
@@ -51,11 +61,68 @@ bool skipped(const Prim& p, const Prim& q, std::span<const std::uint8_t> skip_sh
   return shared >= 2 || (shared == 1 && !skip_shared.empty() && skip_shared[vertex]);
 }
 
+// The vertices every face of a group has: sorted, `count` of them valid.
+struct SharedVertices {
+  std::array<std::uint32_t, 3> v{};
+  int count = 0;
+};
+
+SharedVertices vertices_of(const glm::uvec3& t) {
+  SharedVertices s;
+  for (int k = 0; k < 3; ++k) s.v[std::size_t(s.count++)] = t[k];
+  std::sort(s.v.begin(), s.v.end());
+  s.count = int(std::unique(s.v.begin(), s.v.end()) - s.v.begin());
+  return s;
+}
+
+SharedVertices common(const SharedVertices& a, const SharedVertices& b) {
+  SharedVertices s;
+  s.count = int(std::set_intersection(a.v.begin(), a.v.begin() + a.count, b.v.begin(), b.v.begin() + b.count,
+                                      s.v.begin()) -
+                s.v.begin());
+  return s;
+}
+
 struct Node {
   Box box;
   std::uint32_t begin = 0, end = 0;           // prims of this subtree
   std::uint32_t left = kNoChild, right = kNoChild;
   bool is_leaf() const { return left == kNoChild; }
+};
+
+// Work units already spent by all tasks, and the limit. Tasks count locally and add their
+// count here every kFlushWork units, so the shared counter is touched rarely.
+struct WorkBudget {
+  std::atomic<std::size_t> spent{0};
+  std::atomic<std::size_t> visited{0};
+  std::atomic<bool> exhausted{false};
+  std::size_t limit = 0;
+};
+
+constexpr std::size_t kFlushWork = 4096;
+// A pair handed to the visitor costs it far more than a box test (the narrow phase's filters).
+constexpr std::size_t kVisitWork = 8;
+
+// One task's count, added to the budget when it grows large and when the task ends.
+struct LocalWork {
+  WorkBudget& budget;
+  std::size_t work = 0, visited = 0;
+  explicit LocalWork(WorkBudget& b) : budget(b) {}
+  LocalWork(const LocalWork&) = delete;
+  LocalWork& operator=(const LocalWork&) = delete;
+  ~LocalWork() { flush(); }
+  void add(std::size_t units) {
+    work += units;
+    if (work >= kFlushWork) flush();
+  }
+  void flush() {
+    if (work == 0 && visited == 0) return;
+    const std::size_t total = budget.spent.fetch_add(work, std::memory_order_relaxed) + work;
+    budget.visited.fetch_add(visited, std::memory_order_relaxed);
+    work = visited = 0;
+    if (total > budget.limit) budget.exhausted.store(true, std::memory_order_relaxed);
+  }
+  bool stopped() const { return budget.exhausted.load(std::memory_order_relaxed); }
 };
 
 // Spreads the low 21 bits of x to every third bit.
@@ -75,20 +142,31 @@ class FaceTree {
     fill_in_morton_order(mesh, faces);
     if (!prims_.empty()) {
       nodes_.reserve(4 * prims_.size() / kLeafSize + 2);
+      shared_.reserve(nodes_.capacity());
       build(0, std::uint32_t(prims_.size()));
     }
   }
 
-  void collide_with_itself(std::span<const std::uint8_t> skip_shared, const FacePairVisitor& visit) {
+  BoxOverlapSearch collide_with_itself(std::span<const std::uint8_t> skip_shared, std::size_t max_work, bool parallel,
+                                       const FacePairVisitor& visit) {
     skip_shared_ = skip_shared;
-    if (!nodes_.empty()) self(0, 0, visit);
+    parallel_depth_ = parallel ? kParallelDepth : 0;
+    WorkBudget budget;
+    budget.limit = max_work;
+    if (!nodes_.empty()) {
+      LocalWork work(budget);
+      self(0, 0, work, visit);
+    }
+    return {budget.spent.load(), budget.visited.load(), !budget.exhausted.load()};
   }
 
  private:
   std::vector<Prim> prims_;
   std::vector<std::uint64_t> codes_;  // parallel to prims_
   std::vector<Node> nodes_;
+  std::vector<SharedVertices> shared_;  // per node: the vertices all prims of its subtree have
   std::span<const std::uint8_t> skip_shared_;
+  int parallel_depth_ = kParallelDepth;
 
   static Box box_of(const Mesh& mesh, std::uint32_t f) {
     const glm::uvec3& t = mesh.triangles[f];
@@ -138,63 +216,98 @@ class FaceTree {
   std::uint32_t build(std::uint32_t begin, std::uint32_t end) {
     const auto index = std::uint32_t(nodes_.size());
     nodes_.push_back({});
+    shared_.push_back({});
     Node node;
+    SharedVertices shared;
     node.begin = begin;
     node.end = end;
     if (end - begin <= kLeafSize) {
       node.box = prims_[begin].box;
-      for (std::uint32_t i = begin + 1; i < end; ++i) node.box = merged(node.box, prims_[i].box);
+      shared = vertices_of(prims_[begin].vertices);
+      for (std::uint32_t i = begin + 1; i < end; ++i) {
+        node.box = merged(node.box, prims_[i].box);
+        shared = common(shared, vertices_of(prims_[i].vertices));
+      }
     } else {
       const std::uint32_t mid = split_point(begin, end);
       node.left = build(begin, mid);
       node.right = build(mid, end);
       node.box = merged(nodes_[node.left].box, nodes_[node.right].box);
+      shared = common(shared_[node.left], shared_[node.right]);
     }
     nodes_[index] = node;
+    shared_[index] = shared;
     return index;
   }
 
-  void visit_if_overlapping(const Prim& p, const Prim& q, const FacePairVisitor& visit) const {
-    if (overlap(p.box, q.box) && !skipped(p, q, skip_shared_)) visit(std::min(p.face, q.face), std::max(p.face, q.face));
+  void visit_if_overlapping(const Prim& p, const Prim& q, LocalWork& work, const FacePairVisitor& visit) const {
+    if (overlap(p.box, q.box) && !skipped(p, q, skip_shared_)) {
+      ++work.visited;
+      work.add(kVisitWork);
+      visit(std::min(p.face, q.face), std::max(p.face, q.face));
+    }
   }
 
-  void self(std::uint32_t n, int depth, const FacePairVisitor& visit) const {
+  // Can no pair of prims across the two groups give an intersection line? Every such pair
+  // shares at least the vertices both groups have in common, so skipped() holds for all of them
+  // when that is an edge or a simple-fan vertex. And when both boxes are flat on one axis at the
+  // same value, every face of both lies in that plane: coplanar overlap draws no curve (the
+  // narrow phase drops such pairs), and flat meshes are often axis-aligned.
+  bool all_pairs_skipped(std::uint32_t ia, std::uint32_t ib) const {
+    const Node& a = nodes_[ia];
+    const Node& b = nodes_[ib];
+    if (shared_[ia].count > 0 && shared_[ib].count > 0) {  // rare on ordinary meshes: test it first
+      const SharedVertices both = common(shared_[ia], shared_[ib]);
+      if (both.count >= 2 || (both.count == 1 && !skip_shared_.empty() && skip_shared_[both.v[0]])) return true;
+    }
+    for (int k = 0; k < 3; ++k)
+      if (a.box.lo[k] == a.box.hi[k] && b.box.lo[k] == b.box.hi[k] && a.box.lo[k] == b.box.lo[k]) return true;
+    return false;
+  }
+
+  void self(std::uint32_t n, int depth, LocalWork& work, const FacePairVisitor& visit) const {
     const Node& node = nodes_[n];
+    work.add(1);
+    if (work.stopped() || all_pairs_skipped(n, n)) return;
     if (node.is_leaf()) {
+      const std::uint32_t size = node.end - node.begin;
+      work.add(std::size_t(size) * (size - 1) / 2);
       for (std::uint32_t i = node.begin; i < node.end; ++i)
-        for (std::uint32_t j = i + 1; j < node.end; ++j) visit_if_overlapping(prims_[i], prims_[j], visit);
+        for (std::uint32_t j = i + 1; j < node.end; ++j) visit_if_overlapping(prims_[i], prims_[j], work, visit);
       return;
     }
-    if (depth < kParallelDepth) {
-      tbb::parallel_invoke([&] { self(node.left, depth + 1, visit); },
-                           [&] { self(node.right, depth + 1, visit); },
-                           [&] { cross(node.left, node.right, depth + 1, visit); });
+    if (depth < parallel_depth_) {
+      tbb::parallel_invoke([&] { LocalWork w(work.budget); self(node.left, depth + 1, w, visit); },
+                           [&] { LocalWork w(work.budget); self(node.right, depth + 1, w, visit); },
+                           [&] { LocalWork w(work.budget); cross(node.left, node.right, depth + 1, w, visit); });
     } else {
-      self(node.left, depth + 1, visit);
-      self(node.right, depth + 1, visit);
-      cross(node.left, node.right, depth + 1, visit);
+      self(node.left, depth + 1, work, visit);
+      self(node.right, depth + 1, work, visit);
+      cross(node.left, node.right, depth + 1, work, visit);
     }
   }
 
-  void cross(std::uint32_t a, std::uint32_t b, int depth, const FacePairVisitor& visit) const {
+  void cross(std::uint32_t a, std::uint32_t b, int depth, LocalWork& work, const FacePairVisitor& visit) const {
     const Node& na = nodes_[a];
     const Node& nb = nodes_[b];
-    if (!overlap(na.box, nb.box)) return;
+    work.add(1);
+    if (!overlap(na.box, nb.box) || work.stopped() || all_pairs_skipped(a, b)) return;
     if (na.is_leaf() && nb.is_leaf()) {
+      work.add(std::size_t(na.end - na.begin) * (nb.end - nb.begin));
       for (std::uint32_t i = na.begin; i < na.end; ++i)
-        for (std::uint32_t j = nb.begin; j < nb.end; ++j) visit_if_overlapping(prims_[i], prims_[j], visit);
+        for (std::uint32_t j = nb.begin; j < nb.end; ++j) visit_if_overlapping(prims_[i], prims_[j], work, visit);
       return;
     }
     // Descend into the bigger subtree (or the only inner node).
     const bool split_b = na.is_leaf() || (!nb.is_leaf() && nb.end - nb.begin > na.end - na.begin);
     const std::uint32_t keep = split_b ? a : b;
     const Node& split = split_b ? nb : na;
-    if (depth < kParallelDepth) {
-      tbb::parallel_invoke([&] { cross(keep, split.left, depth + 1, visit); },
-                           [&] { cross(keep, split.right, depth + 1, visit); });
+    if (depth < parallel_depth_) {
+      tbb::parallel_invoke([&] { LocalWork w(work.budget); cross(keep, split.left, depth + 1, w, visit); },
+                           [&] { LocalWork w(work.budget); cross(keep, split.right, depth + 1, w, visit); });
     } else {
-      cross(keep, split.left, depth + 1, visit);
-      cross(keep, split.right, depth + 1, visit);
+      cross(keep, split.left, depth + 1, work, visit);
+      cross(keep, split.right, depth + 1, work, visit);
     }
   }
 };
@@ -204,7 +317,14 @@ class FaceTree {
 void for_each_box_overlap(const Mesh& mesh, std::span<const std::uint32_t> faces,
                           std::span<const std::uint8_t> skip_shared, const FacePairVisitor& visit) {
   FaceTree tree(mesh, faces);
-  tree.collide_with_itself(skip_shared, visit);
+  tree.collide_with_itself(skip_shared, std::numeric_limits<std::size_t>::max(), true, visit);
+}
+
+BoxOverlapSearch for_each_box_overlap_within(const Mesh& mesh, std::span<const std::uint32_t> faces,
+                                             std::span<const std::uint8_t> skip_shared, std::size_t max_work,
+                                             bool parallel, const FacePairVisitor& visit) {
+  FaceTree tree(mesh, faces);
+  return tree.collide_with_itself(skip_shared, max_work, parallel, visit);
 }
 
 }  // namespace lw::detail

@@ -39,16 +39,14 @@ struct FanTest {
   }
 };
 
-bool simple_fan(std::vector<Sector>& sectors) {
+// Up to this many faces around a vertex, chains_once_small's direct search is cheaper than
+// sorting (no allocation); ordinary vertices have about six.
+constexpr std::size_t kSmallFan = 32;
+
+// The chaining and winding test of simple_fan by direct search, O(k^2) for k sectors.
+bool chains_once_small(std::vector<Sector>& sectors, const FanTest& test) {
   const std::size_t k = sectors.size();
-  if (k < 2) return true;  // no pair shares only this vertex
-  FanTest test;
-  for (const Sector& s : sectors) test.m += glm::cross(s.b, s.c);
-  test.m2 = squared(test.m);
-  for (const Sector& s : sectors)
-    if (!test.turns(s.b, s.c, 1)) return false;
-  // Chain the sectors: each starts where another ends (same vertex). Start at the sector no
-  // other ends at (an open fan), or anywhere on a closed one.
+  // Start at the sector no other ends at (an open fan), or anywhere on a closed one.
   std::size_t start = 0;
   int open_starts = 0;
   for (std::size_t i = 0; i < k; ++i) {
@@ -76,6 +74,56 @@ bool simple_fan(std::vector<Sector>& sectors) {
   const std::size_t checked = closed ? k - 1 : k;
   for (std::size_t i = 1; i < checked; ++i)
     if (!test.outside(sectors[i], r)) return false;
+  return true;
+}
+
+bool simple_fan(std::vector<Sector>& sectors) {
+  const std::size_t k = sectors.size();
+  if (k < 2) return true;  // no pair shares only this vertex
+  FanTest test;
+  for (const Sector& s : sectors) test.m += glm::cross(s.b, s.c);
+  test.m2 = squared(test.m);
+  for (const Sector& s : sectors)
+    if (!test.turns(s.b, s.c, 1)) return false;
+  if (k <= kSmallFan) return chains_once_small(sectors, test);
+  // Chain the sectors: each starts where another ends (same vertex). In one chain no two
+  // sectors start (or end) at the same vertex; sorting by start vertex then finds each next
+  // sector by binary search, so a vertex with a huge fan costs O(k log k), not O(k^2).
+  std::sort(sectors.begin(), sectors.end(),
+            [](const Sector& x, const Sector& y) { return x.b_vertex < y.b_vertex; });
+  std::vector<std::uint32_t> ends(k);
+  for (std::size_t i = 0; i < k; ++i) ends[i] = sectors[i].c_vertex;
+  std::sort(ends.begin(), ends.end());
+  for (std::size_t i = 1; i < k; ++i)
+    if (sectors[i].b_vertex == sectors[i - 1].b_vertex || ends[i] == ends[i - 1]) return false;
+  // Start at the sector no other ends at (an open fan), or anywhere on a closed one.
+  std::size_t start = 0;
+  int open_starts = 0;
+  for (std::size_t i = 0; i < k; ++i)
+    if (!std::binary_search(ends.begin(), ends.end(), sectors[i].b_vertex)) {
+      start = i;
+      ++open_starts;
+    }
+  if (open_starts > 1) return false;
+  const bool closed = open_starts == 0;
+  std::vector<std::size_t> order{start};
+  order.reserve(k);
+  for (std::size_t i = 1; i < k; ++i) {
+    const std::uint32_t want = sectors[order.back()].c_vertex;
+    const auto next = std::lower_bound(sectors.begin(), sectors.end(), want,
+                                       [](const Sector& s, std::uint32_t v) { return s.b_vertex < v; });
+    // Not one chain (non-manifold or inconsistent); starts and ends are unique, so the only
+    // sector the chain can come back to early is its first.
+    if (next == sectors.end() || next->b_vertex != want || std::size_t(next - sectors.begin()) == start) return false;
+    order.push_back(std::size_t(next - sectors.begin()));
+  }
+  if (closed && sectors[order.back()].c_vertex != sectors[start].b_vertex) return false;
+  // Winding once: no later sector reaches back over the first ray (a closed fan's last sector
+  // ends exactly on it, which is the one allowed touch).
+  const glm::dvec3 r = sectors[start].b;
+  const std::size_t checked = closed ? k - 1 : k;
+  for (std::size_t i = 1; i < checked; ++i)
+    if (!test.outside(sectors[order[i]], r)) return false;
   return true;
 }
 

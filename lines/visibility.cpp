@@ -128,11 +128,63 @@ struct Segment2 {
   glm::dvec3 a, b;  // the occluder's own 3D end points, to recognise a feature that is itself
 };
 
+// A square of a crowded grid cell's quadtree (see build_crowded_cell).
+struct QuadNode {
+  glm::dvec2 lo{0.0};
+  double size = 0;
+  std::uint32_t child = kNone;       // first of four consecutive children; kNone: a leaf
+  std::uint32_t begin = 0, end = 0;  // a leaf's occluders in Grid::quad_items
+  bool saturated = false;            // crowded and sub-pixel: pairs are not tested inside
+  int shared_ends = 0;               // 3D end points every occluder in the square has
+  std::array<glm::dvec3, 2> shared_end{};
+  bool is_leaf() const { return child == kNone; }
+};
+
+// A grid cell with more occluders than this is subdivided (ordinary meshes stay below it: the
+// cell size follows the mean occluder length, so a cell holds a handful).
+constexpr std::uint32_t kCrowdedCell = 256;
+// Crowded squares are not subdivided below this side (pixels); the pairs inside such a square
+// are not tested (see visibility.h).
+constexpr double kSaturatedCellPx = 0.25;
+
+// The part [s_lo, s_hi] of p + s (q - p), s in [0, 1], inside the square grown by pad on every
+// side (Liang-Barsky); false when the segment misses it.
+bool clip_to_square(const glm::dvec2& p, const glm::dvec2& q, const glm::dvec2& lo, double size, double pad,
+                    double& s_lo, double& s_hi) {
+  s_lo = 0, s_hi = 1;
+  const glm::dvec2 d = q - p;
+  for (int axis = 0; axis < 2; ++axis) {
+    const double a = lo[axis] - pad, b = lo[axis] + size + pad;
+    if (d[axis] == 0.0) {
+      if (p[axis] < a || p[axis] > b) return false;
+      continue;
+    }
+    double t0 = (a - p[axis]) / d[axis], t1 = (b - p[axis]) / d[axis];
+    if (t0 > t1) std::swap(t0, t1);
+    s_lo = std::max(s_lo, t0);
+    s_hi = std::min(s_hi, t1);
+    if (s_lo > s_hi) return false;
+  }
+  return true;
+}
+
 struct Grid {
   double cell = 1;
   int nx = 1, ny = 1;
   std::vector<std::uint32_t> offsets;  // CSR, nx * ny + 1
   std::vector<std::uint32_t> items;
+  // Cells with more than kCrowdedCell occluders, sorted, and the root of each one's quadtree.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> crowded;
+  std::vector<QuadNode> quad_nodes;
+  std::vector<std::uint32_t> quad_items;
+
+  double pad() const { return 1e-7 * cell; }
+  std::uint32_t count(std::size_t c) const { return offsets[c + 1] - offsets[c]; }
+  std::uint32_t crowded_root(std::size_t c) const {
+    const auto it = std::lower_bound(crowded.begin(), crowded.end(), std::make_pair(std::uint32_t(c), std::uint32_t(0)));
+    LW_CHECK(it != crowded.end() && it->first == c);
+    return it->second;
+  }
 
   int clamp_x(double x) const { return std::clamp(int(std::floor(x / cell)), 0, nx - 1); }
   int clamp_y(double y) const { return std::clamp(int(std::floor(y / cell)), 0, ny - 1); }
@@ -141,7 +193,7 @@ struct Grid {
   // padded a little so a crossing on a cell boundary is seen from both sides).
   template <typename Fn>
   void for_each_cell(const glm::dvec2& p, const glm::dvec2& q, Fn&& fn) const {
-    const double pad = 1e-7 * cell;
+    const double pad = this->pad();
     const double x0 = std::min(p.x, q.x), x1 = std::max(p.x, q.x);
     const int cx0 = clamp_x(x0 - pad), cx1 = clamp_x(x1 + pad);
     const double dx = q.x - p.x;
@@ -159,6 +211,74 @@ struct Grid {
     }
   }
 };
+
+// The end points (up to two) that every listed occluder has, as 3D points.
+void find_shared_ends(std::span<const Segment2> segments, std::span<const std::uint32_t> items, QuadNode& node) {
+  node.shared_ends = 0;
+  if (items.empty()) return;
+  std::array<glm::dvec3, 2> ends{segments[items[0]].a, segments[items[0]].b};
+  int n = ends[0] == ends[1] ? 1 : 2;
+  for (const std::uint32_t i : items.subspan(1)) {
+    int kept = 0;
+    for (int k = 0; k < n; ++k)
+      if (ends[std::size_t(k)] == segments[i].a || ends[std::size_t(k)] == segments[i].b)
+        ends[std::size_t(kept++)] = ends[std::size_t(k)];
+    n = kept;
+    if (n == 0) return;
+  }
+  node.shared_ends = n;
+  node.shared_end = ends;
+}
+
+// A quadtree over one crowded cell: squares with more than kCrowdedCell occluders split in
+// four, down to kSaturatedCellPx; a square still crowded at that size is saturated. The work is
+// bounded by the occluders' total length in smallest squares, and only crowded regions pay it.
+// The same padding as the grid, so a crossing on a square's side is seen from both squares.
+void build_crowded_cell(Grid& grid, std::span<const Segment2> segments, std::size_t c) {
+  const auto root = std::uint32_t(grid.quad_nodes.size());
+  grid.crowded.emplace_back(std::uint32_t(c), root);
+  QuadNode top;
+  top.lo = {double(c % std::size_t(grid.nx)) * grid.cell, double(c / std::size_t(grid.nx)) * grid.cell};
+  top.size = grid.cell;
+  grid.quad_nodes.push_back(top);
+  struct Pending {
+    std::uint32_t node;
+    std::vector<std::uint32_t> items;
+  };
+  std::vector<Pending> stack;
+  stack.push_back({root, {grid.items.begin() + grid.offsets[c], grid.items.begin() + grid.offsets[c + 1]}});
+  while (!stack.empty()) {
+    Pending job = std::move(stack.back());
+    stack.pop_back();
+    find_shared_ends(segments, job.items, grid.quad_nodes[job.node]);
+    QuadNode node = grid.quad_nodes[job.node];
+    // A square whose occluders all end at one point (the hub of a fan) is not split further:
+    // the features ending there pass over it whole, and any other feature really can cross
+    // every one of them.
+    if (job.items.size() <= kCrowdedCell || node.size <= kSaturatedCellPx || node.shared_ends > 0) {
+      node.saturated = job.items.size() > kCrowdedCell && node.shared_ends == 0;
+      node.begin = std::uint32_t(grid.quad_items.size());
+      if (!node.saturated) grid.quad_items.insert(grid.quad_items.end(), job.items.begin(), job.items.end());
+      node.end = std::uint32_t(grid.quad_items.size());
+      grid.quad_nodes[job.node] = node;
+      continue;
+    }
+    node.child = std::uint32_t(grid.quad_nodes.size());
+    grid.quad_nodes[job.node] = node;
+    const double half = 0.5 * node.size;
+    for (int k = 0; k < 4; ++k) {
+      QuadNode child;
+      child.lo = node.lo + glm::dvec2((k & 1) ? half : 0.0, (k & 2) ? half : 0.0);
+      child.size = half;
+      Pending next{std::uint32_t(grid.quad_nodes.size()), {}};
+      grid.quad_nodes.push_back(child);
+      double s0, s1;
+      for (const std::uint32_t i : job.items)
+        if (clip_to_square(segments[i].p, segments[i].q, child.lo, half, grid.pad(), s0, s1)) next.items.push_back(i);
+      stack.push_back(std::move(next));
+    }
+  }
+}
 
 Grid build_grid(const Camera& camera, std::span<const Segment2> segments) {
   Grid grid;
@@ -185,6 +305,8 @@ Grid build_grid(const Camera& camera, std::span<const Segment2> segments) {
     grid.for_each_cell(segments[i].p, segments[i].q, [&](std::size_t c) { grid.items[offsets[c]++] = std::uint32_t(i); });
   for (std::size_t c = cells; c > 0; --c) offsets[c] = offsets[c - 1];
   offsets[0] = 0;
+  for (std::size_t c = 0; c < cells; ++c)
+    if (grid.count(c) > kCrowdedCell) build_crowded_cell(grid, segments, c);
   return grid;
 }
 
@@ -255,7 +377,8 @@ struct FeatureResult {
   double t_lo = 0, t_hi = 0;  // clipped interval
   std::vector<RawPiece> pieces;
   std::size_t crossing_tests = 0, crossing_splits = 0, pierce_splits = 0, rays = 0, disagreements = 0;
-  std::size_t skipped = 0;  // known hidden without a ray
+  std::size_t crowded_splits = 0;  // at the sides of saturated squares
+  std::size_t skipped = 0;         // known hidden without a ray
 };
 
 struct Context {
@@ -285,8 +408,16 @@ struct Context {
 // ray origin.
 struct IgnoreSets {
   std::vector<std::uint32_t> own;  // own faces
-  std::vector<std::uint32_t> all;  // own faces and their vertex neighbours
+  std::vector<std::uint32_t> all;  // own faces and their vertex neighbours (but see `hubs`)
+  // Neighbour vertices whose fans are too large to list (a fan of 100k slivers around one
+  // corner): their faces are left out of `all` and recognised by their corners instead.
+  std::vector<std::uint32_t> hubs;
 };
+
+// Fans larger than this are not copied into a feature's ignore list: with many features at one
+// such vertex, copying would be quadratic, and so would the linear search through the list
+// that the ray filter does. Ordinary vertices have a few dozen faces at most.
+constexpr std::size_t kMaxListedFan = 512;
 
 // Per-thread buffers, reused from feature to feature.
 struct Scratch {
@@ -294,6 +425,7 @@ struct Scratch {
   std::vector<double> ts;
   std::vector<std::uint32_t> candidates;
   std::vector<std::uint32_t> stamp;  // per occluder: 1 + the last feature that listed it
+  std::vector<std::uint32_t> nodes;  // quadtree squares still to look at
 };
 
 void fill_ignore_sets(const Context& ctx, const FeatureEdge& f, IgnoreSets& s) {
@@ -309,12 +441,38 @@ void fill_ignore_sets(const Context& ctx, const FeatureEdge& f, IgnoreSets& s) {
   std::sort(s.own.begin(), s.own.end());
   s.own.erase(std::unique(s.own.begin(), s.own.end()), s.own.end());
   s.all = s.own;
+  s.hubs.clear();
   for_each_neighbor_vertex(ctx.mesh, ctx.topology, f, [&](std::uint32_t v) {
     const auto fan = ctx.fans.fan(v);
-    s.all.insert(s.all.end(), fan.begin(), fan.end());
+    if (fan.size() > kMaxListedFan)
+      s.hubs.push_back(v);
+    else
+      s.all.insert(s.all.end(), fan.begin(), fan.end());
   });
   std::sort(s.all.begin(), s.all.end());
   s.all.erase(std::unique(s.all.begin(), s.all.end()), s.all.end());
+}
+
+// count_hits(ray, ignore.all) when some neighbour fans were too large to list: hit after hit,
+// passing over faces with a corner at one of the hubs. Hits closer together than count_hits'
+// one-surface distance (1e-6 of the scene radius) are one surface, as there.
+int count_hits_past_hubs(const Context& ctx, const IgnoreSets& ignore, Ray ray, int max_count) {
+  const double same_surface = 1e-6 * ctx.scene.scene_radius();
+  int count = 0;
+  double last = -1.0;
+  for (int k = 0; k < 256 && count < max_count && ray.tmin < ray.tmax; ++k) {
+    const std::optional<RayHit> hit = ctx.scene.intersect(ray, ignore.all);
+    if (!hit) break;
+    const glm::uvec3& t = ctx.mesh.triangles[hit->triangle];
+    const bool at_hub = std::any_of(ignore.hubs.begin(), ignore.hubs.end(),
+                                    [&](std::uint32_t v) { return t.x == v || t.y == v || t.z == v; });
+    if (!at_hub && (last < 0 || hit->t - last > same_surface)) {
+      ++count;
+      last = hit->t;
+    }
+    ray.tmin = std::max(hit->t, ray.tmin) + same_surface;
+  }
+  return count;
 }
 
 // Quantitative invisibility of world point p (see the header for what is ignored).
@@ -342,7 +500,8 @@ int qi_at(const Context& ctx, const IgnoreSets& ignore, const glm::dvec3& p) {
   if (count < ctx.qi_cap && split > ray.tmin) {
     Ray near = ray;
     near.tmax = split;
-    count += ctx.scene.count_hits(near, ignore.all, ctx.qi_cap - count);
+    count += ignore.hubs.empty() ? ctx.scene.count_hits(near, ignore.all, ctx.qi_cap - count)
+                                 : count_hits_past_hubs(ctx, ignore, near, ctx.qi_cap - count);
   }
   return count;
 }
@@ -360,19 +519,6 @@ void add_crossing_splits(const Context& ctx, const FeatureEdge& f, std::uint32_t
   if (!(len > ctx.tol_px)) return;  // seen end-on: no room for a split that matters
   const double s_tol = ctx.tol_px / len;
 
-  std::vector<std::uint32_t>& candidates = scratch.candidates;
-  candidates.clear();
-  if (scratch.stamp.size() != ctx.occluders.size()) scratch.stamp.assign(ctx.occluders.size(), 0);
-  ctx.grid.for_each_cell(xy(pa), xy(pb), [&](std::size_t c) {
-    for (std::uint32_t i = ctx.grid.offsets[c]; i < ctx.grid.offsets[c + 1]; ++i) {
-      const std::uint32_t o = ctx.grid.items[i];
-      if (scratch.stamp[o] == feature + 1) continue;
-      scratch.stamp[o] = feature + 1;
-      candidates.push_back(o);
-    }
-  });
-  result.crossing_tests += candidates.size();
-
   // A fraction s of the image segment is a fraction u of the 3D one: perspective-correct, since
   // 1/depth interpolates linearly in the image.
   auto to_t = [&](double s) {
@@ -380,14 +526,68 @@ void add_crossing_splits(const Context& ctx, const FeatureEdge& f, std::uint32_t
     if (ctx.projector.perspective) u = s * pa.depth / ((1.0 - s) * pb.depth + s * pa.depth);
     return lo + u * (hi - lo);
   };
+
+  std::vector<std::uint32_t>& candidates = scratch.candidates;
+  candidates.clear();
+  if (scratch.stamp.size() != ctx.occluders.size()) scratch.stamp.assign(ctx.occluders.size(), 0);
+  // Without a branch: in dense regions most occluders were already listed from an earlier
+  // cell, unpredictably, and the mispredictions would cost more than the stores.
+  auto take = [&](std::span<const std::uint32_t> items) {
+    std::size_t n = candidates.size();
+    candidates.resize(n + items.size());
+    for (const std::uint32_t o : items) {
+      candidates[n] = o;
+      n += scratch.stamp[o] != feature + 1;
+      scratch.stamp[o] = feature + 1;
+    }
+    candidates.resize(n);
+  };
+  // A square all of whose occluders end where the feature does: two image segments from one
+  // point meet nowhere else (unless collinear), so none of them can split it.
+  auto ends_at_all = [&](const QuadNode& node) {
+    for (int k = 0; k < node.shared_ends; ++k)
+      if (node.shared_end[std::size_t(k)] == f.a || node.shared_end[std::size_t(k)] == f.b) return true;
+    return false;
+  };
+  const Grid& grid = ctx.grid;
+  std::vector<std::uint32_t>& nodes = scratch.nodes;
+  grid.for_each_cell(xy(pa), xy(pb), [&](std::size_t c) {
+    const std::uint32_t* cell_items = grid.items.data() + grid.offsets[c];
+    if (grid.count(c) <= kCrowdedCell) return take({cell_items, grid.count(c)});
+    nodes.assign(1, grid.crowded_root(c));
+    while (!nodes.empty()) {
+      const QuadNode& node = grid.quad_nodes[nodes.back()];
+      nodes.pop_back();
+      double s0, s1;
+      if (!clip_to_square(xy(pa), xy(pb), node.lo, node.size, grid.pad(), s0, s1) || ends_at_all(node)) continue;
+      if (!node.is_leaf()) {
+        for (std::uint32_t k = 0; k < 4; ++k) nodes.push_back(node.child + k);
+      } else if (!node.saturated) {
+        take({grid.quad_items.data() + node.begin, node.end - node.begin});
+      } else if (clip_to_square(xy(pa), xy(pb), node.lo, node.size, 0.0, s0, s1)) {
+        // Too many occluders in too small a square: no pair tests, but the part of the feature
+        // inside it becomes a piece of its own, with its own ray.
+        for (const double s : {s0, s1})
+          if (s > s_tol && s < 1.0 - s_tol) {
+            ts.push_back(to_t(s));
+            ++result.crowded_splits;
+          }
+      }
+    }
+  });
+  result.crossing_tests += candidates.size();
+
   for (const std::uint32_t i : candidates) {
     const Segment2& o = ctx.occluders[i];
     if ((o.a == f.a && o.b == f.b) || (o.a == f.b && o.b == f.a)) continue;  // the feature itself
+    // Sharing an end point, the two meet only there, unless collinear: then only an end of
+    // the occluder can lie on the feature.
+    const bool shares_end = o.a == f.a || o.a == f.b || o.b == f.a || o.b == f.b;
     const glm::dvec2 e = o.q - o.p;
     const double elen = glm::length(e);
     const double denom = cross2(d, e);
     const glm::dvec2 w = o.p - p0;
-    if (std::abs(denom) > 1e-12 * len * elen) {
+    if (!shares_end && std::abs(denom) > 1e-12 * len * elen) {
       const double s = cross2(w, e) / denom, r = cross2(w, d) / denom;
       const double r_tol = elen > 0 ? ctx.tol_px / elen : 0.0;
       if (s > s_tol && s < 1.0 - s_tol && r >= -r_tol && r <= 1.0 + r_tol) {
@@ -826,6 +1026,7 @@ VisibilityResult resolve_visibility(const Mesh& mesh, const Topology& topology, 
   t0 = Clock::now();
   stats.features = features.size();
   stats.occluders_in_view = ctx.occluders.size();
+  stats.crowded_cells = ctx.grid.crowded.size();
   for (const FeatureResult& r : results) {
     stats.features_in_view += r.in_view;
     stats.crossing_tests += r.crossing_tests;
@@ -833,6 +1034,7 @@ VisibilityResult resolve_visibility(const Mesh& mesh, const Topology& topology, 
     stats.pierce_splits += r.pierce_splits;
     stats.rays += r.rays;
     stats.disagreements += r.disagreements;
+    stats.crowded_cell_splits += r.crowded_splits;
     stats.known_hidden += r.skipped;
   }
   add_lengths(results, stats.visible_px_exact, stats.hidden_px_exact);

@@ -15,6 +15,20 @@
 //               triangle (rays cast along the segment itself)
 //               Crossings where the occluder is behind the feature are skipped: the sheets
 //               that end at a contour or border lie at its depth, so they cannot cover it.
+//               Pairs sharing an end point are not intersected (they meet only there); only
+//               the collinear case, an occluder end lying on the feature, is looked for.
+//               Crowded cells: a grid cell with more than 256 occluders (ordinary meshes hold
+//               a handful; ~50k contour edges radiating from one vertex of a fan of slivers
+//               put them all in one) is subdivided as a quadtree, squares with more than 256
+//               splitting in four, but not below 1/4 pixel. So the pair tests stay near-linear:
+//                 - a square all of whose occluders end at one point (a fan's hub) is not
+//                   split further; a feature ending there too passes over it (no crossing but
+//                   the shared point is possible; the collinear overlap case is not looked for
+//                   there), any other feature is tested against all of them;
+//                 - a square still crowded at 1/4 pixel is saturated: its pairs are not tested,
+//                   and instead the feature is split where it enters and leaves the square, so
+//                   the sub-pixel part inside gets its own ray. A crossing inside it can only
+//                   misplace a visibility change by less than the square's diagonal (0.36 px).
 //   3. QI       one ray per piece from its midpoint; with verify_ends, two more rays near the
 //               piece's ends (9% and 91%) for pieces longer than verify_min_px, and bisection
 //               where they disagree (a fallback for occluders the caller did not pass, or
@@ -79,6 +93,8 @@ struct VisibilityStats {
   std::size_t occluders_in_view = 0;
   std::size_t crossing_tests = 0;   // feature-occluder pairs tested (found through the grid)
   std::size_t crossing_splits = 0;  // image-space T-junction splits
+  std::size_t crowded_cells = 0;    // grid cells subdivided for holding too many occluders
+  std::size_t crowded_cell_splits = 0;  // splits at the sides of saturated squares (see above)
   std::size_t pierce_splits = 0;    // where a feature passes through a triangle
   std::size_t rays = 0;             // visibility rays cast (midpoints, verification, bisection)
   std::size_t disagreements = 0;    // pieces whose verification rays disagreed (bisected)

@@ -280,11 +280,8 @@ std::vector<Case> bad_inputs() {
   drawn("nonmanifold_all_line_types", text_file("book.obj", obj_text(nonmanifold_book(5))), Outcome::drawn, {},
         {"--lines", "all", "--hidden"});
 
-  // A 100000-corner concave polygon (a star): triangulated without quadratic work.
-  // Not yet: a 100k-corner concave OBJ face is fanned (ear clipping stops at 64 corners), the
-  // flipped fan triangles make ~50k contour edges radiating from one vertex, and the crossing
-  // grid of the visibility pass goes quadratic on them. Re-enable with a proper triangulation.
-#if 0
+  // A 100000-corner concave polygon (a star): triangulated without quadratic work (a
+  // constrained Delaunay triangulation above 64 corners; a fan would flip half its slivers).
   drawn("obj_huge_concave_polygon", file("star.obj", [] {
           std::string s;
           const int n = 100'000;
@@ -296,13 +293,10 @@ std::vector<Case> bad_inputs() {
           for (int k = 1; k <= n; ++k) s.append(" ").append(std::to_string(k));
           return s + "\n";
         }), Outcome::drawn);
-#endif
 
   // A valid mesh of the same shape: one convex 100000-gon (a CAD export's cylinder cap) is a
-  // fan of slivers that all share a corner, and whose bounding boxes all overlap.
-  // Not yet: the intersection search goes quadratic on these 100k slivers sharing one corner
-  // (their boxes all overlap); it needs a pair budget. Re-enable with that fix.
-#if 0
+  // fan of slivers that all share a corner, and whose bounding boxes all overlap: the
+  // intersection search skips such groups whole (and has a work budget besides).
   drawn("obj_convex_100000_gon", file("disk.obj", [] {
           std::string s;
           const int n = 100'000;
@@ -314,7 +308,6 @@ std::vector<Case> bad_inputs() {
           for (int k = 1; k <= n; ++k) s.append(" ").append(std::to_string(k));
           return s + "\n";
         }), Outcome::drawn);
-#endif
 
   // Line endings and paths a user really has.
   drawn("crlf_line_endings", file("crlf.obj", [] {
