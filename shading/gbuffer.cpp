@@ -205,14 +205,28 @@ double unit_float(std::uint32_t h) { return double(h >> 8) * (1.0 / 16777216.0);
 
 }  // namespace
 
-glm::dvec2 sample_position(int px, int py, int k, int n, std::uint32_t seed) {
-  if (n <= 1) return {px + 0.5, py + 0.5};
-  const int cols = int(std::ceil(std::sqrt(double(n))));
-  const int rows = (n + cols - 1) / cols;
+SamplePattern make_sample_pattern(int n, std::uint32_t seed) {
+  SamplePattern p;
+  p.n = std::max(n, 1);
+  p.cols = int(std::ceil(std::sqrt(double(p.n))));
+  p.rows = (p.n + p.cols - 1) / p.cols;
+  p.inv_cols = 1.0 / p.cols;
+  p.inv_rows = 1.0 / p.rows;
+  p.seed_hash = hash32(seed);
+  return p;
+}
+
+glm::dvec2 sample_position(int px, int py, int k, const SamplePattern& p) {
+  if (p.n <= 1) return {px + 0.5, py + 0.5};
   const std::uint32_t h = hash32(std::uint32_t(px) * 0x9e3779b1u ^ std::uint32_t(py) * 0x85ebca6bu ^
-                                 std::uint32_t(k) * 0xc2b2ae35u ^ hash32(seed));
+                                 std::uint32_t(k) * 0xc2b2ae35u ^ p.seed_hash);
   const double jx = unit_float(h), jy = unit_float(hash32(h));
-  return {px + (double(k % cols) + jx) / cols, py + (double(k / cols) + jy) / rows};
+  const int column = k % p.cols, row = k / p.cols;
+  return {px + (double(column) + jx) * p.inv_cols, py + (double(row) + jy) * p.inv_rows};
+}
+
+glm::dvec2 sample_position(int px, int py, int k, int n, std::uint32_t seed) {
+  return sample_position(px, py, k, make_sample_pattern(n, seed));
 }
 
 GBuffer build_gbuffer(const Mesh& mesh, const RayScene& scene, const Camera& camera, int samples,

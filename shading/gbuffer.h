@@ -86,6 +86,14 @@ Ray clipped_camera_ray(const Camera& camera, double x, double y);
 // of (px, py, k, seed), so images are deterministic and tiles independent. n == 1 gives the
 // pixel centre.
 glm::dvec2 sample_position(int px, int py, int k, int n, std::uint32_t seed);
+// The same with the per-image terms computed once (tens of millions of calls).
+struct SamplePattern {
+  int n = 1, cols = 1, rows = 1;
+  double inv_cols = 1, inv_rows = 1;
+  std::uint32_t seed_hash = 0;
+};
+SamplePattern make_sample_pattern(int n, std::uint32_t seed);
+glm::dvec2 sample_position(int px, int py, int k, const SamplePattern& pattern);
 
 // Per-pixel G-buffer: geometry from the pixel-centre ray, coverage from `samples` rays.
 struct GBuffer {

@@ -162,12 +162,18 @@ glm::vec3 palette_color(std::uint32_t object_id) {
   static constexpr std::array<std::uint32_t, 10> kPalette{
       0x8fb3d9, 0xe6a57e, 0x9cc9a0, 0xe8d48b, 0xb9a3d6,
       0xe08f9c, 0x7fc4c4, 0xc9b29b, 0xa7b86f, 0xd9a6c8};
-  const std::uint32_t hex = kPalette[object_id % kPalette.size()];
-  const auto channel = [](std::uint32_t c) {
-    const float s = float(c & 0xffu) / 255.0f;
-    return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f);
-  };
-  return {channel(hex >> 16), channel(hex >> 8), channel(hex)};
+  // Decoded once: this runs for every sample of every object without a material colour.
+  static const std::array<glm::vec3, kPalette.size()> linear = [] {
+    std::array<glm::vec3, kPalette.size()> out;
+    const auto channel = [](std::uint32_t c) {
+      const float s = float(c & 0xffu) / 255.0f;
+      return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f);
+    };
+    for (std::size_t i = 0; i < kPalette.size(); ++i)
+      out[i] = {channel(kPalette[i] >> 16), channel(kPalette[i] >> 8), channel(kPalette[i])};
+    return out;
+  }();
+  return linear[object_id % kPalette.size()];
 }
 
 // ---- screen-space pixelation ----
@@ -535,6 +541,7 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
   c.shadow_offset = 1e-5 * std::max(scene.scene_radius(), 1e-30);
   if (hatch) c.tam = &default_tonal_art_map();
   const int n = options.samples;
+  const SamplePattern pattern = make_sample_pattern(n, options.seed);
 
   const glm::vec4 background = options.transparent ? glm::vec4(0.0f) : glm::vec4(options.background, 1.0f);
   Image image(camera.width, camera.height);
@@ -565,7 +572,7 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
     if (reuse)
       for (int y = by0; y < by1; ++y)
         for (int x = bx0; x < bx1; ++x) {
-          const glm::dvec2 p = sample_position(x, y, 0, n, options.seed);
+          const glm::dvec2 p = sample_position(x, y, 0, pattern);
           SurfaceSample& s = first[slot(x, y)];
           s = trace_sample(samples, p.x, p.y, hatch);
           first_colour[slot(x, y)] = s.hit ? glm::vec4(shade_sample(c, s, p), 1.0f) : background;
@@ -592,7 +599,7 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
             sum += colour0;
             continue;
           }
-          const glm::dvec2 p = sample_position(x, y, k, n, options.seed);
+          const glm::dvec2 p = sample_position(x, y, k, pattern);
           SurfaceSample s;
           if (lend) {
             const Ray ray = clipped_camera_ray(samples.rays, p.x, p.y);
