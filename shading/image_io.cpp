@@ -38,18 +38,18 @@ std::string lower_extension(const fs::path& path) {
   return ext;
 }
 
-// Straight (not premultiplied) display values for integer files: sRGB-encoded colour, linear
-// alpha, optionally flattened over white for RGB-only output.
+// Straight (not premultiplied) linear colour and alpha for integer files, flattened over white
+// for RGB-only output.
+glm::vec4 straight_value(const glm::vec4& premultiplied, bool keep_alpha) {
+  if (!keep_alpha) return {glm::vec3(premultiplied) + glm::vec3(1.0f - premultiplied.a), 1.0f};
+  if (!(premultiplied.a > 0.0f)) return {glm::vec3(premultiplied), 0.0f};
+  return {glm::vec3(premultiplied) / premultiplied.a, std::min(premultiplied.a, 1.0f)};
+}
+
+// The same, sRGB-encoded: what 16-bit files store.
 glm::vec4 display_value(const glm::vec4& premultiplied, bool keep_alpha) {
-  glm::vec3 rgb(premultiplied);
-  float a = premultiplied.a;
-  if (!keep_alpha) {
-    rgb += glm::vec3(1.0f - a);
-    a = 1.0f;
-  } else if (a > 0.0f) {
-    rgb /= a;
-  }
-  return {srgb_from_linear(rgb.r), srgb_from_linear(rgb.g), srgb_from_linear(rgb.b), std::clamp(a, 0.0f, 1.0f)};
+  const glm::vec4 v = straight_value(premultiplied, keep_alpha);
+  return {srgb_from_linear(v.r), srgb_from_linear(v.g), srgb_from_linear(v.b), std::clamp(v.a, 0.0f, 1.0f)};
 }
 
 // 8-bit sRGB encoding by table: powf for 12 million channels costs more than the PNG's
@@ -72,20 +72,12 @@ std::vector<std::uint8_t> quantize8(const Image& image, bool keep_alpha) {
   std::vector<std::uint8_t> data(image.pixels.size() * std::size_t(channels));
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, image.pixels.size(), 1 << 14), [&](const auto& range) {
     for (std::size_t i = range.begin(); i != range.end(); ++i) {
-      const glm::vec4& pm = image.pixels[i];
-      glm::vec3 rgb(pm);
-      float a = pm.a;
-      if (!keep_alpha) {
-        rgb += glm::vec3(1.0f - a);
-        a = 1.0f;
-      } else if (a > 0.0f) {
-        rgb /= a;
-      }
+      const glm::vec4 v = straight_value(image.pixels[i], keep_alpha);
       std::uint8_t* out = &data[i * std::size_t(channels)];
-      out[0] = srgb_byte(rgb.r);
-      out[1] = srgb_byte(rgb.g);
-      out[2] = srgb_byte(rgb.b);
-      if (keep_alpha) out[3] = std::uint8_t(std::lround(std::clamp(a, 0.0f, 1.0f) * 255.0f));
+      out[0] = srgb_byte(v.r);
+      out[1] = srgb_byte(v.g);
+      out[2] = srgb_byte(v.b);
+      if (keep_alpha) out[3] = std::uint8_t(std::lround(std::clamp(v.a, 0.0f, 1.0f) * 255.0f));
     }
   });
   return data;

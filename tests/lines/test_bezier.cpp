@@ -5,18 +5,12 @@
 #include <numbers>
 
 #include "lines/bezier.h"
+#include "stroke_fixtures.h"
 
 namespace lw {
 namespace {
 
-std::vector<glm::dvec2> circle_points(glm::dvec2 centre, double r, int n) {
-  std::vector<glm::dvec2> p;
-  for (int i = 0; i < n; ++i) {
-    const double a = 2.0 * std::numbers::pi * i / n;
-    p.push_back(centre + r * glm::dvec2(std::cos(a), std::sin(a)));
-  }
-  return p;
-}
+std::vector<glm::dvec2> circle_points(glm::dvec2 centre, double r, int n) { return testing::circle(centre, r, n); }
 
 double distance_to_polyline(glm::dvec2 q, const std::vector<glm::dvec2>& p) {
   double best = 1e300;
