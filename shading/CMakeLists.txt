@@ -15,7 +15,8 @@ file(GLOB lw_shading_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
 add_library(lw_shading STATIC ${lw_shading_sources})
 target_link_libraries(lw_shading PUBLIC lw_geometry ${CMAKE_DL_LIBS}
   PRIVATE lw_warnings PkgConfig::CAIRO PNG::PNG ZLIB::ZLIB TBB::tbb)
-target_compile_definitions(lw_shading PRIVATE LW_OIIO_PLUGIN_BUILD_PATH="$<TARGET_FILE:lw_oiio>")
+# On image_io.cpp alone: an absolute path in every file's flags would defeat ccache across clones.
+set_source_files_properties(image_io.cpp PROPERTIES COMPILE_DEFINITIONS LW_OIIO_PLUGIN_BUILD_PATH="$<TARGET_FILE:lw_oiio>")
 add_dependencies(lw_shading lw_oiio)
 if(LINEWORK_GL)
   add_subdirectory(gl)

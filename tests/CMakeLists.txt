@@ -3,7 +3,9 @@ find_package(GTest REQUIRED)
 add_library(lw_testing STATIC support/test_support.cpp support/stroke_fixtures.cpp)
 target_include_directories(lw_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(lw_testing PUBLIC lw_geometry lw_shading GTest::gtest PRIVATE lw_warnings)
-target_compile_definitions(lw_testing PUBLIC LINEWORK_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output"
+# Absolute paths only in test_support.cpp (see test_support.h), so ccache serves every other test
+# file to a clone at another path.
+target_compile_definitions(lw_testing PRIVATE LINEWORK_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output"
   LINEWORK_BINARY="$<TARGET_FILE:linework>" LINEWORK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 function(linework_test_folder folder)

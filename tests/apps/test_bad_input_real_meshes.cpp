@@ -45,7 +45,7 @@ bool is_mesh_file(const fs::path& p) {
 
 // CGAL's meshes, unpacked into <build>/test-output/real-mesh-corpus/cgal once.
 fs::path unpack_cgal_data() {
-  const fs::path dir = fs::path(LINEWORK_TEST_OUTPUT_DIR) / "real-mesh-corpus" / "cgal";
+  const fs::path dir = lw::testing::test_output_dir() / "real-mesh-corpus" / "cgal";
   const fs::path stamp = dir / ".unpacked";
   if (fs::exists(stamp)) return dir;
   fs::remove_all(dir);

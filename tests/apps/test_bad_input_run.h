@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "test_support.h"
+
 namespace lw::testing {
 
 // Built with AddressSanitizer? Its shadow memory reserves terabytes of address space, so a
@@ -77,7 +79,7 @@ inline RunResult run_linework_limited(const std::vector<std::string>& args, cons
       }
     }
     std::vector<char*> argv;
-    std::string binary = LINEWORK_BINARY;
+    std::string binary = lw::testing::linework_binary().string();
     argv.push_back(binary.data());
     std::vector<std::string> copies(args);
     for (std::string& a : copies) argv.push_back(a.data());

@@ -27,7 +27,7 @@ struct Replay {
 
 std::vector<Replay> replays() {
   std::vector<Replay> found;
-  const fs::path root = fs::path(LINEWORK_SOURCE_DIR) / "fuzz";
+  const fs::path root = lw::testing::source_dir() / "fuzz";
   const char* extensions[] = {".obj", ".ply", ".stl", ".off"};
   auto add = [&](const fs::path& file, const std::string& kind) {
     if (kind == "topology")

@@ -19,7 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path reference_dir() { return fs::path(LINEWORK_SOURCE_DIR) / "tests" / "shading" / "reference"; }
+fs::path reference_dir() { return lw::testing::source_dir() / "tests" / "shading" / "reference"; }
 
 bool updating_references() {
   const char* v = std::getenv("LINEWORK_UPDATE_REFERENCES");

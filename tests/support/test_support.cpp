@@ -15,12 +15,16 @@
 namespace lw::testing {
 namespace fs = std::filesystem;
 
+fs::path test_output_dir() { return LINEWORK_TEST_OUTPUT_DIR; }
+fs::path linework_binary() { return LINEWORK_BINARY; }
+fs::path source_dir() { return LINEWORK_SOURCE_DIR; }
+
 fs::path scratch_dir() {
   const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
   std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : "no_test";
   for (char& c : name)
     if (c == '/') c = '_';
-  const fs::path dir = fs::path(LINEWORK_TEST_OUTPUT_DIR) / name;
+  const fs::path dir = test_output_dir() / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -85,7 +89,7 @@ Rgba8 read_rgba8(const fs::path& path) {
 }
 
 CommandResult run_linework(const std::vector<std::string>& args) {
-  std::string command = shell_quote(LINEWORK_BINARY);
+  std::string command = shell_quote(linework_binary().string());
   for (const auto& a : args) {
     command += ' ';
     command += shell_quote(a);

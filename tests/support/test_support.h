@@ -12,6 +12,12 @@ namespace lw::testing {
 // A fresh, empty folder for the current test: <build>/test-output/<suite>.<test>/.
 std::filesystem::path scratch_dir();
 
+// Where this build and checkout are. Functions, not macros in every test: the absolute paths
+// then reach one object file only, so ccache serves the other test files to any clone.
+std::filesystem::path test_output_dir();  // <build>/test-output
+std::filesystem::path linework_binary();  // the built `linework`
+std::filesystem::path source_dir();       // the checkout
+
 // Writes text to a file (creating folders), for tests that build their own input files.
 void write_file(const std::filesystem::path& path, const std::string& text);
 std::string read_file(const std::filesystem::path& path);
