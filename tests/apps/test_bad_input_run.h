@@ -35,7 +35,9 @@ inline constexpr bool kAddressSanitizer = false;
 #endif
 
 struct RunLimits {
-  double timeout_seconds = 60;  // normal cases take 1-3 s (Release, 2 busy cores)
+  // A hang guard: normal cases take 1-3 s (Release, 2 busy cores), the 100000-corner star about
+  // 15 s; instrumented code runs several times slower.
+  double timeout_seconds = kAddressSanitizer ? 240 : 60;
   // 0: none. Otherwise the child's address space (RLIMIT_AS), or under ASan the largest single
   // allocation it may make (max_allocation_size_mb: a bigger one aborts the child).
   std::uint64_t memory_bytes = 0;
