@@ -9,7 +9,7 @@ packages=(
   libopenimageio-dev openimageio-tools libopenexr-dev
   libglm-dev libeigen3-dev
   libtinyobjloader-dev libassimp-dev
-  libcairo2-dev
+  libcairo2-dev libpng-dev zlib1g-dev  # PNG is written and read natively (shading/png_io.cpp)
   libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libgbm1 libepoxy-dev libglfw3-dev xvfb xauth
