@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -9,7 +10,8 @@
 
 namespace lw {
 
-void reexec_with_huge_pages_if_large(int argc, char** argv, unsigned long long min_input_bytes) {
+void reexec_with_huge_pages_if_large(int argc, char** argv, unsigned long long min_input_bytes,
+                                     unsigned long long min_pixels) {
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
   return;  // the sanitizers bring their own allocator
 #endif
@@ -18,13 +20,17 @@ void reexec_with_huge_pages_if_large(int argc, char** argv, unsigned long long m
   std::string tunables = current ? current : "";
   if (tunables.find("glibc.malloc.hugetlb") != std::string::npos) return;  // set: by us or the user
 
-  unsigned long long input_bytes = 0;
+  unsigned long long input_bytes = 0, pixels = 0;
   for (int i = 1; i < argc; ++i) {
     std::error_code ec;
     const std::filesystem::path path(argv[i]);
     if (std::filesystem::is_regular_file(path, ec)) input_bytes += std::filesystem::file_size(path, ec);
+    // A large image is as heavy as a large mesh: 4 M pixels are 64 MB of float colour alone.
+    unsigned long long w = 0, h = 0;
+    if (i + 1 < argc && std::string(argv[i]) == "--size" && std::sscanf(argv[i + 1], "%llux%llu", &w, &h) == 2)
+      pixels = w * h;
   }
-  if (input_bytes < min_input_bytes) return;
+  if (input_bytes < min_input_bytes && pixels < min_pixels) return;
 
   tunables += tunables.empty() ? "glibc.malloc.hugetlb=1" : ":glibc.malloc.hugetlb=1";
   if (::setenv("GLIBC_TUNABLES", tunables.c_str(), 1) != 0) return;

@@ -196,8 +196,8 @@ TEST(Cli, MissingImagePluginOnlyAffectsFormatsThatNeedIt) {
 namespace lw {
 namespace {
 
-// Large inputs run with the huge-page heap (apps/huge_pages.h), small ones do not pay for the
-// second exec. A box padded with comments past 8 MiB is a large input.
+// Large inputs and large images run with the huge-page heap (apps/huge_pages.h), small runs do
+// not pay for the second exec. A box padded with comments past 8 MiB is a large input.
 TEST(Cli, LargeInputsRunWithHugePages) {
   const fs::path dir = scratch_dir();
   const fs::path small = write_box(dir);
@@ -216,6 +216,11 @@ TEST(Cli, LargeInputsRunWithHugePages) {
   EXPECT_EQ(large.exit_code, 0) << large.output;
   EXPECT_NE(large.output.find("huge pages   on"), std::string::npos) << large.output;
   EXPECT_NE(plain.output.find("huge pages   off"), std::string::npos) << plain.output;
+  // A large image (4 M pixels or more) is a large run too, whatever the mesh.
+  const auto big_image = run_linework({"render", small.string(), "-o", (dir / "big.svg").string(), "--style", "none",
+                                       "--size", "2048x2048", "--quiet", "--timings"});
+  EXPECT_EQ(big_image.exit_code, 0) << big_image.output;
+  EXPECT_NE(big_image.output.find("huge pages   on"), std::string::npos) << big_image.output;
   // The drawings are the same: the padding is only comments.
   EXPECT_EQ(lw::testing::read_file(dir / "large.svg"), lw::testing::read_file(dir / "small.svg"));
 }
