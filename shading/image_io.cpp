@@ -1,15 +1,14 @@
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <memory>
 #include <string>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-
-#include <dlfcn.h>
-#include <unistd.h>
-
-#include <mutex>
 
 #include "geometry/atomic_file.h"
 #include "geometry/error.h"
@@ -186,6 +185,28 @@ Image image_from_samples(int width, int height, int channels, bool is_float, aut
 
 }  // namespace
 
+namespace {
+
+// An image read through the plugin, its pixels released by the plugin that allocated them.
+struct PluginImage {
+  LwOiioImage image{};
+  std::unique_ptr<float, void (*)(float*)> pixels{nullptr, nullptr};
+};
+
+PluginImage read_with_plugin(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path.string() + ": cannot read image: no such file");
+  const OiioPlugin& plugin = oiio_plugin(path, "reading this image format");
+  PluginImage read;
+  char error[kErrorSize] = {};
+  if (!plugin.read(path.c_str(), kMaxImagePixels, &read.image, error, sizeof error))
+    throw InputError(path.string() + ": cannot read image: " + error);
+  read.pixels = {read.image.pixels, plugin.free};
+  return read;
+}
+
+}  // namespace
+
 void write_image(const Image& image, const fs::path& path, const ImageWriteOptions& options) {
   const std::string ext = lower_extension(path);
   const bool png = ext == ".png";
@@ -254,18 +275,8 @@ Image read_image(const fs::path& path) {
       return raw.bits == 16 ? float(raw.bytes16[i]) * scale : float(raw.bytes8[i]) * scale;
     });
   }
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw InputError(path.string() + ": cannot read image: no such file");
-  const OiioPlugin& plugin = oiio_plugin(path, "reading this image format");
-  LwOiioImage raw{};
-  char error[kErrorSize] = {};
-  if (!plugin.read(path.c_str(), kMaxImagePixels, &raw, error, sizeof error))
-    throw InputError(path.string() + ": cannot read image: " + error);
-  struct Release {
-    const OiioPlugin& plugin;
-    float* pixels;
-    ~Release() { plugin.free(pixels); }
-  } release{plugin, raw.pixels};
+  const PluginImage read = read_with_plugin(path);
+  const LwOiioImage& raw = read.image;
   return image_from_samples(raw.width, raw.height, raw.channels, raw.is_float != 0,
                             [&](std::size_t i) { return raw.pixels[i]; });
 }
@@ -287,11 +298,8 @@ StoredImage read_image_samples8(const fs::path& path) {
     }
     return out;
   }
-  const OiioPlugin& plugin = oiio_plugin(path, "reading this image format");
-  LwOiioImage raw{};
-  char error[kErrorSize] = {};
-  if (!plugin.read(path.c_str(), kMaxImagePixels, &raw, error, sizeof error))
-    throw InputError(path.string() + ": cannot read image: " + error);
+  const PluginImage read = read_with_plugin(path);
+  const LwOiioImage& raw = read.image;
   out.width = raw.width;
   out.height = raw.height;
   out.channels = raw.channels;
@@ -301,7 +309,6 @@ StoredImage read_image_samples8(const fs::path& path) {
   out.samples.resize(count);
   for (std::size_t i = 0; i < count; ++i)
     out.samples[i] = std::uint8_t(std::lround(std::clamp(raw.pixels[i], 0.0f, 1.0f) * 255.0f));
-  plugin.free(raw.pixels);
   return out;
 }
 

@@ -166,11 +166,6 @@ TEST(Cli, ExactCameraPutsTheTargetAtTheImageCentre) {
   EXPECT_FALSE(covered(50, 50 - 14));
 }
 
-}  // namespace
-}  // namespace lw
-
-namespace lw {
-namespace {
 
 // The OpenImageIO plugin is loaded only for formats other than PNG: without it, PNG and SVG
 // still work, and a TIFF is refused with a message that names the file and the plugin.
@@ -190,11 +185,6 @@ TEST(Cli, MissingImagePluginOnlyAffectsFormatsThatNeedIt) {
   EXPECT_TRUE(folder_has_only(dir, {"box.obj", "ok.png", "ok.svg"}));
 }
 
-}  // namespace
-}  // namespace lw
-
-namespace lw {
-namespace {
 
 // Large inputs and large images run with the huge-page heap (apps/huge_pages.h), small runs do
 // not pay for the second exec. A box padded with comments past 8 MiB is a large input.

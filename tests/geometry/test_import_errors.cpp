@@ -9,6 +9,7 @@
 
 #include "geometry/error.h"
 #include "geometry/import.h"
+#include "tests/geometry/test_robust_inputs.h"
 #include "tests/support/test_support.h"
 
 namespace lw {
@@ -37,13 +38,7 @@ void expect_error_for(const std::filesystem::path& path, const std::string& cont
   expect_input_error(path, needle, options);
 }
 
-template <typename T>
-void put_le(std::string& s, T value) {
-  unsigned char b[sizeof(T)];
-  std::memcpy(b, &value, sizeof(T));
-  if constexpr (std::endian::native == std::endian::big) std::reverse(b, b + sizeof(T));
-  s.append(reinterpret_cast<const char*>(b), sizeof(T));
-}
+using robust::put_le;
 
 const std::string kTriangleObj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
 
