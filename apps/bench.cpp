@@ -1,6 +1,7 @@
 // `linework bench`: the whole command as a user feels it (separate processes, wall time and
 // peak memory) and stage by stage (in process), on generated meshes of growing size and on
 // any meshes given. Medians of several runs, with the spread, because the machine is shared.
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -9,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -57,8 +59,9 @@ struct ProcessRun {
   int exit_code = -1;
 };
 
-// Runs this same executable with the arguments; wall time and the child's peak memory.
-ProcessRun run_self(const std::vector<std::string>& args) {
+// Runs this same executable with the arguments; wall time and the child's peak memory. With
+// `stderr_path`, the child's standard error goes to that file.
+ProcessRun run_self(const std::vector<std::string>& args, const fs::path& stderr_path = {}) {
   std::vector<std::string> argv_strings = {"/proc/self/exe"};
   argv_strings.insert(argv_strings.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -69,9 +72,14 @@ ProcessRun run_self(const std::vector<std::string>& args) {
   if (n <= 0) throw InputError("bench: cannot find its own executable");
   self[n] = 0;
   const auto start = std::chrono::steady_clock::now();
+  posix_spawn_file_actions_t actions;
+  ::posix_spawn_file_actions_init(&actions);
+  if (!stderr_path.empty())
+    ::posix_spawn_file_actions_addopen(&actions, 2, stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   pid_t pid;
-  if (::posix_spawn(&pid, self, nullptr, nullptr, argv.data(), environ) != 0)
-    throw InputError("bench: cannot start a render process");
+  const int spawned = ::posix_spawn(&pid, self, &actions, nullptr, argv.data(), environ);
+  ::posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) throw InputError("bench: cannot start a render process");
   int status = 0;
   rusage usage{};
   ::wait4(pid, &status, 0, &usage);
@@ -80,6 +88,37 @@ ProcessRun run_self(const std::vector<std::string>& args) {
   run.peak_mb = double(usage.ru_maxrss) / 1024.0;
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return run;
+}
+
+// The stage lines of `render --timings` ("name   seconds s"), and its visibility ray count.
+struct ProcessTimings {
+  std::vector<std::pair<std::string, double>> stages;
+  double visibility_rays = 0;
+  std::size_t triangles = 0;
+};
+
+ProcessTimings read_timings(const fs::path& path) {
+  ProcessTimings t;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream words(line);
+    std::string name, unit;
+    double value = 0;
+    if (!(words >> name >> value >> unit)) continue;
+    if (name == "rays") {  // "rays  <count> visibility, <count> primary samples"
+      t.visibility_rays = value;
+      continue;
+    }
+    if (name == "total") {  // "total  <seconds> s  (<count> triangles, ..."
+      std::string open;
+      words >> open;
+      if (open.size() > 1 && open[0] == '(') t.triangles = std::strtoull(open.c_str() + 1, nullptr, 10);
+      continue;
+    }
+    if (unit == "s") t.stages.emplace_back(name, value);
+  }
+  return t;
 }
 
 struct CaseResult {
@@ -105,45 +144,39 @@ CaseResult bench_mesh(const std::string& name, const fs::path& mesh_path, const 
   const std::vector<std::string> toon_cmd = {"render", mesh_path.string(), "--style", "toon", "--samples", "4",
                                              "--lines", "contour,crease,border", "--size", args.image, "-o",
                                              png.string(), "--quiet"};
+  std::vector<std::string> toon_timed = toon_cmd;
+  toon_timed.push_back("--timings");
+  const fs::path timings_path = dir / "bench-timings.txt";
   std::vector<double> lines_s, toon_s, peak;
+  // Stages come from the toon processes themselves (--timings), so they add up to what the
+  // whole command costs, huge pages and all.
+  std::map<std::string, std::vector<double>> stage_runs;
+  double samples = 0, visibility = 0, shade_s = 0, lines_stage_s = 0;
+  const ImageSize size = parse_size("--size", args.image);
   for (int r = 0; r < args.runs; ++r) {
     const ProcessRun a = run_self(lines_cmd);
-    const ProcessRun b = run_self(toon_cmd);
+    const ProcessRun b = run_self(toon_timed, timings_path);
     if (a.exit_code != 0 || b.exit_code != 0) throw InputError(mesh_path.string() + ": bench: the render failed");
     lines_s.push_back(a.seconds);
     toon_s.push_back(b.seconds);
     peak.push_back(std::max(a.peak_mb, b.peak_mb));
-  }
-  result.lines_svg = spread(lines_s);
-  result.toon_png = spread(toon_s);
-  result.peak_mb = spread(peak);
-
-  // Stage by stage, in this process (same settings as the toon run).
-  RenderSettings settings;
-  settings.meshes = {mesh_path};
-  settings.outputs = {png};
-  const ImageSize size = parse_size("--size", args.image);
-  settings.width = size.width;
-  settings.height = size.height;
-  settings.shade.samples = 4;
-  settings.lines.extract.types = parse_line_types("contour,crease,border");
-  std::map<std::string, std::vector<double>> stage_runs;
-  double primary = 0, visibility = 0, shade_s = 0, lines_stage_s = 0;
-  for (int r = 0; r < args.runs; ++r) {
-    Progress quiet(false);
-    const RenderReport report = render(settings, quiet);
-    result.triangles = report.triangles;
-    for (const auto& [stage, seconds] : report.stage_seconds) {
+    const ProcessTimings timings = read_timings(timings_path);
+    for (const auto& [stage, seconds] : timings.stages) {
       stage_runs[stage].push_back(seconds);
       if (stage == "shade") shade_s += seconds;
       if (stage == "lines") lines_stage_s += seconds;
     }
-    primary += double(report.primary_rays);
-    visibility += double(report.visibility_rays);
+    result.triangles = timings.triangles;
+    samples += double(size.width) * double(size.height) * 4.0;
+    visibility += timings.visibility_rays;
   }
+  result.lines_svg = spread(lines_s);
+  result.toon_png = spread(toon_s);
+  result.peak_mb = spread(peak);
   for (auto& [stage, runs] : stage_runs) result.stages[stage] = spread(runs);
-  result.primary_rays_per_s = shade_s > 0 ? primary / shade_s : 0;
+  result.primary_rays_per_s = shade_s > 0 ? samples / shade_s : 0;
   result.visibility_rays_per_s = lines_stage_s > 0 ? visibility / lines_stage_s : 0;
+  fs::remove(timings_path);
   fs::remove(svg);
   fs::remove(png);
   return result;
@@ -154,7 +187,7 @@ void print_result(const CaseResult& r) {
               fmt(r.lines_svg).c_str(), fmt(r.toon_png).c_str(), r.peak_mb.max);
   std::printf("%-28s stages (median s):", "");
   for (const auto& [stage, s] : r.stages) std::printf(" %s %.3f", stage.c_str(), s.median);
-  std::printf("\n%-28s primary rays %.1f M/s, visibility rays %.2f M/s\n", "", r.primary_rays_per_s / 1e6,
+  std::printf("\n%-28s samples shaded %.1f M/s, visibility rays %.2f M/s\n", "", r.primary_rays_per_s / 1e6,
               r.visibility_rays_per_s / 1e6);
   std::fflush(stdout);
 }

@@ -14,6 +14,7 @@
 #include "lines/bezier.h"
 #include "lines/svg.h"
 #include "shading/composite.h"
+#include "shading/gbuffer.h"
 #include "shading/image.h"
 #include "shading/page.h"
 #include "shading/pdf.h"
@@ -339,7 +340,7 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   Image shading;
   if (need_shading) {
     timer.start("shade");
-    shading = shade_image(mesh, *scene, camera, shade);
+    shading = shade_image(mesh, *scene, camera, shade, shading_normals(mesh, *topology, shade.crease_degrees));
     report.primary_rays = std::size_t(canvas.width) * std::size_t(canvas.height) * std::size_t(settings.shade.samples);
   }
 
@@ -347,13 +348,24 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   StrokeExtras extras;
   extras.widths_px = widths;
   extras.curves = curves;
+  // Raster outputs share one composited image; it takes the shading over (no 64 MB copy at
+  // 2048x2048) unless a PDF or SVG still needs the shading alone.
+  const bool shading_needed_alone = std::any_of(settings.outputs.begin(), settings.outputs.end(), [](const fs::path& out) {
+    return *output_kind(out) != OutputKind::raster;
+  });
+  std::optional<Image> composited;
   for (const fs::path& out : settings.outputs) {
     switch (*output_kind(out)) {
       case OutputKind::raster: {
-        Image image = need_shading ? shading : Image(canvas.width, canvas.height, glm::vec4(1.0f));
-        CompositeOptions composite;
-        composite.extras = extras;
-        composite_strokes(image, strokes, composite);
+        if (!composited) {
+          if (!need_shading) composited.emplace(canvas.width, canvas.height, glm::vec4(1.0f));
+          else if (shading_needed_alone) composited.emplace(shading);
+          else composited.emplace(std::move(shading));
+          CompositeOptions composite;
+          composite.extras = extras;
+          composite_strokes(*composited, strokes, composite);
+        }
+        const Image& image = *composited;
         ImageWriteOptions write;
         write.dpi = canvas.dpi;
         write.bits = settings.output.bits;

@@ -263,6 +263,8 @@ void add_render_command(CLI::App& app) {
       }
       std::fprintf(stderr, "%-12s %8.3f s  (%zu triangles, %zu feature edges, %zu chains)\n", "total", total,
                    report.triangles, report.feature_edges, report.chains);
+      std::fprintf(stderr, "%-12s %zu visibility, %zu primary samples\n", "rays", report.visibility_rays,
+                   report.primary_rays);
       std::fprintf(stderr, "%-12s %8.1f MB\n", "peak memory", peak_memory_mb());
       std::fprintf(stderr, "%-12s %s\n", "huge pages", heap_uses_huge_pages() ? "on (large run)" : "off");
     }

@@ -158,6 +158,38 @@ std::optional<RayHit> RayScene::intersect(const Ray& ray, std::span<const std::u
   return RayHit{double(rh.ray.tfar) / er.t_scale, rh.hit.primID, double(rh.hit.u), double(rh.hit.v)};
 }
 
+void RayScene::intersect_packet(std::span<const Ray> rays, std::span<std::optional<RayHit>> hits) const {
+  LW_CHECK(rays.size() <= kPacketSize && hits.size() >= rays.size());
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  alignas(64) RTCRayHit16 packet;
+  alignas(64) int valid[kPacketSize];
+  std::array<double, kPacketSize> t_scale{};
+  for (std::size_t i = 0; i < kPacketSize; ++i) {
+    valid[i] = i < rays.size() ? -1 : 0;
+    const Impl::EmbreeRay er = i < rays.size() ? impl_->to_embree(rays[i]) : Impl::EmbreeRay{RTCRay{}, 1.0};
+    t_scale[i] = er.t_scale;
+    packet.ray.org_x[i] = er.ray.org_x, packet.ray.org_y[i] = er.ray.org_y, packet.ray.org_z[i] = er.ray.org_z;
+    packet.ray.dir_x[i] = er.ray.dir_x, packet.ray.dir_y[i] = er.ray.dir_y, packet.ray.dir_z[i] = er.ray.dir_z;
+    packet.ray.tnear[i] = er.ray.tnear, packet.ray.tfar[i] = er.ray.tfar;
+    packet.ray.mask[i] = 0xffffffffu, packet.ray.flags[i] = 0, packet.ray.time[i] = 0.0f;
+    packet.ray.id[i] = unsigned(i);
+    packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    packet.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
+    packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+  }
+  rtcIntersect16(valid, impl_->scene, &context, &packet);
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    if (packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
+      hits[i].reset();
+      continue;
+    }
+    hits[i] = RayHit{double(packet.ray.tfar[i]) / t_scale[i], packet.hit.primID[i], double(packet.hit.u[i]),
+                     double(packet.hit.v[i])};
+  }
+}
+
 bool RayScene::occluded(const Ray& ray, std::span<const std::uint32_t> ignore) const {
   QueryContext q;
   rtcInitIntersectContext(&q.embree);

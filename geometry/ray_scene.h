@@ -2,6 +2,7 @@
 // RayScene: a move-only owner of an Embree 3 device and BVH over a Mesh's triangles.
 // Internally the mesh is translated and scaled to a unit box (the ray parameter t is unchanged
 // by that map), so precision does not depend on the mesh's units: 1e-3 and 1e3 behave alike.
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -29,6 +30,11 @@ class RayScene {
 
   // Nearest hit in [ray.tmin, ray.tmax], skipping the triangles in `ignore`. Thread-safe.
   std::optional<RayHit> intersect(const Ray& ray, std::span<const std::uint32_t> ignore = {}) const;
+  // Nearest hits of up to 16 coherent rays (neighbouring primary rays) at once: Embree's packet
+  // traversal, several times faster per ray than intersect for rays that take the same path
+  // through the BVH. hits[i] answers rays[i]; rays.size() <= 16 == hits.size() or more.
+  static constexpr std::size_t kPacketSize = 16;
+  void intersect_packet(std::span<const Ray> rays, std::span<std::optional<RayHit>> hits) const;
   // Any hit in [ray.tmin, ray.tmax], skipping `ignore`. Thread-safe.
   bool occluded(const Ray& ray, std::span<const std::uint32_t> ignore = {}) const;
   // Number of distinct triangles hit in [ray.tmin, ray.tmax], skipping `ignore`, stopping at

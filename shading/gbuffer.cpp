@@ -1,6 +1,7 @@
 #include "shading/gbuffer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -14,14 +15,25 @@
 
 namespace lw {
 
+namespace {
+
+bool has_complete_normals(const Mesh& mesh) {
+  return mesh.has_normals() && std::none_of(mesh.corner_normals.begin(), mesh.corner_normals.end(),
+                                            [](const glm::vec3& n) { return n == glm::vec3(0.0f); });
+}
+
+}  // namespace
+
 std::vector<glm::vec3> shading_normals(const Mesh& mesh, double crease_degrees) {
-  const bool complete =
-      mesh.has_normals() && std::none_of(mesh.corner_normals.begin(), mesh.corner_normals.end(),
-                                         [](const glm::vec3& n) { return n == glm::vec3(0.0f); });
-  if (complete) return mesh.corner_normals;
+  if (has_complete_normals(mesh)) return mesh.corner_normals;
+  return shading_normals(mesh, build_topology(mesh), crease_degrees);
+}
+
+std::vector<glm::vec3> shading_normals(const Mesh& mesh, const Topology& topology, double crease_degrees) {
+  if (has_complete_normals(mesh)) return mesh.corner_normals;
   // Missing (or, after append_mesh, partly zero) normals: compute them, split at creases, and
   // keep the mesh's own wherever it has them.
-  std::vector<glm::vec3> computed = compute_corner_normals(mesh, build_topology(mesh), crease_degrees);
+  std::vector<glm::vec3> computed = compute_corner_normals(mesh, topology, crease_degrees);
   if (mesh.has_normals())
     for (std::size_t c = 0; c < computed.size(); ++c)
       if (mesh.corner_normals[c] != glm::vec3(0.0f)) computed[c] = mesh.corner_normals[c];
@@ -133,6 +145,18 @@ SurfaceSample trace_sample(const SampleContext& context, double x, double y,
   const std::optional<RayHit> hit = context.scene->intersect(ray);
   if (!hit) return {};
   return surface_from_hit(context, ray, *hit, x, y, with_differentials);
+}
+
+void trace_sample_packet(const SampleContext& context, std::span<const glm::dvec2> points,
+                         std::span<SurfaceSample> out, bool with_differentials) {
+  LW_CHECK(points.size() <= RayScene::kPacketSize && out.size() >= points.size());
+  std::array<Ray, RayScene::kPacketSize> rays;
+  std::array<std::optional<RayHit>, RayScene::kPacketSize> hits;
+  for (std::size_t i = 0; i < points.size(); ++i) rays[i] = clipped_camera_ray(context.rays, points[i].x, points[i].y);
+  context.scene->intersect_packet(std::span(rays).first(points.size()), hits);
+  for (std::size_t i = 0; i < points.size(); ++i)
+    out[i] = hits[i] ? surface_from_hit(context, rays[i], *hits[i], points[i].x, points[i].y, with_differentials)
+                     : SurfaceSample{};
 }
 
 SurfaceSample surface_from_hit(const SampleContext& context, const Ray& ray, const RayHit& hit_ref,

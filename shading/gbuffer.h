@@ -10,6 +10,7 @@
 #include "geometry/camera.h"
 #include "geometry/mesh.h"
 #include "geometry/ray_scene.h"
+#include "geometry/topology.h"
 
 namespace lw {
 
@@ -62,6 +63,8 @@ struct SampleContext {
 
 // The mesh's corner normals, or computed ones (split at crease_degrees) when it has none.
 std::vector<glm::vec3> shading_normals(const Mesh& mesh, double crease_degrees);
+// The same with the mesh's topology already built (the pipeline has it from the lines stage).
+std::vector<glm::vec3> shading_normals(const Mesh& mesh, const Topology& topology, double crease_degrees);
 
 SampleContext make_sample_context(const Mesh& mesh, const RayScene& scene, const Camera& camera,
                                   std::span<const glm::vec3> corner_normals);
@@ -69,6 +72,11 @@ SampleContext make_sample_context(const Mesh& mesh, const RayScene& scene, const
 // Traces the primary ray through continuous image point (x, y) (pixels, camera.h convention).
 SurfaceSample trace_sample(const SampleContext& context, double x, double y,
                            bool with_differentials);
+
+// trace_sample for up to RayScene::kPacketSize neighbouring points at once (one packet query):
+// out[i] is the sample at points[i].
+void trace_sample_packet(const SampleContext& context, std::span<const glm::dvec2> points,
+                         std::span<SurfaceSample> out, bool with_differentials);
 
 // The sample seen along `ray` at a hit found by Embree (or by hit_triangle_plane).
 SurfaceSample surface_from_hit(const SampleContext& context, const Ray& ray, const RayHit& hit,

@@ -2,6 +2,7 @@
 // shader that picks among them, and shade_image, which traces, shades and averages samples
 // tile by tile over all cores.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <optional>
@@ -558,8 +559,12 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
     const int bw = bx1 - bx0;
     const bool reuse = options.reuse_hits && n > 1;
     const std::size_t border_count = reuse ? std::size_t(bw) * std::size_t(by1 - by0) : 0;
-    std::vector<SurfaceSample> first(border_count);
-    std::vector<glm::vec4> first_colour(border_count);
+    // Reused by each thread's tiles: a fresh 160 KB vector per tile is an mmap, page faults and
+    // zeroing, which cost more than the tracing at 10k triangles. Every slot is written below.
+    thread_local std::vector<SurfaceSample> first;
+    thread_local std::vector<glm::vec4> first_colour;
+    first.resize(border_count);
+    first_colour.resize(border_count);
     const auto slot = [&](int x, int y) { return std::size_t(y - by0) * std::size_t(bw) + std::size_t(x - bx0); };
     const auto first_at = [&](int x, int y) -> const SurfaceSample* {
       if (!reuse || x < bx0 || x >= bx1 || y < by0 || y >= by1) return nullptr;
@@ -569,13 +574,24 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
       if (!reuse || x < bx0 || x >= bx1 || y < by0 || y >= by1) return nullptr;
       return &first_colour[slot(x, y)];
     };
+    std::array<SurfaceSample, RayScene::kPacketSize> hits;
     if (reuse)
-      for (int y = by0; y < by1; ++y)
-        for (int x = bx0; x < bx1; ++x) {
-          const glm::dvec2 p = sample_position(x, y, 0, pattern);
-          SurfaceSample& s = first[slot(x, y)];
-          s = trace_sample(samples, p.x, p.y, hatch);
-          first_colour[slot(x, y)] = s.hit ? glm::vec4(shade_sample(c, s, p), 1.0f) : background;
+      // In 4x4 blocks, one ray packet each: neighbouring primary rays share their BVH path.
+      for (int y0 = by0; y0 < by1; y0 += 4)
+        for (int x0 = bx0; x0 < bx1; x0 += 4) {
+          std::array<glm::dvec2, RayScene::kPacketSize> points;
+          std::array<std::size_t, RayScene::kPacketSize> slots;
+          std::size_t count = 0;
+          for (int y = y0; y < std::min(y0 + 4, by1); ++y)
+            for (int x = x0; x < std::min(x0 + 4, bx1); ++x) {
+              points[count] = sample_position(x, y, 0, pattern);
+              slots[count++] = slot(x, y);
+            }
+          trace_sample_packet(samples, std::span(points).first(count), hits, hatch);
+          for (std::size_t i = 0; i < count; ++i) {
+            first[slots[i]] = hits[i];
+            first_colour[slots[i]] = hits[i].hit ? glm::vec4(shade_sample(c, hits[i], points[i]), 1.0f) : background;
+          }
         }
     for (int y = r.rows().begin(); y < r.rows().end(); ++y)
       for (int x = r.cols().begin(); x < r.cols().end(); ++x) {
@@ -594,6 +610,12 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
                                                          colour_at(x, y + 1), colour_at(x - 1, y - 1), colour_at(x + 1, y - 1),
                                                          colour_at(x - 1, y + 1), colour_at(x + 1, y + 1)},
                                               flat_tolerance);
+        if (flat) {
+          // Every neighbour's first sample has this colour and sees the same surface nearby:
+          // the pixel's other samples would too, short of sub-pixel detail.
+          image.at(x, y) = colour0;
+          continue;
+        }
         for (int k = 0; k < n; ++k) {
           if (k == 0 && s0 != nullptr) {
             sum += colour0;
@@ -605,12 +627,6 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
             const Ray ray = clipped_camera_ray(samples.rays, p.x, p.y);
             // This pixel's triangle, else a neighbour's (small triangles often straddle).
             std::optional<RayHit> hit = hit_triangle_plane(mesh, ray, s0->triangle);
-            if (hit && flat) {
-              // The colour cannot change across this triangle's part of the pixel by more
-              // than the tolerance: its neighbours' first samples all have it.
-              sum += colour0;
-              continue;
-            }
             for (const SurfaceSample* nb : around)
               if (!hit && nb->triangle != s0->triangle) hit = hit_triangle_plane(mesh, ray, nb->triangle);
             s = hit ? surface_from_hit(samples, ray, *hit, p.x, p.y, hatch) : trace_sample(samples, p.x, p.y, hatch);

@@ -20,9 +20,9 @@ function(linework_test_folder folder)
   if(folder STREQUAL "apps")
     add_dependencies(${target} linework)
   endif()
-  # A process start costs about a second here (OpenImageIO and assimp bring ~260 shared
-  # libraries), so CTest runs each binary in a few gtest shards rather than one process per
-  # TEST. A failing shard's output names the failing tests.
+  # CTest runs each binary in a few gtest shards, both cores busy, rather than one process per
+  # TEST (whose fixtures, such as the generated corpus, would be rebuilt each time). A failing
+  # shard's output names the failing tests.
   set(shards 3)
   math(EXPR last "${shards} - 1")
   foreach(shard RANGE ${last})

@@ -1,6 +1,6 @@
 // The `linework` command as a user meets it: help, defaults, outputs, and clear errors.
 #include <gtest/gtest.h>
-
+#include <nlohmann/json.hpp>
 
 #include "geometry/export.h"
 #include "geometry/primitives.h"
@@ -213,6 +213,30 @@ TEST(Cli, LargeInputsRunWithHugePages) {
   EXPECT_NE(big_image.output.find("huge pages   on"), std::string::npos) << big_image.output;
   // The drawings are the same: the padding is only comments.
   EXPECT_EQ(lw::testing::read_file(dir / "large.svg"), lw::testing::read_file(dir / "small.svg"));
+}
+
+// `linework bench` on a small blob: both formats, every stage from the render processes' own
+// --timings, the triangle count, and stages that fit inside the whole command's time.
+TEST(Cli, BenchReportsEveryStageOfTheWholeCommand) {
+  const fs::path dir = scratch_dir();
+  const fs::path json_path = dir / "bench.json";
+  const auto run = run_linework({"bench", "--sizes", "2000", "--runs", "2", "--size", "64x64", "--work-dir",
+                                 (dir / "meshes").string(), "--json", json_path.string()});
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json results = nlohmann::json::parse(lw::testing::read_file(json_path));
+  ASSERT_EQ(results.size(), 2u);
+  for (const nlohmann::json& r : results) {
+    EXPECT_GT(r["triangles"].get<double>(), 1900.0) << r.dump();
+    double stages = 0;
+    for (const char* stage : {"import", "topology+bvh", "lines", "shade", "write"}) {
+      ASSERT_TRUE(r["stages_seconds"].contains(stage)) << stage << " " << r.dump();
+      stages += r["stages_seconds"][stage]["median"].get<double>();
+    }
+    EXPECT_LE(stages, r["toon_png_seconds"]["max"].get<double>() + 1e-3) << r.dump();
+    EXPECT_GT(r["visibility_rays_per_second"].get<double>(), 0.0) << r.dump();
+    EXPECT_GT(r["primary_rays_per_second"].get<double>(), 0.0) << r.dump();
+    EXPECT_LE(r["lines_svg_seconds"]["min"].get<double>(), r["lines_svg_seconds"]["median"].get<double>());
+  }
 }
 
 }  // namespace

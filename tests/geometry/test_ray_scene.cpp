@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
+#include <span>
 #include <vector>
 
 #include "geometry/primitives.h"
@@ -67,6 +69,49 @@ TEST(RayScene, ScaleInvariant) {
     ASSERT_TRUE(hit) << scale;
     EXPECT_NEAR(hit->t / scale, 2.0, 1e-6) << scale;
     EXPECT_EQ(scene.count_hits(ray, {}, 10), 2) << scale;
+  }
+}
+
+// Packets answer exactly what single rays do: coherent rays through a grid over two spheres
+// (hits, misses, edges and vertices), in packets of every size from 1 to 16, scaled.
+TEST(RayScene, PacketsMatchSingleRays) {
+  for (double scale : {1e-3, 1.0, 1e3}) {
+    Mesh two = make_icosphere({0, 0, 0}, 1.0, 3);
+    append_mesh(two, make_icosphere({0.8, 0.3, -2.0}, 0.7, 2));
+    for (auto& p : two.positions) p *= float(scale);
+    const RayScene scene(two);
+    std::vector<Ray> rays;
+    for (int j = 0; j < 23; ++j)
+      for (int i = 0; i < 23; ++i) {
+        Ray ray;
+        ray.origin = glm::dvec3(0.0, 0.0, 6.0) * scale;
+        const glm::dvec3 target = glm::dvec3(-1.6 + 0.15 * i, -1.6 + 0.15 * j, 0.0) * scale;
+        ray.direction = glm::normalize(target - ray.origin);
+        ray.tmin = 0.5 * scale;
+        ray.tmax = (i == 5 ? 5.5 : 1e30) * scale;  // one column ends before the first sphere
+        rays.push_back(ray);
+      }
+    int hits = 0, misses = 0;
+    for (std::size_t size = 1; size <= RayScene::kPacketSize; ++size)
+      for (std::size_t begin = 0; begin + size <= rays.size(); begin += size) {
+        std::vector<std::optional<RayHit>> packet(size);
+        scene.intersect_packet(std::span(rays).subspan(begin, size), packet);
+        for (std::size_t i = 0; i < size; ++i) {
+          const std::optional<RayHit> single = scene.intersect(rays[begin + i]);
+          ASSERT_EQ(bool(packet[i]), bool(single)) << scale << " " << begin + i;
+          if (!single) {
+            ++misses;
+            continue;
+          }
+          ++hits;
+          EXPECT_EQ(packet[i]->triangle, single->triangle) << begin + i;
+          EXPECT_NEAR(packet[i]->t / scale, single->t / scale, 1e-6) << begin + i;
+          EXPECT_NEAR(packet[i]->u, single->u, 1e-6);
+          EXPECT_NEAR(packet[i]->v, single->v, 1e-6);
+        }
+      }
+    EXPECT_GT(hits, 1000);
+    EXPECT_GT(misses, 1000);
   }
 }
 
