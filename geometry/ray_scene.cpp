@@ -27,6 +27,10 @@ void embree_error(void*, RTCError code, const char* message) {
 struct QueryContext {
   RTCIntersectContext embree;
   std::span<const std::uint32_t> ignore;
+  // With a check: the world ray, and scene t per world t, to hand it hits in world terms.
+  const HitCheck* check = nullptr;
+  const Ray* world_ray = nullptr;
+  double t_scale = 1.0;
   // count_hits: distinct surfaces met so far, by distance along the ray.
   bool counting = false;
   int max_count = 0;
@@ -47,6 +51,14 @@ void filter_hits(const RTCFilterFunctionNArguments* args) {
     if (is_ignored(*q, prim)) {
       args->valid[i] = 0;
       continue;
+    }
+    if (q->check != nullptr) {
+      const RayHit hit{double(RTCRayN_tfar(args->ray, args->N, i)) / q->t_scale, prim,
+                       double(RTCHitN_u(args->hit, args->N, i)), double(RTCHitN_v(args->hit, args->N, i))};
+      if (!q->check->accept(q->check->context, *q->world_ray, hit)) {
+        args->valid[i] = 0;
+        continue;
+      }
     }
     if (!q->counting) continue;
     // Count distinct surfaces: a ray through a shared edge or vertex meets several triangles
@@ -144,12 +156,22 @@ RayScene& RayScene::operator=(RayScene&&) noexcept = default;
 double RayScene::scene_radius() const { return impl_->scale; }
 
 std::optional<RayHit> RayScene::intersect(const Ray& ray, std::span<const std::uint32_t> ignore) const {
+  return intersect(ray, ignore, HitCheck{});
+}
+
+std::optional<RayHit> RayScene::intersect(const Ray& ray, std::span<const std::uint32_t> ignore,
+                                          const HitCheck& check) const {
   QueryContext q;
   rtcInitIntersectContext(&q.embree);
   q.ignore = ignore;
-  if (!ignore.empty()) q.embree.filter = filter_hits;
-  RTCRayHit rh{};
   const Impl::EmbreeRay er = impl_->to_embree(ray);
+  if (check.accept != nullptr) {
+    q.check = &check;
+    q.world_ray = &ray;
+    q.t_scale = er.t_scale;
+  }
+  if (!ignore.empty() || q.check != nullptr) q.embree.filter = filter_hits;
+  RTCRayHit rh{};
   rh.ray = er.ray;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
@@ -201,17 +223,28 @@ bool RayScene::occluded(const Ray& ray, std::span<const std::uint32_t> ignore) c
 }
 
 int RayScene::count_hits(const Ray& ray, std::span<const std::uint32_t> ignore, int max_count) const {
+  return count_hits(ray, ignore, max_count, HitCheck{});
+}
+
+int RayScene::count_hits(const Ray& ray, std::span<const std::uint32_t> ignore, int max_count,
+                         const HitCheck& check) const {
   if (max_count <= 0) return 0;
   QueryContext q;
   rtcInitIntersectContext(&q.embree);
   q.ignore = ignore;
+  const Impl::EmbreeRay er = impl_->to_embree(ray);
+  if (check.accept != nullptr) {
+    q.check = &check;
+    q.world_ray = &ray;
+    q.t_scale = er.t_scale;
+  }
   q.counting = true;
   q.max_count = max_count;
   // Hits closer than this along the ray (scene units: the ray is unit length there) are one
   // surface.
   q.same_surface_t = 1e-6;
   q.embree.filter = filter_hits;
-  RTCRay r = impl_->to_embree(ray).ray;
+  RTCRay r = er.ray;
   rtcOccluded1(impl_->scene, &q.embree, &r);
   return std::min(q.count, max_count);
 }

@@ -19,6 +19,13 @@ struct RayHit {
   double u = 0, v = 0;     // barycentrics of corners 1 and 2 (corner 0 has 1-u-v)
 };
 
+// A second opinion on a hit Embree found in float precision: return false to pass over it
+// (the traversal then goes on). Called from inside Embree: must not throw.
+struct HitCheck {
+  bool (*accept)(const void* context, const Ray& ray, const RayHit& hit) = nullptr;
+  const void* context = nullptr;
+};
+
 class RayScene {
  public:
   explicit RayScene(const Mesh& mesh);
@@ -40,6 +47,9 @@ class RayScene {
   // Number of distinct triangles hit in [ray.tmin, ray.tmax], skipping `ignore`, stopping at
   // max_count: quantitative invisibility for a point seen along the ray.
   int count_hits(const Ray& ray, std::span<const std::uint32_t> ignore, int max_count) const;
+  // The same two with every hit that is not ignored put to `check` first.
+  std::optional<RayHit> intersect(const Ray& ray, std::span<const std::uint32_t> ignore, const HitCheck& check) const;
+  int count_hits(const Ray& ray, std::span<const std::uint32_t> ignore, int max_count, const HitCheck& check) const;
 
   // Scale of the scene (radius of its bounds), for tolerances relative to its size.
   double scene_radius() const;

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <span>
+#include <tuple>
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -453,15 +455,92 @@ void fill_ignore_sets(const Context& ctx, const FeatureEdge& f, IgnoreSets& s) {
   s.all.erase(std::unique(s.all.begin(), s.all.end()), s.all.end());
 }
 
+// ---------------------------------------------------------------------------------------------
+// Exact second opinion on Embree's float hits (see the header: "grazing rays")
+
+// The side of the line through p and q on which the ray (o, d) passes: det(p - o, q - o, d).
+// The two ends are taken in one fixed order of their coordinates, so the two faces sharing an
+// edge get exactly opposite values, rounding included: in double precision a ray passes
+// through one of them, or along the edge, never through a crack or through both.
+double edge_side(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& p, const glm::dvec3& q) {
+  const bool swap = std::tie(q.x, q.y, q.z) < std::tie(p.x, p.y, p.z);
+  const glm::dvec3& a = swap ? q : p;
+  const glm::dvec3& b = swap ? p : q;
+  const double side = glm::dot(d, glm::cross(a - o, b - o));
+  return swap ? -side : side;
+}
+
+// Bit k set: the ray passes outside triangle f across its edge from corner k to corner k + 1.
+// 0: it passes through f (edges included). 7: f is edge-on to the ray or degenerate.
+unsigned outside_edges(const Mesh& mesh, std::uint32_t f, const Ray& ray) {
+  const glm::dvec3 v[3] = {mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2)};
+  const double facing = glm::dot(ray.direction, glm::cross(v[1] - v[0], v[2] - v[0]));
+  if (!(facing != 0.0)) return 7;
+  unsigned outside = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double side = edge_side(ray.origin, ray.direction, v[k], v[(k + 1) % 3]);
+    if ((facing > 0 ? -side : side) > 0) outside |= 1u << k;
+  }
+  return outside;
+}
+
+// What a query ignores, for the check: a sorted list of faces and the hub vertices whose faces
+// are ignored too (see IgnoreSets).
+struct ExactHitContext {
+  const Context* ctx = nullptr;
+  std::span<const std::uint32_t> ignored;  // sorted
+  std::span<const std::uint32_t> hubs;
+};
+
+bool is_ignored_face(const ExactHitContext& c, std::uint32_t f) {
+  if (std::binary_search(c.ignored.begin(), c.ignored.end(), f)) return true;
+  const glm::uvec3& t = c.ctx->mesh.triangles[f];
+  return std::any_of(c.hubs.begin(), c.hubs.end(), [&](std::uint32_t v) { return t.x == v || t.y == v || t.z == v; });
+}
+
+// Embree tests triangles in float, so a ray that runs along a surface (leaving a contour edge
+// in the plane of an edge-on face next to it) can "hit" the far edge of the next face when in
+// exact terms it passes over that edge, inside a face the query ignores, or over a contour
+// edge without crossing the surface. The exact test decides which face the ray meets near the
+// hit: a hit stands unless the ray passes outside f across exactly one edge and every face
+// beyond that edge is ignored or is passed over across that same edge. Near a vertex (outside
+// across two edges) the hit stands: a surface is there.
+bool accept_exact_hit(const void* context, const Ray& ray, const RayHit& hit) {
+  const ExactHitContext& c = *static_cast<const ExactHitContext*>(context);
+  const Mesh& mesh = c.ctx->mesh;
+  const Topology& topology = c.ctx->topology;
+  const unsigned outside = outside_edges(mesh, hit.triangle, ray);
+  if (outside == 0 || std::popcount(outside) != 1) return true;
+  const int k = std::countr_zero(outside);
+  const std::uint32_t e = topology.face_edges[hit.triangle][std::size_t(k)];
+  if (e == kNoEdge) return true;
+  const glm::dvec3 a = mesh.corner(hit.triangle, k), b = mesh.corner(hit.triangle, (k + 1) % 3);
+  for (const std::uint32_t g : topology.faces_of(e)) {
+    if (g == hit.triangle || is_ignored_face(c, g)) continue;
+    const unsigned beyond = outside_edges(mesh, g, ray);
+    if (beyond == 0) return true;  // the ray meets g: a surface is there
+    // Outside g only across the same edge (its two ends): the ray passes over a contour edge.
+    bool same_edge = std::popcount(beyond) == 1;
+    if (same_edge) {
+      const int j = std::countr_zero(beyond);
+      const glm::dvec3 p = mesh.corner(g, j), q = mesh.corner(g, (j + 1) % 3);
+      same_edge = (p == a && q == b) || (p == b && q == a);
+    }
+    if (!same_edge) return true;
+  }
+  return false;
+}
+
 // count_hits(ray, ignore.all) when some neighbour fans were too large to list: hit after hit,
 // passing over faces with a corner at one of the hubs. Hits closer together than count_hits'
 // one-surface distance (1e-6 of the scene radius) are one surface, as there.
 int count_hits_past_hubs(const Context& ctx, const IgnoreSets& ignore, Ray ray, int max_count) {
   const double same_surface = 1e-6 * ctx.scene.scene_radius();
+  const ExactHitContext ignores{&ctx, ignore.all, ignore.hubs};
   int count = 0;
   double last = -1.0;
   for (int k = 0; k < 256 && count < max_count && ray.tmin < ray.tmax; ++k) {
-    const std::optional<RayHit> hit = ctx.scene.intersect(ray, ignore.all);
+    const std::optional<RayHit> hit = ctx.scene.intersect(ray, ignore.all, HitCheck{accept_exact_hit, &ignores});
     if (!hit) break;
     const glm::uvec3& t = ctx.mesh.triangles[hit->triangle];
     const bool at_hub = std::any_of(ignore.hubs.begin(), ignore.hubs.end(),
@@ -496,12 +575,15 @@ int qi_at(const Context& ctx, const IgnoreSets& ignore, const glm::dvec3& p) {
   const double split = std::clamp(ctx.neighbor_ignore, ray.tmin, ray.tmax);
   Ray far = ray;
   far.tmin = split;
-  int count = ctx.scene.count_hits(far, ignore.own, ctx.qi_cap);
+  const ExactHitContext far_ignores{&ctx, ignore.own, {}};
+  int count = ctx.scene.count_hits(far, ignore.own, ctx.qi_cap, HitCheck{accept_exact_hit, &far_ignores});
   if (count < ctx.qi_cap && split > ray.tmin) {
     Ray near = ray;
     near.tmax = split;
-    count += ignore.hubs.empty() ? ctx.scene.count_hits(near, ignore.all, ctx.qi_cap - count)
-                                 : count_hits_past_hubs(ctx, ignore, near, ctx.qi_cap - count);
+    const ExactHitContext near_ignores{&ctx, ignore.all, ignore.hubs};
+    count += ignore.hubs.empty()
+                 ? ctx.scene.count_hits(near, ignore.all, ctx.qi_cap - count, HitCheck{accept_exact_hit, &near_ignores})
+                 : count_hits_past_hubs(ctx, ignore, near, ctx.qi_cap - count);
   }
   return count;
 }

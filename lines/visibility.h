@@ -53,6 +53,13 @@
 //     in front. Hits on those faces farther along the ray count as usual (a zigzagging mesh
 //     contour really is hidden by its neighbours there; cleanup removes the sub-pixel part).
 //   - surfaces nearer than the near plane (they are clipped away when drawing).
+//   - grazing rays: Embree tests triangles in float, so a ray that leaves a contour edge in the
+//     plane of an edge-on face next to it can "hit" the far edge of the following face when in
+//     exact terms it passes over that edge. Every hit Embree reports is checked again in double
+//     precision with edge tests that are exactly antisymmetric across shared edges (so the check
+//     is watertight itself): a hit that in exact terms lies past one edge of its triangle, only
+//     on ignored faces or over a contour edge (outside both faces across it), is passed over.
+//     Near a vertex the hit stands. No tolerance is involved, so scale does not matter.
 #include <cstddef>
 #include <span>
 #include <vector>
