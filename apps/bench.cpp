@@ -39,6 +39,7 @@ struct BenchArgs {
   std::string image = "2048x2048";
   std::string work_dir;
   std::string json;
+  std::vector<int> pixel_sweep;  // square image sides for the time-against-pixels sweep
 };
 
 struct Spread {
@@ -201,6 +202,32 @@ nlohmann::json to_json(const CaseResult& r) {
           {"primary_rays_per_second", r.primary_rays_per_s}, {"visibility_rays_per_second", r.visibility_rays_per_s}};
 }
 
+// Time against pixels: the whole toon command on one mesh at growing square image sizes.
+nlohmann::json sweep_pixels(const fs::path& mesh_path, const BenchArgs& args, const fs::path& dir) {
+  nlohmann::json rows = nlohmann::json::array();
+  const fs::path png = dir / "bench-sweep.png";
+  for (const int side : args.pixel_sweep) {
+    const std::string size = std::to_string(side) + "x" + std::to_string(side);
+    const std::vector<std::string> cmd = {"render", mesh_path.string(), "--style", "toon", "--samples", "4",
+                                          "--lines", "contour,crease,border", "--size", size, "-o", png.string(),
+                                          "--quiet"};
+    std::vector<double> seconds;
+    for (int r = 0; r < args.runs; ++r) {
+      const ProcessRun run = run_self(cmd);
+      if (run.exit_code != 0) throw InputError(mesh_path.string() + ": bench: the render failed");
+      seconds.push_back(run.seconds);
+    }
+    const Spread t = spread(seconds);
+    std::printf("%-28s %9s  toon 4spp->PNG %s  %.1f ns per pixel\n", mesh_path.filename().string().c_str(),
+                size.c_str(), fmt(t).c_str(), 1e9 * t.median / (double(side) * side));
+    std::fflush(stdout);
+    rows.push_back({{"kind", "pixel_sweep"}, {"name", mesh_path.filename().string()}, {"side", side},
+                    {"toon_png_seconds", {{"median", t.median}, {"min", t.min}, {"max", t.max}}}});
+  }
+  fs::remove(png);
+  return rows;
+}
+
 }  // namespace
 
 void add_bench_command(CLI::App& app) {
@@ -213,6 +240,9 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--size", args->image, "Image size (default 2048x2048)");
   cmd->add_option("--work-dir", args->work_dir, "Where generated meshes are kept (default: a temporary folder)");
   cmd->add_option("--json", args->json, "Also write the results as JSON");
+  cmd->add_option("--pixel-sweep", args->pixel_sweep,
+                  "Also time the toon render of the largest generated blob at these square image sides, "
+                  "e.g. 512 1024 2048 4096 (time against pixels)");
   cmd->callback([args]() {
     const bool temporary = args->work_dir.empty();
     const fs::path dir = temporary ? fs::temp_directory_path() / ("linework-bench-" + std::to_string(::getpid()))
@@ -234,6 +264,11 @@ void add_bench_command(CLI::App& app) {
         print_result(r);
         all.push_back(to_json(r));
       }
+    }
+    if (!args->pixel_sweep.empty() && !args->sizes.empty()) {
+      const std::uint64_t largest = *std::max_element(args->sizes.begin(), args->sizes.end());
+      for (const nlohmann::json& row : sweep_pixels(dir / ("blob-" + std::to_string(largest) + ".obj"), *args, dir))
+        all.push_back(row);
     }
     for (const std::string& mesh : args->meshes) {
       const CaseResult r = bench_mesh(fs::path(mesh).filename().string(), mesh, *args, dir);

@@ -221,11 +221,17 @@ TEST(Cli, BenchReportsEveryStageOfTheWholeCommand) {
   const fs::path dir = scratch_dir();
   const fs::path json_path = dir / "bench.json";
   const auto run = run_linework({"bench", "--sizes", "2000", "--runs", "2", "--size", "64x64", "--work-dir",
-                                 (dir / "meshes").string(), "--json", json_path.string()});
+                                 (dir / "meshes").string(), "--json", json_path.string(), "--pixel-sweep", "32",
+                                 "96"});
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json results = nlohmann::json::parse(lw::testing::read_file(json_path));
-  ASSERT_EQ(results.size(), 2u);
+  ASSERT_EQ(results.size(), 4u);  // OBJ and PLY, then the two sweep sizes
   for (const nlohmann::json& r : results) {
+    if (r.contains("kind")) {
+      EXPECT_EQ(r["kind"], "pixel_sweep");
+      EXPECT_GT(r["toon_png_seconds"]["median"].get<double>(), 0.0);
+      continue;
+    }
     EXPECT_GT(r["triangles"].get<double>(), 1900.0) << r.dump();
     double stages = 0;
     for (const char* stage : {"import", "topology+bvh", "lines", "shade", "write"}) {
