@@ -33,6 +33,8 @@ std::vector<Polyline> exact_visible_lines(const Mesh& mesh, const Topology& topo
   LineSettings settings;
   settings.extract.types = types;
   settings.extract.contours = contours;
+  // The GPU quads stand on exact fold edges: compare against exactly those.
+  settings.extract.bridge_contour_cusps = false;
   LineDrawing drawing = draw_lines(mesh, topology, scene, camera, settings);
   std::vector<Polyline> visible;
   for (Polyline& p : drawing.chains)

@@ -248,6 +248,8 @@ LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScen
   LineDrawing drawing;
   ExtractOptions all = settings.extract;
   all.types.bits |= occluder_types().bits;
+  // Exact chains (--join 0) keep exact contours too.
+  all.bridge_contour_cusps = settings.extract.bridge_contour_cusps && settings.chain.join_distance_px > 0;
   std::vector<FeatureEdge> extracted = extract_feature_lines(mesh, topology, camera, all);
   std::vector<FeatureEdge> occluders;
   for (FeatureEdge& f : extracted) {

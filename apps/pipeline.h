@@ -35,7 +35,9 @@ struct CameraSettings {
 
 struct LineSettings {
   bool enabled = true;                 // false: shading only (--lines none)
-  ExtractOptions extract;              // types, crease angle, mesh or smooth contours
+  // Types, crease angle, mesh or smooth contours; cusp bridges (one-edge gaps where a fold of
+  // a fine mesh vanishes) for drawing, while tidying is on (chain.join_distance_px > 0).
+  ExtractOptions extract{.bridge_contour_cusps = true};
   VisibilityOptions visibility;        // cleanup, QI range
   // Mesh contours of fine meshes fold into overlapping branches 0.7-2 px apart: tidying within
   // 2 px (less than a default line's width) gives the long strokes people and plotters want.

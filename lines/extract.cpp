@@ -2,8 +2,11 @@
 // then gathered type by type in edge order, so the output is stable and linear in #E.
 #include "lines/extract.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
+#include <utility>
 
 #include <tbb/parallel_for.h>
 
@@ -104,6 +107,94 @@ void append_edges_of_type(const Mesh& mesh, const Topology& topology,
     if (masks[e] & b) out.push_back(mesh_feature_edge(mesh, topology, std::uint32_t(e), type));
 }
 
+// ---- Cusp bridges (ExtractOptions::bridge_contour_cusps) ----
+
+// A vertex where the mesh contour doubles back in the image: it has exactly two contour edges,
+// and their image directions from it make an acute angle. At such a cusp the visible part of
+// the contour ends (the other branch goes on hidden), so a cusp facing another across one
+// edge leaves a gap in the drawn outline.
+struct ContourCusp {
+  std::uint32_t vertex = 0;
+  glm::dvec2 at{0.0};                // image point of the vertex
+  std::array<glm::dvec2, 2> arms{};  // image vectors to its two contour neighbours
+};
+
+// Image point of p, or nothing when p is not in front of a perspective eye (its projection
+// then means nothing).
+std::optional<glm::dvec2> image_of(const Camera& camera, const glm::dvec3& p) {
+  const ImagePoint q = project(camera, p);
+  if (camera.projection == Projection::perspective && !(q.depth > 0.0)) return std::nullopt;
+  return glm::dvec2(q.x, q.y);
+}
+
+// The cusps of the contour edges flagged in `masks`, sorted by vertex: one pass over the flags,
+// then work (a sort, one projection per vertex) only on the contour edges' ends.
+std::vector<ContourCusp> contour_cusps(const Mesh& mesh, const Topology& topology, const Camera& camera,
+                                       const std::vector<TypeMask>& masks) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> ends;  // (vertex, contour neighbour)
+  for (std::size_t e = 0; e < masks.size(); ++e)
+    if (masks[e] & bit(LineType::contour)) {
+      const TopoEdge& edge = topology.edges[e];
+      ends.push_back({edge.v0, edge.v1});
+      ends.push_back({edge.v1, edge.v0});
+    }
+  std::sort(ends.begin(), ends.end());
+  std::vector<ContourCusp> cusps;
+  for (std::size_t i = 0; i < ends.size();) {
+    std::size_t j = i;
+    while (j < ends.size() && ends[j].first == ends[i].first) ++j;
+    if (j - i == 2) {
+      const auto at = image_of(camera, mesh.position(ends[i].first));
+      const auto a = image_of(camera, mesh.position(ends[i].second));
+      const auto b = image_of(camera, mesh.position(ends[i + 1].second));
+      if (at && a && b && glm::dot(*a - *at, *b - *at) > 0.0)
+        cusps.push_back({ends[i].first, *at, {*a - *at, *b - *at}});
+    }
+    i = j;
+  }
+  return cusps;
+}
+
+// Whether the cusp's two contour edges both leave it away from `toward` (an image vector from
+// the cusp): the cusp's tip then points that way.
+bool points_toward(const ContourCusp& cusp, const glm::dvec2& toward) {
+  return glm::dot(cusp.arms[0], toward) < 0.0 && glm::dot(cusp.arms[1], toward) < 0.0;
+}
+
+// Edges to draw as contour bridges: a consistent manifold edge, not a contour itself, between
+// two front faces, whose two vertices are cusps pointing at each other along it. All tests are
+// signs of image-space dot products, so no length or angle scale is involved and the rule does
+// not depend on the resolution. Sorted by edge.
+std::vector<std::uint32_t> bridges_contour_cusps(const Mesh& mesh, const Topology& topology, const Camera& camera,
+                                                 const std::vector<TypeMask>& masks,
+                                                 std::span<const detail::Facing> facings) {
+  const std::vector<ContourCusp> cusps = contour_cusps(mesh, topology, camera, masks);
+  auto cusp_at = [&](std::uint32_t v) -> const ContourCusp* {
+    const auto it = std::lower_bound(cusps.begin(), cusps.end(), v,
+                                     [](const ContourCusp& c, std::uint32_t x) { return c.vertex < x; });
+    return it != cusps.end() && it->vertex == v ? &*it : nullptr;
+  };
+  std::vector<std::uint32_t> bridges;
+  for (const ContourCusp& c : cusps) {
+    // Edges are sorted by (v0, v1): those with v0 = this cusp are one run. A bridge is found
+    // from its smaller vertex, so once.
+    auto it = std::lower_bound(topology.edges.begin(), topology.edges.end(), c.vertex,
+                               [](const TopoEdge& e, std::uint32_t v) { return e.v0 < v; });
+    for (; it != topology.edges.end() && it->v0 == c.vertex; ++it) {
+      const auto e = std::uint32_t(it - topology.edges.begin());
+      const TopoEdge& edge = *it;
+      if (!edge.is_manifold() || !edge.consistent || (masks[e] & bit(LineType::contour))) continue;
+      if (!(facings[edge.face0] > 0 && facings[edge.face1] > 0)) continue;
+      const ContourCusp* other = cusp_at(edge.v1);
+      if (!other) continue;
+      const glm::dvec2 d = other->at - c.at;
+      if (points_toward(c, d) && points_toward(*other, -d)) bridges.push_back(e);
+    }
+  }
+  std::sort(bridges.begin(), bridges.end());
+  return bridges;
+}
+
 void check_inputs(const Mesh& mesh, const Topology& topology, const ExtractOptions& options) {
   LW_CHECK(topology.face_normals.size() == mesh.triangle_count());
   LW_CHECK(topology.edge_face_offsets.size() == topology.edges.size() + 1);
@@ -179,7 +270,12 @@ std::vector<FeatureEdge> extract_feature_lines(const Mesh& mesh, const Topology&
   if (contours) facings = detail::face_facings(mesh, topology, camera);
 
   EdgeClassifier classify{mesh, topology, types, options.crease_degrees * kPi / 180.0, facings, seams};
-  const std::vector<TypeMask> masks = classify_edges(classify, topology.edges.size());
+  std::vector<TypeMask> masks = classify_edges(classify, topology.edges.size());
+  // Cusp bridges (a serial pass, only when asked for) join mesh contours, so smooth mode, whose
+  // contours cross faces, has none.
+  if (contours && !smooth && options.bridge_contour_cusps)
+    for (const std::uint32_t e : bridges_contour_cusps(mesh, topology, camera, masks, facings))
+      masks[e] |= bit(LineType::contour);
 
   std::array<std::size_t, kLineTypeCount> counts{};
   for (const TypeMask m : masks)

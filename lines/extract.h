@@ -15,6 +15,14 @@ struct ExtractOptions {
   LineTypeSet types = default_line_types();
   double crease_degrees = 30.0;  // ridge/valley when the dihedral angle exceeds this
   ContourMode contours = ContourMode::mesh;
+  // A drawing aid for mesh contours, off by default so that contour edges stay exactly the
+  // fold edges (one front- and one back-facing face). On a fine, slightly noisy mesh seen near
+  // grazing, a fold can vanish for a single edge: two cusps, where the contour doubles back in
+  // the image, then face each other across one edge between two front faces, and the outline
+  // has a gap of one edge's length (at any resolution). When true, such an edge (see
+  // bridges_contour_cusps in extract.cpp) is reported as a contour edge too, so the outline
+  // runs on along it; the mesh does not fold there, so it is not an exact contour.
+  bool bridge_contour_cusps = false;
 };
 
 // Is triangle f front-facing for this camera? Against the eye point for perspective, the view
@@ -25,7 +33,8 @@ bool is_front_facing(const Mesh& mesh, const Topology& topology, const Camera& c
 
 // All feature edges of the requested types, in a stable order: mesh-edge types in edge
 // order (type by type as listed in LineType), then intersection curves in a canonical order.
-// An edge that qualifies for several types appears once per type.
+// An edge that qualifies for several types appears once per type. Mesh contours are the edges
+// between a front- and a back-facing face, plus cusp bridges when options ask for them.
 std::vector<FeatureEdge> extract_feature_lines(const Mesh& mesh, const Topology& topology,
                                                const Camera& camera, const ExtractOptions& options);
 
