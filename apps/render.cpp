@@ -136,8 +136,8 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
   lines->add_option("--join", s.lines.chain.join_distance_px,
                     "Tidy chains for drawing within this many pixels (default 2): strand ends lying along "
                     "another strand are cut back, strands lying wholly along others dropped, ends this close "
-                    "(twice this when the gap runs straight on) joined; 0 = exact chains, joined only where "
-                    "pieces meet")
+                    "(twice this when the gap runs straight on) joined, and one-edge gaps between contour cusps "
+                    "bridged; 0 = exact chains of exact contour edges, joined only where pieces meet")
       ->check(CLI::Range(0.0, 100.0));
   lines->add_option("--line-scale", s.lines.style.scale, "Multiply every line width (default 1)")
       ->check(CLI::Range(0.01, 100.0));
