@@ -120,11 +120,12 @@ struct ShadeOptions {
   // neighbours' all miss is background. Geometry thinner than a pixel between first samples
   // can be missed; false gives one full ray per sample.
   bool reuse_hits = true;
-  // Fewer shadings (with reuse_hits): where a pixel's first-sample colour and its 8
-  // neighbours' agree within flat_tolerance (linear, per channel), the other samples that land
-  // on the pixel's triangle take that colour instead of being shaded again. Band interiors of
-  // toon and flat areas are then shaded once per pixel; band edges, texture detail and
-  // silhouettes keep one shading per sample.
+  // Fewer samples (with reuse_hits): where a pixel's first-sample colour and its 8
+  // neighbours' agree within flat_tolerance (linear, per channel), and its first sample may lend
+  // its hit (one surface, nearby depths, see reuse_hits), the pixel takes that colour without
+  // tracing or shading its other samples. Band interiors of toon and flat areas then cost one
+  // sample per pixel; band edges, texture detail and silhouettes keep every sample. Detail
+  // thinner than a pixel that no first sample sees is missed, as with reuse_hits.
   bool shade_once_where_flat = true;
   float flat_tolerance = 1.0f / 1024.0f;
   std::uint32_t seed = 1;
