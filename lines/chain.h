@@ -54,8 +54,9 @@ std::vector<Polyline> chain_pieces(const Camera& camera, std::span<const Feature
 //     points beyond the strand's own end points (a strand that merely continues where another
 //     ends, or a line going on behind a visible one, does not lie along it).
 //   - Chains are visited visible first (lowest QI), then longest first (ties: input order).
-//     A chain whose points and segment midpoints all lie along strands kept before it, of
-//     its type and of a QI no higher than its own, is dropped: it is drawn already. Otherwise
+//     A chain whose points, and samples at most d/4 apart along its segments, all lie along
+//     strands kept before it, of its type and of a QI no higher than its own, is dropped: it
+//     is drawn already. Otherwise
 //     each open end is cut back to where it stops lying along them (the tail also against
 //     the chain's own segments more than max(4, 4 d) px of arc before it, so a loop whose ends
 //     overlap can close), when the cut is at least d long. Closed chains are kept whole.

@@ -123,6 +123,14 @@ struct Trimmer {
   std::vector<std::size_t> first_segment;  // per chain, into segments
   double distance = 1, distance2 = 1;
   double self_gap = 4;  // own segments count for the tail only this far back along the chain
+  // Cover tests along a segment are at most this far apart (distance / 4, see tidy_round).
+  // Testing only a segment's ends and midpoint misses a stretch in the middle of a long
+  // segment that lies along no kept strand: a 14 px contour segment of the demo blob (azimuth
+  // 300), the only visible line over 6 px where the outline steps from one fold to the next,
+  // had its midpoint 1 px before the end of the strand beside it, and was dropped as drawn
+  // already. With samples this dense an uncovered stretch longer than the step is always
+  // found; a shorter one leaves less than a quarter of the cover distance undrawn.
+  double sample_step = 0.5;
   SegmentGrid* grid = nullptr;
   TidyReport report;
 
@@ -146,9 +154,14 @@ struct Trimmer {
     return hit;
   }
 
-  // The run of covered points (and segment midpoints) at one end of an open chain, walking from
-  // `from` by `step`: returns how many points are covered, and where the cover ends on the next
-  // segment (fraction from the last covered point), found by bisection.
+  // Samples at fractions (k + 1/2) / m of a segment, k = 0 .. m-1: no farther than the step
+  // apart or from the segment's ends, and the midpoint alone for segments shorter than it.
+  int samples_on(dvec2 a, dvec2 b) const { return std::max(1, int(std::ceil(glm::length(b - a) / sample_step))); }
+
+  // The run of covered points (and samples between them) at one end of an open chain, walking
+  // from `from` by `step`: returns how many points are covered, and where the cover ends on
+  // the next segment (fraction from the last covered point), found by bisection between the
+  // last covered sample and the first uncovered one.
   struct Run {
     std::size_t points = 0;
     double fraction = 0;
@@ -167,12 +180,22 @@ struct Trimmer {
     std::ptrdiff_t i = from;
     if (!covered_at(i, i, 0)) return run;
     run.points = 1;
+    double lo = 0, hi = 1;  // on the segment (i, i + step): last covered and first uncovered fraction
     for (; i + step != stop; i += step) {
-      if (!covered_at(i, i + step, 0.5) || !covered_at(i + step, i + step, 0)) break;
+      const int m = samples_on(xy(p[std::size_t(i)]), xy(p[std::size_t(i + step)]));
+      bool all = true;
+      lo = 0;
+      for (int k = 0; k <= m && all; ++k) {
+        const double u = k < m ? (k + 0.5) / m : 1.0;
+        if (covered_at(i, i + step, u))
+          lo = u;
+        else
+          hi = u, all = false;
+      }
+      if (!all) break;
       ++run.points;
     }
     if (i + step == stop) return run;  // covered to the last point allowed
-    double lo = 0, hi = 1;
     for (int k = 0; k < 24; ++k) {
       const double mid = 0.5 * (lo + hi);
       (covered_at(i, i + step, mid) ? lo : hi) = mid;
@@ -186,8 +209,10 @@ struct Trimmer {
     for (std::size_t i = 0; i < n; ++i) {
       if (!covered(c, xy(p[i]), arc[i], false)) return false;
       if (i + 1 < n || closed) {
-        const std::size_t j = (i + 1) % n;
-        if (!covered(c, 0.5 * (xy(p[i]) + xy(p[j])), arc[i], false)) return false;
+        const dvec2 a = xy(p[i]), b = xy(p[(i + 1) % n]);
+        const int m = samples_on(a, b);
+        for (int k = 0; k < m; ++k)
+          if (!covered(c, a + ((k + 0.5) / m) * (b - a), arc[i], false)) return false;
       }
     }
     return true;
@@ -397,7 +422,8 @@ constexpr int kMaxTidyRounds = 4;
 
 // One round: trims and drops (Trimmer), then joins near ends.
 std::vector<Polyline> tidy_round(std::vector<Polyline> chains, double distance_px, TidyReport& counts) {
-  Trimmer trim{chains, {}, {}, distance_px, distance_px * distance_px, std::max(4.0, 4.0 * distance_px), nullptr, {}};
+  Trimmer trim{chains, {}, {}, distance_px, distance_px * distance_px, std::max(4.0, 4.0 * distance_px),
+               0.25 * distance_px, nullptr, {}};
   trim.first_segment.reserve(chains.size() + 1);
   std::vector<double> lengths(chains.size());
   for (std::uint32_t c = 0; c < chains.size(); ++c) {
