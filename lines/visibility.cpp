@@ -504,7 +504,7 @@ bool is_ignored_face(const ExactHitContext& c, std::uint32_t f) {
 // edge without crossing the surface. The exact test decides which face the ray meets near the
 // hit: a hit stands unless the ray passes outside f across exactly one edge and every face
 // beyond that edge is ignored or is passed over across that same edge. Near a vertex (outside
-// across two edges) the hit stands: a surface is there.
+// across two edges) or past a border the hit stands: a surface may be there.
 bool accept_exact_hit(const void* context, const Ray& ray, const RayHit& hit) {
   const ExactHitContext& c = *static_cast<const ExactHitContext*>(context);
   const Mesh& mesh = c.ctx->mesh;
@@ -513,7 +513,8 @@ bool accept_exact_hit(const void* context, const Ray& ray, const RayHit& hit) {
   if (outside == 0 || std::popcount(outside) != 1) return true;
   const int k = std::countr_zero(outside);
   const std::uint32_t e = topology.face_edges[hit.triangle][std::size_t(k)];
-  if (e == kNoEdge) return true;
+  // Past a border the hit stands too: another object's face may touch it there unwelded.
+  if (e == kNoEdge || topology.faces_of(e).size() < 2) return true;
   const glm::dvec3 a = mesh.corner(hit.triangle, k), b = mesh.corner(hit.triangle, (k + 1) % 3);
   for (const std::uint32_t g : topology.faces_of(e)) {
     if (g == hit.triangle || is_ignored_face(c, g)) continue;

@@ -59,7 +59,8 @@
 //     precision with edge tests that are exactly antisymmetric across shared edges (so the check
 //     is watertight itself): a hit that in exact terms lies past one edge of its triangle, only
 //     on ignored faces or over a contour edge (outside both faces across it), is passed over.
-//     Near a vertex the hit stands. No tolerance is involved, so scale does not matter.
+//     Near a vertex or past a border the hit stands. No tolerance is involved, so scale does
+//     not matter.
 #include <cstddef>
 #include <span>
 #include <vector>
