@@ -126,7 +126,8 @@ TEST(GrazingContours, RaysThroughASharedEdgeStillMeetTheSurface) {
           hidden[piece.feature] += piece.t1 - piece.t0;
         }
       for (std::size_t i = 0; i < features.borders.size(); ++i) {
-        if (on_line[i]) EXPECT_NEAR(hidden[i], 1.0, 1e-9) << "scale " << scale << " feature " << i;
+        if (!on_line[i]) continue;
+        EXPECT_NEAR(hidden[i], 1.0, 1e-9) << "scale " << scale << " feature " << i;
       }
     }
   }
