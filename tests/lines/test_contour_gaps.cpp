@@ -17,6 +17,7 @@
 #include "lines/chain.h"
 #include "lines/extract.h"
 #include "lines/visibility.h"
+#include "stroke_fixtures.h"
 #include "test_support.h"
 
 namespace lw {
@@ -201,21 +202,6 @@ TEST(ContourGaps, CliffOutlineIsOneUnbrokenLineAtAnyScale) {
 
 // ---- The demo scene ----
 
-double distance_to_segment(glm::dvec2 q, glm::dvec2 a, glm::dvec2 b) {
-  const glm::dvec2 ab = b - a;
-  const double len2 = glm::dot(ab, ab);
-  const double u = len2 > 0 ? std::clamp(glm::dot(q - a, ab) / len2, 0.0, 1.0) : 0.0;
-  return glm::length(q - (a + u * ab));
-}
-
-double distance_to_chains(glm::dvec2 q, const std::vector<Polyline>& chains) {
-  double best = 1e300;
-  for (const Polyline& c : chains)
-    for (std::size_t i = 0; i + 1 < c.points.size() + (c.closed ? 1 : 0); ++i)
-      best = std::min(best, distance_to_segment(q, glm::dvec2(c.points[i]), glm::dvec2(c.points[(i + 1) % c.points.size()])));
-  return best;
-}
-
 struct Window {
   glm::dvec2 lo, hi;
   bool holds(glm::dvec2 p) const { return p.x >= lo.x && p.y >= lo.y && p.x <= hi.x && p.y <= hi.y; }
@@ -273,7 +259,7 @@ TEST(ContourGaps, DemoBlobOutlineHasNoGapWithBridges) {
   EXPECT_TRUE(open_ends_in(bridged, window).empty());
   for (int k = 0; k <= 20; ++k) {
     const glm::dvec2 q = ends[0] + (ends[1] - ends[0]) * (k / 20.0);
-    EXPECT_LT(distance_to_chains(q, bridged), 0.5) << "at " << q.x << ", " << q.y;
+    EXPECT_LT(testing::distance_to_polylines(q, bridged), 0.5) << "at " << q.x << ", " << q.y;
   }
 }
 

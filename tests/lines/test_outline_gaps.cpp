@@ -16,6 +16,7 @@
 #include "lines/chain.h"
 #include "lines/extract.h"
 #include "lines/visibility.h"
+#include "stroke_fixtures.h"
 #include "test_support.h"
 
 namespace lw {
@@ -25,23 +26,6 @@ Polyline line(std::vector<glm::dvec2> points) {
   Polyline p;
   for (const glm::dvec2 q : points) p.points.push_back({q.x, q.y, 1.0});
   return p;
-}
-
-double distance_to_segment(glm::dvec2 q, glm::dvec2 a, glm::dvec2 b) {
-  const glm::dvec2 ab = b - a;
-  const double len2 = glm::dot(ab, ab);
-  const double u = len2 > 0 ? std::clamp(glm::dot(q - a, ab) / len2, 0.0, 1.0) : 0.0;
-  return glm::length(q - (a + u * ab));
-}
-
-double distance_to_chains(glm::dvec2 q, const std::vector<Polyline>& chains) {
-  double best = std::numeric_limits<double>::infinity();
-  for (const Polyline& c : chains) {
-    if (c.points.size() == 1) best = std::min(best, glm::length(q - glm::dvec2(c.points[0])));
-    for (std::size_t i = 0; i + 1 < c.points.size() + (c.closed ? 1 : 0); ++i)
-      best = std::min(best, distance_to_segment(q, glm::dvec2(c.points[i]), glm::dvec2(c.points[(i + 1) % c.points.size()])));
-  }
-  return best;
 }
 
 // ---- Three strands, the middle one bridging a hole between the other two ----
@@ -59,7 +43,7 @@ TEST(OutlineGaps, StrandOverAHoleIsKeptWhenItsEndsAndMidpointLieAlongOthers) {
   // The whole line from -40 to 40 is drawn: no point of it farther than B's 0.4 px offset
   // from a stroke (and 6 px without B).
   double worst = 0;
-  for (int k = 0; k <= 800; ++k) worst = std::max(worst, distance_to_chains({-40.0 + 0.1 * k, 0.0}, tidy));
+  for (int k = 0; k <= 800; ++k) worst = std::max(worst, testing::distance_to_polylines({-40.0 + 0.1 * k, 0.0}, tidy));
   EXPECT_LE(worst, 0.45);
   // B's ends along A and C are trimmed (12 and 4 px long), and the three strands are joined
   // into one stroke end to end.
@@ -79,7 +63,7 @@ TEST(OutlineGaps, StrandOverAHoleIsKeptAtAnyImageScale) {
     const std::vector<Polyline> tidy = tidy_chains({a, b, c}, 2.0 * s, &report);
     EXPECT_EQ(report.dropped_chains, 0u);
     double worst = 0;
-    for (int k = 0; k <= 800; ++k) worst = std::max(worst, distance_to_chains({(-40.0 + 0.1 * k) * s, 0.0}, tidy));
+    for (int k = 0; k <= 800; ++k) worst = std::max(worst, testing::distance_to_polylines({(-40.0 + 0.1 * k) * s, 0.0}, tidy));
     EXPECT_LE(worst, 0.45 * s);
   }
 }
@@ -195,7 +179,7 @@ TEST(OutlineGaps, DemoBlobOutlineAtAzimuth300HasNoGap) {
       visible_contours(chain_pieces(view.camera, view.features, visible.pieces, ChainOptions{2.0}, &report));
   for (int k = 0; k <= 40; ++k) {
     const glm::dvec2 x = crossing + (q_end - crossing) * (k / 40.0);
-    EXPECT_LT(distance_to_chains(x, drawn), 0.5) << "at " << x.x << ", " << x.y;
+    EXPECT_LT(testing::distance_to_polylines(x, drawn), 0.5) << "at " << x.x << ", " << x.y;
   }
   // And no stroke ends near there: the outline is one line through it.
   for (const Polyline& c : drawn) {

@@ -1,6 +1,7 @@
 #include "stroke_fixtures.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <numbers>
 
@@ -28,6 +29,17 @@ double segment_distance(glm::dvec2 q, glm::dvec2 a, glm::dvec2 b) {
   const double len2 = glm::dot(ab, ab);
   const double t = len2 > 0 ? std::clamp(glm::dot(q - a, ab) / len2, 0.0, 1.0) : 0.0;
   return glm::length(q - (a + t * ab));
+}
+
+double distance_to_polylines(glm::dvec2 q, const std::vector<Polyline>& lines) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Polyline& c : lines) {
+    const std::size_t n = c.points.size();
+    if (n == 1) best = std::min(best, glm::length(q - glm::dvec2(c.points[0])));
+    for (std::size_t i = 0; n > 1 && i + 1 < n + (c.closed ? 1 : 0); ++i)
+      best = std::min(best, segment_distance(q, glm::dvec2(c.points[i]), glm::dvec2(c.points[(i + 1) % n])));
+  }
+  return best;
 }
 
 std::vector<bool> geometric_mask(const std::vector<Stroke>& strokes, int width, int height) {
