@@ -250,7 +250,17 @@ LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScen
   all.types.bits |= occluder_types().bits;
   // Exact chains (--join 0) keep exact contours too.
   all.bridge_contour_cusps = settings.extract.bridge_contour_cusps && settings.chain.join_distance_px > 0;
+  // Intersection lines come last in extract_feature_lines' order: searched here instead, they
+  // keep that order and the search's figures are kept for --timings.
+  const bool intersections = all.types.has(LineType::intersection);
+  all.types.bits &= ~LineTypeSet{}.add(LineType::intersection).bits;
   std::vector<FeatureEdge> extracted = extract_feature_lines(mesh, topology, camera, all);
+  if (intersections) {
+    IntersectionStats stats;
+    const std::vector<FeatureEdge> found = find_intersection_lines(mesh, topology, stats);
+    extracted.insert(extracted.end(), found.begin(), found.end());
+    drawing.intersections = stats;
+  }
   std::vector<FeatureEdge> occluders;
   for (FeatureEdge& f : extracted) {
     if (occluder_types().has(f.type)) occluders.push_back(f);
@@ -299,6 +309,7 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
     report.chains = drawing.chains.size();
     report.chain_stats = chain_statistics(drawing.chains);
     report.tidy = drawing.tidy;
+    report.intersections = drawing.intersections;
     report.visible_px = drawing.visibility.stats.visible_px;
     report.visible_px_exact = drawing.visibility.stats.visible_px_exact;
     report.visibility_rays = drawing.visibility.stats.rays;

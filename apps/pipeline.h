@@ -13,6 +13,7 @@
 #include "geometry/polyline.h"
 #include "lines/chain.h"
 #include "lines/extract.h"
+#include "lines/intersections.h"
 #include "lines/plotter.h"
 #include "lines/stylize.h"
 #include "lines/visibility.h"
@@ -101,6 +102,7 @@ struct RenderReport {
   double visible_px = 0, visible_px_exact = 0;
   std::vector<ChainStats> chain_stats;  // per line type and visibility (--line-stats)
   TidyReport tidy;
+  std::optional<IntersectionStats> intersections;
   std::vector<std::pair<std::string, double>> stage_seconds;
   std::string plotter_summary;
 };
@@ -126,6 +128,8 @@ struct LineDrawing {
   VisibilityResult visibility;
   std::vector<Polyline> chains;
   TidyReport tidy;  // what drawing cleanup of the chains did (--join)
+  // The intersection-line search, when intersection lines were asked for (--timings).
+  std::optional<IntersectionStats> intersections;
 };
 LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScene& scene,
                        const Camera& camera, const LineSettings& settings);

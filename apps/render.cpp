@@ -265,6 +265,11 @@ void add_render_command(CLI::App& app) {
                    report.triangles, report.feature_edges, report.chains);
       std::fprintf(stderr, "%-12s %zu visibility, %zu primary samples\n", "rays", report.visibility_rays,
                    report.primary_rays);
+      if (const std::optional<IntersectionStats>& x = report.intersections)
+        std::fprintf(stderr, "%-12s %zu crossing face pairs; search work %zu of %zu units (%.1f per face)%s\n",
+                     "intersect", x->crossing_pairs, x->work, x->work_budget,
+                     double(x->work) / double(std::max<std::size_t>(x->faces, 1)),
+                     x->budget_exhausted ? ", budget exhausted: lines may be incomplete" : "");
       std::fprintf(stderr, "%-12s %8.1f MB\n", "peak memory", peak_memory_mb());
       std::fprintf(stderr, "%-12s %s\n", "huge pages", heap_uses_huge_pages() ? "on (large run)" : "off");
     }

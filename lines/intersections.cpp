@@ -317,13 +317,19 @@ std::string intersection_budget_warning(const IntersectionStats& stats) {
 
 std::size_t intersection_budget_warnings() { return budget_warnings.load(); }
 
-std::vector<FeatureEdge> find_intersection_lines(const Mesh& mesh, const Topology& topology) {
+std::vector<FeatureEdge> find_intersection_lines(const Mesh& mesh, const Topology& topology, IntersectionStats& stats) {
   IntersectionSearch search = search_intersection_lines(mesh, topology);
   if (search.stats.budget_exhausted) {
     budget_warnings.fetch_add(1);
     std::fprintf(stderr, "linework: warning: %s\n", intersection_budget_warning(search.stats).c_str());
   }
+  stats = search.stats;
   return std::move(search.lines);
+}
+
+std::vector<FeatureEdge> find_intersection_lines(const Mesh& mesh, const Topology& topology) {
+  IntersectionStats stats;
+  return find_intersection_lines(mesh, topology, stats);
 }
 
 }  // namespace lw

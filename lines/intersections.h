@@ -47,6 +47,9 @@ IntersectionSearch search_intersection_lines(const Mesh& mesh, const Topology& t
 // The one-line warning for a search whose budget ran out (without "linework: warning: ").
 std::string intersection_budget_warning(const IntersectionStats& stats);
 
+// find_intersection_lines (which extract.h declares), also handing back the search's figures.
+std::vector<FeatureEdge> find_intersection_lines(const Mesh& mesh, const Topology& topology, IntersectionStats& stats);
+
 // How many times find_intersection_lines has printed that warning in this process.
 std::size_t intersection_budget_warnings();
 

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cstdlib>
+
 #include "geometry/export.h"
 #include "geometry/primitives.h"
 #include "test_support.h"
@@ -243,6 +245,30 @@ TEST(Cli, BenchReportsEveryStageOfTheWholeCommand) {
     EXPECT_GT(r["primary_rays_per_second"].get<double>(), 0.0) << r.dump();
     EXPECT_LE(r["lines_svg_seconds"]["min"].get<double>(), r["lines_svg_seconds"]["median"].get<double>());
   }
+}
+
+// --timings reports the intersection search when intersection lines are drawn: two boxes
+// passing through each other cross along 8 segments of their faces (each a pair of faces).
+TEST(Cli, TimingsReportTheIntersectionSearch) {
+  const fs::path dir = scratch_dir();
+  Mesh boxes = make_box({-1, -1, -1}, {1, 1, 1});
+  append_mesh(boxes, make_box({0.3, 0.2, 0.1}, {2.3, 2.2, 2.1}));
+  write_obj(dir / "boxes.obj", boxes);
+  const auto run = [&](const std::string& lines) {
+    return run_linework({"render", (dir / "boxes.obj").string(), "-o", (dir / "boxes.svg").string(), "--style", "none",
+                         "--size", "200x150", "--quiet", "--timings", "--lines", lines});
+  };
+  const auto drawn = run("contour,intersection");
+  ASSERT_EQ(drawn.exit_code, 0) << drawn.output;
+  const std::size_t at = drawn.output.find("intersect    ");
+  ASSERT_NE(at, std::string::npos) << drawn.output;
+  const long pairs = std::strtol(drawn.output.c_str() + at + 13, nullptr, 10);
+  EXPECT_GE(pairs, 6) << drawn.output;  // at least one face pair per crossing segment
+  EXPECT_NE(drawn.output.find(" of 4194304 units ("), std::string::npos) << drawn.output;  // the budget's floor
+  EXPECT_EQ(drawn.output.find("exhausted"), std::string::npos) << drawn.output;
+  const auto without = run("contour");
+  ASSERT_EQ(without.exit_code, 0) << without.output;
+  EXPECT_EQ(without.output.find("intersect    "), std::string::npos) << without.output;
 }
 
 }  // namespace
