@@ -300,8 +300,6 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   const Camera camera = make_camera(settings.camera, mesh, canvas.width, canvas.height);
 
   std::vector<Stroke> strokes;
-  std::vector<std::vector<double>> widths;
-  std::vector<std::vector<glm::dvec2>> curves;
   if (need_lines && settings.backend == Backend::cpu) {
     timer.start("lines");
     const LineDrawing drawing = draw_lines(mesh, *topology, *scene, camera, settings.lines);
@@ -317,11 +315,13 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
     // Default widths suit about 150 dpi; a print resolution keeps them the same on paper.
     if (canvas.dpi > 0) style.scale *= canvas.dpi / 150.0;
     strokes = stylize(drawing.chains, style);
-    widths = stroke_width_profiles(strokes, style);
+    std::vector<std::vector<double>> widths = stroke_width_profiles(strokes, style);
+    for (std::size_t i = 0; i < widths.size(); ++i) strokes[i].widths_px = std::move(widths[i]);
     if (settings.lines.curve_tolerance_px > 0) {
       BezierFitOptions fit;
       fit.tolerance = settings.lines.curve_tolerance_px;
-      curves = fit_stroke_curves(strokes, fit);
+      std::vector<std::vector<glm::dvec2>> curves = fit_stroke_curves(strokes, fit);
+      for (std::size_t i = 0; i < curves.size(); ++i) strokes[i].curve = std::move(curves[i]);
     }
   }
 
@@ -358,9 +358,6 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   }
 
   timer.start("write");
-  StrokeExtras extras;
-  extras.widths_px = widths;
-  extras.curves = curves;
   // Raster outputs share one composited image; it takes the shading over (no 64 MB copy at
   // 2048x2048) unless a PDF or SVG still needs the shading alone.
   const bool shading_needed_alone = std::any_of(settings.outputs.begin(), settings.outputs.end(), [](const fs::path& out) {
@@ -374,9 +371,7 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
           if (!need_shading) composited.emplace(canvas.width, canvas.height, glm::vec4(1.0f));
           else if (shading_needed_alone) composited.emplace(shading);
           else composited.emplace(std::move(shading));
-          CompositeOptions composite;
-          composite.extras = extras;
-          composite_strokes(*composited, strokes, composite);
+          composite_strokes(*composited, strokes);
         }
         const Image& image = *composited;
         ImageWriteOptions write;
@@ -400,7 +395,6 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
           write_plotter_svg(out, plan, svg, settings.output.pen_width_mm);
         } else {
           svg.curve_tolerance_px = settings.lines.curve_tolerance_px;
-          svg.widths_px = widths;
           if (settings.output.svg_shading && need_shading) svg.underlay_png = encode_png(shading);
           write_svg(out, strokes, svg);
         }
@@ -410,7 +404,6 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
         PdfOptions pdf;
         pdf.layout = layout_for(canvas);
         pdf.embed_shading = need_shading;
-        pdf.extras = extras;
         write_pdf(out, need_shading ? shading : Image(), strokes, pdf);
         break;
       }

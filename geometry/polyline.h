@@ -76,6 +76,14 @@ struct StrokeStyle {
 struct Stroke {
   Polyline line;
   StrokeStyle style;
+  // Optional width profile, one width in px per point of `line` (lines/stylize.h
+  // stroke_width_profiles): drawn as one filled outline (the union of a disc at every point and
+  // the tangent quad between neighbours), solid, instead of style.width_px.
+  std::vector<double> widths_px;
+  // Optional cubic Bezier control points p0 c c p1 c c p2 ... fitted to `line` (lines/bezier.h
+  // fit_stroke_curves), drawn instead of the polyline by the raster and PDF writers where there
+  // is no width profile (the SVG writer fits its own, SvgOptions::curve_tolerance_px).
+  std::vector<glm::dvec2> curve;
 };
 
 double polyline_length_2d(const Polyline& line);

@@ -30,11 +30,11 @@ std::vector<CubicBezier> fit_bezier(const std::vector<glm::dvec2>& points, bool 
 std::vector<CubicBezier> fit_bezier(const Polyline& line, const BezierFitOptions& options = {});
 
 // The curves as one control-point list p0 c c p1 c c p2 ... (3n+1 points, n >= 1), the form
-// shading/composite.h takes (shading/ cannot link lines/, so curves cross as plain points).
+// Stroke::curve holds (shading/ cannot link lines/, so curves cross as plain points).
 std::vector<glm::dvec2> bezier_controls(const std::vector<CubicBezier>& curves);
 
-// One control list per stroke (see bezier_controls), for CompositeOptions::curves and
-// PdfOptions. Strokes with fewer than 2 points get an empty list.
+// One control list per stroke (see bezier_controls), for Stroke::curve. Strokes with fewer
+// than 2 points get an empty list.
 std::vector<std::vector<glm::dvec2>> fit_stroke_curves(const std::vector<Stroke>& strokes,
                                                        const BezierFitOptions& options = {});
 

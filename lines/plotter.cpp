@@ -767,8 +767,11 @@ PlotPlan plan_plot(const std::vector<Stroke>& input, const PlotterOptions& o, Pl
   std::vector<std::vector<Stroke>> pens;
   std::vector<Stroke> representative;  // names the layer
   std::vector<std::size_t> keys;
-  for (const Stroke& s : input) {
-    if (s.line.points.size() < 2) continue;
+  for (const Stroke& drawn : input) {
+    if (drawn.line.points.size() < 2) continue;
+    // A pen draws one width along plain polylines: the paths below are cut, merged and
+    // reversed, which a width profile or a fitted curve would not follow.
+    Stroke s{drawn.line, drawn.style, {}, {}};
     const std::size_t key = pen_key(s, o.pens, colours);
     auto it = std::find(keys.begin(), keys.end(), key);
     if (it == keys.end()) {
@@ -844,11 +847,12 @@ std::string plotter_svg_document(const PlotPlan& plan, const SvgOptions& options
     s.style.width_px = pen_width_mm / options.mm_per_px;
     s.style.dash_px.clear();
     s.style.color.a = 1.0f;
+    s.widths_px.clear();  // a pen draws one width
+    s.curve.clear();
   }
   SvgOptions o = options;
   o.curve_tolerance_px = 0;
   o.underlay_png.clear();
-  o.widths_px.clear();
   return svg_document(strokes, plan.layers, o);
 }
 

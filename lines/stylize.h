@@ -2,9 +2,8 @@
 // Polyline -> Stroke: one style per line type and visibility (colour, width, dash), plus the
 // optional per-point width profile for width-by-depth (nearer is thicker) and tapered ends.
 //
-// The width profile travels beside the strokes as a plain vector per stroke, because Stroke
-// (geometry/polyline.h) has one width only and shading/ cannot include lines/. Every drawer
-// (shading/composite.h, shading/pdf.h, lines/svg.h) takes the same `widths_px` list.
+// The width profile goes into Stroke::widths_px (geometry/polyline.h), which every drawer
+// (shading/composite.h, shading/pdf.h, lines/svg.h) reads.
 #include <array>
 #include <vector>
 

@@ -237,7 +237,8 @@ std::string svg_document(const std::vector<Stroke>& strokes, const std::vector<S
     throw InputError("SVG: canvas size must be positive (got " + std::to_string(o.width_px) + "x" +
                      std::to_string(o.height_px) + ")");
   LW_CHECK(o.mm_per_px > 0 && o.margin_mm >= 0 && o.decimals >= 0 && o.decimals <= 6);
-  LW_CHECK(o.widths_px.empty() || o.widths_px.size() == strokes.size());
+  for (const Stroke& stroke : strokes)
+    LW_CHECK(stroke.widths_px.empty() || stroke.widths_px.size() == stroke.line.points.size());
   const double margin_px = o.margin_mm / o.mm_per_px;
   const double view_w = o.width_px + 2 * margin_px, view_h = o.height_px + 2 * margin_px;
 
@@ -270,7 +271,8 @@ std::string svg_document(const std::vector<Stroke>& strokes, const std::vector<S
       LW_CHECK(index < strokes.size());
       const Stroke& stroke = strokes[index];
       if (stroke.line.points.empty()) continue;
-      const bool outline = !o.widths_px.empty() && !o.widths_px[index].empty();
+      // A width profile is written as a filled outline (discs and tangent quads, nonzero fill).
+      const bool outline = !stroke.widths_px.empty();
       s += "<path";
       if (outline) {
         s += " fill=\"" + hex_colour(stroke.style.color) + "\" stroke=\"none\"";
@@ -279,7 +281,7 @@ std::string svg_document(const std::vector<Stroke>& strokes, const std::vector<S
         s += stroke_attributes(stroke.style);
       }
       s += " d=\"";
-      if (outline) append_outline_path(s, stroke.line, o.widths_px[index], o.decimals);
+      if (outline) append_outline_path(s, stroke.line, stroke.widths_px, o.decimals);
       else if (o.curve_tolerance_px > 0 && stroke.line.points.size() > 2)
         append_curve_path(s, stroke.line, o.curve_tolerance_px, o.decimals);
       else append_polyline_path(s, stroke.line, o.decimals);

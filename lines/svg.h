@@ -23,9 +23,6 @@ struct SvgOptions {
   // PNG bytes (shading/composite.h encode_png) drawn under the lines, filling the canvas, in a
   // layer of its own; empty: none.
   std::string underlay_png;
-  // Empty, or one per stroke (lines/stylize.h stroke_width_profiles): non-empty entries are
-  // written as filled outlines (the union of discs and tangent quads, nonzero fill).
-  std::vector<std::vector<double>> widths_px;
 };
 
 // A layer of the document: a label and the strokes in it, drawn in this order.

@@ -49,13 +49,13 @@ SurfacePtr checked_surface(cairo_surface_t* s, const char* what) {
 
 // Coverage of the given strokes in an A8 surface of the image's size.
 SurfacePtr coverage_surface(int width, int height, const std::vector<Stroke>& strokes,
-                            const std::vector<std::size_t>& indices, const StrokeExtras& extras) {
+                            const std::vector<std::size_t>& indices) {
   SurfacePtr surface =
       checked_surface(cairo_image_surface_create(CAIRO_FORMAT_A8, width, height), "stroke layer");
   ContextPtr cr(cairo_create(surface.get()));
   cairo_set_source_rgba(cr.get(), 1, 1, 1, 1);
   cairo_set_antialias(cr.get(), CAIRO_ANTIALIAS_GOOD);
-  for (std::size_t i : indices) cairo_drawing::draw_stroke(cr.get(), strokes[i], extras, i);
+  for (std::size_t i : indices) cairo_drawing::draw_stroke(cr.get(), strokes[i]);
   cairo_surface_flush(surface.get());
   return surface;
 }
@@ -77,9 +77,8 @@ std::vector<std::vector<std::size_t>> colour_groups(const std::vector<Stroke>& s
   return groups;
 }
 
-void check_extras(const std::vector<Stroke>& strokes, const StrokeExtras& extras) {
-  LW_CHECK(extras.widths_px.empty() || extras.widths_px.size() == strokes.size());
-  LW_CHECK(extras.curves.empty() || extras.curves.size() == strokes.size());
+void check_width_profiles(const std::vector<Stroke>& strokes) {
+  for (const Stroke& s : strokes) LW_CHECK(s.widths_px.empty() || s.widths_px.size() == s.line.points.size());
 }
 
 }  // namespace
@@ -96,14 +95,13 @@ std::vector<double> dashes_for_round_caps(const std::vector<double>& dash_px, do
   return out;
 }
 
-void composite_strokes(Image& shading, const std::vector<Stroke>& strokes,
-                       const CompositeOptions& options) {
-  check_extras(strokes, options.extras);
+void composite_strokes(Image& shading, const std::vector<Stroke>& strokes) {
+  check_width_profiles(strokes);
   if (shading.width <= 0 || shading.height <= 0) return;
   for (const std::vector<std::size_t>& group : colour_groups(strokes)) {
     const glm::vec4 colour = strokes[group.front()].style.color;  // linear, straight alpha
     const glm::vec4 premultiplied(glm::vec3(colour) * colour.a, colour.a);
-    SurfacePtr layer = coverage_surface(shading.width, shading.height, strokes, group, options.extras);
+    SurfacePtr layer = coverage_surface(shading.width, shading.height, strokes, group);
     const unsigned char* data = cairo_image_surface_get_data(layer.get());
     const int stride = cairo_image_surface_get_stride(layer.get());
     tbb::parallel_for(0, shading.height, [&](int y) {
@@ -118,14 +116,13 @@ void composite_strokes(Image& shading, const std::vector<Stroke>& strokes,
   }
 }
 
-std::vector<float> stroke_coverage(int width, int height, const std::vector<Stroke>& strokes,
-                                   const CompositeOptions& options) {
-  check_extras(strokes, options.extras);
+std::vector<float> stroke_coverage(int width, int height, const std::vector<Stroke>& strokes) {
+  check_width_profiles(strokes);
   std::vector<float> coverage(std::size_t(std::max(width, 0)) * std::size_t(std::max(height, 0)), 0.0f);
   if (width <= 0 || height <= 0 || strokes.empty()) return coverage;
   std::vector<std::size_t> all(strokes.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-  SurfacePtr layer = coverage_surface(width, height, strokes, all, options.extras);
+  SurfacePtr layer = coverage_surface(width, height, strokes, all);
   const unsigned char* data = cairo_image_surface_get_data(layer.get());
   const int stride = cairo_image_surface_get_stride(layer.get());
   for (int y = 0; y < height; ++y)
@@ -210,17 +207,16 @@ void add_outline_path(cairo_t* cr, const Polyline& line, const std::vector<doubl
   }
 }
 
-void draw_stroke(cairo_t* cr, const Stroke& stroke, const StrokeExtras& extras, std::size_t index) {
+void draw_stroke(cairo_t* cr, const Stroke& stroke) {
   if (stroke.line.points.empty()) return;
   cairo_new_path(cr);
-  if (!extras.widths_px.empty() && !extras.widths_px[index].empty()) {
-    add_outline_path(cr, stroke.line, extras.widths_px[index]);
+  if (!stroke.widths_px.empty()) {
+    add_outline_path(cr, stroke.line, stroke.widths_px);
     cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
     cairo_fill(cr);
     return;
   }
-  const std::vector<glm::dvec2>* curve =
-      extras.curves.empty() || extras.curves[index].empty() ? nullptr : &extras.curves[index];
+  const std::vector<glm::dvec2>* curve = stroke.curve.empty() ? nullptr : &stroke.curve;
   set_pen(cr, stroke.style);
   add_centre_path(cr, stroke.line, curve);
   cairo_stroke(cr);

@@ -12,32 +12,14 @@
 
 namespace lw {
 
-// Optional per-stroke extras made in lines/ (shading/ cannot link lines/, so they arrive as
-// plain vectors). Each list is empty, or has one entry per stroke.
-struct StrokeExtras {
-  // lines/stylize.h stroke_width_profiles: the width in px at every point of the stroke.
-  // Non-empty entries are drawn as one filled outline (the union of a disc at every point and
-  // the tangent quad between neighbours), solid. Empty entry: the style's constant width.
-  std::vector<std::vector<double>> widths_px;
-  // lines/bezier.h fit_stroke_curves: cubic Bezier control points p0 c c p1 c c p2 ... drawn
-  // with cairo_curve_to instead of the polyline. Ignored for strokes with a width profile.
-  std::vector<std::vector<glm::dvec2>> curves;
-};
-
-struct CompositeOptions {
-  StrokeExtras extras;
-};
-
 // Draws the strokes, in order (strokes of one colour are drawn together, groups in the order
 // their colour first appears), over `shading` in place. Stroke coordinates are the image's
 // pixels: (0,0) is the top-left corner of the top-left pixel.
-void composite_strokes(Image& shading, const std::vector<Stroke>& strokes,
-                       const CompositeOptions& options = {});
+void composite_strokes(Image& shading, const std::vector<Stroke>& strokes);
 
 // The union coverage (0..1, row-major from the top) the strokes leave on a width x height
 // raster, ignoring colour: what composite_strokes blends, for masks and tests.
-std::vector<float> stroke_coverage(int width, int height, const std::vector<Stroke>& strokes,
-                                   const CompositeOptions& options = {});
+std::vector<float> stroke_coverage(int width, int height, const std::vector<Stroke>& strokes);
 
 // 8-bit sRGB PNG with straight alpha, as bytes (for SVG's embedded <image>).
 std::string encode_png(const Image& image);
@@ -61,8 +43,9 @@ void add_centre_path(cairo_t* cr, const Polyline& line, const std::vector<glm::d
 // Appends the variable-width outline (discs + tangent quads, all one orientation so a nonzero
 // fill gives their exact union): fill it, do not stroke it.
 void add_outline_path(cairo_t* cr, const Polyline& line, const std::vector<double>& widths);
-// Strokes or fills one stroke with the current source, choosing by its extras.
-void draw_stroke(cairo_t* cr, const Stroke& stroke, const StrokeExtras& extras, std::size_t index);
+// Strokes or fills one stroke with the current source: its width profile as a filled outline,
+// else its curve or its polyline, stroked.
+void draw_stroke(cairo_t* cr, const Stroke& stroke);
 // An ARGB32 surface holding the image in 8-bit sRGB, premultiplied as cairo wants.
 cairo_surface_t* srgb_surface(const Image& image);
 

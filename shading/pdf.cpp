@@ -42,7 +42,7 @@ void draw_page(cairo_t* cr, const Image& shading, const std::vector<Stroke>& str
   for (std::size_t i = 0; i < strokes.size(); ++i) {
     const glm::vec4 c = strokes[i].style.color;
     cairo_set_source_rgba(cr, srgb_from_linear(c.r), srgb_from_linear(c.g), srgb_from_linear(c.b), c.a);
-    cairo_drawing::draw_stroke(cr, strokes[i], options.extras, i);
+    cairo_drawing::draw_stroke(cr, strokes[i]);
   }
 }
 
@@ -50,8 +50,7 @@ void draw_page(cairo_t* cr, const Image& shading, const std::vector<Stroke>& str
 
 void write_pdf(const std::filesystem::path& path, const Image& shading,
                const std::vector<Stroke>& strokes, const PdfOptions& options) {
-  LW_CHECK(options.extras.widths_px.empty() || options.extras.widths_px.size() == strokes.size());
-  LW_CHECK(options.extras.curves.empty() || options.extras.curves.size() == strokes.size());
+  for (const Stroke& s : strokes) LW_CHECK(s.widths_px.empty() || s.widths_px.size() == s.line.points.size());
   const PageLayout& layout = options.layout;
   if (!(layout.page.width_mm > 0 && layout.page.height_mm > 0 && layout.mm_per_px > 0))
     throw InputError(path.string() + ": PDF page size and mm per pixel must be positive");

@@ -16,7 +16,6 @@ struct PdfOptions {
   // (image_x_mm + x * mm_per_px, image_y_mm + y * mm_per_px). page_layout() fills it.
   PageLayout layout;
   bool embed_shading = true;  // false: lines only, on white paper
-  StrokeExtras extras;        // width profiles and Bezier curves, as for composite_strokes
 };
 
 // `shading` may be empty (0 x 0): lines only. Stroke coordinates are the shading's pixels.

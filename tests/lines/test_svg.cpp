@@ -268,8 +268,7 @@ TEST(Svg, IsValidXml) {
   options.curve_tolerance_px = 0.2;
   options.underlay_png = std::string("\x89PNG\r\n\x1a\n", 8);
   std::vector<Stroke> strokes = test_scene();
-  options.widths_px.resize(strokes.size());
-  options.widths_px[4].assign(strokes[4].line.points.size(), 3.0);
+  strokes[4].widths_px.assign(strokes[4].line.points.size(), 3.0);
   write_svg(folder / "scene.svg", strokes, options);
   const std::string command = "/usr/bin/xmllint --noout '" + (folder / "scene.svg").string() + "'";
   EXPECT_EQ(std::system(command.c_str()), 0);
@@ -341,7 +340,7 @@ TEST(Svg, TaperedOutlineCoversTheIntegralOfItsWidth) {
     widths.push_back(2.0 + 6.0 * i / 100.0);
   }
   SvgOptions options = canvas(240, 60);
-  options.widths_px = {widths};
+  s.widths_px = widths;
   const std::string svg = svg_document({s}, options);
   EXPECT_NE(svg.find("stroke=\"none\""), std::string::npos);
   const std::vector<float> alpha = render_svg(svg, lw::testing::scratch_dir(), "taper", 240, 60);

@@ -195,18 +195,18 @@ TEST(Composite, TaperedStrokeCoversTheIntegralOfItsWidth) {
     s.line.points.emplace_back(20 + 2 * i, 30.5, 1.0);
     widths.push_back(2.0 + 6.0 * i / 100.0);
   }
-  CompositeOptions options;
-  options.extras.widths_px = {widths};
-  const std::vector<float> c = stroke_coverage(240, 60, {s}, options);
+  Stroke tapered = s;
+  tapered.widths_px = widths;
+  const std::vector<float> c = stroke_coverage(240, 60, {tapered});
   const double expected = 5.0 * 200.0 + 0.5 * std::numbers::pi * (1.0 + 16.0);
   EXPECT_NEAR(sum(c), expected, 0.02 * expected);
   // One fill of the union: no seams where the discs and quads overlap inside the stroke.
   for (int x = 30; x < 210; ++x) EXPECT_NEAR(c[30 * 240 + std::size_t(x)], 1.0f, 1e-6f) << x;
   // A constant profile covers what the plain stroke covers.
   Stroke bent = make_stroke(random_walk(3, 200), false, 3);
-  CompositeOptions constant;
-  constant.extras.widths_px = {std::vector<double>(bent.line.points.size(), 3.0)};
-  EXPECT_GE(iou(stroke_coverage(300, 300, {bent}, constant), stroke_coverage(300, 300, {bent})), 0.97);
+  Stroke constant = bent;
+  constant.widths_px.assign(bent.line.points.size(), 3.0);
+  EXPECT_GE(iou(stroke_coverage(300, 300, {constant}), stroke_coverage(300, 300, {bent})), 0.97);
 }
 
 TEST(Composite, CoversTheExactStrokeGeometry) {
@@ -231,9 +231,9 @@ TEST(Composite, BezierCurvesDrawTheCircleThePolylineDraws) {
     controls.push_back(p1 - k * glm::dvec2(-std::sin(a1), std::cos(a1)));
     controls.push_back(p1);
   }
-  CompositeOptions curved;
-  curved.extras.curves = {controls};
-  EXPECT_GE(iou(stroke_coverage(200, 200, {s}, curved), stroke_coverage(200, 200, {s})), 0.97);
+  Stroke curved = s;
+  curved.curve = controls;
+  EXPECT_GE(iou(stroke_coverage(200, 200, {curved}), stroke_coverage(200, 200, {s})), 0.97);
 }
 
 // rsvg-convert's rendering of the same strokes, written by hand here (the SVG writer lives in
