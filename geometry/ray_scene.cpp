@@ -77,6 +77,16 @@ void filter_hits(const RTCFilterFunctionNArguments* args) {
   }
 }
 
+// What filter_hits needs for one query: the faces to skip and the check with the world ray.
+void set_filter_inputs(QueryContext& q, std::span<const std::uint32_t> ignore, const HitCheck& check,
+                       const Ray& world_ray, double t_scale) {
+  q.ignore = ignore;
+  if (check.accept == nullptr) return;
+  q.check = &check;
+  q.world_ray = &world_ray;
+  q.t_scale = t_scale;
+}
+
 }  // namespace
 
 struct RayScene::Impl {
@@ -163,13 +173,8 @@ std::optional<RayHit> RayScene::intersect(const Ray& ray, std::span<const std::u
                                           const HitCheck& check) const {
   QueryContext q;
   rtcInitIntersectContext(&q.embree);
-  q.ignore = ignore;
   const Impl::EmbreeRay er = impl_->to_embree(ray);
-  if (check.accept != nullptr) {
-    q.check = &check;
-    q.world_ray = &ray;
-    q.t_scale = er.t_scale;
-  }
+  set_filter_inputs(q, ignore, check, ray, er.t_scale);
   if (!ignore.empty() || q.check != nullptr) q.embree.filter = filter_hits;
   RTCRayHit rh{};
   rh.ray = er.ray;
@@ -231,13 +236,8 @@ int RayScene::count_hits(const Ray& ray, std::span<const std::uint32_t> ignore, 
   if (max_count <= 0) return 0;
   QueryContext q;
   rtcInitIntersectContext(&q.embree);
-  q.ignore = ignore;
   const Impl::EmbreeRay er = impl_->to_embree(ray);
-  if (check.accept != nullptr) {
-    q.check = &check;
-    q.world_ray = &ray;
-    q.t_scale = er.t_scale;
-  }
+  set_filter_inputs(q, ignore, check, ray, er.t_scale);
   q.counting = true;
   q.max_count = max_count;
   // Hits closer than this along the ray (scene units: the ray is unit length there) are one
