@@ -1,5 +1,8 @@
 #include "geometry/polyline.h"
 
+#include <cmath>
+#include <utility>
+
 namespace lw {
 
 double polyline_length_2d(const Polyline& line) {
@@ -9,6 +12,22 @@ double polyline_length_2d(const Polyline& line) {
     length += glm::length(glm::dvec2(line.points[i]) - glm::dvec2(line.points[i - 1]));
   if (line.closed && n > 2) length += glm::length(glm::dvec2(line.points[0]) - glm::dvec2(line.points[n - 1]));
   return length;
+}
+
+std::optional<std::array<glm::dvec2, 4>> tangent_quad(glm::dvec2 a, glm::dvec2 b, double r0, double r1) {
+  const double len = glm::length(b - a);
+  if (len < 1e-12) return std::nullopt;
+  const glm::dvec2 d = (b - a) / len, normal(-d.y, d.x);
+  // Outer tangents of the two circles: unit normal m with m.d = (r0 - r1) / len.
+  const double s = (r0 - r1) / len;
+  if (std::abs(s) >= 1.0) return std::nullopt;  // one disc holds the other
+  const double c = std::sqrt(1.0 - s * s);
+  const glm::dvec2 m_left = d * s + normal * c, m_right = d * s - normal * c;
+  std::array<glm::dvec2, 4> q = {a + r0 * m_right, b + r1 * m_right, b + r1 * m_left, a + r0 * m_left};
+  double area = 0;
+  for (int k = 0; k < 4; ++k) area += q[k].x * q[(k + 1) % 4].y - q[(k + 1) % 4].x * q[k].y;
+  if (area < 0) std::swap(q[1], q[3]);
+  return q;
 }
 
 }  // namespace lw

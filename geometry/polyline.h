@@ -3,6 +3,7 @@
 // and shading/ draws. Plain data, defined here so neither side needs the other.
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -87,5 +88,12 @@ struct Stroke {
 };
 
 double polyline_length_2d(const Polyline& line);
+
+// The quad between the outer tangents of the discs of radius r0 at a and r1 at b: with the two
+// discs, one piece of a variable-width stroke's outline (every drawer fills their union with
+// the nonzero rule). Oriented like a counter-clockwise circle in image coordinates (positive
+// shoelace area), so all pieces wind alike. None when a and b coincide or one disc holds the
+// other.
+std::optional<std::array<glm::dvec2, 4>> tangent_quad(glm::dvec2 a, glm::dvec2 b, double r0, double r1);
 
 }  // namespace lw

@@ -87,7 +87,7 @@ std::vector<Stroke> stylize(const std::vector<Polyline>& lines, const StyleOptio
     if (!want_visible && !options.keep_hidden) continue;
     for (const Polyline& line : lines) {
       if (line.visible() != want_visible || line.points.size() < 2) continue;
-      Stroke stroke{line, options.table.style(line.type, line.visible())};
+      Stroke stroke{line, options.table.style(line.type, line.visible()), {}, {}};
       stroke.style.width_px *= options.scale;
       for (double& d : stroke.style.dash_px) d *= options.scale;
       strokes.push_back(std::move(stroke));

@@ -151,20 +151,10 @@ void append_outline_path(std::string& d, const Polyline& line, const std::vector
   }
   const std::size_t segments = line.closed ? n : n - 1;
   for (std::size_t i = 0; i < segments && n > 1; ++i) {
-    const glm::dvec2 a = point(i), b = point(i + 1);
-    const double r0 = radius(i), r1 = radius(i + 1), len = glm::length(b - a);
-    if (len < 1e-12) continue;
-    const glm::dvec2 dir = (b - a) / len, normal(-dir.y, dir.x);
-    const double s = (r0 - r1) / len;
-    if (std::abs(s) >= 1.0) continue;
-    const double c = std::sqrt(1.0 - s * s);
-    const glm::dvec2 left = dir * s + normal * c, right = dir * s - normal * c;
-    glm::dvec2 q[4] = {a + r0 * right, b + r1 * right, b + r1 * left, a + r0 * left};
-    double area = 0;
-    for (int k = 0; k < 4; ++k) area += q[k].x * q[(k + 1) % 4].y - q[(k + 1) % 4].x * q[k].y;
-    if (area < 0) std::swap(q[1], q[3]);
-    w.command('M', q[0]);
-    for (int k = 1; k < 4; ++k) w.command('L', q[k]);
+    const std::optional<std::array<glm::dvec2, 4>> q = tangent_quad(point(i), point(i + 1), radius(i), radius(i + 1));
+    if (!q) continue;
+    w.command('M', (*q)[0]);
+    for (int k = 1; k < 4; ++k) w.command('L', (*q)[k]);
     d += 'Z';
   }
 }

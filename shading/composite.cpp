@@ -186,23 +186,11 @@ void add_outline_path(cairo_t* cr, const Polyline& line, const std::vector<doubl
   }
   const std::size_t segments = line.closed ? n : n - 1;
   for (std::size_t i = 0; i < segments && n > 1; ++i) {
-    const glm::dvec2 a = point(i), b = point(i + 1);
-    const double r0 = radius(i), r1 = radius(i + 1);
-    const double len = glm::length(b - a);
-    if (len < 1e-12) continue;
-    const glm::dvec2 d = (b - a) / len, normal(-d.y, d.x);
-    // Outer tangents of the two circles: unit normal m with m.d = (r0 - r1) / len.
-    const double s = (r0 - r1) / len;
-    if (std::abs(s) >= 1.0) continue;  // one disc holds the other
-    const double c = std::sqrt(1.0 - s * s);
-    const glm::dvec2 m_left = d * s + normal * c, m_right = d * s - normal * c;
-    glm::dvec2 q[4] = {a + r0 * m_right, b + r1 * m_right, b + r1 * m_left, a + r0 * m_left};
-    // Same orientation as cairo_arc (positive shoelace area), so nonzero fill takes the union.
-    double area = 0;
-    for (int k = 0; k < 4; ++k) area += q[k].x * q[(k + 1) % 4].y - q[(k + 1) % 4].x * q[k].y;
-    if (area < 0) std::swap(q[1], q[3]);
-    cairo_move_to(cr, q[0].x, q[0].y);
-    for (int k = 1; k < 4; ++k) cairo_line_to(cr, q[k].x, q[k].y);
+    // Wound like cairo_arc's circles, so the nonzero fill takes the union.
+    const std::optional<std::array<glm::dvec2, 4>> q = tangent_quad(point(i), point(i + 1), radius(i), radius(i + 1));
+    if (!q) continue;
+    cairo_move_to(cr, (*q)[0].x, (*q)[0].y);
+    for (int k = 1; k < 4; ++k) cairo_line_to(cr, (*q)[k].x, (*q)[k].y);
     cairo_close_path(cr);
   }
 }
