@@ -1,5 +1,6 @@
 #include "geometry/polyline.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -12,6 +13,18 @@ double polyline_length_2d(const Polyline& line) {
     length += glm::length(glm::dvec2(line.points[i]) - glm::dvec2(line.points[i - 1]));
   if (line.closed && n > 2) length += glm::length(glm::dvec2(line.points[0]) - glm::dvec2(line.points[n - 1]));
   return length;
+}
+
+std::vector<double> dashes_for_round_caps(const std::vector<double>& dash_px, double width_px) {
+  std::vector<double> in = dash_px;
+  if (in.size() % 2 == 1) in.insert(in.end(), dash_px.begin(), dash_px.end());
+  std::vector<double> out(in.size());
+  for (std::size_t i = 0; i + 1 < in.size(); i += 2) {
+    const double on = std::max(in[i] - width_px, 0.0);
+    out[i] = on;
+    out[i + 1] = in[i + 1] + (in[i] - on);
+  }
+  return out;
 }
 
 std::optional<std::array<glm::dvec2, 4>> tangent_quad(glm::dvec2 a, glm::dvec2 b, double r0, double r1) {

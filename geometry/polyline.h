@@ -89,6 +89,11 @@ struct Stroke {
 
 double polyline_length_2d(const Polyline& line);
 
+// Dash lengths for cairo/SVG with round caps: a cap adds width/2 at both ends of every dash,
+// so each "on" is shortened by the width (down to a dot) and the "off" lengthened to match,
+// keeping the visible duty cycle the pattern asks for. An odd-length pattern is doubled first.
+std::vector<double> dashes_for_round_caps(const std::vector<double>& dash_px, double width_px);
+
 // The quad between the outer tangents of the discs of radius r0 at a and r1 at b: with the two
 // discs, one piece of a variable-width stroke's outline (every drawer fills their union with
 // the nonzero rule). Oriented like a counter-clockwise circle in image coordinates (positive

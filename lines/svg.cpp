@@ -65,19 +65,6 @@ std::string hex_colour(glm::vec4 linear) {
   return s;
 }
 
-// Round caps add width/2 to both ends of every dash: shorten the "on" lengths by the width so
-// the drawn duty cycle is the one asked for (the same rule as shading/composite.h).
-std::vector<double> round_cap_dashes(const std::vector<double>& dash_px, double width_px) {
-  std::vector<double> in = dash_px;
-  if (in.size() % 2 == 1) in.insert(in.end(), dash_px.begin(), dash_px.end());
-  std::vector<double> out(in.size());
-  for (std::size_t i = 0; i + 1 < in.size(); i += 2) {
-    out[i] = std::max(in[i] - width_px, 0.0);
-    out[i + 1] = in[i + 1] + (in[i] - out[i]);
-  }
-  return out;
-}
-
 // Stroke attributes for a <g> or a <path>.
 std::string stroke_attributes(const StrokeStyle& style) {
   std::string a = " stroke=\"" + hex_colour(style.color) + "\" stroke-width=\"" +
@@ -85,7 +72,7 @@ std::string stroke_attributes(const StrokeStyle& style) {
   if (style.color.a < 1.0f) a += " stroke-opacity=\"" + number(double(style.color.a)) + "\"";
   if (!style.dash_px.empty()) {
     a += " stroke-dasharray=\"";
-    const std::vector<double> dashes = round_cap_dashes(style.dash_px, style.width_px);
+    const std::vector<double> dashes = dashes_for_round_caps(style.dash_px, style.width_px);
     for (std::size_t i = 0; i < dashes.size(); ++i) {
       if (i) a += ',';
       append_number(a, dashes[i], 3);

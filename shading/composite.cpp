@@ -83,18 +83,6 @@ void check_width_profiles(const std::vector<Stroke>& strokes) {
 
 }  // namespace
 
-std::vector<double> dashes_for_round_caps(const std::vector<double>& dash_px, double width_px) {
-  std::vector<double> in = dash_px;
-  if (in.size() % 2 == 1) in.insert(in.end(), dash_px.begin(), dash_px.end());
-  std::vector<double> out(in.size());
-  for (std::size_t i = 0; i + 1 < in.size(); i += 2) {
-    const double on = std::max(in[i] - width_px, 0.0);
-    out[i] = on;
-    out[i + 1] = in[i + 1] + (in[i] - on);
-  }
-  return out;
-}
-
 void composite_strokes(Image& shading, const std::vector<Stroke>& strokes) {
   check_width_profiles(strokes);
   if (shading.width <= 0 || shading.height <= 0) return;

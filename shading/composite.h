@@ -24,10 +24,6 @@ std::vector<float> stroke_coverage(int width, int height, const std::vector<Stro
 // 8-bit sRGB PNG with straight alpha, as bytes (for SVG's embedded <image>).
 std::string encode_png(const Image& image);
 
-// Dash lengths for cairo/SVG with round caps: a cap adds width/2 at both ends of every dash,
-// so each "on" is shortened by the width (down to a dot) and the "off" lengthened to match,
-// keeping the visible duty cycle the pattern asks for. An odd-length pattern is doubled first.
-std::vector<double> dashes_for_round_caps(const std::vector<double>& dash_px, double width_px);
 
 }  // namespace lw
 
