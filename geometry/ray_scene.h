@@ -37,9 +37,10 @@ class RayScene {
 
   // Nearest hit in [ray.tmin, ray.tmax], skipping the triangles in `ignore`. Thread-safe.
   std::optional<RayHit> intersect(const Ray& ray, std::span<const std::uint32_t> ignore = {}) const;
-  // Nearest hits of up to 16 coherent rays (neighbouring primary rays) at once: Embree's packet
-  // traversal, several times faster per ray than intersect for rays that take the same path
-  // through the BVH. hits[i] answers rays[i]; rays.size() <= 16 == hits.size() or more.
+  // Nearest hits of up to kPacketSize coherent rays (neighbouring primary rays) at once, with
+  // Embree's packet traversal: cheaper per ray than intersect when the rays take the same path
+  // through the BVH (the shading stage of a 1M-triangle image ran a quarter faster). No faces
+  // are ignored. hits[i] answers rays[i]; rays.size() <= kPacketSize, hits.size() >= rays.size().
   static constexpr std::size_t kPacketSize = 16;
   void intersect_packet(std::span<const Ray> rays, std::span<std::optional<RayHit>> hits) const;
   // Any hit in [ray.tmin, ray.tmax], skipping `ignore`. Thread-safe.
