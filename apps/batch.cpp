@@ -13,16 +13,13 @@
 #include "apps/progress.h"
 #include "apps/scene.h"
 #include "geometry/error.h"
+#include "geometry/math.h"
 #include "shading/page.h"
 
 namespace lw {
 namespace fs = std::filesystem;
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-double radians(double degrees) { return degrees * kPi / 180.0; }
-double degrees(double radians) { return radians * 180.0 / kPi; }
 
 // ---- layering ----
 
@@ -154,57 +151,7 @@ void apply_scene(RenderSettings& settings, const Scene& scene, const SceneOutput
     }
 }
 
-// The image size the settings ask for (a page decides it when given), as render() does.
-std::pair<int, int> canvas_size(const RenderSettings& s) {
-  if (s.output.page.empty()) return {s.width, s.height};
-  const PageLayout layout = page_layout(parse_page(s.output.page, parse_orientation(s.output.orientation)),
-                                        s.output.dpi > 0 ? s.output.dpi : 300.0, s.output.margin_mm);
-  return {layout.width_px, layout.height_px};
-}
-
 std::string style_name(const RenderSettings& s) { return s.shading ? shade_style_name(s.shade.style) : "none"; }
-
-glm::dvec3 direction_for(double azimuth_degrees, double elevation_degrees) {
-  const double az = radians(azimuth_degrees), el = radians(elevation_degrees);
-  return {std::sin(az) * std::cos(el), std::sin(el), std::cos(az) * std::cos(el)};
-}
-
-// World +Y, except looking straight down or up (as geometry/camera.cpp's orbit views).
-glm::dvec3 up_for(double azimuth_degrees, double elevation_degrees) {
-  if (std::abs(elevation_degrees) < 89.999) return {0.0, 1.0, 0.0};
-  const glm::dvec3 toward_front = direction_for(azimuth_degrees, 0.0);
-  return elevation_degrees > 0 ? -toward_front : toward_front;
-}
-
-struct ViewFit {
-  double distance = 0;      // perspective: eye distance from the pivot that fits every point
-  double ortho_height = 0;  // orthographic: view height that fits every point
-  double depth = 0;         // farthest point towards the eye, from the pivot
-};
-
-// The camera at pivot + d * toward_eye looking at the pivot: what fits the points with the
-// margin (the pinhole bound of frame_points, but about a fixed pivot instead of the view's
-// own centre, so every frame of a turntable turns about the same axis).
-ViewFit fit_view(const Mesh& mesh, const glm::dvec3& pivot, const glm::dvec3& toward_eye, const glm::dvec3& up,
-                 const CameraSettings& camera, double aspect) {
-  const glm::dvec3 back = glm::normalize(toward_eye);
-  const glm::dvec3 right = glm::normalize(glm::cross(up, back));
-  const glm::dvec3 true_up = glm::cross(back, right);
-  const double usable = std::max(1e-3, 1.0 - 2.0 * camera.margin);
-  const double ty = std::tan(0.5 * radians(camera.fov_y_degrees)) * usable, tx = ty * aspect;
-  ViewFit fit;
-  double half_height = 0;
-  fit.depth = -1e300;
-  for (const glm::vec3& p : mesh.positions) {
-    const glm::dvec3 q = glm::dvec3(p) - pivot;
-    const double x = glm::dot(q, right), y = glm::dot(q, true_up), z = glm::dot(q, back);
-    fit.distance = std::max({fit.distance, z + std::abs(x) / tx, z + std::abs(y) / ty});
-    half_height = std::max({half_height, std::abs(y), std::abs(x) / aspect});
-    fit.depth = std::max(fit.depth, z);
-  }
-  fit.ortho_height = std::max(2.0 * half_height / usable, 1e-30);
-  return fit;
-}
 
 // ---- patterns ----
 
@@ -256,7 +203,6 @@ bool in_slice(std::size_t index, int job, int jobs) { return index % std::size_t
 std::vector<CameraSettings> turntable_cameras(const CameraSettings& camera, const Mesh& mesh, int width, int height,
                                               int frames) {
   LW_CHECK(frames >= 1 && width > 0 && height > 0);
-  const double aspect = double(width) / double(height);
   glm::dvec3 pivot = mesh_bounds(mesh).center();
   double azimuth = 0, elevation = 0, distance = 0;
   glm::dvec3 up;
@@ -279,7 +225,13 @@ std::vector<CameraSettings> turntable_cameras(const CameraSettings& camera, cons
   double fitted_distance = 0, ortho_height = 0, depth = 0;
   for (int f = 0; f < frames; ++f) {
     const double a = azimuth + 360.0 * f / frames;
-    const ViewFit fit = fit_view(mesh, pivot, direction_for(a, elevation), camera.eye ? up : up_for(a, elevation), camera, aspect);
+    const glm::dvec3 toward_eye = orbit_direction({a, elevation});
+    Camera oriented;
+    oriented.fov_y_degrees = camera.fov_y_degrees;
+    oriented.width = width;
+    oriented.height = height;
+    oriented = look_at(pivot + toward_eye, pivot, camera.eye ? up : orbit_up({a, elevation}), oriented);
+    const PivotFit fit = fit_about_pivot(mesh.positions, oriented, pivot, camera.margin);
     fitted_distance = std::max(fitted_distance, fit.distance);
     ortho_height = std::max(ortho_height, fit.ortho_height);
     depth = std::max(depth, fit.depth);
@@ -290,9 +242,9 @@ std::vector<CameraSettings> turntable_cameras(const CameraSettings& camera, cons
   for (int f = 0; f < frames; ++f) {
     const double a = azimuth + 360.0 * f / frames;
     CameraSettings c = camera;
-    c.eye = pivot + distance * direction_for(a, elevation);
+    c.eye = pivot + distance * orbit_direction({a, elevation});
     c.target = pivot;
-    c.up = camera.eye ? up : up_for(a, elevation);
+    c.up = camera.eye ? up : orbit_up({a, elevation});
     c.azimuth_degrees.reset();
     c.elevation_degrees.reset();
     if (ortho && camera.ortho_height <= 0) c.ortho_height = ortho_height;
@@ -358,8 +310,8 @@ std::vector<RenderJob> plan_batch(const Scene& scene, const BatchOptions& option
         std::vector<CameraSettings> views{settings.camera};
         if (turntable > 0) {
           if (!framing_mesh) framing_mesh = load_meshes(settings);
-          const auto [width, height] = canvas_size(settings);
-          views = turntable_cameras(settings.camera, *framing_mesh, width, height, turntable);
+          const Canvas canvas = make_canvas(settings);
+          views = turntable_cameras(settings.camera, *framing_mesh, canvas.width, canvas.height, turntable);
         }
         for (std::size_t f = 0; f < views.size(); ++f) {
           RenderJob job;
@@ -450,6 +402,7 @@ std::size_t run_batch(const std::vector<RenderJob>& jobs, int job, int jobs_tota
     bar.draw(i, job_label(*mine[i]));
     Progress silent(false);  // the batch bar speaks for the job
     const RenderReport report = render(mine[i]->settings, silent);
+    for (const std::string& warning : report.warnings) std::fprintf(stderr, "linework: warning: %s\n", warning.c_str());
     bar.draw(i + 1, job_label(*mine[i]));
     double seconds = 0;
     for (const auto& stage : report.stage_seconds) seconds += stage.second;

@@ -19,6 +19,7 @@
 #include "shading/page.h"
 #include "shading/pdf.h"
 #ifdef LINEWORK_HAVE_GL
+#include "geometry/math.h"
 #include "shading/gl/render_gl.h"
 #endif
 
@@ -52,12 +53,6 @@ class StageTimer {
 
 enum class OutputKind { raster, svg, pdf };
 
-std::string lower_extension(const fs::path& path) {
-  std::string ext = path.extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
-
 std::optional<OutputKind> output_kind(const fs::path& path) {
   const std::string ext = lower_extension(path);
   if (ext == ".png" || ext == ".tif" || ext == ".tiff" || ext == ".exr" || ext == ".jpg" || ext == ".jpeg")
@@ -73,33 +68,6 @@ LineTypeSet occluder_types() {
   return LineTypeSet{}.add(LineType::contour).add(LineType::border).add(LineType::nonmanifold);
 }
 
-// Image size and physical scale: a page fixes both; otherwise --size and --dpi.
-struct Canvas {
-  int width = 0, height = 0;
-  double dpi = 0;          // written into raster metadata; 0 = unset
-  double mm_per_px = 25.4 / 96.0;
-  std::optional<PageLayout> page;
-};
-
-Canvas make_canvas(const RenderSettings& s) {
-  Canvas canvas;
-  if (!s.output.page.empty()) {
-    const double dpi = s.output.dpi > 0 ? s.output.dpi : 300.0;
-    const PageLayout layout = page_layout(parse_page(s.output.page, parse_orientation(s.output.orientation)), dpi,
-                                          s.output.margin_mm);
-    canvas.width = layout.width_px;
-    canvas.height = layout.height_px;
-    canvas.dpi = dpi;
-    canvas.mm_per_px = layout.mm_per_px;
-    canvas.page = layout;
-    return canvas;
-  }
-  canvas.width = s.width;
-  canvas.height = s.height;
-  canvas.dpi = s.output.dpi;
-  if (s.output.dpi > 0) canvas.mm_per_px = 25.4 / s.output.dpi;
-  return canvas;
-}
 
 // Memory grows with width x height (float RGBA buffers: about 35 bytes a pixel in all), time with
 // the samples too; a typo such as --dpi 30000 must be refused, not start a 50 GB allocation.
@@ -132,6 +100,26 @@ PageLayout layout_for(const Canvas& canvas) {
 
 }  // namespace
 
+Canvas make_canvas(const RenderSettings& s) {
+  Canvas canvas;
+  if (!s.output.page.empty()) {
+    const double dpi = s.output.dpi > 0 ? s.output.dpi : 300.0;
+    const PageLayout layout = page_layout(parse_page(s.output.page, parse_orientation(s.output.orientation)), dpi,
+                                          s.output.margin_mm);
+    canvas.width = layout.width_px;
+    canvas.height = layout.height_px;
+    canvas.dpi = dpi;
+    canvas.mm_per_px = layout.mm_per_px;
+    canvas.page = layout;
+    return canvas;
+  }
+  canvas.width = s.width;
+  canvas.height = s.height;
+  canvas.dpi = s.output.dpi;
+  if (s.output.dpi > 0) canvas.mm_per_px = 25.4 / s.output.dpi;
+  return canvas;
+}
+
 void check_outputs(const std::vector<fs::path>& outputs) {
   if (outputs.empty()) throw InputError("no output given (use -o FILE.png, .tif, .exr, .svg or .pdf)");
   for (const fs::path& out : outputs) {
@@ -155,20 +143,9 @@ Camera make_camera(const CameraSettings& s, const Mesh& mesh, int width, int hei
   if (s.eye) {
     const glm::dvec3 target = s.target ? *s.target : bounds.center();
     Camera camera = look_at(*s.eye, target, s.up, intrinsics);
-    if (s.projection == Projection::orthographic && s.ortho_height <= 0) {
-      // Fit the height to the mesh as seen along this exact view.
-      Camera fitted = frame_bounds(bounds, {0, 0}, intrinsics, s.margin);
-      camera.ortho_height = fitted.ortho_height;
-      const glm::dmat3 rotation(camera.world_from_camera);
-      double lo = 1e300, hi = -1e300, lo_x = 1e300, hi_x = -1e300;
-      for (const glm::vec3& p : mesh.positions) {
-        const glm::dvec3 c = glm::transpose(rotation) * (glm::dvec3(p) - *s.eye);
-        lo = std::min(lo, c.y), hi = std::max(hi, c.y), lo_x = std::min(lo_x, c.x), hi_x = std::max(hi_x, c.x);
-      }
-      camera.ortho_height = std::max(2.0 * std::max(std::abs(lo), std::abs(hi)),
-                                     2.0 * std::max(std::abs(lo_x), std::abs(hi_x)) / camera.aspect()) /
-                            std::max(1e-3, 1.0 - 2.0 * s.margin);
-    }
+    // Fit the height to the mesh as seen along this exact view, about the target.
+    if (s.projection == Projection::orthographic && s.ortho_height <= 0)
+      camera.ortho_height = fit_about_pivot(mesh.positions, camera, target, s.margin).ortho_height;
     fit_clip_planes(camera, bounds);
     return camera;
   }
@@ -256,10 +233,10 @@ LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScen
   all.types.bits &= ~LineTypeSet{}.add(LineType::intersection).bits;
   std::vector<FeatureEdge> extracted = extract_feature_lines(mesh, topology, camera, all);
   if (intersections) {
-    IntersectionStats stats;
-    const std::vector<FeatureEdge> found = find_intersection_lines(mesh, topology, stats);
-    extracted.insert(extracted.end(), found.begin(), found.end());
-    drawing.intersections = stats;
+    IntersectionSearch search = search_intersection_lines(mesh, topology, settings.intersections);
+    extracted.insert(extracted.end(), search.lines.begin(), search.lines.end());
+    if (search.stats.budget_exhausted) drawing.warnings.push_back(intersection_budget_warning(search.stats));
+    drawing.intersections = search.stats;
   }
   std::vector<FeatureEdge> occluders;
   for (FeatureEdge& f : extracted) {
@@ -272,18 +249,133 @@ LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScen
   return drawing;
 }
 
+namespace {
+
+// Which stages the outputs need: shading for every raster and PDF (and an SVG that embeds it)
+// unless the style is none; lines unless --lines none.
+struct StagesNeeded {
+  bool shading = false, lines = false;
+};
+
+StagesNeeded stages_needed(const RenderSettings& settings) {
+  StagesNeeded needed;
+  needed.lines = settings.lines.enabled;
+  for (const fs::path& out : settings.outputs)
+    if (settings.shading && (*output_kind(out) != OutputKind::svg || settings.output.svg_shading)) needed.shading = true;
+  return needed;
+}
+
+// --backend gl draws into an image only: refuse vector outputs before any work is done.
+void check_gl_outputs(const RenderSettings& settings) {
+  if (settings.backend != Backend::gl) return;
+#ifndef LINEWORK_HAVE_GL
+  throw InputError("--backend gl: this linework was built without the OpenGL path (LINEWORK_GL=OFF)");
+#endif
+  for (const fs::path& out : settings.outputs)
+    if (*output_kind(out) != OutputKind::raster)
+      throw InputError(out.string() + ": --backend gl writes raster images only (.png, .tif, .exr, .jpg)");
+}
+
+// The exact lines, styled for this canvas: widths suit about 150 dpi by default, so a print
+// resolution scales them to keep their size on paper.
+std::vector<Stroke> draw_strokes(const Mesh& mesh, const Topology& topology, const RayScene& scene,
+                                 const Camera& camera, const LineSettings& settings, const Canvas& canvas,
+                                 RenderReport& report) {
+  LineDrawing drawing = draw_lines(mesh, topology, scene, camera, settings);
+  report.feature_edges = drawing.features.size();
+  report.chains = drawing.chains.size();
+  report.chain_stats = chain_statistics(drawing.chains);
+  report.visibility = drawing.visibility.stats;
+  report.tidy = drawing.tidy;
+  report.intersections = drawing.intersections;
+  report.warnings.insert(report.warnings.end(), drawing.warnings.begin(), drawing.warnings.end());
+  StyleOptions style = settings.style;
+  if (canvas.dpi > 0) style.scale *= canvas.dpi / 150.0;
+  return stylize(drawing.chains, style);
+}
+
+ImageWriteOptions image_write_options(const RenderSettings& settings, const Canvas& canvas) {
+  ImageWriteOptions write;
+  write.dpi = canvas.dpi;
+  write.bits = settings.output.bits;
+  write.alpha = settings.shade.transparent;
+  return write;
+}
+
+#ifdef LINEWORK_HAVE_GL
+// The report's technique: geometry-shader quads on contour edges, over GL shading (with the
+// scene's per-object looks, as the CPU path).
+void render_with_gl(const RenderSettings& settings, const Mesh& mesh, const Topology& topology, const Camera& camera,
+                    const ShadeOptions& shade, const Canvas& canvas) {
+  GlOptions gl;
+  gl.shade = shade;
+  gl.outlines = settings.lines.enabled;
+  const Image image = render_gl(mesh, topology, camera, gl);
+  for (const fs::path& out : settings.outputs) write_image(image, out, image_write_options(settings, canvas));
+}
+#endif
+
+// The outputs, each by its own writer. Raster outputs share one composited image; it takes
+// the shading over (no 64 MB copy at 2048x2048) unless a PDF or SVG still needs the shading
+// alone.
+void write_outputs(const RenderSettings& settings, const Canvas& canvas, Image shading, bool shaded,
+                   const std::vector<Stroke>& strokes, RenderReport& report) {
+  const bool shading_needed_alone = std::any_of(settings.outputs.begin(), settings.outputs.end(), [](const fs::path& out) {
+    return *output_kind(out) != OutputKind::raster;
+  });
+  std::optional<Image> composited;
+  const auto write_raster_file = [&](const fs::path& out) {
+    if (!composited) {
+      if (!shaded) composited.emplace(canvas.width, canvas.height, glm::vec4(1.0f));
+      else if (shading_needed_alone) composited.emplace(shading);
+      else composited.emplace(std::move(shading));
+      composite_strokes(*composited, strokes);
+    }
+    write_image(*composited, out, image_write_options(settings, canvas));
+  };
+  const auto write_svg_file = [&](const fs::path& out) {
+    SvgOptions svg;
+    svg.width_px = canvas.width;
+    svg.height_px = canvas.height;
+    svg.mm_per_px = canvas.mm_per_px;
+    if (settings.output.plotter) {
+      PlotterOptions plot = settings.output.plotter_options;
+      plot.mm_per_px = canvas.mm_per_px;
+      PlotterReport plot_report;
+      const PlotPlan plan = plan_plot(strokes, plot, &plot_report);
+      report.plotter_summary = describe(plot_report);
+      write_plotter_svg(out, plan, svg, settings.output.pen_width_mm);
+      return;
+    }
+    if (settings.output.svg_shading && shaded) svg.underlay_png = encode_png(shading);
+    write_svg(out, strokes, svg);
+  };
+  const auto write_pdf_file = [&](const fs::path& out) {
+    PdfOptions pdf;
+    pdf.layout = layout_for(canvas);
+    pdf.embed_shading = shaded;
+    write_pdf(out, shaded ? shading : Image(), strokes, pdf);
+  };
+  for (const fs::path& out : settings.outputs) {
+    switch (*output_kind(out)) {
+      case OutputKind::raster: write_raster_file(out); break;
+      case OutputKind::svg: write_svg_file(out); break;
+      case OutputKind::pdf: write_pdf_file(out); break;
+    }
+  }
+}
+
+}  // namespace
+
 RenderReport render(const RenderSettings& settings, Progress& progress) {
   RenderReport report;
   StageTimer timer(report, progress);
-  check_outputs(settings.outputs);  // before the long work, so a typo costs nothing
+  // Every check that can fail does so before the long work, so a typo costs nothing.
+  check_outputs(settings.outputs);
+  check_gl_outputs(settings);
   const Canvas canvas = make_canvas(settings);
-  check_image_size(canvas, settings);  // before any allocation
-
-  bool need_shading = false, need_lines = settings.lines.enabled;
-  for (const fs::path& out : settings.outputs) {
-    const OutputKind kind = *output_kind(out);
-    if (settings.shading && (kind != OutputKind::svg || settings.output.svg_shading)) need_shading = true;
-  }
+  check_image_size(canvas, settings);
+  const StagesNeeded needed = stages_needed(settings);
 
   timer.start("import");
   ShadeOptions shade = settings.shade;  // plus the scene's per-object looks
@@ -296,119 +388,33 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   std::optional<Topology> topology;
   std::optional<RayScene> scene;
   tbb::parallel_invoke([&] { topology.emplace(build_topology(mesh)); }, [&] { scene.emplace(mesh); });
-
   const Camera camera = make_camera(settings.camera, mesh, canvas.width, canvas.height);
 
-  std::vector<Stroke> strokes;
-  if (need_lines && settings.backend == Backend::cpu) {
-    timer.start("lines");
-    const LineDrawing drawing = draw_lines(mesh, *topology, *scene, camera, settings.lines);
-    report.feature_edges = drawing.features.size();
-    report.chains = drawing.chains.size();
-    report.chain_stats = chain_statistics(drawing.chains);
-    report.tidy = drawing.tidy;
-    report.intersections = drawing.intersections;
-    report.visible_px = drawing.visibility.stats.visible_px;
-    report.visible_px_exact = drawing.visibility.stats.visible_px_exact;
-    report.visibility_rays = drawing.visibility.stats.rays;
-    StyleOptions style = settings.lines.style;
-    // Default widths suit about 150 dpi; a print resolution keeps them the same on paper.
-    if (canvas.dpi > 0) style.scale *= canvas.dpi / 150.0;
-    strokes = stylize(drawing.chains, style);
-    std::vector<std::vector<double>> widths = stroke_width_profiles(strokes, style);
-    for (std::size_t i = 0; i < widths.size(); ++i) strokes[i].widths_px = std::move(widths[i]);
-    if (settings.lines.curve_tolerance_px > 0) {
-      BezierFitOptions fit;
-      fit.tolerance = settings.lines.curve_tolerance_px;
-      std::vector<std::vector<glm::dvec2>> curves = fit_stroke_curves(strokes, fit);
-      for (std::size_t i = 0; i < curves.size(); ++i) strokes[i].curve = std::move(curves[i]);
-    }
-  }
-
-  if (settings.backend == Backend::gl) {
-    // The report's technique: geometry-shader quads on contour edges, over GL shading.
-    timer.start("gl");
-    for (const fs::path& out : settings.outputs)
-      if (*output_kind(out) != OutputKind::raster)
-        throw InputError(out.string() + ": --backend gl writes raster images only (.png, .tif, .exr, .jpg)");
 #ifdef LINEWORK_HAVE_GL
-    GlOptions gl;
-    gl.shade = settings.shade;
-    gl.outlines = need_lines;
-    const Image image = render_gl(mesh, *topology, camera, gl);
-    timer.start("write");
-    ImageWriteOptions write;
-    write.dpi = canvas.dpi;
-    write.bits = settings.output.bits;
-    write.alpha = settings.shade.transparent;
-    for (const fs::path& out : settings.outputs) write_image(image, out, write);
+  if (settings.backend == Backend::gl) {
+    timer.start("gl");
+    render_with_gl(settings, mesh, *topology, camera, shade, canvas);
     timer.stop();
     progress.finish();
     return report;
-#else
-    throw InputError("--backend gl: this linework was built without the OpenGL path (LINEWORK_GL=OFF)");
+  }
 #endif
+
+  std::vector<Stroke> strokes;
+  if (needed.lines) {
+    timer.start("lines");
+    strokes = draw_strokes(mesh, *topology, *scene, camera, settings.lines, canvas, report);
   }
 
   Image shading;
-  if (need_shading) {
+  if (needed.shading) {
     timer.start("shade");
     shading = shade_image(mesh, *scene, camera, shade, shading_normals(mesh, *topology, shade.crease_degrees));
     report.primary_rays = std::size_t(canvas.width) * std::size_t(canvas.height) * std::size_t(settings.shade.samples);
   }
 
   timer.start("write");
-  // Raster outputs share one composited image; it takes the shading over (no 64 MB copy at
-  // 2048x2048) unless a PDF or SVG still needs the shading alone.
-  const bool shading_needed_alone = std::any_of(settings.outputs.begin(), settings.outputs.end(), [](const fs::path& out) {
-    return *output_kind(out) != OutputKind::raster;
-  });
-  std::optional<Image> composited;
-  for (const fs::path& out : settings.outputs) {
-    switch (*output_kind(out)) {
-      case OutputKind::raster: {
-        if (!composited) {
-          if (!need_shading) composited.emplace(canvas.width, canvas.height, glm::vec4(1.0f));
-          else if (shading_needed_alone) composited.emplace(shading);
-          else composited.emplace(std::move(shading));
-          composite_strokes(*composited, strokes);
-        }
-        const Image& image = *composited;
-        ImageWriteOptions write;
-        write.dpi = canvas.dpi;
-        write.bits = settings.output.bits;
-        write.alpha = settings.shade.transparent;
-        write_image(image, out, write);
-        break;
-      }
-      case OutputKind::svg: {
-        SvgOptions svg;
-        svg.width_px = canvas.width;
-        svg.height_px = canvas.height;
-        svg.mm_per_px = canvas.mm_per_px;
-        if (settings.output.plotter) {
-          PlotterOptions plot = settings.output.plotter_options;
-          plot.mm_per_px = canvas.mm_per_px;
-          PlotterReport plot_report;
-          const PlotPlan plan = plan_plot(strokes, plot, &plot_report);
-          report.plotter_summary = describe(plot_report);
-          write_plotter_svg(out, plan, svg, settings.output.pen_width_mm);
-        } else {
-          svg.curve_tolerance_px = settings.lines.curve_tolerance_px;
-          if (settings.output.svg_shading && need_shading) svg.underlay_png = encode_png(shading);
-          write_svg(out, strokes, svg);
-        }
-        break;
-      }
-      case OutputKind::pdf: {
-        PdfOptions pdf;
-        pdf.layout = layout_for(canvas);
-        pdf.embed_shading = need_shading;
-        write_pdf(out, need_shading ? shading : Image(), strokes, pdf);
-        break;
-      }
-    }
-  }
+  write_outputs(settings, canvas, std::move(shading), needed.shading, strokes, report);
   timer.stop();
   progress.finish();
   return report;

@@ -17,6 +17,7 @@
 #include "lines/plotter.h"
 #include "lines/stylize.h"
 #include "lines/visibility.h"
+#include "shading/page.h"
 #include "shading/shade.h"
 
 namespace lw {
@@ -43,8 +44,10 @@ struct LineSettings {
   // Mesh contours of fine meshes fold into overlapping branches 0.7-2 px apart: tidying within
   // 2 px (less than a default line's width) gives the long strokes people and plotters want.
   ChainOptions chain{2.0};
-  StyleOptions style;
-  double curve_tolerance_px = 0.0;     // > 0: strokes drawn as fitted cubic Beziers
+  // Widths, dashes, taper, depth width, curves. Specks shorter than a contour is wide (3 px)
+  // read as dots, not lines: scans fray into them at creases and holes.
+  StyleOptions style{.min_length_px = 3.0};
+  IntersectionOptions intersections;   // the intersection search's work budget
 };
 
 struct OutputSettings {
@@ -95,17 +98,28 @@ struct RenderSettings {
   std::uint64_t max_pixels = 150'000'000;
 };
 
+// What a render did, for --timings and --line-stats; the command decides what to print.
 struct RenderReport {
   std::size_t triangles = 0, vertices = 0;
   std::size_t feature_edges = 0, chains = 0;
-  std::size_t visibility_rays = 0, primary_rays = 0;
-  double visible_px = 0, visible_px_exact = 0;
+  std::size_t primary_rays = 0;
+  VisibilityStats visibility;           // rays cast, visible lengths before and after cleanup
   std::vector<ChainStats> chain_stats;  // per line type and visibility (--line-stats)
   TidyReport tidy;
   std::optional<IntersectionStats> intersections;
   std::vector<std::pair<std::string, double>> stage_seconds;
   std::string plotter_summary;
+  std::vector<std::string> warnings;    // one line each, e.g. an intersection search cut short
 };
+
+// Image size and physical scale: a page fixes both; otherwise --size and --dpi.
+struct Canvas {
+  int width = 0, height = 0;
+  double dpi = 0;          // written into raster metadata; 0 = unset
+  double mm_per_px = 25.4 / 96.0;
+  std::optional<PageLayout> page;
+};
+Canvas make_canvas(const RenderSettings& settings);
 
 // The camera the settings describe for this mesh (auto-framed, named view, orbit angles, or
 // exact eye/target/up).
@@ -130,6 +144,7 @@ struct LineDrawing {
   TidyReport tidy;  // what drawing cleanup of the chains did (--join)
   // The intersection-line search, when intersection lines were asked for (--timings).
   std::optional<IntersectionStats> intersections;
+  std::vector<std::string> warnings;  // one line each, for the command to print
 };
 LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScene& scene,
                        const Camera& camera, const LineSettings& settings);

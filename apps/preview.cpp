@@ -19,6 +19,7 @@
 #include "apps/parse.h"
 #include "apps/pipeline.h"
 #include "geometry/error.h"
+#include "geometry/math.h"
 #include "shading/gl/gl_context.h"
 #include "shading/gl/gl_renderer.h"
 #include "shading/gl/render_gl.h"
@@ -27,7 +28,6 @@ namespace lw {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -54,10 +54,6 @@ struct Orbit {
   glm::dvec3 target{0.0};
 };
 
-glm::dvec3 orbit_direction(const Orbit& o) {
-  const double az = o.azimuth * kPi / 180.0, el = o.elevation * kPi / 180.0;
-  return {std::sin(az) * std::cos(el), std::sin(el), std::cos(az) * std::cos(el)};
-}
 
 // The exact line overlay: image-space chains drawn as 1-px GL line strips on top.
 class Overlay {
@@ -172,10 +168,8 @@ Camera current_camera(const PreviewState& s, int width, int height) {
   intrinsics.fov_y_degrees = s.camera_settings.fov_y_degrees;
   intrinsics.width = std::max(width, 1);
   intrinsics.height = std::max(height, 1);
-  const glm::dvec3 eye = s.orbit.target + s.orbit.distance * orbit_direction(s.orbit);
-  const glm::dvec3 up = std::abs(s.orbit.elevation) > 89.9 ? glm::dvec3(0, 0, s.orbit.elevation > 0 ? -1 : 1)
-                                                            : glm::dvec3(0, 1, 0);
-  Camera camera = look_at(eye, s.orbit.target, up, intrinsics);
+  const ViewAngles view{s.orbit.azimuth, s.orbit.elevation};
+  Camera camera = look_at(s.orbit.target + s.orbit.distance * orbit_direction(view), s.orbit.target, orbit_up(view), intrinsics);
   fit_clip_planes(camera, s.bounds);
   return camera;
 }
@@ -233,7 +227,7 @@ void on_cursor(GLFWwindow* window, double x, double y) {
     int width = 0, height = 0;
     glfwGetWindowSize(window, &width, &height);
     const Camera c = current_camera(s, width, height);
-    const double world_per_px = 2.0 * s.orbit.distance * std::tan(0.5 * c.fov_y_degrees * kPi / 180.0) / std::max(height, 1);
+    const double world_per_px = 2.0 * s.orbit.distance * std::tan(0.5 * radians(c.fov_y_degrees)) / std::max(height, 1);
     const glm::dvec3 right(c.world_from_camera[0]), up(c.world_from_camera[1]);
     s.orbit.target += (-dx * right + dy * up) * world_per_px;
   }

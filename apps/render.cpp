@@ -141,9 +141,13 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
       ->check(CLI::Range(0.0, 100.0));
   lines->add_option("--line-scale", s.lines.style.scale, "Multiply every line width (default 1)")
       ->check(CLI::Range(0.01, 100.0));
-  lines->add_option("--curves", s.lines.curve_tolerance_px,
+  lines->add_option("--curves", s.lines.style.curve_tolerance_px,
                     "Draw lines as cubic Bezier curves fitted within this many pixels (0 = polylines)")
       ->check(CLI::Range(0.0, 100.0));
+  lines->add_option("--min-length", s.lines.style.min_length_px,
+                    "Drop specks: lines shorter than this many pixels and closed loops smaller than this across "
+                    "(default 3, the width of a contour: shorter bits read as dots; 0 keeps every line)")
+      ->check(CLI::Range(0.0, 10000.0));
   lines->add_option("--taper", s.lines.style.taper_px, "Taper open line ends over this many pixels")
       ->check(CLI::Range(0.0, 10000.0));
   lines->add_option("--depth-width", s.lines.style.far_factor,
@@ -255,6 +259,7 @@ void add_render_command(CLI::App& app) {
     apply(*args);
     Progress progress(!args->settings.quiet && stderr_is_terminal());
     const RenderReport report = render(args->settings, progress);
+    for (const std::string& warning : report.warnings) std::fprintf(stderr, "linework: warning: %s\n", warning.c_str());
     if (args->timings) {
       double total = 0;
       for (const auto& [name, seconds] : report.stage_seconds) {
@@ -263,7 +268,7 @@ void add_render_command(CLI::App& app) {
       }
       std::fprintf(stderr, "%-12s %8.3f s  (%zu triangles, %zu feature edges, %zu chains)\n", "total", total,
                    report.triangles, report.feature_edges, report.chains);
-      std::fprintf(stderr, "%-12s %zu visibility, %zu primary samples\n", "rays", report.visibility_rays,
+      std::fprintf(stderr, "%-12s %zu visibility, %zu primary samples\n", "rays", report.visibility.rays,
                    report.primary_rays);
       if (const std::optional<IntersectionStats>& x = report.intersections)
         std::fprintf(stderr, "%-12s %zu crossing face pairs; search work %zu of %zu units (%.1f per face)%s\n",
@@ -279,7 +284,7 @@ void add_render_command(CLI::App& app) {
       std::fprintf(stderr,
                    "visible length %.1f px (exact %.1f px); tidying: %zu ends trimmed (%.1f px), %zu chains "
                    "dropped (%.1f px), %zu joins (%.1f px), %.3f s\n",
-                   report.visible_px, report.visible_px_exact, t.trimmed_ends, t.trimmed_px, t.dropped_chains,
+                   report.visibility.visible_px, report.visibility.visible_px_exact, t.trimmed_ends, t.trimmed_px, t.dropped_chains,
                    t.dropped_px, t.joins, t.joined_px, t.seconds);
     }
     if (!report.plotter_summary.empty() && !args->settings.quiet) std::fprintf(stderr, "%s\n", report.plotter_summary.c_str());

@@ -5,34 +5,13 @@
 #include <cmath>
 
 #include "geometry/error.h"
+#include "geometry/math.h"
 
 namespace lw {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-double radians(double degrees) { return degrees * kPi / 180.0; }
-
 double tan_half_fov_y(const Camera& c) { return std::tan(0.5 * radians(c.fov_y_degrees)); }
-
-// Image point -> normalized device coordinates in [-1, 1], y up.
-glm::dvec2 ndc_from_image(const Camera& c, double x, double y) {
-  return {2.0 * x / c.width - 1.0, 1.0 - 2.0 * y / c.height};
-}
-
-glm::dvec3 direction_for_view(const ViewAngles& view) {
-  const double az = radians(view.azimuth_degrees), el = radians(view.elevation_degrees);
-  return {std::sin(az) * std::cos(el), std::sin(el), std::cos(az) * std::cos(el)};
-}
-
-// Screen-up for an orbit view: world +Y, except looking straight down or up, where the
-// far side (-Z at azimuth 0) is up for the top view, as in other modelling programs.
-glm::dvec3 up_for_view(const ViewAngles& view) {
-  if (std::abs(view.elevation_degrees) < 89.999) return {0.0, 1.0, 0.0};
-  const double az = radians(view.azimuth_degrees);
-  const glm::dvec3 toward_front{std::sin(az), 0.0, std::cos(az)};
-  return view.elevation_degrees > 0 ? -toward_front : toward_front;
-}
 
 }  // namespace
 
@@ -44,48 +23,56 @@ glm::dvec3 camera_forward(const Camera& camera) {
   return glm::normalize(-glm::dvec3(camera.world_from_camera[2]));
 }
 
-ImagePoint project(const Camera& camera, const glm::dvec3& world) {
-  const glm::dvec3 pc = glm::dvec3(camera_from_world(camera) * glm::dvec4(world, 1.0));
-  const double depth = -pc.z;
-  glm::dvec2 ndc;
-  if (camera.projection == Projection::perspective) {
-    const double t = tan_half_fov_y(camera);
-    ndc = {pc.x / (depth * t * camera.aspect()), pc.y / (depth * t)};
-  } else {
-    const double half_h = 0.5 * camera.ortho_height;
-    ndc = {pc.x / (half_h * camera.aspect()), pc.y / half_h};
-  }
-  return {(ndc.x + 1.0) * 0.5 * camera.width, (1.0 - ndc.y) * 0.5 * camera.height, depth};
+Projector::Projector(const Camera& camera)
+    : camera_(camera),
+      camera_from_world_(camera_from_world(camera)),
+      world_from_camera_rotation_(camera.world_from_camera),
+      eye_(camera_eye(camera)),
+      forward_(camera_forward(camera)) {
+  half_height_ = camera.projection == Projection::perspective ? tan_half_fov_y(camera) : 0.5 * camera.ortho_height;
+  half_width_ = half_height_ * camera.aspect();
+  ndc_x_scale_ = 1.0 / half_width_;
+  ndc_y_scale_ = 1.0 / half_height_;
 }
 
-glm::dvec3 unproject(const Camera& camera, double x, double y, double depth) {
-  const glm::dvec2 ndc = ndc_from_image(camera, x, y);
-  glm::dvec3 pc;
-  if (camera.projection == Projection::perspective) {
-    const double t = tan_half_fov_y(camera);
-    pc = {ndc.x * t * camera.aspect() * depth, ndc.y * t * depth, -depth};
-  } else {
-    const double half_h = 0.5 * camera.ortho_height;
-    pc = {ndc.x * half_h * camera.aspect(), ndc.y * half_h, -depth};
-  }
-  return glm::dvec3(camera.world_from_camera * glm::dvec4(pc, 1.0));
+glm::dvec2 Projector::ndc_from_image(double x, double y) const {
+  return {2.0 * x / camera_.width - 1.0, 1.0 - 2.0 * y / camera_.height};
 }
 
-Ray camera_ray(const Camera& camera, double x, double y) {
-  const glm::dvec2 ndc = ndc_from_image(camera, x, y);
-  const glm::dmat3 rotation(camera.world_from_camera);
+
+Ray Projector::ray(double x, double y) const {
+  const glm::dvec2 ndc = ndc_from_image(x, y);
   Ray ray;
-  if (camera.projection == Projection::perspective) {
-    const double t = tan_half_fov_y(camera);
-    ray.origin = camera_eye(camera);
-    ray.direction = glm::normalize(rotation * glm::dvec3(ndc.x * t * camera.aspect(), ndc.y * t, -1.0));
+  if (camera_.projection == Projection::perspective) {
+    ray.origin = eye_;
+    ray.direction = glm::normalize(world_from_camera_rotation_ * glm::dvec3(ndc.x * half_width_, ndc.y * half_height_, -1.0));
   } else {
-    const double half_h = 0.5 * camera.ortho_height;
-    ray.origin = glm::dvec3(camera.world_from_camera *
-                            glm::dvec4(ndc.x * half_h * camera.aspect(), ndc.y * half_h, 0.0, 1.0));
-    ray.direction = camera_forward(camera);
+    ray.origin = eye_ + world_from_camera_rotation_ * glm::dvec3(ndc.x * half_width_, ndc.y * half_height_, 0.0);
+    ray.direction = forward_;
   }
   return ray;
+}
+
+Ray Projector::clipped_ray(double x, double y) const {
+  Ray r = ray(x, y);
+  const double along = std::max(glm::dot(r.direction, forward_), 1e-9);
+  r.tmin = camera_.near_plane / along;
+  r.tmax = camera_.far_plane / along;
+  return r;
+}
+
+glm::dvec3 Projector::unproject(double x, double y, double depth) const {
+  const glm::dvec2 ndc = ndc_from_image(x, y);
+  const double scale = camera_.projection == Projection::perspective ? depth : 1.0;
+  const glm::dvec3 pc{ndc.x * half_width_ * scale, ndc.y * half_height_ * scale, -depth};
+  return glm::dvec3(camera_.world_from_camera * glm::dvec4(pc, 1.0));
+}
+
+ImagePoint project(const Camera& camera, const glm::dvec3& world) { return Projector(camera).project(world); }
+Ray camera_ray(const Camera& camera, double x, double y) { return Projector(camera).ray(x, y); }
+Ray clipped_camera_ray(const Camera& camera, double x, double y) { return Projector(camera).clipped_ray(x, y); }
+glm::dvec3 unproject(const Camera& camera, double x, double y, double depth) {
+  return Projector(camera).unproject(x, y, depth);
 }
 
 glm::dvec3 view_direction_to(const Camera& camera, const glm::dvec3& p) {
@@ -141,15 +128,47 @@ ViewAngles named_view(const std::string& name) {
   if (name == "left") return {-90, 0};
   if (name == "top") return {0, 90};
   if (name == "bottom") return {0, -90};
-  if (name == "iso") return {45, std::atan(1.0 / std::sqrt(2.0)) * 180.0 / kPi};
+  if (name == "iso") return {45, degrees(std::atan(1.0 / std::sqrt(2.0)))};
   throw InputError("--view " + name + ": unknown view (use front, back, left, right, top, bottom or iso)");
+}
+
+glm::dvec3 orbit_direction(const ViewAngles& view) {
+  const double az = radians(view.azimuth_degrees), el = radians(view.elevation_degrees);
+  return {std::sin(az) * std::cos(el), std::sin(el), std::cos(az) * std::cos(el)};
+}
+
+glm::dvec3 orbit_up(const ViewAngles& view) {
+  if (std::abs(view.elevation_degrees) < 89.999) return {0.0, 1.0, 0.0};
+  const double az = radians(view.azimuth_degrees);
+  const glm::dvec3 toward_front{std::sin(az), 0.0, std::cos(az)};
+  return view.elevation_degrees > 0 ? -toward_front : toward_front;
+}
+
+PivotFit fit_about_pivot(std::span<const glm::vec3> points, const Camera& oriented, const glm::dvec3& pivot,
+                         double margin) {
+  const glm::dmat3 axes(oriented.world_from_camera);  // right, up, back (towards the eye)
+  const double aspect = oriented.aspect();
+  const double usable = std::max(1e-3, 1.0 - 2.0 * margin);
+  const double ty = std::tan(0.5 * radians(oriented.fov_y_degrees)) * usable, tx = ty * aspect;
+  PivotFit fit;
+  double half_height = 0;
+  fit.depth = -1e300;
+  for (const glm::vec3& p : points) {
+    const glm::dvec3 q = glm::dvec3(p) - pivot;
+    const double x = glm::dot(q, axes[0]), y = glm::dot(q, axes[1]), z = glm::dot(q, axes[2]);
+    fit.distance = std::max({fit.distance, z + std::abs(x) / tx, z + std::abs(y) / ty});
+    half_height = std::max({half_height, std::abs(y), std::abs(x) / aspect});
+    fit.depth = std::max(fit.depth, z);
+  }
+  fit.ortho_height = std::max(2.0 * half_height / usable, 1e-30);
+  return fit;
 }
 
 Camera frame_points(std::span<const glm::vec3> points, const ViewAngles& view, const Camera& intrinsics,
                     double margin) {
   if (points.empty()) throw InputError("camera: nothing to frame (the mesh has no vertices)");
-  const glm::dvec3 toward_eye = direction_for_view(view);
-  Camera oriented = look_at(toward_eye, glm::dvec3(0.0), up_for_view(view), intrinsics);
+  const glm::dvec3 toward_eye = orbit_direction(view);
+  Camera oriented = look_at(toward_eye, glm::dvec3(0.0), orbit_up(view), intrinsics);
   const glm::dmat3 camera_from_world_rotation = glm::transpose(glm::dmat3(oriented.world_from_camera));
 
   // Extents in the camera's orientation (origin at the world origin).

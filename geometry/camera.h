@@ -44,15 +44,52 @@ glm::dmat4 camera_from_world(const Camera& camera);
 glm::dvec3 camera_eye(const Camera& camera);
 glm::dvec3 camera_forward(const Camera& camera);  // unit, world space
 
-// Projects a world point. Points at or behind the eye (perspective) give depth <= 0 and
-// meaningless x, y: callers clip against near_plane first.
+// The camera's projection and its rays with the per-camera terms (the inverted matrix, the
+// tangent of the field of view) computed once: the one place that maps between world and
+// image, used per point by the lines and per sample by the shading. The free functions below
+// make one for a single call.
+class Projector {
+ public:
+  explicit Projector(const Camera& camera);
+
+  // Projects a world point. Points at or behind the eye (perspective) give depth <= 0 and
+  // meaningless x, y: callers clip against near_plane first.
+  ImagePoint project(const glm::dvec3& world) const {  // inline: the lines call it per point
+    const glm::dvec3 pc = glm::dvec3(camera_from_world_ * glm::dvec4(world, 1.0));
+    const double depth = -pc.z;
+    double nx = pc.x * ndc_x_scale_, ny = pc.y * ndc_y_scale_;
+    if (camera_.projection == Projection::perspective) nx /= depth, ny /= depth;
+    return {(nx + 1.0) * 0.5 * camera_.width, (1.0 - ny) * 0.5 * camera_.height, depth};
+  }
+
+  // The world-space ray through continuous image point (x, y), starting at the eye
+  // (perspective) or on the plane through the eye (orthographic), direction unit length.
+  Ray ray(double x, double y) const;
+  // The same ray with tmin and tmax at the near and far planes (which are distances along the
+  // view axis, while the ray parameter runs along the ray).
+  Ray clipped_ray(double x, double y) const;
+
+  // Inverse of project: the world point at image (x, y) and the given depth.
+  glm::dvec3 unproject(double x, double y, double depth) const;
+
+  const Camera& camera() const { return camera_; }
+  const glm::dvec3& eye() const { return eye_; }
+  const glm::dvec3& forward() const { return forward_; }  // unit
+
+ private:
+  glm::dvec2 ndc_from_image(double x, double y) const;
+
+  Camera camera_;
+  glm::dmat4 camera_from_world_{1.0};
+  glm::dmat3 world_from_camera_rotation_{1.0};
+  glm::dvec3 eye_{0.0}, forward_{0.0, 0.0, -1.0};
+  double half_width_ = 1, half_height_ = 1;  // of the image at unit depth (perspective) or in world units
+  double ndc_x_scale_ = 1, ndc_y_scale_ = 1;  // ndc = camera xy * scale (/ depth for perspective)
+};
+
 ImagePoint project(const Camera& camera, const glm::dvec3& world);
-
-// The world-space ray through continuous image point (x, y), starting at the eye (perspective)
-// or on the plane through the eye (orthographic), direction unit length.
 Ray camera_ray(const Camera& camera, double x, double y);
-
-// Inverse of project: the world point at image (x, y) and the given depth.
+Ray clipped_camera_ray(const Camera& camera, double x, double y);
 glm::dvec3 unproject(const Camera& camera, double x, double y, double depth);
 
 // The direction from the eye towards p (perspective) or the view direction (orthographic), unit.
@@ -72,6 +109,24 @@ struct ViewAngles {
 };
 // front, back, left, right, top, bottom, iso; throws InputError for other names.
 ViewAngles named_view(const std::string& name);
+
+// Unit direction from the orbit's centre towards the eye.
+glm::dvec3 orbit_direction(const ViewAngles& view);
+// Screen-up for an orbit view: world +Y, except looking straight down or up, where the far
+// side (-Z at azimuth 0) is up for the top view, as in other modelling programs.
+glm::dvec3 orbit_up(const ViewAngles& view);
+
+// How a camera with the orientation of `oriented`, on the line through `pivot` along its view
+// axis, fits the points with the margin (fraction of the image on each side), about that fixed
+// axis rather than the points' own centre (so a turntable turns about one axis, and an exact
+// eye keeps its target in the middle).
+struct PivotFit {
+  double distance = 0;      // perspective: eye distance from the pivot that fits every point
+  double ortho_height = 0;  // orthographic: view height that fits every point
+  double depth = 0;         // the farthest any point lies from the pivot towards the eye
+};
+PivotFit fit_about_pivot(std::span<const glm::vec3> points, const Camera& oriented, const glm::dvec3& pivot,
+                         double margin);
 
 // Places the camera on a sphere around the bounds so the whole mesh fits the image with the
 // given margin (fraction of the smaller image side on each side), keeping intrinsics' lens.

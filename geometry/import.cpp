@@ -20,6 +20,7 @@
 #include <tbb/parallel_sort.h>
 
 #include "geometry/import_detail.h"
+#include "geometry/math.h"
 #include "geometry/triangulate_polygon.h"
 
 namespace lw {
@@ -247,12 +248,6 @@ Mesh mesh_from_polygons(PolygonSoup soup) {
 namespace {
 
 using namespace import_detail;
-
-std::string lower_extension(const std::filesystem::path& path) {
-  std::string ext = path.extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
 
 void fill_defaults(Mesh& mesh) {
   if (mesh.materials.empty()) mesh.materials.push_back(Material{});

@@ -15,6 +15,7 @@
 #include <tbb/parallel_for.h>
 
 #include "geometry/error.h"
+#include "geometry/math.h"
 
 namespace lw {
 
@@ -73,7 +74,7 @@ struct Scratch {
 std::vector<glm::vec3> compute_corner_normals(const Mesh& mesh, const Topology& topology, double crease_degrees) {
   const auto faces = std::uint32_t(mesh.triangles.size());
   LW_CHECK(topology.face_edges.size() == faces && topology.face_normals.size() == faces);
-  const double crease = crease_degrees * std::numbers::pi / 180.0;
+  const double crease = radians(crease_degrees);
   const std::vector<glm::dvec3>& face_normals = topology.face_normals;
   auto degenerate = [&](std::uint32_t f) { return face_normals[f] == glm::dvec3(0.0); };
   auto smooth = [&](std::uint32_t e) {

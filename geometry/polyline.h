@@ -78,12 +78,12 @@ struct Stroke {
   Polyline line;
   StrokeStyle style;
   // Optional width profile, one width in px per point of `line` (lines/stylize.h
-  // stroke_width_profiles): drawn as one filled outline (the union of a disc at every point and
+  // stroke_width_profiles, which stylize calls): drawn as one filled outline (the union of a disc at every point and
   // the tangent quad between neighbours), solid, instead of style.width_px.
   std::vector<double> widths_px;
   // Optional cubic Bezier control points p0 c c p1 c c p2 ... fitted to `line` (lines/bezier.h
-  // fit_stroke_curves), drawn instead of the polyline by the raster and PDF writers where there
-  // is no width profile (the SVG writer fits its own, SvgOptions::curve_tolerance_px).
+  // fit_stroke_curves, which stylize calls), drawn instead of the polyline by every writer
+  // where there is no width profile.
   std::vector<glm::dvec2> curve;
 };
 

@@ -1,5 +1,7 @@
 #include "geometry/primitives.h"
 
+#include "geometry/math.h"
+
 #include <algorithm>
 #include <cmath>
 #include <array>
@@ -10,7 +12,6 @@ namespace lw {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 Mesh with_defaults(Mesh mesh, const std::string& name) {
   mesh.object_ids.assign(mesh.triangles.size(), 0);

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "geometry/error.h"
+#include "geometry/math.h"
 
 namespace lw {
 
@@ -107,8 +108,61 @@ std::pair<double, std::size_t> max_error(const std::vector<dvec2>& p, const Run&
   return {worst, at};
 }
 
-// Fits points[run] and appends its curves to `out`, splitting at the worst point until within
-// tolerance. An explicit stack keeps long runs from recursing deeply; left halves come first.
+// Distance from q to the segment [a, b].
+double segment_distance(dvec2 q, dvec2 a, dvec2 b) {
+  const dvec2 d = b - a;
+  const double len2 = glm::dot(d, d);
+  const double t = len2 > 0 ? std::clamp(glm::dot(q - a, d) / len2, 0.0, 1.0) : 0.0;
+  return glm::length(q - (a + t * d));
+}
+
+// Points of the curve this many times per input segment (and at least this many in all) are
+// checked against the polyline: a cubic turns at most twice, so between samples this close it
+// cannot stray far from the chord they span.
+constexpr int kSamplesPerSegment = 4;
+constexpr int kMinSamples = 16;
+// Segments looked at on either side of the one a sample's parameter falls in.
+constexpr std::size_t kSearchWindow = 8;
+
+// The largest distance from the curve to the polyline points[run] (at sampled parameters), and
+// the input point nearest to where it is. The point test of max_error bounds how far the input
+// points lie from the curve; this bounds the other way: a curve that bulges between points, cuts
+// a corner or loops where the polyline does not, is caught here.
+std::pair<double, std::size_t> max_curve_distance(const std::vector<dvec2>& p, const Run& run,
+                                                  const CubicBezier& c, const std::vector<double>& u) {
+  const std::size_t segments = run.last - run.first;
+  const int samples = std::max(kMinSamples, int(kSamplesPerSegment * segments));
+  double worst = 0;
+  std::size_t at = (run.first + run.last) / 2;
+  std::size_t near = 0;  // the segment nearest the previous sample: the search walks along
+  for (int k = 1; k < samples; ++k) {
+    const double t = double(k) / samples;
+    const dvec2 q = bezier_point(c, t);
+    // Start from the segment whose parameters bracket t, then walk to the nearest one.
+    while (near + 1 < segments && u[near + 1] < t) ++near;
+    double best = segment_distance(q, p[run.first + near], p[run.first + near + 1]);
+    std::size_t best_segment = near;
+    // Only segments near it: a fit within tolerance stays close to its parameter's segment, and
+    // one that strays far enough to reach others fails anyway (an overestimate only splits).
+    const std::size_t from = near > kSearchWindow ? near - kSearchWindow : 0;
+    const std::size_t to = std::min(segments, near + kSearchWindow + 1);
+    for (std::size_t s = from; s < to; ++s) {
+      if (s == near) continue;
+      const double d = segment_distance(q, p[run.first + s], p[run.first + s + 1]);
+      if (d < best) best = d, best_segment = s;
+    }
+    if (best > worst) {
+      worst = best;
+      at = run.first + best_segment + (glm::length(q - p[run.first + best_segment]) >
+                                               glm::length(q - p[run.first + best_segment + 1]));
+    }
+  }
+  return {worst, at};
+}
+
+// Fits points[run] and appends its curves to `out`, splitting until every input point lies
+// within tolerance of the curve and the curve within tolerance of the polyline. An explicit
+// stack keeps long runs from recursing deeply; left halves come first.
 void fit_run(const std::vector<dvec2>& p, Run whole, double tolerance,
              std::vector<CubicBezier>& out) {
   const double tolerance2 = tolerance * tolerance;
@@ -118,8 +172,12 @@ void fit_run(const std::vector<dvec2>& p, Run whole, double tolerance,
     stack.pop_back();
     const dvec2 a = p[run.first], b = p[run.last];
     if (run.last - run.first == 1) {
+      // One segment: its end tangents keep neighbouring curves smooth, unless they would bow
+      // the curve out of tolerance (a long segment at a kink); then it is the straight chord.
       const double third = glm::length(b - a) / 3.0;
-      out.push_back({a, a + run.tangent1 * third, b + run.tangent2 * third, b});
+      const CubicBezier bowed{a, a + run.tangent1 * third, b + run.tangent2 * third, b};
+      const bool within = max_curve_distance(p, run, bowed, {0.0, 1.0}).first <= tolerance;
+      out.push_back(within ? bowed : CubicBezier{a, a + (b - a) / 3.0, b - (b - a) / 3.0, b});
       continue;
     }
     std::vector<double> u = chord_length_parameters(p, run.first, run.last);
@@ -138,8 +196,13 @@ void fit_run(const std::vector<dvec2>& p, Run whole, double tolerance,
       std::tie(error, split) = max_error(p, run, curve, u);
     }
     if (error < tolerance2) {
-      out.push_back(curve);
-      continue;
+      const auto [distance, where] = max_curve_distance(p, run, curve, u);
+      if (distance <= tolerance) {
+        out.push_back(curve);
+        continue;
+      }
+      error = distance * distance;
+      split = where;
     }
     // Far off (over 4x tolerance), the worst point says little about where the shape changes:
     // a fit across a half circle is worst near its ends, and splitting there leaves a long
@@ -204,7 +267,7 @@ std::vector<CubicBezier> fit_bezier(const std::vector<glm::dvec2>& input, bool c
     return out;
   }
   if (closed && p.size() < 3) closed = false;
-  const double cos_limit = std::cos(options.corner_angle_degrees * std::numbers::pi / 180.0);
+  const double cos_limit = std::cos(radians(options.corner_angle_degrees));
   const std::size_t n = p.size();
 
   std::vector<std::size_t> corners;

@@ -44,8 +44,10 @@ struct ImageEnds {
   glm::dvec3 p0, p1;  // image x, y, depth of the t0 and t1 ends
 };
 
-glm::dvec3 image_point(const Camera& camera, const FeatureEdge& f, double t) {
-  const ImagePoint p = project(camera, f.a + t * (f.b - f.a));
+// A piece's end at a feature's end is that end itself (a + 1 (b - a) need not round to b), so
+// pieces meeting at a vertex meet at one image point, as their end records say they do.
+glm::dvec3 image_point(const Projector& projector, const FeatureEdge& f, double t) {
+  const ImagePoint p = projector.project(t == 0.0 ? f.a : t == 1.0 ? f.b : f.a + t * (f.b - f.a));
   return {p.x, p.y, p.depth};
 }
 
@@ -162,12 +164,13 @@ std::vector<Polyline> chain_pieces(const Camera& camera, std::span<const Feature
     throw InputError("chaining: join distance must be >= 0 pixels");
   for (const EdgePiece& p : pieces) LW_CHECK(p.feature < features.size() && p.t0 <= p.t1);
 
+  const Projector projector(camera);
   std::vector<ImageEnds> ends(pieces.size());
   std::vector<EndRecord> records(2 * pieces.size());
   tbb::parallel_for(std::size_t(0), pieces.size(), [&](std::size_t i) {
     const EdgePiece& p = pieces[i];
     const FeatureEdge& f = features[p.feature];
-    ends[i] = {image_point(camera, f, p.t0), image_point(camera, f, p.t1)};
+    ends[i] = {image_point(projector, f, p.t0), image_point(projector, f, p.t1)};
     records[2 * i] = end_record(features, p, std::uint32_t(2 * i));
     records[2 * i + 1] = end_record(features, p, std::uint32_t(2 * i + 1));
   });

@@ -11,12 +11,12 @@
 #include <tbb/parallel_for.h>
 
 #include "geometry/error.h"
+#include "geometry/math.h"
 #include "lines/extract_detail.h"
 
 namespace lw {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 using TypeMask = std::uint8_t;  // bit t set: the edge is a feature of LineType t
 static_assert(kLineTypeCount <= 8, "TypeMask holds one bit per line type");
@@ -269,7 +269,7 @@ std::vector<FeatureEdge> extract_feature_lines(const Mesh& mesh, const Topology&
   std::vector<detail::Facing> facings;
   if (contours) facings = detail::face_facings(mesh, topology, camera);
 
-  EdgeClassifier classify{mesh, topology, types, options.crease_degrees * kPi / 180.0, facings, seams};
+  EdgeClassifier classify{mesh, topology, types, radians(options.crease_degrees), facings, seams};
   std::vector<TypeMask> masks = classify_edges(classify, topology.edges.size());
   // Cusp bridges (a serial pass, only when asked for) join mesh contours, so smooth mode, whose
   // contours cross faces, has none.

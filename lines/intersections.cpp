@@ -10,8 +10,6 @@
 // and the search must end; when it stops early it says so.
 #include <algorithm>
 #include <array>
-#include <atomic>
-#include <cstdio>
 #include <optional>
 #include <tuple>
 
@@ -285,8 +283,6 @@ bool canonical_less(const FeatureEdge& p, const FeatureEdge& q) {
   return p.faces < q.faces;
 }
 
-std::atomic<std::size_t> budget_warnings{0};
-
 }  // namespace
 
 IntersectionSearch search_intersection_lines(const Mesh& mesh, const Topology& topology,
@@ -315,21 +311,8 @@ std::string intersection_budget_warning(const IntersectionStats& stats) {
          " triangles whose bounding boxes overlap a lot (leave them out with --lines contour,border,crease)";
 }
 
-std::size_t intersection_budget_warnings() { return budget_warnings.load(); }
-
-std::vector<FeatureEdge> find_intersection_lines(const Mesh& mesh, const Topology& topology, IntersectionStats& stats) {
-  IntersectionSearch search = search_intersection_lines(mesh, topology);
-  if (search.stats.budget_exhausted) {
-    budget_warnings.fetch_add(1);
-    std::fprintf(stderr, "linework: warning: %s\n", intersection_budget_warning(search.stats).c_str());
-  }
-  stats = search.stats;
-  return std::move(search.lines);
-}
-
 std::vector<FeatureEdge> find_intersection_lines(const Mesh& mesh, const Topology& topology) {
-  IntersectionStats stats;
-  return find_intersection_lines(mesh, topology, stats);
+  return search_intersection_lines(mesh, topology).lines;
 }
 
 }  // namespace lw

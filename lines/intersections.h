@@ -1,7 +1,8 @@
 #pragma once
 // Intersection lines with a bound on the work (lines/intersections.cpp). extract.h declares
-// find_intersection_lines, the form the pipeline uses: it runs search_intersection_lines with
-// the default budget and warns on stderr when the budget ran out.
+// find_intersection_lines, which runs search_intersection_lines with the default budget and
+// keeps only the lines; a caller that must tell the user when the budget ran out (the pipeline)
+// runs the search itself and words its warning with intersection_budget_warning.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -38,7 +39,7 @@ struct IntersectionSearch {
   IntersectionStats stats;
 };
 
-// find_intersection_lines with its statistics and no warning. When the budget runs out, the
+// find_intersection_lines with its statistics. When the budget runs out, the
 // search is redone on one thread in a fixed order up to the same budget, so even then the
 // lines found are the same from run to run and for any thread count.
 IntersectionSearch search_intersection_lines(const Mesh& mesh, const Topology& topology,
@@ -46,11 +47,5 @@ IntersectionSearch search_intersection_lines(const Mesh& mesh, const Topology& t
 
 // The one-line warning for a search whose budget ran out (without "linework: warning: ").
 std::string intersection_budget_warning(const IntersectionStats& stats);
-
-// find_intersection_lines (which extract.h declares), also handing back the search's figures.
-std::vector<FeatureEdge> find_intersection_lines(const Mesh& mesh, const Topology& topology, IntersectionStats& stats);
-
-// How many times find_intersection_lines has printed that warning in this process.
-std::size_t intersection_budget_warnings();
 
 }  // namespace lw

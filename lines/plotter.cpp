@@ -11,6 +11,7 @@
 
 #include "geometry/atomic_file.h"
 #include "geometry/error.h"
+#include "geometry/math.h"
 
 namespace lw {
 
@@ -807,7 +808,7 @@ PlotPlan plan_plot(const std::vector<Stroke>& input, const PlotterOptions& o, Pl
     before_layers.push_back(std::move(before_layer));
 
     paths = remove_overlaps(std::move(paths), o.overlap_tolerance_mm * px,
-                            std::sin(o.overlap_angle_degrees * std::numbers::pi / 180.0),
+                            std::sin(radians(o.overlap_angle_degrees)),
                             o.min_overlap_mm * px);
     paths = merge_chains(std::move(paths), o.merge_tolerance_mm * px);
     for (Stroke& s : paths) s.line = simplify_polyline(s.line, o.simplify_tolerance_mm * px);
@@ -851,7 +852,6 @@ std::string plotter_svg_document(const PlotPlan& plan, const SvgOptions& options
     s.curve.clear();
   }
   SvgOptions o = options;
-  o.curve_tolerance_px = 0;
   o.underlay_png.clear();
   return svg_document(strokes, plan.layers, o);
 }

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "geometry/error.h"
+#include "lines/bezier.h"
 
 namespace lw {
 
@@ -78,15 +79,29 @@ StyleTable default_style_table() {
   return table;
 }
 
+namespace {
+
+// An open line shorter than min_px, or a closed loop smaller than min_px across.
+bool is_speck(const Polyline& line, double min_px) {
+  if (min_px <= 0) return false;
+  if (!line.closed) return polyline_length_2d(line) < min_px;
+  glm::dvec2 lo(1e300), hi(-1e300);
+  for (const glm::dvec3& p : line.points) lo = glm::min(lo, glm::dvec2(p)), hi = glm::max(hi, glm::dvec2(p));
+  return std::max(hi.x - lo.x, hi.y - lo.y) < min_px;
+}
+
+}  // namespace
+
 std::vector<Stroke> stylize(const std::vector<Polyline>& lines, const StyleOptions& options) {
   LW_CHECK(options.scale > 0);
+  const double min_px = options.min_length_px * options.scale;
   std::vector<Stroke> strokes;
   strokes.reserve(lines.size());
   for (int pass = 0; pass < 2; ++pass) {  // hidden first, visible on top
     const bool want_visible = pass == 1;
     if (!want_visible && !options.keep_hidden) continue;
     for (const Polyline& line : lines) {
-      if (line.visible() != want_visible || line.points.size() < 2) continue;
+      if (line.visible() != want_visible || line.points.size() < 2 || is_speck(line, min_px)) continue;
       Stroke stroke{line, options.table.style(line.type, line.visible()), {}, {}};
       stroke.style.width_px *= options.scale;
       for (double& d : stroke.style.dash_px) d *= options.scale;
@@ -101,6 +116,12 @@ std::vector<Stroke> stylize(const std::vector<Polyline>& lines, const StyleOptio
       for (const glm::dvec3& p : s.line.points) sum += depth_factor(options, range, p.z);
       s.style.width_px *= sum / double(s.line.points.size());
     }
+  }
+  std::vector<std::vector<double>> widths = stroke_width_profiles(strokes, options);
+  for (std::size_t k = 0; k < strokes.size(); ++k) strokes[k].widths_px = std::move(widths[k]);
+  if (options.curve_tolerance_px > 0) {
+    std::vector<std::vector<glm::dvec2>> curves = fit_stroke_curves(strokes, {.tolerance = options.curve_tolerance_px});
+    for (std::size_t k = 0; k < strokes.size(); ++k) strokes[k].curve = std::move(curves[k]);
   }
   return strokes;
 }

@@ -1,9 +1,8 @@
 #pragma once
-// Polyline -> Stroke: one style per line type and visibility (colour, width, dash), plus the
-// optional per-point width profile for width-by-depth (nearer is thicker) and tapered ends.
-//
-// The width profile goes into Stroke::widths_px (geometry/polyline.h), which every drawer
-// (shading/composite.h, shading/pdf.h, lines/svg.h) reads.
+// Polyline -> Stroke, made whole: one style per line type and visibility (colour, width,
+// dash), the optional per-point width profile for width-by-depth (nearer is thicker) and
+// tapered ends (Stroke::widths_px), and the optional fitted Bezier curve (Stroke::curve). Every
+// drawer (shading/composite.h, shading/pdf.h, lines/svg.h) reads the strokes as they are.
 #include <array>
 #include <vector>
 
@@ -41,11 +40,21 @@ struct StyleOptions {
   // taper_start_fraction x width to full. Closed lines have no ends and do not taper.
   double taper_px = 0.0;
   double taper_start_fraction = 0.15;
+
+  // Specks: open lines shorter than this (px, scaled like the widths) and closed loops smaller
+  // than this across (the larger side of their bounds) are dropped. Scanned meshes fray into
+  // hundreds of such bits at creases and holes, drawn at full weight; 0 keeps everything.
+  double min_length_px = 0.0;
+
+  // > 0: every stroke also gets cubic Bezier curves fitted within this many px of its
+  // polyline (lines/bezier.h), which the drawers use instead of the polyline. Not scaled.
+  double curve_tolerance_px = 0.0;
 };
 
 // Styles every polyline (hidden first, so visible lines are drawn over them; otherwise in input
-// order). Lines shorter than 2 points are dropped. With width by depth, dashed strokes get their
-// mean depth width as their one width (a dash pattern already breaks the line).
+// order), with width profiles and curves as the options ask. Lines shorter than 2 points, and
+// specks under min_length_px, are dropped. With width by depth, dashed strokes get their mean depth width as their one width (a
+// dash pattern already breaks the line).
 std::vector<Stroke> stylize(const std::vector<Polyline>& lines, const StyleOptions& options = {});
 
 // Per-point widths in px, one list per stroke: empty when the stroke has constant width (no

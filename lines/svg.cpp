@@ -8,7 +8,7 @@
 
 #include "geometry/atomic_file.h"
 #include "geometry/error.h"
-#include "lines/bezier.h"
+#include "geometry/math.h"
 
 namespace lw {
 
@@ -48,17 +48,11 @@ struct PathWriter {
   }
 };
 
-// The same encoding as shading/image_io.cpp (lines/ cannot link shading/).
-double srgb_encode(double linear) {
-  linear = std::clamp(linear, 0.0, 1.0);
-  return linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055;
-}
-
 std::string hex_colour(glm::vec4 linear) {
   static const char digits[] = "0123456789abcdef";
   std::string s = "#";
   for (int i = 0; i < 3; ++i) {
-    const int v = int(std::lround(srgb_encode(double(linear[i])) * 255.0));
+    const int v = int(std::lround(srgb_from_linear(double(linear[i])) * 255.0));
     s += digits[v >> 4];
     s += digits[v & 15];
   }
@@ -97,21 +91,17 @@ void append_polyline_path(std::string& d, const Polyline& line, int decimals) {
   if (line.closed) d += 'Z';
 }
 
-void append_curve_path(std::string& d, const Polyline& line, double tolerance, int decimals) {
-  const std::vector<CubicBezier> curves = fit_bezier(line, {.tolerance = tolerance});
-  if (curves.empty()) return;
+// Stroke::curve's control points p0 c c p1 c c p2 ... as one M ... C path.
+void append_curve_path(std::string& d, const std::vector<glm::dvec2>& controls, bool closed, int decimals) {
+  LW_CHECK(controls.size() % 3 == 1);
   PathWriter w{d, decimals};
-  w.command('M', curves.front().p0);
+  w.command('M', controls.front());
   d += 'C';
-  for (std::size_t i = 0; i < curves.size(); ++i) {
-    if (i) d += ' ';
-    w.point(curves[i].p1);
-    d += ' ';
-    w.point(curves[i].p2);
-    d += ' ';
-    w.point(curves[i].p3);
+  for (std::size_t i = 1; i < controls.size(); ++i) {
+    if (i > 1) d += ' ';
+    w.point(controls[i]);
   }
-  if (line.closed) d += 'Z';
+  if (closed) d += 'Z';
 }
 
 // The variable-width outline as in shading/composite.cpp: a disc per point (two arcs with
@@ -259,8 +249,9 @@ std::string svg_document(const std::vector<Stroke>& strokes, const std::vector<S
       }
       s += " d=\"";
       if (outline) append_outline_path(s, stroke.line, stroke.widths_px, o.decimals);
-      else if (o.curve_tolerance_px > 0 && stroke.line.points.size() > 2)
-        append_curve_path(s, stroke.line, o.curve_tolerance_px, o.decimals);
+      // A two-point stroke's curve is its chord: written as the line it is.
+      else if (!stroke.curve.empty() && stroke.line.points.size() > 2)
+        append_curve_path(s, stroke.curve, stroke.line.closed, o.decimals);
       else append_polyline_path(s, stroke.line, o.decimals);
       s += "\"/>\n";
     }

@@ -18,8 +18,6 @@ struct SvgOptions {
   double mm_per_px = 25.4 / 96.0;   // physical scale (PageLayout::mm_per_px); 96 dpi = CSS px
   double margin_mm = 0.0;           // blank page border around the canvas
   int decimals = 2;                 // coordinates rounded to 10^-decimals px
-  // > 0: paths are cubic Beziers fitted within this many px (lines/bezier.h), C commands.
-  double curve_tolerance_px = 0.0;
   // PNG bytes (shading/composite.h encode_png) drawn under the lines, filling the canvas, in a
   // layer of its own; empty: none.
   std::string underlay_png;

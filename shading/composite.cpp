@@ -11,6 +11,7 @@
 #include <tbb/parallel_for.h>
 
 #include "geometry/error.h"
+#include "geometry/math.h"
 
 // How this file avoids sRGB/linear mistakes
 // -----------------------------------------
@@ -169,7 +170,7 @@ void add_outline_path(cairo_t* cr, const Polyline& line, const std::vector<doubl
   for (std::size_t i = 0; i < n; ++i) {
     const glm::dvec2 p = point(i);
     cairo_new_sub_path(cr);
-    cairo_arc(cr, p.x, p.y, radius(i), 0.0, 2.0 * std::numbers::pi);
+    cairo_arc(cr, p.x, p.y, radius(i), 0.0, 2.0 * kPi);
     cairo_close_path(cr);
   }
   const std::size_t segments = line.closed ? n : n - 1;

@@ -10,6 +10,7 @@
 #include <tbb/parallel_for.h>
 
 #include "geometry/error.h"
+#include "geometry/math.h"
 #include "geometry/normals.h"
 #include "geometry/topology.h"
 
@@ -47,7 +48,7 @@ SampleContext make_sample_context(const Mesh& mesh, const RayScene& scene, const
   context.mesh = &mesh;
   context.scene = &scene;
   context.camera = camera;
-  context.rays = make_camera_rays(camera);
+  context.projector = Projector(camera);
   context.camera_from_world = camera_from_world(camera);
   context.camera_from_world_rotation = glm::dmat3(context.camera_from_world);
   context.corner_normals = corner_normals;
@@ -82,51 +83,6 @@ std::optional<glm::dvec3> hit_plane(const Ray& ray, const glm::dvec3& point, con
 
 }  // namespace
 
-Ray clipped_camera_ray(const Camera& camera, double x, double y) {
-  Ray ray = camera_ray(camera, x, y);
-  // Near and far are distances along the view axis, the ray parameter runs along the ray.
-  const double along = std::max(glm::dot(ray.direction, camera_forward(camera)), 1e-9);
-  ray.tmin = camera.near_plane / along;
-  ray.tmax = camera.far_plane / along;
-  return ray;
-}
-
-CameraRays make_camera_rays(const Camera& camera) {
-  CameraRays r;
-  r.projection = camera.projection;
-  r.world_from_camera_rotation = glm::dmat3(camera.world_from_camera);
-  r.eye = camera_eye(camera);
-  r.forward = camera_forward(camera);
-  if (camera.projection == Projection::perspective) {
-    r.half_height = std::tan(0.5 * camera.fov_y_degrees * 3.14159265358979323846 / 180.0);
-  } else {
-    r.half_height = 0.5 * camera.ortho_height;
-  }
-  r.half_width = r.half_height * camera.aspect();
-  r.inv_width = 1.0 / camera.width;
-  r.inv_height = 1.0 / camera.height;
-  r.near_plane = camera.near_plane;
-  r.far_plane = camera.far_plane;
-  return r;
-}
-
-Ray clipped_camera_ray(const CameraRays& r, double x, double y) {
-  // As camera.cpp: image -> NDC (y up) -> camera space -> world.
-  const double nx = 2.0 * x * r.inv_width - 1.0, ny = 1.0 - 2.0 * y * r.inv_height;
-  Ray ray;
-  if (r.projection == Projection::perspective) {
-    ray.origin = r.eye;
-    ray.direction = glm::normalize(r.world_from_camera_rotation * glm::dvec3(nx * r.half_width, ny * r.half_height, -1.0));
-  } else {
-    ray.origin = r.eye + r.world_from_camera_rotation * glm::dvec3(nx * r.half_width, ny * r.half_height, 0.0);
-    ray.direction = r.forward;
-  }
-  const double along = std::max(glm::dot(ray.direction, r.forward), 1e-9);
-  ray.tmin = r.near_plane / along;
-  ray.tmax = r.far_plane / along;
-  return ray;
-}
-
 std::optional<RayHit> hit_triangle_plane(const Mesh& mesh, const Ray& ray, std::uint32_t f) {
   const glm::dvec3 a = mesh.corner(f, 0), b = mesh.corner(f, 1), c = mesh.corner(f, 2);
   const glm::dvec3 n = glm::cross(b - a, c - a);
@@ -141,7 +97,7 @@ std::optional<RayHit> hit_triangle_plane(const Mesh& mesh, const Ray& ray, std::
 
 SurfaceSample trace_sample(const SampleContext& context, double x, double y,
                            bool with_differentials) {
-  const Ray ray = clipped_camera_ray(context.rays, x, y);
+  const Ray ray = context.projector.clipped_ray(x, y);
   const std::optional<RayHit> hit = context.scene->intersect(ray);
   if (!hit) return {};
   return surface_from_hit(context, ray, *hit, x, y, with_differentials);
@@ -152,7 +108,7 @@ void trace_sample_packet(const SampleContext& context, std::span<const glm::dvec
   LW_CHECK(points.size() <= RayScene::kPacketSize && out.size() >= points.size());
   std::array<Ray, RayScene::kPacketSize> rays;
   std::array<std::optional<RayHit>, RayScene::kPacketSize> hits;
-  for (std::size_t i = 0; i < points.size(); ++i) rays[i] = clipped_camera_ray(context.rays, points[i].x, points[i].y);
+  for (std::size_t i = 0; i < points.size(); ++i) rays[i] = context.projector.clipped_ray(points[i].x, points[i].y);
   context.scene->intersect_packet(std::span(rays).first(points.size()), hits);
   for (std::size_t i = 0; i < points.size(); ++i)
     out[i] = hits[i] ? surface_from_hit(context, rays[i], *hits[i], points[i].x, points[i].y, with_differentials)
@@ -193,12 +149,12 @@ SurfaceSample surface_from_hit(const SampleContext& context, const Ray& ray, con
   s.geometric_normal = glm::vec3(glm::normalize(rot * ng));
   s.view = glm::vec3(glm::normalize(rot * -ray.direction));
   // Camera-space -z: the distance along the view axis from the eye's plane.
-  s.depth = float(glm::dot(s.position - context.rays.eye, context.rays.forward));
+  s.depth = float(glm::dot(s.position - context.projector.eye(), context.projector.forward()));
   if (mesh.has_uvs()) s.uv = interpolate_uv(mesh, f, {hit->u, hit->v});
 
   if (with_differentials) {
-    const Ray rx = clipped_camera_ray(context.rays, x + 1.0, y);
-    const Ray ry = clipped_camera_ray(context.rays, x, y + 1.0);
+    const Ray rx = context.projector.clipped_ray(x + 1.0, y);
+    const Ray ry = context.projector.clipped_ray(x, y + 1.0);
     const std::optional<glm::dvec3> px = hit_plane(rx, s.position, ng);
     const std::optional<glm::dvec3> py = hit_plane(ry, s.position, ng);
     if (px && py) {
@@ -290,7 +246,7 @@ GBuffer build_gbuffer(const Mesh& mesh, const RayScene& scene, const Camera& cam
         int hits = 0;
         for (int k = 0; k < samples; ++k) {
           const glm::dvec2 p = sample_position(x, y, k, samples, seed);
-          hits += context.scene->intersect(clipped_camera_ray(context.rays, p.x, p.y)) ? 1 : 0;
+          hits += context.scene->intersect(context.projector.clipped_ray(p.x, p.y)) ? 1 : 0;
         }
         g.coverage[i] = float(hits) / float(samples);
       }

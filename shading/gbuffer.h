@@ -34,28 +34,13 @@ struct SurfaceSample {
   std::uint32_t material_id = kNoSurface;
 };
 
-// camera_ray with the per-camera terms computed once (tan, rotation, eye): the same rays,
-// several times cheaper, for tens of millions of samples.
-struct CameraRays {
-  Projection projection = Projection::perspective;
-  glm::dmat3 world_from_camera_rotation{1.0};
-  glm::dvec3 eye{0.0};
-  glm::dvec3 forward{0.0, 0.0, -1.0};
-  double half_width = 1, half_height = 1;  // perspective: tan terms; orthographic: world units
-  double inv_width = 1, inv_height = 1;
-  double near_plane = 0, far_plane = 1e300;
-};
-CameraRays make_camera_rays(const Camera& camera);
-// Equals camera_ray(camera, x, y), clipped to the near and far planes.
-Ray clipped_camera_ray(const CameraRays& rays, double x, double y);
-
 // What sample tracing needs, gathered once per image. `corner_normals` is the mesh's own or
 // computed ones (#F*3); it must outlive the context.
 struct SampleContext {
   const Mesh* mesh = nullptr;
   const RayScene* scene = nullptr;
   Camera camera;
-  CameraRays rays;
+  Projector projector{camera};  // the camera's rays
   glm::dmat4 camera_from_world{1.0};
   glm::dmat3 camera_from_world_rotation{1.0};
   std::span<const glm::vec3> corner_normals;
@@ -86,9 +71,6 @@ SurfaceSample surface_from_hit(const SampleContext& context, const Ray& ray, con
 // included) and within [tmin, tmax]; no BVH query. Used to give a pixel's other samples the
 // triangle its first sample hit, when nothing else can be in front (see shade_image).
 std::optional<RayHit> hit_triangle_plane(const Mesh& mesh, const Ray& ray, std::uint32_t f);
-
-// The camera ray through (x, y) clipped to the camera's near and far planes.
-Ray clipped_camera_ray(const Camera& camera, double x, double y);
 
 // Sample k of n inside pixel (px, py): stratified over a ceil(sqrt n) grid, jittered by a hash
 // of (px, py, k, seed), so images are deterministic and tiles independent. n == 1 gives the

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "geometry/error.h"
+#include "geometry/math.h"
 
 namespace lw {
 
@@ -97,8 +98,8 @@ float emptiness(const Stroke& s, const ToneBuffer& buffer) {
 // Hatching direction for strokes added to a tone: near-horizontal for the light tones (0-2),
 // near-vertical cross-hatching for tones 3-4, a diagonal layer for the darkest (5).
 Stroke random_stroke(int tone, Rng& rng) {
-  const float kPi = 3.14159265f;
-  const float base = tone <= 2 ? 0.0f : (tone <= 4 ? 0.5f * kPi : 0.25f * kPi);
+  const float pi = float(kPi);
+  const float base = tone <= 2 ? 0.0f : (tone <= 4 ? 0.5f * pi : 0.25f * pi);
   const float angle = base + rng.range(-0.06f, 0.06f);
   Stroke s;
   s.start = {rng.uniform(), rng.uniform()};

@@ -7,6 +7,8 @@
 
 #include <glm/glm.hpp>
 
+#include "geometry/math.h"
+
 namespace lw {
 
 struct Image {
@@ -28,9 +30,6 @@ struct ImageWriteOptions {
   int bits = 8;         // 8 or 16 for PNG/TIFF; EXR is always half/float linear
   bool alpha = true;    // false: composite over white and write RGB
 };
-
-float srgb_from_linear(float linear);
-float linear_from_srgb(float srgb);
 
 // Writes PNG, TIFF, EXR or JPEG (by extension) atomically; throws InputError on failure.
 // PNG is written natively; the other formats load the OpenImageIO plugin on first use.

@@ -12,6 +12,7 @@
 
 #include "geometry/atomic_file.h"
 #include "geometry/error.h"
+#include "geometry/math.h"
 #include "shading/image.h"
 #include "shading/oiio/oiio_plugin.h"
 #include "shading/png_io.h"
@@ -19,23 +20,7 @@
 namespace lw {
 namespace fs = std::filesystem;
 
-float srgb_from_linear(float linear) {
-  const float c = std::clamp(linear, 0.0f, 1.0f);
-  return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
-}
-
-float linear_from_srgb(float srgb) {
-  const float c = std::clamp(srgb, 0.0f, 1.0f);
-  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-}
-
 namespace {
-
-std::string lower_extension(const fs::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return ext;
-}
 
 // Straight (not premultiplied) linear colour and alpha for integer files, flattened over white
 // for RGB-only output.

@@ -14,6 +14,7 @@
 #include <tbb/parallel_for.h>
 
 #include "geometry/error.h"
+#include "geometry/math.h"
 #include "shading/gbuffer.h"
 #include "shading/hatch_textures.h"
 #include "shading/shade.h"
@@ -166,10 +167,7 @@ glm::vec3 palette_color(std::uint32_t object_id) {
   // Decoded once: this runs for every sample of every object without a material colour.
   static const std::array<glm::vec3, kPalette.size()> linear = [] {
     std::array<glm::vec3, kPalette.size()> out;
-    const auto channel = [](std::uint32_t c) {
-      const float s = float(c & 0xffu) / 255.0f;
-      return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f);
-    };
+    const auto channel = [](std::uint32_t c) { return linear_from_srgb(float(c & 0xffu) / 255.0f); };
     for (std::size_t i = 0; i < kPalette.size(); ++i)
       out[i] = {channel(kPalette[i] >> 16), channel(kPalette[i] >> 8), channel(kPalette[i])};
     return out;
@@ -624,7 +622,7 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
           const glm::dvec2 p = sample_position(x, y, k, pattern);
           SurfaceSample s;
           if (lend) {
-            const Ray ray = clipped_camera_ray(samples.rays, p.x, p.y);
+            const Ray ray = samples.projector.clipped_ray(p.x, p.y);
             // This pixel's triangle, else a neighbour's (small triangles often straddle).
             std::optional<RayHit> hit = hit_triangle_plane(mesh, ray, s0->triangle);
             for (const SurfaceSample* nb : around)

@@ -39,6 +39,26 @@ TEST_P(CameraProjection, RayThroughProjectedPointPassesThroughIt) {
   EXPECT_NEAR(glm::length(ray.direction), 1.0, 1e-12);
 }
 
+// The clipped ray's ends lie on the near and far planes (distances along the view axis),
+// whatever the pixel: the corners' rays are longer than the centre's.
+TEST_P(CameraProjection, ClippedRayEndsOnTheNearAndFarPlanes) {
+  Camera cam = look_at({3, 2, 5}, {0, 0.5, 0}, {0, 1, 0}, intrinsics(GetParam()));
+  cam.near_plane = 0.5;
+  cam.far_plane = 20.0;
+  const Projector projector(cam);
+  for (const glm::dvec2 px : {glm::dvec2(0, 0), glm::dvec2(320, 240), glm::dvec2(639.9, 3.2)}) {
+    const Ray r = projector.clipped_ray(px.x, px.y);
+    const double near_depth = project(cam, r.origin + r.tmin * r.direction).depth;
+    const double far_depth = project(cam, r.origin + r.tmax * r.direction).depth;
+    const double origin_depth = GetParam() == Projection::perspective ? 0.0 : project(cam, r.origin).depth;
+    EXPECT_NEAR(near_depth - origin_depth, 0.5, 1e-9);
+    EXPECT_NEAR(far_depth - origin_depth, 20.0, 1e-9);
+    const ImagePoint through = project(cam, r.origin + 3.0 * r.direction);
+    EXPECT_NEAR(through.x, px.x, 1e-9);
+    EXPECT_NEAR(through.y, px.y, 1e-9);
+  }
+}
+
 TEST_P(CameraProjection, TargetProjectsToImageCentreAndTopIsRowZero) {
   const Camera cam = look_at({0, 0, 5}, {0, 0, 0}, {0, 1, 0}, intrinsics(GetParam()));
   const ImagePoint centre = project(cam, {0, 0, 0});

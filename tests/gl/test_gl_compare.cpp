@@ -119,3 +119,30 @@ TEST(GlCompare, ShadingDifferenceInLevels) {
 
 }  // namespace
 }  // namespace lw
+
+namespace lw {
+namespace {
+
+// The difference image's colours, as the README states them: lines both paths draw black, exact
+// only red, GL only blue, GL next to an exact line (within the tolerance) grey.
+TEST(LineDifferenceImage, ColoursSayWhichPathDrewThePixel) {
+  LineMask exact(9, 1), gl(9, 1);
+  exact.on = {1, 1, 0, 0, 0, 0, 0, 0, 0};
+  gl.on = {1, 0, 0, 0, 0, 0, 0, 0, 1};
+  gl.on[2] = 1;  // beside exact pixel 1: within 1 px of an exact line
+  const Image image = line_difference_image(exact, gl, 1);
+  const auto is = [&](int x, glm::vec3 rgb) { return glm::length(glm::vec3(image.pixels[std::size_t(x)]) - rgb) < 0.2f; };
+  EXPECT_TRUE(is(0, {0, 0, 0}));        // both
+  EXPECT_TRUE(is(1, {0, 0, 0}));        // exact, with GL within 1 px
+  EXPECT_TRUE(is(2, {0.75f, 0.75f, 0.75f}));  // GL only, beside an exact line
+  EXPECT_TRUE(is(5, {1, 1, 1}));        // neither
+  EXPECT_TRUE(is(8, {0.05f, 0.2f, 0.9f}));    // GL only, far from exact lines: blue
+  LineMask lonely(3, 1), none(3, 1);
+  lonely.on = {0, 0, 1};
+  const Image exact_only = line_difference_image(lonely, none, 1);
+  EXPECT_GT(exact_only.pixels[2].r, 0.8f);  // exact only: red
+  EXPECT_LT(exact_only.pixels[2].b, 0.1f);
+}
+
+}  // namespace
+}  // namespace lw

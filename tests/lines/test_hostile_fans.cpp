@@ -246,11 +246,6 @@ TEST(HostileFans, OverlappingSliversStopAtTheBudgetAndSaySo) {
   EXPECT_EQ(again.stats.work, s.stats.work);
   EXPECT_EQ(again.stats.box_pairs, s.stats.box_pairs);
 
-  // The pipeline's entry point warns once per search that stopped.
-  const std::size_t warnings = intersection_budget_warnings();
-  EXPECT_TRUE(find_intersection_lines(mesh, build_topology(mesh)).empty());
-  EXPECT_EQ(intersection_budget_warnings(), warnings + 1);
-
   // With room enough, the same search completes, still with nothing found.
   IntersectionOptions roomy;
   roomy.min_work = std::size_t(1) << 30;

@@ -260,14 +260,20 @@ TEST(Svg, LayersAndPathsParseBackWithTheChainsLength) {
   EXPECT_EQ(attribute(groups[3].attributes, "stroke-width"), "2");
 }
 
+// The strokes with their fitted curves, as stylize makes them with --curves.
+std::vector<Stroke> with_curves(std::vector<Stroke> strokes, double tolerance) {
+  std::vector<std::vector<glm::dvec2>> curves = fit_stroke_curves(strokes, {.tolerance = tolerance});
+  for (std::size_t i = 0; i < strokes.size(); ++i) strokes[i].curve = std::move(curves[i]);
+  return strokes;
+}
+
 TEST(Svg, IsValidXml) {
   if (!have("/usr/bin/xmllint")) GTEST_SKIP() << "xmllint not installed";
   const fs::path folder = lw::testing::scratch_dir();
   SvgOptions options = canvas(300, 300);
   options.margin_mm = 5;
-  options.curve_tolerance_px = 0.2;
   options.underlay_png = std::string("\x89PNG\r\n\x1a\n", 8);
-  std::vector<Stroke> strokes = test_scene();
+  std::vector<Stroke> strokes = with_curves(test_scene(), 0.2);
   strokes[4].widths_px.assign(strokes[4].line.points.size(), 3.0);
   write_svg(folder / "scene.svg", strokes, options);
   const std::string command = "/usr/bin/xmllint --noout '" + (folder / "scene.svg").string() + "'";
@@ -292,9 +298,7 @@ TEST(Svg, BezierPathsCoverWhatThePolylinesCover) {
   std::vector<Stroke> strokes = test_scene();
   strokes.pop_back();
   const fs::path folder = lw::testing::scratch_dir();
-  SvgOptions curve_options = canvas(300, 300);
-  curve_options.curve_tolerance_px = 0.25;
-  const std::string curved = svg_document(strokes, curve_options);
+  const std::string curved = svg_document(with_curves(strokes, 0.25), canvas(300, 300));
   const std::vector<ParsedGroup> groups = parse_groups(curved);
   std::size_t paths = 0, curves = 0;
   for (const ParsedGroup& g : groups)

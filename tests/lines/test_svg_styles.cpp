@@ -36,6 +36,35 @@ TEST(Stylize, DefaultTableMakesContoursThickestAndHiddenLinesDashedGrey) {
   }
 }
 
+Polyline square_loop(double side) {
+  Polyline l;
+  l.closed = true;
+  l.points = {{100, 100, 1}, {100 + side, 100, 1}, {100 + side, 100 + side, 1}, {100, 100 + side, 1}};
+  return l;
+}
+
+// --min-length: open lines shorter than it and loops smaller than it across are dropped, in
+// the same scaled pixels as the widths; 0 keeps everything.
+TEST(Stylize, SpecksUnderTheMinimumLengthAreDropped) {
+  const std::vector<Polyline> lines = {line_along_x(4, 2.9, LineType::contour, 0, 1, 1),
+                                       line_along_x(4, 3.1, LineType::contour, 0, 1, 1),
+                                       line_along_x(2, 5.0, LineType::ridge, 1, 1, 1),  // hidden too
+                                       square_loop(2.5), square_loop(3.5)};
+  StyleOptions options;
+  options.min_length_px = 3.0;
+  const std::vector<Stroke> kept = stylize(lines, options);
+  ASSERT_EQ(kept.size(), 3u);
+  EXPECT_FALSE(kept[0].line.visible());  // the hidden ridge, 5 px
+  EXPECT_NEAR(polyline_length_2d(kept[1].line), 3.1, 1e-9);
+  EXPECT_TRUE(kept[2].line.closed);
+  EXPECT_EQ(kept[2].line.points[1].x, 103.5);
+
+  options.scale = 2.0;  // a print resolution: 6 px
+  EXPECT_EQ(stylize(lines, options).size(), 0u);
+  options.min_length_px = 0.0;
+  EXPECT_EQ(stylize(lines, options).size(), lines.size());
+}
+
 TEST(Stylize, HiddenLinesComeFirstAndCanBeDropped) {
   const std::vector<Polyline> lines = {line_along_x(3, 50, LineType::contour, 0, 1, 1),
                                        line_along_x(3, 50, LineType::ridge, 2, 1, 1),

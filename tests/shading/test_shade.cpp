@@ -392,23 +392,6 @@ TEST(SamplePosition, StratifiedInsideThePixel) {
 namespace lw {
 namespace {
 
-TEST(CameraRays, MatchCameraRay) {
-  for (double ortho : {0.0, 3.0}) {
-    Camera camera = shade_test::front_camera(120, 80, ortho);
-    camera = look_at(glm::dvec3(2.0, 1.5, 4.0), glm::dvec3(0.2, 0.0, -0.3), glm::dvec3(0, 1, 0), camera);
-    const CameraRays rays = make_camera_rays(camera);
-    for (const glm::dvec2 p : {glm::dvec2(0, 0), glm::dvec2(60.5, 40.5), glm::dvec2(119.9, 3.2)}) {
-      const Ray a = camera_ray(camera, p.x, p.y);
-      const Ray b = clipped_camera_ray(rays, p.x, p.y);
-      EXPECT_LT(glm::length(a.origin - b.origin), 1e-12);
-      EXPECT_LT(glm::length(a.direction - b.direction), 1e-12);
-      const Ray c = clipped_camera_ray(camera, p.x, p.y);
-      EXPECT_DOUBLE_EQ(b.tmin, c.tmin);
-      EXPECT_DOUBLE_EQ(b.tmax, c.tmax);
-    }
-  }
-}
-
 TEST(ShadeImage, ReusedHitsMatchOneRayPerSample) {
   const Mesh sphere = lit_sphere(glm::vec3(0.7f, 0.4f, 0.3f), 24);
   const RayScene scene(sphere);
