@@ -12,6 +12,7 @@
 #include "geometry/ray_scene.h"
 #include "geometry/topology.h"
 #include "lines/bezier.h"
+#include "lines/plotter_svg.h"
 #include "lines/svg.h"
 #include "shading/composite.h"
 #include "shading/gbuffer.h"

@@ -2,12 +2,12 @@
 // Plotter mode: the strokes rearranged for a pen plotter. Per pen layer: dashed strokes become
 // separate pen strokes, duplicate and overlapping runs (segments lying on one another within
 // a tolerance) are removed, chains whose ends meet are merged, polylines are simplified
-// (Ramer-Douglas-Peucker) and the paths are ordered to cut pen-up travel: greedy nearest
-// neighbour over a spatial grid (either end may come first; a closed loop may start at any of
-// its points), then 2-opt over k-nearest-neighbour candidates under a time bound. Near-linear:
-// nothing here is quadratic in the number of paths.
+// (Ramer-Douglas-Peucker; those steps are lines/plot_paths.h) and the paths are ordered to cut
+// pen-up travel: greedy nearest neighbour over a spatial grid (either end may come first; a
+// closed loop may start at any of its points), then 2-opt over k-nearest-neighbour candidates
+// under a time bound. Near-linear: nothing here is quadratic in the number of paths. The plan
+// is written as SVG by lines/plotter_svg.h.
 #include <cstddef>
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -66,21 +66,5 @@ double pen_up_distance(const std::vector<Stroke>& strokes, glm::dvec2 home);  //
 
 // "plotter: 1234 -> 987 paths, pen-up 5.43 m -> 0.61 m (-88.8%), drawn 12.3 m -> 12.3 m, 0.4 s"
 std::string describe(const PlotterReport& report);
-
-// A plotter-ready SVG: the plan's layers in order (labelled "1 contour", "2 ridge", ... so
-// plotter software can pause for pen changes), solid round-capped paths with the given pen
-// width, no underlay, no curves, no width profiles.
-void write_plotter_svg(const std::filesystem::path& path, const PlotPlan& plan,
-                       const SvgOptions& options, double pen_width_mm = 0.3);
-std::string plotter_svg_document(const PlotPlan& plan, const SvgOptions& options,
-                                 double pen_width_mm = 0.3);
-
-// Building blocks, exposed for tests.
-// Ramer-Douglas-Peucker: keeps the ends (for closed lines, the first point and the one farthest
-// from it) and every point needed so that no dropped point is farther than tolerance.
-Polyline simplify_polyline(const Polyline& line, double tolerance_px);
-// Splits a dashed stroke into its dashes (the nominal pattern, from the start); solid strokes
-// come back unchanged.
-std::vector<Stroke> split_dashes(const Stroke& stroke);
 
 }  // namespace lw

@@ -2,7 +2,7 @@
 // Layered SVG line art: size in mm with a viewBox in image pixels, one Inkscape layer (<g
 // inkscape:groupmode="layer">) per line type and visibility, each chain one <path>, the group's
 // stroke style on the <g>, coordinates rounded to 0.01 px. Optionally the shading underneath as
-// an embedded PNG. The plotter writer (lines/plotter.h) reuses it with its own layers.
+// an embedded PNG. The plotter writer (lines/plotter_svg.h) reuses it with its own layers.
 #include <cstddef>
 #include <filesystem>
 #include <string>

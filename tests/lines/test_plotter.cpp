@@ -8,7 +8,9 @@
 #include <numbers>
 #include <random>
 
+#include "lines/plot_paths.h"
 #include "lines/plotter.h"
+#include "lines/plotter_svg.h"
 
 namespace lw {
 namespace {
