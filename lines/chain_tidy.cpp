@@ -1,16 +1,14 @@
 // Drawing cleanup of chains: overlapping strand ends trimmed, covered strands dropped, near
 // ends joined by tangent continuation (see tidy_chains in chain.h for the rules).
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <tuple>
 
-#include <tbb/parallel_sort.h>
-
 #include "geometry/error.h"
 #include "lines/chain.h"
+#include "lines/segment_grid.h"
 
 namespace lw {
 
@@ -49,66 +47,10 @@ bool covers(const Segment& s, dvec2 q, double distance2) {
   return glm::dot(off, off) <= distance2;
 }
 
-constexpr std::size_t kMaxNearby = 512;  // segments around a point worth testing
-
-// A static uniform grid over the segments of every chain (before trimming; trimmed segments
-// only shrink, so they stay in their cells). A segment is registered at samples no farther apart
-// than one cell, and the cell is at least twice the cover distance, so any point within the
-// distance of a segment finds it in the 3x3 cells around its own.
-class SegmentGrid {
- public:
-  SegmentGrid(const std::vector<Segment>& segments, double cell) : cell_(cell) {
-    for (std::size_t id = 0; id < segments.size(); ++id) {
-      const Segment& s = segments[id];
-      const int steps = int(std::ceil(glm::length(s.b - s.a) / cell_));
-      std::uint64_t last = ~0ull;
-      for (int k = 0; k <= steps; ++k) {
-        const dvec2 p = steps ? s.a + (s.b - s.a) * (double(k) / steps) : s.a;
-        const std::uint64_t key = key_of(p);
-        if (key == last) continue;
-        last = key;
-        entries_.push_back({key, std::uint32_t(id)});
-      }
-    }
-    tbb::parallel_sort(entries_.begin(), entries_.end());
-  }
-
-  // Calls fn(segment id) for the segments registered in the 3x3 cells around q until fn returns
-  // true. Returns false, calling nothing, where more than kMaxNearby are registered there (a
-  // point where thousands of strands meet): the cover test then says "not covered", which
-  // keeps the drawing as it is and the work linear.
-  template <class Fn>
-  bool for_each_near(dvec2 q, Fn&& fn) const {
-    using Iterator = std::vector<std::pair<std::uint64_t, std::uint32_t>>::const_iterator;
-    std::array<std::pair<Iterator, Iterator>, 9> ranges;
-    std::size_t count = 0, k = 0;
-    const std::int64_t cx = cell_index(q.x), cy = cell_index(q.y);
-    for (std::int64_t dy = -1; dy <= 1; ++dy)
-      for (std::int64_t dx = -1; dx <= 1; ++dx) {
-        const std::uint64_t key = pack(cx + dx, cy + dy);
-        const auto lo = std::lower_bound(entries_.begin(), entries_.end(), std::make_pair(key, std::uint32_t(0)));
-        auto hi = lo;
-        while (hi != entries_.end() && hi->first == key && std::size_t(hi - lo) <= kMaxNearby) ++hi;
-        count += std::size_t(hi - lo);
-        ranges[k++] = {lo, hi};
-      }
-    if (count > kMaxNearby) return false;
-    for (const auto& [lo, hi] : ranges)
-      for (auto it = lo; it != hi; ++it)
-        if (fn(it->second)) return true;
-    return true;
-  }
-
- private:
-  std::int64_t cell_index(double x) const { return std::int64_t(std::floor(x / cell_)); }
-  static std::uint64_t pack(std::int64_t x, std::int64_t y) {
-    return (std::uint64_t(x) << 32) ^ (std::uint64_t(y) & 0xffffffffull);
-  }
-  std::uint64_t key_of(dvec2 p) const { return pack(cell_index(p.x), cell_index(p.y)); }
-
-  double cell_;
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> entries_;
-};
+// Segments (or chain ends) around a point worth testing: past it (a point where thousands of
+// strands meet) the cover test says "not covered" and joining leaves the ends alone, which keeps
+// the drawing as it is and the work linear.
+constexpr std::size_t kMaxNearby = 512;
 
 // Arc length at every point of an open-form point list.
 std::vector<double> arc_lengths(const std::vector<dvec3>& points) {
@@ -150,7 +92,7 @@ struct Trimmer {
       }
       hit = covers(s, q, distance2);
       return hit;
-    });
+    }, kMaxNearby);
     return hit;
   }
 
@@ -448,7 +390,11 @@ std::vector<Polyline> tidy_round(std::vector<Polyline> chains, double distance_p
     if (count == 0) trim.segments.push_back({xy(line.points[0]), xy(line.points[0]), c, 0, true, true, false, false});
   }
   trim.first_segment.push_back(trim.segments.size());
-  SegmentGrid grid(trim.segments, 2.0 * distance_px);
+  // Cells twice the cover distance: every segment within the distance of a point is met. The
+  // segments go in before trimming; trimmed ones only shrink, so they stay in their cells.
+  SegmentGrid grid(2.0 * distance_px);
+  for (std::size_t id = 0; id < trim.segments.size(); ++id)
+    grid.insert(std::uint32_t(id), trim.segments[id].a, trim.segments[id].b);
   trim.grid = &grid;
 
   // Visible before hidden, long before short: the strands kept whole are the long ones, and a

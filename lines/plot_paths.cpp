@@ -4,10 +4,10 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <unordered_map>
 #include <utility>
 
 #include "lines/point_grid.h"
+#include "lines/segment_grid.h"
 
 namespace lw {
 
@@ -95,60 +95,33 @@ namespace {
 // Overlap removal: a hash grid of accepted segments; samples of each new path that lie on an
 // accepted, parallel segment are drawn already.
 
-class SegmentIndex {
+class AcceptedSegments {
  public:
-  explicit SegmentIndex(double cell) : cell_(cell) {}
+  // Cells at least twice the tolerance: every segment within it of a point is met.
+  explicit AcceptedSegments(double cell) : grid_(cell) {}
 
   void insert(dvec2 a, dvec2 b) {
-    const auto id = std::uint32_t(segments_.size());
+    grid_.insert(std::uint32_t(segments_.size()), a, b);
     segments_.push_back({a, b});
-    // Registered at samples no farther apart than one cell: any point within the tolerance
-    // (<= cell / 2) of the segment is then within one cell of a sample, in the 3x3 around it.
-    const double len = glm::length(b - a);
-    const int steps = int(std::ceil(len / cell_));
-    std::uint64_t last = ~0ull;
-    for (int k = 0; k <= steps; ++k) {
-      const dvec2 p = steps ? a + (b - a) * (double(k) / steps) : a;
-      const std::uint64_t key = key_of(p);
-      if (key == last) continue;
-      last = key;
-      cells_[key].push_back(id);
-    }
   }
 
   // Whether q lies within tol of an accepted segment whose direction is within the angle of d.
   bool covers(dvec2 q, dvec2 direction, double tol, double sin_angle) const {
-    const auto [cx, cy] = cell_xy(q);
-    for (std::int64_t dy = -1; dy <= 1; ++dy)
-      for (std::int64_t dx = -1; dx <= 1; ++dx) {
-        auto it = cells_.find(pack(cx + dx, cy + dy));
-        if (it == cells_.end()) continue;
-        for (std::uint32_t id : it->second) {
-          const auto& [a, b] = segments_[id];
-          const double len = glm::length(b - a);
-          if (len <= 0) continue;
-          if (std::abs(cross(direction, (b - a) / len)) > sin_angle) continue;
-          if (distance_to_segment(q, a, b) <= tol) return true;
-        }
-      }
-    return false;
+    bool hit = false;
+    grid_.for_each_near(q, [&](std::uint32_t id) {
+      const auto& [a, b] = segments_[id];
+      const double len = glm::length(b - a);
+      if (len <= 0) return false;
+      if (std::abs(cross(direction, (b - a) / len)) > sin_angle) return false;
+      hit = distance_to_segment(q, a, b) <= tol;
+      return hit;
+    });
+    return hit;
   }
 
  private:
-  std::pair<std::int64_t, std::int64_t> cell_xy(dvec2 p) const {
-    return {std::int64_t(std::floor(p.x / cell_)), std::int64_t(std::floor(p.y / cell_))};
-  }
-  static std::uint64_t pack(std::int64_t x, std::int64_t y) {
-    return (std::uint64_t(x) << 32) ^ (std::uint64_t(y) & 0xffffffffull);
-  }
-  std::uint64_t key_of(dvec2 p) const {
-    const auto [x, y] = cell_xy(p);
-    return pack(x, y);
-  }
-
-  double cell_;
   std::vector<std::pair<dvec2, dvec2>> segments_;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
+  SegmentGrid grid_;
 };
 
 // The part of an (open-form) point list between arc lengths s0 < s1.
@@ -180,7 +153,7 @@ std::vector<Stroke> remove_overlaps(std::vector<Stroke> strokes, double tol, dou
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return lengths[a] > lengths[b]; });
 
-  SegmentIndex index(std::max(2.0 * tol, 2.0));
+  AcceptedSegments index(std::max(2.0 * tol, 2.0));
   std::vector<Stroke> out;
   out.reserve(strokes.size());
   auto accept = [&](Stroke&& s) {
