@@ -167,7 +167,6 @@ struct Trimmer {
     const std::size_t s0 = first_segment[c], s1 = first_segment[c + 1];
     const std::vector<double> arc = arc_lengths(p);
     const double length = polyline_length_2d(line);
-    if (n == 0) return;
     if (all_covered(c, p, arc, line.closed)) {
       ++report.dropped_chains;
       report.dropped_px += length;
