@@ -59,6 +59,10 @@ std::vector<double> arc_lengths(const std::vector<dvec3>& points) {
   return arc;
 }
 
+// Halvings that place a trimmed end within 2^-24 of its segment (6e-8: under 0.0001 px on a
+// 1000 px segment), below what any output writes; each costs one cover test.
+constexpr int kCutBisections = 24;
+
 struct Trimmer {
   std::vector<Polyline>& chains;
   std::vector<Segment> segments;
@@ -138,7 +142,7 @@ struct Trimmer {
       ++run.points;
     }
     if (i + step == stop) return run;  // covered to the last point allowed
-    for (int k = 0; k < 24; ++k) {
+    for (int k = 0; k < kCutBisections; ++k) {
       const double mid = 0.5 * (lo + hi);
       (covered_at(i, i + step, mid) ? lo : hi) = mid;
     }

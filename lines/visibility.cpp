@@ -728,8 +728,8 @@ double length_px(const Context& ctx, const FeatureEdge& f, double t0, double t1)
   return glm::length(xy(ctx.projector(point_at(f, t1))) - xy(ctx.projector(point_at(f, t0))));
 }
 
-// The piece [t0, t1] with QI from its midpoint ray, checked (when long enough) by rays at 10%
-// and 90%; where they disagree, bisection finds the change and the piece is split there.
+// The piece [t0, t1] with QI from its midpoint ray, checked (when long enough) by rays at 9.17%
+// and 90.83%; where they disagree, bisection finds the change and the piece is split there.
 void resolve_piece(const Context& ctx, const FeatureEdge& f, const IgnoreSets& ignore, double t0, double t1,
                    FeatureResult& result) {
   const double len = length_px(ctx, f, t0, t1);

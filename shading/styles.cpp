@@ -388,8 +388,13 @@ HatchTexel hatch_tones(const StyleContext& c, const SurfaceSample& s, const glm:
       glm::vec3 w = n * n * n * n;  // sharp blend: mostly one projection, short transitions
       w /= (w.x + w.y + w.z);
       HatchTexel sum{};
+      // A projection weighing less than this is skipped, saving its texture lookups (with the
+      // sharp blend most pixels need one or two of the three); the others are divided by their
+      // own total, so the tone stays whole.
+      constexpr float kMinProjectionWeight = 0.01f;
+      const auto counted = [&](float weight) { return weight >= kMinProjectionWeight ? weight : 0.0f; };
       const auto add = [&](float weight, glm::vec2 uv, glm::vec2 ddx, glm::vec2 ddy) {
-        if (weight < 0.01f) return;
+        if (weight < kMinProjectionWeight) return;
         const HatchTexel t = sample_tam_footprint(*c.tam, uv, ddx, ddy);
         for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += weight * t[i];
       };
@@ -397,7 +402,7 @@ HatchTexel hatch_tones(const StyleContext& c, const SurfaceSample& s, const glm:
       add(w.x, {q.z, q.y}, {dx.z, dx.y}, {dy.z, dy.y});
       add(w.y, {q.x, q.z}, {dx.x, dx.z}, {dy.x, dy.z});
       add(w.z, {q.x, q.y}, {dx.x, dx.y}, {dy.x, dy.y});
-      const float total = (w.x >= 0.01f ? w.x : 0.0f) + (w.y >= 0.01f ? w.y : 0.0f) + (w.z >= 0.01f ? w.z : 0.0f);
+      const float total = counted(w.x) + counted(w.y) + counted(w.z);
       for (float& v : sum) v /= total;
       return sum;
     }
@@ -458,6 +463,13 @@ void validate(const ShadeOptions& o, const Camera& camera) {
     throw InputError("hatch scale must be positive");
 }
 
+// Neighbouring first samples whose depths differ by at most this fraction of the pixel's depth
+// lie on one continuous surface: a step in depth that large between two pixels is a fold or
+// an object in front, whose silhouette may cross the pixel. At a 30 degree field of view and
+// 1000 px of image height a pixel spans 0.00054 of its depth, so a plane tilted up to 88
+// degrees from facing the camera stays within the ratio and still lends its hits.
+constexpr float kSameSurfaceDepthRatio = 0.02f;
+
 // A pixel whose first sample may lend its triangle to the pixel's other samples: it and its
 // four neighbours' first samples hit one object at depths that differ by little, so no
 // silhouette of anything in front crosses the pixel (short of sub-pixel geometry).
@@ -465,7 +477,7 @@ bool can_reuse_first_hit(const SurfaceSample& s, const std::array<const SurfaceS
   if (!s.hit) return false;
   for (const SurfaceSample* n : neighbours) {
     if (n == nullptr || !n->hit || n->object_id != s.object_id) return false;
-    if (std::abs(n->depth - s.depth) > 0.02f * s.depth) return false;
+    if (std::abs(n->depth - s.depth) > kSameSurfaceDepthRatio * s.depth) return false;
   }
   return true;
 }

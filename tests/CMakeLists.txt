@@ -1,4 +1,5 @@
-# One GoogleTest binary per source folder; every TEST is its own CTest entry.
+# One GoogleTest binary per source folder, run by CTest as a few shards of its TESTs (see
+# linework_test_folder below; `ctest -R test_lines` runs one folder).
 find_package(GTest REQUIRED)
 add_library(lw_testing STATIC support/test_support.cpp support/stroke_fixtures.cpp)
 target_include_directories(lw_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
