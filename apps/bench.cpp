@@ -1,7 +1,6 @@
 // `linework bench`: the whole command as a user feels it (separate processes, wall time and
 // peak memory) and stage by stage (in process), on generated meshes of growing size and on
 // any meshes given. Medians of several runs, with the spread, because the machine is shared.
-#include <fcntl.h>
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -15,10 +14,8 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <fstream>
-#include <sstream>
 
 #include "apps/commands.h"
-#include "apps/parse.h"
 #include "apps/pipeline.h"
 #include "apps/progress.h"
 #include "geometry/error.h"
@@ -37,6 +34,7 @@ struct BenchArgs {
   std::vector<std::string> meshes;
   int runs = 5;
   std::string image = "2048x2048";
+  int samples = 4;  // per pixel, for the toon renders
   std::string work_dir;
   std::string json;
   std::vector<int> pixel_sweep;  // square image sides for the time-against-pixels sweep
@@ -60,9 +58,8 @@ struct ProcessRun {
   int exit_code = -1;
 };
 
-// Runs this same executable with the arguments; wall time and the child's peak memory. With
-// `stderr_path`, the child's standard error goes to that file.
-ProcessRun run_self(const std::vector<std::string>& args, const fs::path& stderr_path = {}) {
+// Runs this same executable with the arguments; wall time and the child's peak memory.
+ProcessRun run_self(const std::vector<std::string>& args) {
   std::vector<std::string> argv_strings = {"/proc/self/exe"};
   argv_strings.insert(argv_strings.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -73,13 +70,8 @@ ProcessRun run_self(const std::vector<std::string>& args, const fs::path& stderr
   if (n <= 0) throw InputError("bench: cannot find its own executable");
   self[n] = 0;
   const auto start = std::chrono::steady_clock::now();
-  posix_spawn_file_actions_t actions;
-  ::posix_spawn_file_actions_init(&actions);
-  if (!stderr_path.empty())
-    ::posix_spawn_file_actions_addopen(&actions, 2, stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   pid_t pid;
-  const int spawned = ::posix_spawn(&pid, self, &actions, nullptr, argv.data(), environ);
-  ::posix_spawn_file_actions_destroy(&actions);
+  const int spawned = ::posix_spawn(&pid, self, nullptr, nullptr, argv.data(), environ);
   if (spawned != 0) throw InputError("bench: cannot start a render process");
   int status = 0;
   rusage usage{};
@@ -91,33 +83,26 @@ ProcessRun run_self(const std::vector<std::string>& args, const fs::path& stderr
   return run;
 }
 
-// The stage lines of `render --timings` ("name   seconds s"), and its visibility ray count.
+// What one render process reported in its --timings-json file.
 struct ProcessTimings {
   std::vector<std::pair<std::string, double>> stages;
-  double visibility_rays = 0;
+  double visibility_rays = 0, primary_rays = 0;
   std::size_t triangles = 0;
 };
 
 ProcessTimings read_timings(const fs::path& path) {
   ProcessTimings t;
   std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream words(line);
-    std::string name, unit;
-    double value = 0;
-    if (!(words >> name >> value >> unit)) continue;
-    if (name == "rays") {  // "rays  <count> visibility, <count> primary samples"
-      t.visibility_rays = value;
-      continue;
-    }
-    if (name == "total") {  // "total  <seconds> s  (<count> triangles, ..."
-      std::string open;
-      words >> open;
-      if (open.size() > 1 && open[0] == '(') t.triangles = std::strtoull(open.c_str() + 1, nullptr, 10);
-      continue;
-    }
-    if (unit == "s") t.stages.emplace_back(name, value);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+    for (const nlohmann::json& stage : j.at("stages"))
+      t.stages.emplace_back(stage.at("name").get<std::string>(), stage.at("seconds").get<double>());
+    t.triangles = j.at("triangles").get<std::size_t>();
+    t.visibility_rays = j.at("rays").at("visibility").get<double>();
+    t.primary_rays = j.at("rays").at("primary").get<double>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path.string() + ": bench: the render's --timings-json is not as expected: " + e.what());
   }
   return t;
 }
@@ -127,6 +112,7 @@ struct CaseResult {
   std::size_t triangles = 0;
   Spread lines_svg, toon_png, peak_mb;
   std::map<std::string, Spread> stages;  // in-process, lines + toon, one run's stages
+  int samples_per_pixel = 0;
   double primary_rays_per_s = 0, visibility_rays_per_s = 0;
 };
 
@@ -142,21 +128,19 @@ CaseResult bench_mesh(const std::string& name, const fs::path& mesh_path, const 
   const fs::path svg = dir / "bench-out.svg", png = dir / "bench-out.png";
   const std::vector<std::string> lines_cmd = {"render", mesh_path.string(), "--style", "none", "--lines",
                                               "contour,crease,border", "--size", args.image, "-o", svg.string(), "--quiet"};
-  const std::vector<std::string> toon_cmd = {"render", mesh_path.string(), "--style", "toon", "--samples", "4",
-                                             "--lines", "contour,crease,border", "--size", args.image, "-o",
-                                             png.string(), "--quiet"};
-  std::vector<std::string> toon_timed = toon_cmd;
-  toon_timed.push_back("--timings");
-  const fs::path timings_path = dir / "bench-timings.txt";
+  const fs::path timings_path = dir / "bench-timings.json";
+  const std::vector<std::string> toon_timed = {"render", mesh_path.string(), "--style", "toon", "--samples",
+                                               std::to_string(args.samples), "--lines", "contour,crease,border",
+                                               "--size", args.image, "-o", png.string(), "--quiet",
+                                               "--timings-json", timings_path.string()};
   std::vector<double> lines_s, toon_s, peak;
-  // Stages come from the toon processes themselves (--timings), so they add up to what the
-  // whole command costs, huge pages and all.
+  // Stages and rays come from the toon processes themselves (--timings-json), so they add up to
+  // what the whole command costs, huge pages and all.
   std::map<std::string, std::vector<double>> stage_runs;
-  double samples = 0, visibility = 0, shade_s = 0, lines_stage_s = 0;
-  const ImageSize size = parse_size("--size", args.image);
+  double primary = 0, visibility = 0, shade_s = 0, lines_stage_s = 0;
   for (int r = 0; r < args.runs; ++r) {
     const ProcessRun a = run_self(lines_cmd);
-    const ProcessRun b = run_self(toon_timed, timings_path);
+    const ProcessRun b = run_self(toon_timed);
     if (a.exit_code != 0 || b.exit_code != 0) throw InputError(mesh_path.string() + ": bench: the render failed");
     lines_s.push_back(a.seconds);
     toon_s.push_back(b.seconds);
@@ -168,14 +152,15 @@ CaseResult bench_mesh(const std::string& name, const fs::path& mesh_path, const 
       if (stage == "lines") lines_stage_s += seconds;
     }
     result.triangles = timings.triangles;
-    samples += double(size.width) * double(size.height) * 4.0;
+    primary += timings.primary_rays;
     visibility += timings.visibility_rays;
   }
   result.lines_svg = spread(lines_s);
   result.toon_png = spread(toon_s);
   result.peak_mb = spread(peak);
   for (auto& [stage, runs] : stage_runs) result.stages[stage] = spread(runs);
-  result.primary_rays_per_s = shade_s > 0 ? samples / shade_s : 0;
+  result.samples_per_pixel = args.samples;
+  result.primary_rays_per_s = shade_s > 0 ? primary / shade_s : 0;
   result.visibility_rays_per_s = lines_stage_s > 0 ? visibility / lines_stage_s : 0;
   fs::remove(timings_path);
   fs::remove(svg);
@@ -184,11 +169,11 @@ CaseResult bench_mesh(const std::string& name, const fs::path& mesh_path, const 
 }
 
 void print_result(const CaseResult& r) {
-  std::printf("%-28s %9zu tris  lines->SVG %s  toon 4spp->PNG %s  peak %.0f MB\n", r.name.c_str(), r.triangles,
-              fmt(r.lines_svg).c_str(), fmt(r.toon_png).c_str(), r.peak_mb.max);
+  std::printf("%-28s %9zu tris  lines->SVG %s  toon %dspp->PNG %s  peak %.0f MB\n", r.name.c_str(), r.triangles,
+              fmt(r.lines_svg).c_str(), r.samples_per_pixel, fmt(r.toon_png).c_str(), r.peak_mb.max);
   std::printf("%-28s stages (median s):", "");
   for (const auto& [stage, s] : r.stages) std::printf(" %s %.3f", stage.c_str(), s.median);
-  std::printf("\n%-28s samples shaded %.1f M/s, visibility rays %.2f M/s\n", "", r.primary_rays_per_s / 1e6,
+  std::printf("\n%-28s primary rays %.1f M/s, visibility rays %.2f M/s\n", "", r.primary_rays_per_s / 1e6,
               r.visibility_rays_per_s / 1e6);
   std::fflush(stdout);
 }
@@ -199,6 +184,7 @@ nlohmann::json to_json(const CaseResult& r) {
   for (const auto& [stage, x] : r.stages) stages[stage] = s(x);
   return {{"name", r.name},           {"triangles", r.triangles},     {"lines_svg_seconds", s(r.lines_svg)},
           {"toon_png_seconds", s(r.toon_png)}, {"peak_mb", s(r.peak_mb)}, {"stages_seconds", stages},
+          {"samples_per_pixel", r.samples_per_pixel},
           {"primary_rays_per_second", r.primary_rays_per_s}, {"visibility_rays_per_second", r.visibility_rays_per_s}};
 }
 
@@ -208,7 +194,8 @@ nlohmann::json sweep_pixels(const fs::path& mesh_path, const BenchArgs& args, co
   const fs::path png = dir / "bench-sweep.png";
   for (const int side : args.pixel_sweep) {
     const std::string size = std::to_string(side) + "x" + std::to_string(side);
-    const std::vector<std::string> cmd = {"render", mesh_path.string(), "--style", "toon", "--samples", "4",
+    const std::vector<std::string> cmd = {"render", mesh_path.string(), "--style", "toon", "--samples",
+                                          std::to_string(args.samples),
                                           "--lines", "contour,crease,border", "--size", size, "-o", png.string(),
                                           "--quiet"};
     std::vector<double> seconds;
@@ -218,8 +205,8 @@ nlohmann::json sweep_pixels(const fs::path& mesh_path, const BenchArgs& args, co
       seconds.push_back(run.seconds);
     }
     const Spread t = spread(seconds);
-    std::printf("%-28s %9s  toon 4spp->PNG %s  %.1f ns per pixel\n", mesh_path.filename().string().c_str(),
-                size.c_str(), fmt(t).c_str(), 1e9 * t.median / (double(side) * side));
+    std::printf("%-28s %9s  toon %dspp->PNG %s  %.1f ns per pixel\n", mesh_path.filename().string().c_str(),
+                size.c_str(), args.samples, fmt(t).c_str(), 1e9 * t.median / (double(side) * side));
     std::fflush(stdout);
     rows.push_back({{"kind", "pixel_sweep"}, {"name", mesh_path.filename().string()}, {"side", side},
                     {"toon_png_seconds", {{"median", t.median}, {"min", t.min}, {"max", t.max}}}});
@@ -238,6 +225,8 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--mesh", args->meshes, "Also benchmark these mesh files");
   cmd->add_option("--runs", args->runs, "Runs per case (default 5)")->check(CLI::Range(1, 100));
   cmd->add_option("--size", args->image, "Image size (default 2048x2048)");
+  cmd->add_option("--samples", args->samples, "Samples per pixel of the toon renders (default 4)")
+      ->check(CLI::Range(1, 256));
   cmd->add_option("--work-dir", args->work_dir, "Where generated meshes are kept (default: a temporary folder)");
   cmd->add_option("--json", args->json, "Also write the results as JSON");
   cmd->add_option("--pixel-sweep", args->pixel_sweep,

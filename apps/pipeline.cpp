@@ -354,8 +354,10 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   Image shading;
   if (need_shading) {
     timer.start("shade");
-    shading = shade_image(mesh, *scene, camera, shade, shading_normals(mesh, *topology, shade.crease_degrees));
-    report.primary_rays = std::size_t(canvas.width) * std::size_t(canvas.height) * std::size_t(settings.shade.samples);
+    ShadeResult shaded =
+        shade_image_with_stats(mesh, *scene, camera, shade, shading_normals(mesh, *topology, shade.crease_degrees));
+    shading = std::move(shaded.image);
+    report.shading = shaded.stats;
   }
 
   timer.start("write");

@@ -98,7 +98,8 @@ struct RenderSettings {
 struct RenderReport {
   std::size_t triangles = 0, vertices = 0;
   std::size_t feature_edges = 0, chains = 0;
-  std::size_t visibility_rays = 0, primary_rays = 0;
+  std::size_t visibility_rays = 0;
+  ShadeStats shading;  // the primary rays really cast (most samples cast none)
   double visible_px = 0, visible_px_exact = 0;
   std::vector<ChainStats> chain_stats;  // per line type and visibility (--line-stats)
   TidyReport tidy;

@@ -4,6 +4,7 @@
 #include <memory>
 #include <optional>
 
+#include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
 
 #include "apps/commands.h"
@@ -13,6 +14,7 @@
 #include "apps/progress.h"
 #include "apps/scene.h"
 #include "apps/system_stats.h"
+#include "geometry/atomic_file.h"
 #include "geometry/error.h"
 
 namespace lw {
@@ -30,8 +32,48 @@ struct RenderCommandArgs {
   std::optional<int> qi_max;
   std::string texture, backend = "cpu";
   bool timings = false, line_stats = false;
+  std::string timings_json;  // --timings-json FILE
   std::optional<int> threads;  // --threads: cores the whole run may use
 };
+
+void check_timings_json_path(const std::filesystem::path& path) {
+  const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  if (!std::filesystem::is_directory(folder))
+    throw InputError(path.string() + ": --timings-json: cannot write: folder " + folder.string() + " does not exist");
+}
+
+// The --timings figures for scripts (linework bench reads them): stages in run order, seconds.
+nlohmann::json timings_json(const RenderReport& report, const RenderSettings& settings) {
+  nlohmann::json stages = nlohmann::json::array();
+  double total = 0;
+  for (const auto& [name, seconds] : report.stage_seconds) {
+    stages.push_back({{"name", name}, {"seconds", seconds}});
+    total += seconds;
+  }
+  nlohmann::json out = {
+      {"stages", stages},
+      {"total_seconds", total},
+      {"triangles", report.triangles},
+      {"vertices", report.vertices},
+      {"feature_edges", report.feature_edges},
+      {"chains", report.chains},
+      {"samples_per_pixel", settings.shade.samples},
+      {"rays",
+       {{"visibility", report.visibility_rays},
+        {"primary", report.shading.primary_rays},
+        {"reused_hits", report.shading.reused_hits},
+        {"samples", report.shading.samples}}},
+      {"peak_memory_mb", peak_memory_mb()},
+      {"huge_pages", heap_uses_huge_pages()},
+  };
+  if (const std::optional<IntersectionStats>& x = report.intersections)
+    out["intersections"] = {{"faces", x->faces},
+                            {"crossing_pairs", x->crossing_pairs},
+                            {"work", x->work},
+                            {"work_budget", x->work_budget},
+                            {"budget_exhausted", x->budget_exhausted}};
+  return out;
+}
 
 UpAxis parse_up_axis(const std::string& text) {
   if (text == "y" || text == "Y") return UpAxis::y;
@@ -199,6 +241,9 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
       ->check(CLI::IsMember({"cpu", "gl"}));
   cmd->add_flag("-q,--quiet", s.quiet, "No progress line on stderr");
   cmd->add_flag("--timings", args->timings, "Print the time of each stage on stderr at the end");
+  cmd->add_option("--timings-json", args->timings_json,
+                  "Also write the --timings figures as JSON to FILE (stages, counts, rays really cast, peak "
+                  "memory), for scripts and `linework bench`");
   cmd->add_flag("--line-stats", args->line_stats,
                 "Print chain figures per line type on stderr at the end: chains, closed chains, total, median "
                 "and longest length in pixels, and the share of the length in chains longer than 50 px");
@@ -248,11 +293,13 @@ void add_render_command(CLI::App& app) {
     std::optional<tbb::global_control> threads;
     if (args->threads) threads.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(*args->threads));
     if (!scene->scene.empty()) {
+      if (!args->timings_json.empty()) throw InputError("--timings-json: for one render, not with --scene");
       run_scene_command(*cmd, *scene);
       return;
     }
     if (args->meshes.empty()) throw InputError("render: no mesh given (give MESH files, or --scene FILE)");
     apply(*args);
+    if (!args->timings_json.empty()) check_timings_json_path(args->timings_json);  // before the work
     Progress progress(!args->settings.quiet && stderr_is_terminal());
     const RenderReport report = render(args->settings, progress);
     if (args->timings) {
@@ -263,8 +310,9 @@ void add_render_command(CLI::App& app) {
       }
       std::fprintf(stderr, "%-12s %8.3f s  (%zu triangles, %zu feature edges, %zu chains)\n", "total", total,
                    report.triangles, report.feature_edges, report.chains);
-      std::fprintf(stderr, "%-12s %zu visibility, %zu primary samples\n", "rays", report.visibility_rays,
-                   report.primary_rays);
+      const ShadeStats& shading = report.shading;
+      std::fprintf(stderr, "%-12s %zu visibility, %zu primary (%zu more samples took a lent hit, of %zu samples)\n",
+                   "rays", report.visibility_rays, shading.primary_rays, shading.reused_hits, shading.samples);
       if (const std::optional<IntersectionStats>& x = report.intersections)
         std::fprintf(stderr, "%-12s %zu crossing face pairs; search work %zu of %zu units (%.1f per face)%s\n",
                      "intersect", x->crossing_pairs, x->work, x->work_budget,
@@ -273,6 +321,8 @@ void add_render_command(CLI::App& app) {
       std::fprintf(stderr, "%-12s %8.1f MB\n", "peak memory", peak_memory_mb());
       std::fprintf(stderr, "%-12s %s\n", "huge pages", heap_uses_huge_pages() ? "on (large run)" : "off");
     }
+    if (!args->timings_json.empty())
+      write_text_atomically(args->timings_json, timings_json(report, args->settings).dump(2) + "\n");
     if (args->line_stats) {
       std::fprintf(stderr, "%s", describe(report.chain_stats).c_str());
       const TidyReport& t = report.tidy;

@@ -12,6 +12,7 @@
 //   intensity = max(0, n.l) * visibility   (visibility 0 in a cast shadow, else 1)
 //   lit(intensity) = ambient + (1 - ambient) * intensity   (in [ambient, 1])
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -141,6 +142,23 @@ struct ShadeOptions {
   std::vector<ObjectShade> objects;
 };
 
+// What shade_image cast, for --timings and the benchmark. With reuse_hits and
+// shade_once_where_flat most samples cast no ray, so width x height x samples overstates it.
+struct ShadeStats {
+  // Primary rays through the BVH: the first sample of every pixel of every tile, the tile's
+  // one-pixel border included (so pixels where tiles meet are traced twice, and the count can
+  // change a little with how TBB cuts the image into tiles), plus the other samples of pixels
+  // that are neither flat nor open background, unless they met a lent triangle.
+  std::size_t primary_rays = 0;
+  std::size_t reused_hits = 0;  // other samples that met the lent triangle's plane: no BVH query
+  std::size_t samples = 0;      // width x height x samples per pixel
+};
+
+struct ShadeResult {
+  Image image;
+  ShadeStats stats;
+};
+
 // Shades the mesh seen by the camera. `scene` must be built from `mesh`. Throws InputError
 // when a material's texture cannot be read.
 Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
@@ -149,6 +167,9 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
 // computing them for a large mesh without normals costs more than shading).
 Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
                   const ShadeOptions& options, std::span<const glm::vec3> corner_normals);
+// The same, with what it cast.
+ShadeResult shade_image_with_stats(const Mesh& mesh, const RayScene& scene, const Camera& camera,
+                                   const ShadeOptions& options, std::span<const glm::vec3> corner_normals);
 
 // ---- pure per-pixel functions (tests and GL shaders match these) ----
 

@@ -3,6 +3,7 @@
 // tile by tile over all cores.
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <numeric>
 #include <optional>
@@ -516,6 +517,11 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
 
 Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
                   const ShadeOptions& options, std::span<const glm::vec3> normals) {
+  return shade_image_with_stats(mesh, scene, camera, options, normals).image;
+}
+
+ShadeResult shade_image_with_stats(const Mesh& mesh, const RayScene& scene, const Camera& camera,
+                                   const ShadeOptions& options, std::span<const glm::vec3> normals) {
   validate(options, camera);
   if (normals.size() != mesh.triangle_count() * 3)
     throw InputError("shading normals: expected " + std::to_string(mesh.triangle_count() * 3) +
@@ -562,6 +568,8 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
   // 13% extra at 32 against 27% at 16.
   constexpr int kTile = 32;
   const float flat_tolerance = options.shade_once_where_flat ? options.flat_tolerance : -1.0f;
+  // Added once per tile, from the tile's own counts.
+  std::atomic<std::size_t> rays_traced{0}, hits_reused{0};
   tbb::parallel_for(tbb::blocked_range2d<int>(0, camera.height, kTile, 0, camera.width, kTile),
                     [&](const tbb::blocked_range2d<int>& r) {
     // First samples of the tile and a one-pixel border, with their colours (one allocation per
@@ -586,6 +594,7 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
       if (!reuse || x < bx0 || x >= bx1 || y < by0 || y >= by1) return nullptr;
       return &first_colour[slot(x, y)];
     };
+    std::size_t traced = 0, reused = 0;
     std::array<SurfaceSample, RayScene::kPacketSize> hits;
     if (reuse)
       // In 4x4 blocks, one ray packet each: neighbouring primary rays share their BVH path.
@@ -600,6 +609,7 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
               slots[count++] = slot(x, y);
             }
           trace_sample_packet(samples, std::span(points).first(count), hits, hatch);
+          traced += count;
           for (std::size_t i = 0; i < count; ++i) {
             first[slots[i]] = hits[i];
             first_colour[slots[i]] = hits[i].hit ? glm::vec4(shade_sample(c, hits[i], points[i]), 1.0f) : background;
@@ -642,18 +652,26 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
             for (const SurfaceSample* nb : around)
               if (!hit && nb->triangle != s0->triangle) hit = hit_triangle_plane(mesh, ray, nb->triangle);
             s = hit ? surface_from_hit(samples, ray, *hit, p.x, p.y, hatch) : trace_sample(samples, p.x, p.y, hatch);
+            ++(hit ? reused : traced);
           } else {
             s = trace_sample(samples, p.x, p.y, hatch);
+            ++traced;
           }
           sum += s.hit ? glm::vec4(shade_sample(c, s, p), 1.0f) : background;
         }
         image.at(x, y) = sum / float(n);
       }
+    rays_traced.fetch_add(traced, std::memory_order_relaxed);
+    hits_reused.fetch_add(reused, std::memory_order_relaxed);
   });
   const int block = effective_pixel_block(options);
   if (block > 1 || options.pixelate.palette_colors > 0)
     pixelate_image(image, std::max(block, 1), options.pixelate.mode, options.pixelate.palette_colors);
-  return image;
+  ShadeStats stats;
+  stats.primary_rays = rays_traced.load();
+  stats.reused_hits = hits_reused.load();
+  stats.samples = std::size_t(camera.width) * std::size_t(camera.height) * std::size_t(n);
+  return {std::move(image), stats};
 }
 
 }  // namespace lw

@@ -218,13 +218,14 @@ TEST(Cli, LargeInputsRunWithHugePages) {
 }
 
 // `linework bench` on a small blob: both formats, every stage from the render processes' own
-// --timings, the triangle count, and stages that fit inside the whole command's time.
+// --timings-json, the triangle count, the samples it was asked for, and stages that fit inside
+// the whole command's time.
 TEST(Cli, BenchReportsEveryStageOfTheWholeCommand) {
   const fs::path dir = scratch_dir();
   const fs::path json_path = dir / "bench.json";
-  const auto run = run_linework({"bench", "--sizes", "2000", "--runs", "2", "--size", "64x64", "--work-dir",
-                                 (dir / "meshes").string(), "--json", json_path.string(), "--pixel-sweep", "32",
-                                 "96"});
+  const auto run = run_linework({"bench", "--sizes", "2000", "--runs", "2", "--size", "64x64", "--samples", "2",
+                                 "--work-dir", (dir / "meshes").string(), "--json", json_path.string(),
+                                 "--pixel-sweep", "32", "96"});
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json results = nlohmann::json::parse(lw::testing::read_file(json_path));
   ASSERT_EQ(results.size(), 4u);  // OBJ and PLY, then the two sweep sizes
@@ -235,6 +236,7 @@ TEST(Cli, BenchReportsEveryStageOfTheWholeCommand) {
       continue;
     }
     EXPECT_GT(r["triangles"].get<double>(), 1900.0) << r.dump();
+    EXPECT_EQ(r["samples_per_pixel"].get<int>(), 2) << r.dump();  // what the bench was told, not 4
     double stages = 0;
     for (const char* stage : {"import", "topology+bvh", "lines", "shade", "write"}) {
       ASSERT_TRUE(r["stages_seconds"].contains(stage)) << stage << " " << r.dump();
@@ -254,21 +256,60 @@ TEST(Cli, TimingsReportTheIntersectionSearch) {
   Mesh boxes = make_box({-1, -1, -1}, {1, 1, 1});
   append_mesh(boxes, make_box({0.3, 0.2, 0.1}, {2.3, 2.2, 2.1}));
   write_obj(dir / "boxes.obj", boxes);
+  const fs::path json_path = dir / "timings.json";
   const auto run = [&](const std::string& lines) {
     return run_linework({"render", (dir / "boxes.obj").string(), "-o", (dir / "boxes.svg").string(), "--style", "none",
-                         "--size", "200x150", "--quiet", "--timings", "--lines", lines});
+                         "--size", "200x150", "--quiet", "--timings", "--timings-json", json_path.string(), "--lines",
+                         lines});
   };
   const auto drawn = run("contour,intersection");
   ASSERT_EQ(drawn.exit_code, 0) << drawn.output;
+  const nlohmann::json timings = nlohmann::json::parse(lw::testing::read_file(json_path));
+  ASSERT_TRUE(timings.contains("intersections")) << timings.dump();
+  const nlohmann::json& x = timings["intersections"];
+  EXPECT_GE(x["crossing_pairs"].get<long>(), 6) << x.dump();  // at least one face pair per crossing segment
+  EXPECT_EQ(x["work_budget"].get<long>(), 4194304) << x.dump();  // the budget's floor
+  EXPECT_FALSE(x["budget_exhausted"].get<bool>()) << x.dump();
+  // The line for people says the same.
   const std::size_t at = drawn.output.find("intersect    ");
   ASSERT_NE(at, std::string::npos) << drawn.output;
-  const long pairs = std::strtol(drawn.output.c_str() + at + 13, nullptr, 10);
-  EXPECT_GE(pairs, 6) << drawn.output;  // at least one face pair per crossing segment
-  EXPECT_NE(drawn.output.find(" of 4194304 units ("), std::string::npos) << drawn.output;  // the budget's floor
+  EXPECT_EQ(std::strtol(drawn.output.c_str() + at + 13, nullptr, 10), x["crossing_pairs"].get<long>()) << drawn.output;
+  EXPECT_NE(drawn.output.find(" of 4194304 units ("), std::string::npos) << drawn.output;
   EXPECT_EQ(drawn.output.find("exhausted"), std::string::npos) << drawn.output;
   const auto without = run("contour");
   ASSERT_EQ(without.exit_code, 0) << without.output;
   EXPECT_EQ(without.output.find("intersect    "), std::string::npos) << without.output;
+  EXPECT_FALSE(nlohmann::json::parse(lw::testing::read_file(json_path)).contains("intersections"));
+}
+
+// --timings and --timings-json report the primary rays really cast, not width x height x
+// samples: in a view with nothing in it (the camera looks away from the box), 32 x 24 pixels
+// at 4 samples, one tile, every pixel's first sample is a ray and only the 108 pixels on the
+// image's edge (which lack neighbours, so are never taken for open background) trace their
+// 3 other samples: 768 + 324 = 1092 rays of 3072 samples.
+TEST(Cli, TimingsReportTheRaysReallyCast) {
+  const fs::path dir = scratch_dir();
+  const fs::path mesh = write_box(dir), json_path = dir / "timings.json";
+  const auto run = run_linework({"render", mesh.string(), "-o", (dir / "empty.png").string(), "--eye", "0,0,5",
+                                 "--target", "0,0,10", "--size", "32x24", "--samples", "4", "--lines", "none",
+                                 "--quiet", "--timings", "--timings-json", json_path.string()});
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json timings = nlohmann::json::parse(lw::testing::read_file(json_path));
+  EXPECT_EQ(timings["rays"]["primary"].get<long>(), 1092) << timings.dump();
+  EXPECT_EQ(timings["rays"]["reused_hits"].get<long>(), 0) << timings.dump();
+  EXPECT_EQ(timings["rays"]["samples"].get<long>(), 3072) << timings.dump();
+  EXPECT_EQ(timings["samples_per_pixel"].get<int>(), 4) << timings.dump();
+  EXPECT_NE(run.output.find(" 1092 primary "), std::string::npos) << run.output;
+  double stages = 0;
+  for (const nlohmann::json& stage : timings["stages"]) stages += stage["seconds"].get<double>();
+  EXPECT_NEAR(stages, timings["total_seconds"].get<double>(), 1e-9) << timings.dump();
+
+  // A folder that does not exist is refused before the work, naming the file.
+  const auto bad = run_linework({"render", mesh.string(), "-o", (dir / "bad.png").string(), "--quiet",
+                                 "--timings-json", (dir / "no-such-folder" / "t.json").string()});
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("t.json: --timings-json"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(dir / "bad.png"));
 }
 
 }  // namespace
