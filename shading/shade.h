@@ -145,10 +145,11 @@ struct ShadeOptions {
 // What shade_image cast, for --timings and the benchmark. With reuse_hits and
 // shade_once_where_flat most samples cast no ray, so width x height x samples overstates it.
 struct ShadeStats {
-  // Primary rays through the BVH: the first sample of every pixel of every tile, the tile's
-  // one-pixel border included (so pixels where tiles meet are traced twice, and the count can
-  // change a little with how TBB cuts the image into tiles), plus the other samples of pixels
-  // that are neither flat nor open background, unless they met a lent triangle.
+  // Primary rays through the BVH. With reuse_hits and more than one sample: the first sample
+  // of every pixel of every tile, the tile's one-pixel border included (so pixels where tiles
+  // meet are traced twice, and the count can change a little with how TBB cuts the image into
+  // tiles), plus the other samples of pixels that are neither flat nor open background, unless
+  // they met a lent triangle. Without: one ray per sample.
   std::size_t primary_rays = 0;
   std::size_t reused_hits = 0;  // other samples that met the lent triangle's plane: no BVH query
   std::size_t samples = 0;      // width x height x samples per pixel
