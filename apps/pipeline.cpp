@@ -12,6 +12,7 @@
 #include "geometry/ray_scene.h"
 #include "geometry/topology.h"
 #include "lines/bezier.h"
+#include "lines/plotter_svg.h"
 #include "lines/svg.h"
 #include "shading/composite.h"
 #include "shading/gbuffer.h"
@@ -409,8 +410,10 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   Image shading;
   if (needed.shading) {
     timer.start("shade");
-    shading = shade_image(mesh, *scene, camera, shade, shading_normals(mesh, *topology, shade.crease_degrees));
-    report.primary_rays = std::size_t(canvas.width) * std::size_t(canvas.height) * std::size_t(settings.shade.samples);
+    ShadeResult shaded =
+        shade_image_with_stats(mesh, *scene, camera, shade, shading_normals(mesh, *topology, shade.crease_degrees));
+    shading = std::move(shaded.image);
+    report.shading = shaded.stats;
   }
 
   timer.start("write");

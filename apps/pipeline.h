@@ -102,8 +102,8 @@ struct RenderSettings {
 struct RenderReport {
   std::size_t triangles = 0, vertices = 0;
   std::size_t feature_edges = 0, chains = 0;
-  std::size_t primary_rays = 0;
   VisibilityStats visibility;           // rays cast, visible lengths before and after cleanup
+  ShadeStats shading;                   // the primary rays really cast (most samples cast none)
   std::vector<ChainStats> chain_stats;  // per line type and visibility (--line-stats)
   TidyReport tidy;
   std::optional<IntersectionStats> intersections;

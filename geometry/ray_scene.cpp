@@ -240,9 +240,8 @@ int RayScene::count_hits(const Ray& ray, std::span<const std::uint32_t> ignore, 
   set_filter_inputs(q, ignore, check, ray, er.t_scale);
   q.counting = true;
   q.max_count = max_count;
-  // Hits closer than this along the ray (scene units: the ray is unit length there) are one
-  // surface.
-  q.same_surface_t = 1e-6;
+  // In scene units, where the scene radius is 1 (see Impl::scale).
+  q.same_surface_t = kSameSurfaceRelative;
   q.embree.filter = filter_hits;
   RTCRay r = er.ray;
   rtcOccluded1(impl_->scene, &q.embree, &r);

@@ -55,6 +55,11 @@ class RayScene {
   // Scale of the scene (radius of its bounds), for tolerances relative to its size.
   double scene_radius() const;
 
+  // Hits closer together than this fraction of the scene radius along a ray are one surface
+  // (count_hits counts them once; a caller walking hits one by one must step past it).
+  static constexpr double kSameSurfaceRelative = 1e-6;
+  double same_surface_distance() const { return kSameSurfaceRelative * scene_radius(); }
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -153,15 +153,23 @@ void fill_ignore_sets(const Context& ctx, const FeatureEdge& f, IgnoreSets& s) {
   s.all.erase(std::unique(s.all.begin(), s.all.end()), s.all.end());
 }
 
+// Bounds on loops that a hostile mesh could otherwise keep going: hits walked past hub fans per
+// ray (each a surface or a hub face; QI beyond a few is never asked for), surfaces one feature
+// segment may pierce (splits beyond that change nothing a drawing shows), and bisection steps,
+// which halve a piece to 1e-3 px long before 48 (a 4096 px piece needs 22).
+constexpr int kMaxHubHits = 256;
+constexpr int kMaxPierces = 64;
+constexpr int kMaxBisections = 48;
+
 // count_hits(ray, ignore.all) when some neighbour fans were too large to list: hit after hit,
 // passing over faces with a corner at one of the hubs. Hits closer together than count_hits'
 // one-surface distance (1e-6 of the scene radius) are one surface, as there.
 int count_hits_past_hubs(const Context& ctx, const IgnoreSets& ignore, Ray ray, int max_count) {
-  const double same_surface = 1e-6 * ctx.scene.scene_radius();
+  const double same_surface = ctx.scene.same_surface_distance();
   const ExactHitContext ignores{&ctx.mesh, &ctx.topology, ignore.all, ignore.hubs};
   int count = 0;
   double last = -1.0;
-  for (int k = 0; k < 256 && count < max_count && ray.tmin < ray.tmax; ++k) {
+  for (int k = 0; k < kMaxHubHits && count < max_count && ray.tmin < ray.tmax; ++k) {
     const std::optional<RayHit> hit = ctx.scene.intersect(ray, ignore.all, HitCheck{accept_exact_hit, &ignores});
     if (!hit) break;
     const glm::uvec3& t = ctx.mesh.triangles[hit->triangle];
@@ -335,7 +343,7 @@ void add_pierce_splits(const Context& ctx, const FeatureEdge& f, const IgnoreSet
   ray.direction = point_at(f, hi) - ray.origin;
   ray.tmin = eps;
   ray.tmax = 1.0 - eps;
-  for (int k = 0; k < 64 && ray.tmin < ray.tmax; ++k) {
+  for (int k = 0; k < kMaxPierces && ray.tmin < ray.tmax; ++k) {
     const std::optional<RayHit> hit = ctx.scene.intersect(ray, ignore.own);
     if (!hit) break;
     ts.push_back(lo + hit->t * (hi - lo));
@@ -348,8 +356,8 @@ double length_px(const Context& ctx, const FeatureEdge& f, double t0, double t1)
   return glm::length(xy(ctx.projector.project(point_at(f, t1))) - xy(ctx.projector.project(point_at(f, t0))));
 }
 
-// The piece [t0, t1] with QI from its midpoint ray, checked (when long enough) by rays at 10%
-// and 90%; where they disagree, bisection finds the change and the piece is split there.
+// The piece [t0, t1] with QI from its midpoint ray, checked (when long enough) by rays at 9.17%
+// and 90.83%; where they disagree, bisection finds the change and the piece is split there.
 void resolve_piece(const Context& ctx, const FeatureEdge& f, const IgnoreSets& ignore, double t0, double t1,
                    FeatureResult& result) {
   const double len = length_px(ctx, f, t0, t1);
@@ -374,7 +382,7 @@ void resolve_piece(const Context& ctx, const FeatureEdge& f, const IgnoreSets& i
   for (std::size_t i = 0; i + 1 < 3; ++i) {
     if (sq[i] == sq[i + 1]) continue;
     double lo = st[i], hi = st[i + 1];
-    for (int k = 0; k < 48 && length_px(ctx, f, lo, hi) > 1e-3; ++k) {
+    for (int k = 0; k < kMaxBisections && length_px(ctx, f, lo, hi) > 1e-3; ++k) {
       const double mid = 0.5 * (lo + hi);
       const int q = qi_at(ctx, ignore, point_at(f, mid));
       ++result.rays;
