@@ -10,6 +10,8 @@
 #include <set>
 #include <tuple>
 
+#include <tbb/parallel_sort.h>
+
 #include "apps/progress.h"
 #include "apps/scene.h"
 #include "geometry/error.h"
@@ -208,6 +210,25 @@ ViewFit fit_view(const Mesh& mesh, const glm::dvec3& pivot, const glm::dvec3& to
 
 // ---- patterns ----
 
+constexpr int kMaxFrameWidth = 20;  // a 64-bit number has 20 digits
+
+// The name two jobs must not share: the normal form of base / name, made cheaply for the
+// common case of a name without "." or ".." parts or doubled separators.
+// `base_prefix` is base_prefix_of(base), made once per batch.
+std::string base_prefix_of(const fs::path& base) {
+  std::string prefix = base.lexically_normal().string();
+  if (prefix == ".") return {};
+  if (!prefix.empty() && prefix.back() != '/') prefix += '/';
+  return prefix;
+}
+std::string file_key(const fs::path& base, const std::string& base_prefix, const std::string& name) {
+  const bool plain = !name.empty() && name[0] != '/' && name[0] != '.' && name.find("/.") == std::string::npos &&
+                     name.find("//") == std::string::npos && name.back() != '/';
+  if (plain) return base_prefix + name;
+  const fs::path p(name);
+  return (p.is_absolute() || base.empty() ? p : base / p).lexically_normal().string();
+}
+
 std::string pad(int value, int width) {
   std::string digits = std::to_string(std::abs(value));
   if (int(digits.size()) < width) digits.insert(0, std::size_t(width) - digits.size(), '0');
@@ -235,7 +256,13 @@ std::string expand_pattern(const std::string& pattern, const std::string& camera
       out += std::to_string(frame);
     } else if (field.rfind("frame:", 0) == 0 && field.size() >= 8 && field[6] == '0' && field.back() == 'd' &&
                std::all_of(field.begin() + 7, field.end() - 1, [](char c) { return std::isdigit(static_cast<unsigned char>(c)); })) {
-      out += pad(frame, std::stoi(field.substr(7, field.size() - 8)));
+      // The width is a few digits; {frame:0999999999d} must not build a 1 GB file name.
+      const std::string digits = field.substr(7, field.size() - 8);
+      const int width = digits.empty() ? 0 : digits.size() > 2 ? kMaxFrameWidth + 1 : std::stoi(digits);
+      if (width > kMaxFrameWidth)
+        throw InputError(pattern + ": frame width in {" + field + "} is over " + std::to_string(kMaxFrameWidth) +
+                         " digits");
+      out += pad(frame, width);
     } else {
       throw InputError(pattern + ": unknown field {" + field + "} (use {camera}, {frame}, {frame:04d} or {style})");
     }
@@ -301,7 +328,8 @@ std::vector<CameraSettings> turntable_cameras(const CameraSettings& camera, cons
   return cameras;
 }
 
-std::vector<RenderJob> plan_batch(const Scene& scene, const BatchOptions& options) {
+std::vector<RenderJob> plan_batch(const Scene& scene, const BatchOptions& options, int job, int jobs_total) {
+  check_slice(job, jobs_total);
   const std::string file = scene.file.string();
   std::vector<SceneCamera> cameras = scene.cameras;
   if (cameras.empty()) cameras.push_back({"default", {}, file});
@@ -337,17 +365,45 @@ std::vector<RenderJob> plan_batch(const Scene& scene, const BatchOptions& option
     output_base = options.output_dir;
   }
 
-  struct Planned {
-    std::size_t camera, frame, output, style;
-    RenderJob job;
+  // Job numbers follow (camera, frame, output, style): with F frames per camera and T
+  // (output, style) pairs per frame, job = (camera * F + frame) * T + pair. So a slice is
+  // planned without building the others: every (camera, output, style) is parsed once (its
+  // style names the files), but only the slice's jobs are made; for the rest only a hash of
+  // each file name is kept, for the check that no two jobs write one file.
+  const std::size_t frames = turntable > 0 ? std::size_t(turntable) : 1;
+  std::vector<std::size_t> pair_offset;  // first pair number of each output entry
+  std::size_t pairs = 0;
+  const auto styles_of = [&](const SceneOutput& output) {
+    return output.styles.empty() || command_line_style ? std::vector<std::string>{""} : output.styles;
   };
-  std::vector<Planned> planned;
+  for (const SceneOutput& output : outputs) {
+    pair_offset.push_back(pairs);
+    pairs += styles_of(output).size();
+  }
+  struct NamedFile {
+    std::size_t hash, job;
+    bool operator<(const NamedFile& o) const { return std::tie(hash, job) < std::tie(o.hash, o.job); }
+  };
+  std::vector<NamedFile> names;
+  std::size_t files_per_frame = 0;
+  for (const SceneOutput& output : outputs) files_per_frame += output.files.size() * styles_of(output).size();
+  names.reserve(cameras.size() * frames * files_per_frame);
+  const std::string base_prefix = base_prefix_of(output_base);
+  std::vector<RenderJob> jobs;
   std::optional<Mesh> framing_mesh;  // loaded once, only for turntables
+  const auto expand_outputs = [&](const SceneOutput& output, const std::string& camera, int frame,
+                                  const std::string& style) {
+    std::vector<fs::path> files;
+    for (const std::string& pattern : output.files) {
+      const fs::path expanded = expand_pattern(pattern, camera, frame, style);
+      files.push_back(expanded.is_absolute() || output_base.empty() ? expanded : output_base / expanded);
+    }
+    return files;
+  };
   for (std::size_t ci = 0; ci < cameras.size(); ++ci)
     for (std::size_t oi = 0; oi < outputs.size(); ++oi) {
       const SceneOutput& output = outputs[oi];
-      std::vector<std::string> styles = output.styles;
-      if (styles.empty() || command_line_style) styles = {""};
+      const std::vector<std::string> styles = styles_of(output);
       for (std::size_t si = 0; si < styles.size(); ++si) {
         std::vector<SceneOption> style_layer;
         if (!styles[si].empty()) style_layer.push_back({"style", {styles[si]}, output.where});
@@ -355,45 +411,66 @@ std::vector<RenderJob> plan_batch(const Scene& scene, const BatchOptions& option
             merge_layers({&scene.options, &cameras[ci].options, &output.options, &style_layer, &options.command_line});
         RenderSettings settings = parse_job(merged, meshes, cameras[ci].where + ": camera '" + cameras[ci].name + "'");
         apply_scene(settings, scene, output, scene_meshes, command_line_lines);
-        std::vector<CameraSettings> views{settings.camera};
-        if (turntable > 0) {
-          if (!framing_mesh) framing_mesh = load_meshes(settings);
-          const auto [width, height] = canvas_size(settings);
-          views = turntable_cameras(settings.camera, *framing_mesh, width, height, turntable);
-        }
-        for (std::size_t f = 0; f < views.size(); ++f) {
-          RenderJob job;
-          job.camera = cameras[ci].name;
-          job.frame = turntable > 0 ? int(f) : int(ci);
-          job.style = style_name(settings);
-          job.settings = settings;
-          job.settings.camera = views[f];
-          job.settings.outputs.clear();
-          for (const std::string& pattern : output.files) {
-            const fs::path expanded = expand_pattern(pattern, job.camera, job.frame, job.style);
-            job.settings.outputs.push_back(expanded.is_absolute() || output_base.empty() ? expanded : output_base / expanded);
+        const std::string style = style_name(settings);
+        std::vector<CameraSettings> views;
+        for (std::size_t f = 0; f < frames; ++f) {
+          const std::size_t index = (ci * frames + f) * pairs + pair_offset[oi] + si;
+          const int frame = turntable > 0 ? int(f) : int(ci);
+          // 10^7 of these for a big batch: strings only, no paths.
+          for (const std::string& pattern : output.files)
+            names.push_back(
+                {std::hash<std::string>{}(file_key(output_base, base_prefix, expand_pattern(pattern, cameras[ci].name, frame, style))),
+                 index});
+          if (!in_slice(index, job, jobs_total)) continue;
+          const std::vector<fs::path> files = expand_outputs(output, cameras[ci].name, frame, style);
+          if (views.empty()) {
+            views = {settings.camera};
+            if (turntable > 0) {
+              if (!framing_mesh) framing_mesh = load_meshes(settings);
+              const auto [width, height] = canvas_size(settings);
+              views = turntable_cameras(settings.camera, *framing_mesh, width, height, turntable);
+            }
           }
-          planned.push_back({ci, f, oi, si, std::move(job)});
+          RenderJob& made = jobs.emplace_back();
+          made.index = index;
+          made.camera = cameras[ci].name;
+          made.frame = frame;
+          made.style = style;
+          made.settings = settings;
+          made.settings.camera = views[f];
+          made.settings.outputs = files;
         }
       }
     }
-  std::stable_sort(planned.begin(), planned.end(), [](const Planned& a, const Planned& b) {
-    return std::tie(a.camera, a.frame, a.output, a.style) < std::tie(b.camera, b.frame, b.output, b.style);
-  });
+  std::sort(jobs.begin(), jobs.end(), [](const RenderJob& a, const RenderJob& b) { return a.index < b.index; });
+  for (const RenderJob& made : jobs) check_outputs(made.settings.outputs);
 
-  std::vector<RenderJob> jobs;
-  std::map<std::string, std::size_t> writer;  // output file -> job writing it
-  for (Planned& p : planned) {
-    RenderJob& job = jobs.emplace_back(std::move(p.job));
-    job.index = jobs.size() - 1;
-    check_outputs(job.settings.outputs);
-    for (const fs::path& out : job.settings.outputs) {
-      const std::string key = out.lexically_normal().string();
-      const auto [it, fresh] = writer.emplace(key, job.index);
-      if (!fresh)
-        throw InputError(file + ": jobs " + std::to_string(it->second) + " and " + std::to_string(job.index) +
-                         " would both write " + key + " (put {camera}, {frame} or {style} in the file name)");
-    }
+  // Equal hashes are rare; only for those are the names made again and compared.
+  tbb::parallel_sort(names.begin(), names.end());
+  const auto files_of_job = [&](std::size_t index) {
+    const std::size_t pair = index % pairs, f = (index / pairs) % frames, ci = index / pairs / frames;
+    const std::size_t oi = std::size_t(std::upper_bound(pair_offset.begin(), pair_offset.end(), pair) - pair_offset.begin()) - 1;
+    std::vector<SceneOption> style_layer;
+    const std::vector<std::string> styles = styles_of(outputs[oi]);
+    if (!styles[pair - pair_offset[oi]].empty()) style_layer.push_back({"style", {styles[pair - pair_offset[oi]]}, ""});
+    const std::vector<SceneOption> merged = merge_layers(
+        {&scene.options, &cameras[ci].options, &outputs[oi].options, &style_layer, &options.command_line});
+    const RenderSettings settings = parse_job(merged, meshes, cameras[ci].where);
+    std::vector<std::string> keys;
+    for (const std::string& pattern : outputs[oi].files)
+      keys.push_back(file_key(output_base, base_prefix, expand_pattern(pattern, cameras[ci].name, turntable > 0 ? int(f) : int(ci),
+                                                          style_name(settings))));
+    return keys;
+  };
+  for (std::size_t i = 1; i < names.size(); ++i) {
+    if (names[i].hash != names[i - 1].hash) continue;
+    const std::size_t a = names[i - 1].job, b = names[i].job;
+    const std::vector<std::string> first = files_of_job(a), second = files_of_job(b);
+    for (std::size_t x = 0; x < first.size(); ++x)
+      for (std::size_t y = 0; y < second.size(); ++y)
+        if ((a != b || x < y) && first[x] == second[y])
+          throw InputError(file + ": jobs " + std::to_string(a) + " and " + std::to_string(b) + " would both write " +
+                           first[x] + " (put {camera}, {frame} or {style} in the file name)");
   }
   return jobs;
 }
@@ -506,7 +583,7 @@ void run_scene_command(const CLI::App& render, const SceneCommandArgs& args) {
   batch.turntable = args.turntable;
   batch.output_dir = args.output_dir;
   bool quiet = false, timings = false;
-  static const std::set<std::string> kSceneOnly = {"help", "scene", "turntable", "job", "jobs", "output-dir", "list-jobs"};
+  static const std::set<std::string> kSceneOnly = {"help", "scene", "turntable", "job", "jobs", "output-dir", "list-jobs", "confine"};
   for (const CLI::Option* option : command_options(render)) {
     if (option->count() == 0) continue;
     if (option->get_positional()) {
@@ -524,7 +601,7 @@ void run_scene_command(const CLI::App& render, const SceneCommandArgs& args) {
     batch.command_line.push_back({name, option->results(), ""});
   }
   if (!batch.output_dir.empty()) fs::create_directories(batch.output_dir);
-  const std::vector<RenderJob> jobs = plan_batch(scene, batch);
+  const std::vector<RenderJob> jobs = plan_batch(scene, batch, args.job, args.jobs);
   if (args.list_jobs) {
     for (const RenderJob& job : jobs) {
       if (!in_slice(job.index, args.job, args.jobs)) continue;

@@ -138,6 +138,11 @@ class LocatingSax {
     return true;
   }
   bool open(Json container) {
+    // Scenes nest a few levels; each level keeps its JSON pointer, so 100,000 levels would
+    // keep 100,000 pointers of up to 200,000 characters (gigabytes) before anything was read.
+    if (stack_.size() >= kMaxNesting)
+      throw InputError(file_ + ":" + std::to_string(line_now()) + ": lists and objects nested deeper than " +
+                       std::to_string(kMaxNesting) + " levels");
     auto [slot, pointer] = place(std::move(container));
     stack_.push_back(slot);
     paths_.push_back(pointer);
@@ -149,6 +154,7 @@ class LocatingSax {
     return true;
   }
 
+  static constexpr std::size_t kMaxNesting = 64;
   LocatedJson& out_;
   const LineIndex& lines_;
   const char* begin_;

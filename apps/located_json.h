@@ -2,6 +2,7 @@
 // JSON read with the line of every key kept, so a reader of the document can name file, line
 // and key in each error ("scene.json:12: unknown key 'colour' in lines[0]"); and the walker
 // that checks types and keys against what a section may hold. Scene files use it (apps/scene.cpp).
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -9,6 +10,7 @@
 #include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
 
+#include "apps/numbers.h"
 #include "geometry/error.h"
 
 namespace lw::scene_json {
@@ -78,9 +80,14 @@ class SceneReader {
   void expect_object(const Node& node) const {
     if (!node.value.is_object()) wrong_type(node, "an object {...}");
   }
-  double number(const Node& node) const {
+  // A number in [lo, hi], finite (JSON has no NaN, but 1e999 reads as infinity).
+  double number(const Node& node, double lo = -std::numeric_limits<double>::max(),
+                double hi = std::numeric_limits<double>::max()) const {
     if (!node.value.is_number()) wrong_type(node, "a number");
-    return node.value.get<double>();
+    const double v = node.value.get<double>();
+    const std::string problem = number_problem(v, lo, hi);
+    if (!problem.empty()) fail(node, label(node) + ": " + problem);
+    return v;
   }
   std::string string(const Node& node) const {
     if (!node.value.is_string()) wrong_type(node, "a string");
@@ -90,10 +97,10 @@ class SceneReader {
     if (!node.value.is_boolean()) wrong_type(node, "true or false");
     return node.value.get<bool>();
   }
-  glm::dvec3 vec3(const Node& node) const {
+  glm::dvec3 vec3(const Node& node, double limit = kMaxCoordinate) const {
     if (!node.value.is_array() || node.value.size() != 3) wrong_type(node, "a list of three numbers [x, y, z]");
     glm::dvec3 v;
-    for (std::size_t i = 0; i < 3; ++i) v[int(i)] = number(element(node, i));
+    for (std::size_t i = 0; i < 3; ++i) v[int(i)] = number(element(node, i), -limit, limit);
     return v;
   }
   std::vector<std::string> strings(const Node& node) const {  // "a" or ["a", "b"]

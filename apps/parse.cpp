@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "apps/numbers.h"
 #include "geometry/error.h"
 
 namespace lw {
@@ -39,8 +40,9 @@ ImageSize parse_size(const std::string& option, const std::string& text) {
   const auto parts = split(t, 'x');
   double w = 0, h = 0;
   if (parts.size() != 2 || !parse_double(parts[0], w) || !parse_double(parts[1], h) || w != std::floor(w) ||
-      h != std::floor(h) || w < 1 || h < 1 || w > 32768 || h > 32768)
-    throw InputError(option + " " + text + ": expected WIDTHxHEIGHT in pixels, e.g. 2048x1536 (1 to 32768 each)");
+      h != std::floor(h) || w < 1 || h < 1 || w > kMaxImageSide || h > kMaxImageSide)
+    throw InputError(option + " " + text + ": expected WIDTHxHEIGHT in pixels, e.g. 2048x1536 (1 to " +
+                     std::to_string(kMaxImageSide) + " each)");
   return {int(w), int(h)};
 }
 
@@ -49,6 +51,7 @@ glm::dvec3 parse_vec3(const std::string& option, const std::string& text) {
   glm::dvec3 v(0.0);
   if (parts.size() != 3 || !parse_double(parts[0], v.x) || !parse_double(parts[1], v.y) || !parse_double(parts[2], v.z))
     throw InputError(option + " " + text + ": expected three numbers x,y,z, e.g. 1,2.5,-3");
+  for (int i = 0; i < 3; ++i) check_number(option + " " + text + ": coordinate", v[i], -kMaxCoordinate, kMaxCoordinate);
   return v;
 }
 

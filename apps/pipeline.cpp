@@ -8,6 +8,8 @@
 #include <tbb/parallel_invoke.h>
 
 #include "apps/progress.h"
+#include "geometry/atomic_file.h"
+#include "geometry/file_policy.h"
 #include "geometry/error.h"
 #include "geometry/ray_scene.h"
 #include "geometry/topology.h"
@@ -138,9 +140,7 @@ void check_outputs(const std::vector<fs::path>& outputs) {
     if (!output_kind(out))
       throw InputError(out.string() + ": unknown output format '" + lower_extension(out) +
                        "' (use .png, .tif, .exr, .jpg, .svg or .pdf)");
-    const fs::path folder = out.has_parent_path() ? out.parent_path() : fs::path(".");
-    if (!fs::is_directory(folder))
-      throw InputError(out.string() + ": cannot write: folder " + folder.string() + " does not exist");
+    check_output_writable(out);
   }
 }
 
@@ -233,8 +233,7 @@ Mesh load_meshes(const RenderSettings& settings, std::vector<ObjectShade>& objec
         throw InputError(look.where + ": no mesh has an object named '" + look.object + "' (there are: " + names + ")");
       }
   if (!settings.texture.empty()) {
-    if (!fs::is_regular_file(settings.texture))
-      throw InputError(settings.texture.string() + ": --texture: no such file");
+    check_input_file(settings.texture, "--texture");
     for (Material& m : mesh.materials) m.diffuse_texture = settings.texture;
   }
   if (mesh.triangle_count() > settings.import.max_triangles)
@@ -341,7 +340,9 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
     write.dpi = canvas.dpi;
     write.bits = settings.output.bits;
     write.alpha = settings.shade.transparent;
+    OutputTransaction outputs;
     for (const fs::path& out : settings.outputs) write_image(image, out, write);
+    outputs.commit();
     timer.stop();
     progress.finish();
     return report;
@@ -358,6 +359,7 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   }
 
   timer.start("write");
+  OutputTransaction outputs;  // every output complete before any is renamed into place
   // Raster outputs share one composited image; it takes the shading over (no 64 MB copy at
   // 2048x2048) unless a PDF or SVG still needs the shading alone.
   const bool shading_needed_alone = std::any_of(settings.outputs.begin(), settings.outputs.end(), [](const fs::path& out) {
@@ -409,6 +411,7 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
       }
     }
   }
+  outputs.commit();
   timer.stop();
   progress.finish();
   return report;

@@ -7,6 +7,7 @@
 #include <tbb/global_control.h>
 
 #include "apps/commands.h"
+#include "apps/numbers.h"
 #include "apps/parse.h"
 #include "apps/huge_pages.h"
 #include "apps/pipeline.h"
@@ -14,6 +15,7 @@
 #include "apps/scene.h"
 #include "apps/system_stats.h"
 #include "geometry/error.h"
+#include "geometry/file_policy.h"
 
 namespace lw {
 
@@ -60,6 +62,7 @@ void apply(RenderCommandArgs& a) {
       s.import.up = parse_up_axis(a.up);
     else
       s.camera.up = parse_vec3("--up", a.up);
+    if (s.camera.up == glm::dvec3(0.0)) throw InputError("--up " + a.up + ": the up vector is zero");
   }
   if (!a.eye.empty()) s.camera.eye = parse_vec3("--eye", a.eye);
   if (!a.target.empty()) s.camera.target = parse_vec3("--target", a.target);
@@ -104,18 +107,18 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
   cmd->add_option("-o,--output", args->outputs, "Output file(s), format by extension (default: MESH-NAME.png)");
   auto* size = cmd->add_option("--size", args->size, "Image size WIDTHxHEIGHT in pixels (default 1600x1200)");
   cmd->add_option("--width", args->width, "Image width in pixels (height follows the aspect unless given)")
-      ->check(CLI::Range(1, 32768))
+      ->check(finite_range(1, kMaxImageSide))
       ->excludes(size);
-  cmd->add_option("--height", args->height, "Image height in pixels")->check(CLI::Range(1, 32768))->excludes(size);
+  cmd->add_option("--height", args->height, "Image height in pixels")->check(finite_range(1, kMaxImageSide))->excludes(size);
   cmd->add_option("--samples", s.shade.samples, "Samples per pixel for anti-aliasing (default 4)")
-      ->check(CLI::Range(1, 256));
+      ->check(finite_range(1, 256));
   cmd->add_option("--style", args->style,
                   "Shading: toon, gooch, hatch, pixel, flat, diffuse, or none for lines on white (default toon)");
   cmd->add_option("--texture", args->texture, "Image to use as every material's diffuse texture (uses the mesh's uvs)")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--transparent", s.shade.transparent, "Transparent background (alpha) instead of white");
   cmd->add_flag("--shadows", s.shade.shadows, "Cast shadows from the key light");
-  cmd->add_option("--levels", s.shade.toon.levels, "Toon: number of light bands (default 4)")->check(CLI::Range(2, 64));
+  cmd->add_option("--levels", s.shade.toon.levels, "Toon: number of light bands (default 4)")->check(finite_range(2, 64));
 
   auto* lines = cmd->add_option_group("Lines", "Exact feature lines, visibility by ray casting");
   lines->add_option("--lines", args->lines,
@@ -124,13 +127,13 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
                     "contour,border,crease,intersection)");
   lines->add_option("--crease-angle", s.lines.extract.crease_degrees,
                     "Dihedral angle in degrees above which an edge is a crease (default 30)")
-      ->check(CLI::Range(0.0, 180.0));
+      ->check(finite_range(0.0, 180.0));
   lines->add_option("--contours", args->contours,
                     "mesh: exact mesh-edge contours (default); smooth: the n.v = 0 curve of interpolated "
                     "normals, for low-poly smooth models");
   lines->add_flag("--hidden", args->hidden, "Also draw hidden lines (grey, dashed)");
   lines->add_option("--qi-max", args->qi_max, "Draw lines hidden by at most N surfaces (0 = visible only)")
-      ->check(CLI::Range(0, 1000));
+      ->check(finite_range(0, 1000));
   lines->add_flag("--exact-visibility", args->exact_visibility,
                   "Keep sub-pixel visibility flips along contours (no cleanup of specks and gaps)");
   lines->add_option("--join", s.lines.chain.join_distance_px,
@@ -138,29 +141,30 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
                     "another strand are cut back, strands lying wholly along others dropped, ends this close "
                     "(twice this when the gap runs straight on) joined, and one-edge gaps between contour cusps "
                     "bridged; 0 = exact chains of exact contour edges, joined only where pieces meet")
-      ->check(CLI::Range(0.0, 100.0));
+      ->check(finite_range(0.0, 100.0));
   lines->add_option("--line-scale", s.lines.style.scale, "Multiply every line width (default 1)")
-      ->check(CLI::Range(0.01, 100.0));
+      ->check(finite_range(0.01, 100.0));
   lines->add_option("--curves", s.lines.curve_tolerance_px,
                     "Draw lines as cubic Bezier curves fitted within this many pixels (0 = polylines)")
-      ->check(CLI::Range(0.0, 100.0));
+      ->check(finite_range(0.0, 100.0));
   lines->add_option("--taper", s.lines.style.taper_px, "Taper open line ends over this many pixels")
-      ->check(CLI::Range(0.0, 10000.0));
+      ->check(finite_range(0.0, 10000.0));
   lines->add_option("--depth-width", s.lines.style.far_factor,
                     "Width of the farthest lines relative to the nearest (e.g. 0.4; default 1 = off)")
-      ->check(CLI::Range(0.01, 10.0));
+      ->check(finite_range(0.01, 10.0));
 
   auto* camera = cmd->add_option_group("Camera", "Default: the iso view, auto-framed with a 5% margin");
   camera->add_option("--view", s.camera.view, "Named view: front, back, left, right, top, bottom, iso")
       ->check(CLI::IsMember({"front", "back", "left", "right", "top", "bottom", "iso"}));
-  camera->add_option("--azimuth", s.camera.azimuth_degrees, "Orbit angle about +Y in degrees (0 = front, 90 = right)");
+  camera->add_option("--azimuth", s.camera.azimuth_degrees, "Orbit angle about +Y in degrees (0 = front, 90 = right)")
+      ->check(finite_range(-1e6, 1e6));
   camera->add_option("--elevation", s.camera.elevation_degrees, "Orbit elevation in degrees (90 = top)")
-      ->check(CLI::Range(-90.0, 90.0));
+      ->check(finite_range(-90.0, 90.0));
   camera->add_option("--fov", s.camera.fov_y_degrees, "Vertical field of view in degrees (default 30)")
-      ->check(CLI::Range(0.1, 179.0));
+      ->check(finite_range(0.1, 179.0));
   camera->add_option("--ortho", args->ortho,
                      "Orthographic projection; the value is the view height in mesh units (0 = fit)")
-      ->check(CLI::Range(0.0, 1e30));
+      ->check(finite_range(0.0, kMaxCoordinate));
   camera->add_option("--eye", args->eye, "Exact camera: eye position x,y,z in the mesh file's coordinates");
   camera->add_option("--target", args->target, "Exact camera: point looked at x,y,z (default: the mesh centre)");
   camera->add_option("--up", args->up,
@@ -168,11 +172,12 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
                      "exact camera's up vector x,y,z (default 0,1,0)");
   camera->add_option("--frame-margin", s.camera.margin,
                      "Auto-framing margin per side, fraction of the image (default 0.05)")
-      ->check(CLI::Range(0.0, 0.45));
+      ->check(finite_range(0.0, 0.45));
 
   auto* import = cmd->add_option_group("Import");
-  import->add_option("--scale", s.import.scale, "Scale the mesh uniformly (units)")->check(CLI::PositiveNumber);
-  import->add_option("--max-triangles", s.import.max_triangles, "Refuse meshes with more triangles (default 50000000)");
+  import->add_option("--scale", s.import.scale, "Scale the mesh uniformly (units)")->check(finite_range(1e-9, 1e9));
+  import->add_option("--max-triangles", s.import.max_triangles, "Refuse meshes with more triangles (default 50000000)")
+      ->check(finite_range(1, 4e9));
 
   auto* output = cmd->add_option_group("Output");
   output->add_option("--page", s.output.page,
@@ -180,19 +185,19 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
   output->add_option("--orientation", s.output.orientation, "portrait or landscape (with --page)")
       ->check(CLI::IsMember({"portrait", "landscape"}));
   output->add_option("--dpi", s.output.dpi, "Print resolution (default 300 with --page); written into PNG/TIFF")
-      ->check(CLI::Range(1.0, 100000.0));
-  output->add_option("--margin", s.output.margin_mm, "Page margin in mm (with --page)")->check(CLI::Range(0.0, 1000.0));
+      ->check(finite_range(1.0, 100000.0));
+  output->add_option("--margin", s.output.margin_mm, "Page margin in mm (with --page)")->check(finite_range(0.0, 1000.0));
   output->add_option("--bits", s.output.bits, "Bits per channel for PNG/TIFF: 8 or 16")->check(CLI::IsMember({8, 16}));
   output->add_option("--max-pixels", s.max_pixels,
                      "Refuse images over this many pixels, width x height (default 150000000, about 5 GB), "
                      "or over 16 times it in width x height x samples")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_range(1, 1e12));
   output->add_flag("--svg-shading", s.output.svg_shading, "Embed the shading under the SVG line art");
   output->add_flag("--plotter", s.output.plotter,
                    "Plotter-ready SVG: chains merged, duplicates removed, simplified, ordered to cut pen-up travel");
   output->add_option("--pens", args->pens, "Plotter pen layers: one, type, type-visibility or colour");
   output->add_option("--pen-width", s.output.pen_width_mm, "Plotter pen width in mm (default 0.3)")
-      ->check(CLI::Range(0.01, 10.0));
+      ->check(finite_range(0.01, 10.0));
   cmd->add_option("--backend", args->backend,
                   "cpu: exact lines over CPU shading (default); gl: the report's OpenGL geometry-shader "
                   "outlines, headless (raster outputs only)")
@@ -203,7 +208,7 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
                 "Print chain figures per line type on stderr at the end: chains, closed chains, total, median "
                 "and longest length in pixels, and the share of the length in chains longer than 50 px");
   cmd->add_option("--threads", args->threads, "Use at most N threads (default: every core); the output is the same")
-      ->check(CLI::Range(1, 4096));
+      ->check(finite_range(1, 4096));
   return cmd;
 }
 
@@ -242,8 +247,22 @@ void add_render_command(CLI::App& app) {
   CLI::App* cmd = add_render_options(app, args);
   auto scene = std::make_shared<SceneCommandArgs>();
   add_scene_options(*cmd, *scene);
+  // On the command line only: a scene file cannot widen where it may read and write.
+  auto confine = std::make_shared<std::vector<std::string>>();
+  cmd->add_option("--confine", *confine,
+                  "Read and write only inside this folder (may be repeated; --output-dir is added): meshes, "
+                  "textures, material libraries, glTF buffers and outputs elsewhere are refused, after symlinks "
+                  "and .. are resolved. For rendering scene files from others");
 
-  cmd->callback([args, scene, cmd]() {
+  cmd->callback([args, scene, cmd, confine]() {
+    if (!confine->empty()) {
+      std::vector<std::filesystem::path> folders(confine->begin(), confine->end());
+      if (!scene->output_dir.empty()) {
+        std::filesystem::create_directories(scene->output_dir);
+        folders.emplace_back(scene->output_dir);
+      }
+      confine_to(folders);
+    }
     // TBB (and Embree's BVH build, which runs on TBB) use at most this many threads while it lives.
     std::optional<tbb::global_control> threads;
     if (args->threads) threads.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(*args->threads));

@@ -3,18 +3,19 @@
 // hold and turned into a Scene.
 #include "apps/scene.h"
 
-#include "apps/located_json.h"
-
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "apps/located_json.h"
 #include "geometry/error.h"
+#include "geometry/file_policy.h"
 #include "shading/image.h"
 
 namespace lw {
@@ -152,7 +153,7 @@ glm::dmat4 transform_from_json(const SceneReader& r, const Node& node) {
   glm::dmat4 m(1.0);
   if (node.value.contains("translate")) m = glm::translate(m, r.vec3(r.child(node, "translate")));
   if (node.value.contains("rotate")) {
-    const glm::dvec3 degrees = r.vec3(r.child(node, "rotate"));
+    const glm::dvec3 degrees = r.vec3(r.child(node, "rotate"), 1e6);
     // Rotate about X first, then Y, then Z: world_from_file = T * Rz * Ry * Rx * S.
     m = glm::rotate(m, glm::radians(degrees.z), glm::dvec3(0, 0, 1));
     m = glm::rotate(m, glm::radians(degrees.y), glm::dvec3(0, 1, 0));
@@ -160,7 +161,7 @@ glm::dmat4 transform_from_json(const SceneReader& r, const Node& node) {
   }
   if (node.value.contains("scale")) {
     const Node scale = r.child(node, "scale");
-    const glm::dvec3 s = scale.value.is_number() ? glm::dvec3(r.number(scale)) : r.vec3(scale);
+    const glm::dvec3 s = scale.value.is_number() ? glm::dvec3(r.number(scale, -1e9, 1e9)) : r.vec3(scale, 1e9);
     if (!(s.x != 0 && s.y != 0 && s.z != 0)) r.fail(scale, scale.path + ": scale must not be zero");
     m = glm::scale(m, s);
   }
@@ -267,8 +268,8 @@ SceneLineSet read_line_set(const SceneReader& r, const Node& node) {
     if (!dash.value.is_array()) r.wrong_type(dash, "a list of lengths [on, off, ...] in px");
     std::vector<double> lengths;
     for (std::size_t i = 0; i < dash.value.size(); ++i) {
-      lengths.push_back(r.number(r.element(dash, i)));
-      if (!(lengths.back() > 0)) r.fail(r.element(dash, i), dash.path + ": dash lengths must be positive");
+      // Dashes shorter than 0.01 px would split a stroke into billions of pieces.
+      lengths.push_back(r.number(r.element(dash, i), 0.01, 10000.0));
     }
     set.dash_px = lengths;
   }
@@ -339,10 +340,10 @@ Scene parse_scene(const std::string& text, const fs::path& file) {
       for (std::size_t i = 0; i < cameras.value.size(); ++i)
         scene.cameras.push_back(read_camera(r, r.element(cameras, i), "camera" + std::to_string(i)));
     }
-    for (std::size_t i = 0; i < scene.cameras.size(); ++i)
-      for (std::size_t j = 0; j < i; ++j)
-        if (scene.cameras[i].name == scene.cameras[j].name)
-          throw InputError(scene.cameras[i].where + ": two cameras are named '" + scene.cameras[i].name + "'");
+    std::set<std::string> names;  // O(n log n): a scene may hold 100,000 cameras
+    for (const SceneCamera& camera : scene.cameras)
+      if (!names.insert(camera.name).second)
+        throw InputError(camera.where + ": two cameras are named '" + camera.name + "'");
   }
   if (root.value.contains("light")) {
     const Node light = r.child(root, "light");
@@ -407,6 +408,7 @@ Scene parse_scene(const std::string& text, const fs::path& file) {
 }
 
 Scene read_scene(const fs::path& file) {
+  check_input_file(file, "scene file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string() + ": cannot read the scene file");
   std::ostringstream text;

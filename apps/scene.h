@@ -142,9 +142,11 @@ struct RenderJob {
   RenderSettings settings;   // outputs expanded from the patterns
 };
 
-// Every job of the batch, in order, each fully parsed and checked (outputs writable, no two
-// jobs writing one file), so a mistake is found before any rendering.
-std::vector<RenderJob> plan_batch(const Scene& scene, const BatchOptions& options);
+// The jobs of slice `job` of `jobs` (all of them by default), in order, each fully parsed and
+// checked (outputs writable, no two jobs of the whole batch writing one file), so a mistake is
+// found before any rendering. Jobs outside the slice are counted and their file names checked,
+// not built: one slice of 100 cameras x 100,000 frames costs its own jobs.
+std::vector<RenderJob> plan_batch(const Scene& scene, const BatchOptions& options, int job = 0, int jobs = 1);
 
 // Job slicing for array schedulers: job i belongs to slice `job` of `jobs` when
 // i % jobs == job. Throws InputError unless 0 <= job < jobs.

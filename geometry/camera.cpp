@@ -119,14 +119,21 @@ glm::dmat4 clip_from_camera(const Camera& camera) {
 Camera look_at(const glm::dvec3& eye, const glm::dvec3& target, const glm::dvec3& up,
                const Camera& intrinsics) {
   Camera camera = intrinsics;
+  // A degenerate camera is the user's mistake, and drawn anyway it reaches Embree as NaN rays.
+  const auto finite = [](const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+  if (!finite(eye) || !finite(target) || !finite(up)) throw InputError("camera: --eye, --target and --up must be finite");
   glm::dvec3 forward = target - eye;
-  if (glm::length(forward) == 0.0) throw InputError("camera: --eye and --target are the same point");
-  forward = glm::normalize(forward);
-  glm::dvec3 right = glm::cross(forward, up);
-  if (glm::length(right) < 1e-9 * glm::length(up)) {
-    // Up parallel to the view: any perpendicular will do, but choose it deterministically.
-    right = glm::cross(forward, std::abs(forward.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, -1));
-  }
+  const double distance = glm::length(forward);
+  if (!(distance > 1e-12 * std::max({1.0, glm::length(eye), glm::length(target)})))
+    throw InputError("camera: --eye and --target are the same point");
+  if (!(glm::length(up) > 0.0)) throw InputError("camera: --up is zero: give the camera's up direction, e.g. 0,1,0");
+  forward /= distance;
+  glm::dvec3 right = glm::cross(forward, glm::normalize(up));
+  // Up (nearly) along the view cannot orient the image. Orbit views switch their up vector
+  // within 0.001 degrees of the poles (up_for_view), far outside this.
+  if (!(glm::length(right) > 1e-6))
+    throw InputError("camera: --up is parallel to the view direction (from --eye to --target): choose an up "
+                     "vector across the view");
   right = glm::normalize(right);
   const glm::dvec3 true_up = glm::cross(right, forward);
   camera.world_from_camera = glm::dmat4(glm::dvec4(right, 0.0), glm::dvec4(true_up, 0.0),

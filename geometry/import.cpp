@@ -8,17 +8,20 @@
 #include <cfloat>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <new>
+#include <set>
 #include <utility>
 
 #include <fcntl.h>
-#include <sys/mman.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <cerrno>
 
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
+#include "geometry/file_policy.h"
 #include "geometry/import_detail.h"
 #include "geometry/triangulate_polygon.h"
 
@@ -43,35 +46,41 @@ void check_triangle_limit(const std::filesystem::path& path, std::uint64_t trian
 
 FileBytes& FileBytes::operator=(FileBytes&& o) noexcept {
   if (this != &o) {
-    if (mapping_) ::munmap(mapping_, size);
+    unmap_guarded(mapping_);
     size = std::exchange(o.size, 0);
     data_ = std::exchange(o.data_, "");
-    mapping_ = std::exchange(o.mapping_, nullptr);
+    mapping_ = std::exchange(o.mapping_, GuardedMapping{});
     storage_ = std::move(o.storage_);
   }
   return *this;
 }
 
-FileBytes::~FileBytes() {
-  if (mapping_) ::munmap(mapping_, size);
-}
+FileBytes::~FileBytes() { unmap_guarded(mapping_); }
 
 FileBytes read_file_bytes(const std::filesystem::path& path) {
-  std::error_code ec;
-  const std::uintmax_t size = std::filesystem::file_size(path, ec);
-  if (ec) fail(path, "cannot read file (" + ec.message() + ")");
   FileBytes bytes;
-  if (size == 0) return bytes;
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) fail(path, "cannot open file");
-  // Mapping avoids copying tens of megabytes; MAP_POPULATE maps the cached pages in one go
-  // instead of one fault per page.
-  void* mapping = ::mmap(nullptr, std::size_t(size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
-  if (mapping != MAP_FAILED) {
+  if (fd < 0) fail(path, std::string("cannot open file (") + std::strerror(errno) + ")");
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     ::close(fd);
+    fail(path, "not a regular file");
+  }
+  const auto size = std::uintmax_t(st.st_size);
+  if (size == 0) {
+    ::close(fd);
+    return bytes;
+  }
+  // Mapping avoids copying tens of megabytes; MAP_POPULATE maps the cached pages in one go
+  // instead of one fault per page, but only for a file without holes: a sparse 20 GB file
+  // whose header names 12 triangles is read lazily, the pages the parser touches.
+  const bool sparse = std::uintmax_t(st.st_blocks) * 512u < size;
+  GuardedMapping mapping = map_guarded(fd, std::size_t(size), !sparse);
+  if (mapping.data != nullptr) {
+    ::close(fd);
+    bytes.data_ = static_cast<const char*>(mapping.data);
+    bytes.size = mapping.size;
     bytes.mapping_ = mapping;
-    bytes.data_ = static_cast<const char*>(mapping);
-    bytes.size = std::size_t(size);
     return bytes;
   }
   try {
@@ -304,10 +313,40 @@ Mesh read_by_extension(const std::filesystem::path& path, const std::string& ext
   if (ext == ".gltf" || ext == ".glb") return read_gltf(path, options);
   const FileBytes bytes = read_file_bytes(path);
   if (bytes.size == 0) fail(path, "empty file");
-  if (ext == ".obj") return read_obj(path, bytes, options);
-  if (ext == ".ply") return read_ply(path, bytes, options);
-  if (ext == ".stl") return read_stl(path, bytes, options);
-  return read_off(path, bytes, options);
+  const auto parse = [&] {
+    if (ext == ".obj") return read_obj(path, bytes, options);
+    if (ext == ".ply") return read_ply(path, bytes, options);
+    if (ext == ".stl") return read_stl(path, bytes, options);
+    return read_off(path, bytes, options);
+  };
+  // A file truncated while read gives zeros past its new end: whatever the parser made of
+  // them (or complained about) is not the file's content.
+  const auto refuse_if_shrank = [&] {
+    if (bytes.shrank()) fail(path, "the file shrank while it was read (another program is writing it?)");
+  };
+  try {
+    Mesh mesh = parse();
+    refuse_if_shrank();
+    return mesh;
+  } catch (const InputError&) {
+    refuse_if_shrank();
+    throw;
+  }
+}
+
+// A texture that cannot be read does not stop the drawing: the material keeps its colour, as
+// Blender and assimp's viewers do, and the user is told which file it was.
+void drop_unreadable_textures(const std::filesystem::path& path, Mesh& mesh) {
+  std::set<std::filesystem::path> warned;  // one warning per file, five at most
+  for (Material& m : mesh.materials) {
+    if (m.diffuse_texture.empty()) continue;
+    const std::string problem = input_file_problem(m.diffuse_texture);
+    if (problem.empty()) continue;
+    if (warned.size() < 5 && warned.insert(m.diffuse_texture).second)
+      warn(path, "material '" + m.name + "': texture " + m.diffuse_texture.string() + ": " + problem +
+                     "; drawn with the material colour");
+    m.diffuse_texture.clear();
+  }
 }
 
 }  // namespace
@@ -317,10 +356,8 @@ std::string supported_mesh_formats() { return "obj, ply, stl, off, gltf, glb"; }
 Mesh load_mesh(const std::filesystem::path& path, const ImportOptions& options) {
   if (!(options.scale > 0.0) || !std::isfinite(options.scale))
     fail(path, "scale must be a positive finite number, got " + std::to_string(options.scale));
+  if (const std::string problem = input_file_problem(path); !problem.empty()) fail(path, problem);
   std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (!std::filesystem::exists(status)) fail(path, "file not found");
-  if (!std::filesystem::is_regular_file(status)) fail(path, "not a regular file");
   const std::string ext = lower_extension(path);
   if (ext != ".obj" && ext != ".ply" && ext != ".stl" && ext != ".off" && ext != ".gltf" && ext != ".glb")
     fail(path, "unknown mesh format '" + ext + "' (supported: " + supported_mesh_formats() + ")");
@@ -328,6 +365,7 @@ Mesh load_mesh(const std::filesystem::path& path, const ImportOptions& options) 
 
   Mesh mesh = read_by_extension(path, ext, options);
   mesh.source = path;
+  drop_unreadable_textures(path, mesh);
   if (mesh.triangles.empty()) fail(path, "no triangles");
   check_triangle_limit(path, mesh.triangles.size(), options);
   fill_defaults(mesh);

@@ -20,6 +20,7 @@
 
 #include "geometry/error.h"
 #include "geometry/import.h"
+#include "geometry/mapped_file.h"
 #include "geometry/mesh.h"
 
 namespace lw::import_detail {
@@ -41,10 +42,14 @@ class FileBytes {
 
   std::size_t size = 0;
 
+  // The file was truncated while it was read (what was read past its new end is zeros):
+  // whatever the parser made of it must be refused.
+  bool shrank() const { return mapping_shrank(mapping_); }
+
  private:
   friend FileBytes read_file_bytes(const std::filesystem::path& path);
   const char* data_ = "";
-  void* mapping_ = nullptr;  // munmap'ed on destruction
+  GuardedMapping mapping_;  // unmapped on destruction
   std::unique_ptr<char[]> storage_;
 };
 
@@ -163,5 +168,10 @@ Mesh read_ply(const std::filesystem::path& path, const FileBytes& bytes, const I
 Mesh read_stl(const std::filesystem::path& path, const FileBytes& bytes, const ImportOptions& options);
 Mesh read_off(const std::filesystem::path& path, const FileBytes& bytes, const ImportOptions& options);
 Mesh read_gltf(const std::filesystem::path& path, const ImportOptions& options);
+// Refuses, before assimp reads it, a glTF whose node graph is deeper than assimp's recursion
+// survives, has a cycle, or instances more nodes or triangles than the limits (26 nodes each
+// listing the next twice are 2^26 instances); and one whose buffers name a file that is not a
+// regular file (geometry/file_policy.h). gltf_check.cpp.
+void check_gltf_document(const std::filesystem::path& path, const ImportOptions& options);
 
 }  // namespace lw::import_detail

@@ -69,6 +69,7 @@ Material convert_material(const aiMaterial& m, const std::filesystem::path& fold
 }  // namespace
 
 Mesh read_gltf(const std::filesystem::path& path, const ImportOptions& options) {
+  check_gltf_document(path, options);
   Assimp::Importer importer;
   const aiScene* scene = nullptr;
   try {

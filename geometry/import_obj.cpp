@@ -10,6 +10,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "geometry/file_policy.h"
 #include "geometry/import_detail.h"
 
 namespace lw::import_detail {
@@ -565,9 +566,8 @@ Mesh read_obj(const std::filesystem::path& path, const FileBytes& bytes, const I
         seen.push_back(name);
         const std::filesystem::path file =
             std::filesystem::path(name).is_absolute() ? std::filesystem::path(name) : folder / name;
-        std::error_code ec;
-        if (!std::filesystem::is_regular_file(file, ec)) {
-          warn(path, "material library '" + name + "' not found; using default materials");
+        if (const std::string problem = input_file_problem(file); !problem.empty()) {
+          warn(path, "material library '" + name + "': " + problem + "; using default materials");
           continue;
         }
         read_mtl(file, mesh.materials, material_ids);

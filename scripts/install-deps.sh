@@ -12,6 +12,7 @@ packages=(
   libcairo2-dev libpng-dev zlib1g-dev  # PNG is written and read natively (shading/png_io.cpp)
   libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libopengl-dev  # opengl.pc, which shading/gl/CMakeLists.txt asks pkg-config for (not in a bare Debian)
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libgbm1 libepoxy-dev libglfw3-dev xvfb xauth
   librsvg2-bin poppler-utils
   clang libclang-rt-14-dev libcgal-demo assimp-testmodels  # fuzzing (libFuzzer); real meshes for the corpus test

@@ -9,6 +9,10 @@
 
 namespace lw {
 
+// The largest image side any output can take: cairo's surfaces (strokes on PNG, PDF, the SVG
+// underlay) stop at 32767 pixels, so the options and page sizes stop there too.
+inline constexpr int kMaxImageSide = 32767;
+
 struct Image {
   int width = 0;
   int height = 0;
@@ -41,6 +45,10 @@ void write_image(const Image& image, const std::filesystem::path& path,
 // use) into linear premultiplied RGBA; integer files are taken as sRGB. Throws InputError
 // naming the file.
 Image read_image(const std::filesystem::path& path);
+// A texture: as read_image, but reduced by a whole factor (box filter, while decoding) until
+// neither side passes max_side, and at most 4 channels decoded, so memory follows what the
+// render can use rather than what the file claims.
+Image read_texture(const std::filesystem::path& path, int max_side);
 
 // What an image file stores, without colour conversion, scaled to 8 bits: for tools and tests
 // that compare files.

@@ -12,9 +12,11 @@
 
 #include "geometry/atomic_file.h"
 #include "geometry/error.h"
+#include "geometry/file_policy.h"
 #include "shading/image.h"
 #include "shading/oiio/oiio_plugin.h"
 #include "shading/png_io.h"
+#include "shading/source_date.h"
 
 namespace lw {
 namespace fs = std::filesystem;
@@ -193,13 +195,13 @@ struct PluginImage {
   std::unique_ptr<float, void (*)(float*)> pixels{nullptr, nullptr};
 };
 
-PluginImage read_with_plugin(const fs::path& path) {
+PluginImage read_with_plugin(const fs::path& path, int max_side = 0) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path.string() + ": cannot read image: no such file");
   const OiioPlugin& plugin = oiio_plugin(path, "reading this image format");
   PluginImage read;
   char error[kErrorSize] = {};
-  if (!plugin.read(path.c_str(), kMaxImagePixels, &read.image, error, sizeof error))
+  if (!plugin.read(path.c_str(), kMaxImagePixels, max_side, 4, &read.image, error, sizeof error))
     throw InputError(path.string() + ": cannot read image: " + error);
   read.pixels = {read.image.pixels, plugin.free};
   return read;
@@ -245,6 +247,8 @@ void write_image(const Image& image, const fs::path& path, const ImageWriteOptio
   request.channels = channels;
   request.dpi = options.dpi;
   request.colour_space = exr ? "Linear" : "sRGB";
+  const std::string date_time = source_date("%Y:%m:%d %H:%M:%S");
+  request.date_time = date_time.c_str();
   if (exr) {
     request.sample_type = lw_oiio_float;  // linear, premultiplied
     request.pixels = image.pixels.data();
@@ -268,6 +272,7 @@ void write_image(const Image& image, const fs::path& path, const ImageWriteOptio
 }
 
 Image read_image(const fs::path& path) {
+  check_input_file(path, "image");  // /dev/zero or a FIFO would hang the decoder
   if (has_png_signature(path)) {
     const RawImage raw = read_png(path, kMaxImagePixels);
     const float scale = raw.bits == 16 ? 1.0f / 65535.0f : 1.0f / 255.0f;
@@ -281,7 +286,22 @@ Image read_image(const fs::path& path) {
                             [&](std::size_t i) { return raw.pixels[i]; });
 }
 
+Image read_texture(const fs::path& path, int max_side) {
+  check_input_file(path, "texture");
+  if (has_png_signature(path)) {
+    // Interlaced PNGs are decoded whole: a smaller budget than the streamed ones.
+    const ReducedImage reduced = read_png_reduced(path, max_side, kMaxImagePixels / 4);
+    return image_from_samples(reduced.width, reduced.height, reduced.channels, false,
+                              [&](std::size_t i) { return reduced.samples[i]; });
+  }
+  const PluginImage read = read_with_plugin(path, max_side);
+  const LwOiioImage& raw = read.image;
+  return image_from_samples(raw.width, raw.height, raw.channels, raw.is_float != 0,
+                            [&](std::size_t i) { return raw.pixels[i]; });
+}
+
 StoredImage read_image_samples8(const fs::path& path) {
+  check_input_file(path, "image");
   StoredImage out;
   if (has_png_signature(path)) {
     const RawImage raw = read_png(path, kMaxImagePixels);

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <utility>
 
 #include "geometry/error.h"
+#include "shading/image.h"
 
 namespace lw {
 
@@ -99,6 +101,15 @@ PageLayout page_layout(const PageSize& page, double dpi, double margin_mm) {
   layout.dpi = dpi;
   layout.margin_mm = margin_mm;
   layout.mm_per_px = 25.4 / dpi;
+  // In double first: 1e308 inches must be refused, not rounded through an overflowing int.
+  const double width_px = usable_w / layout.mm_per_px, height_px = usable_h / layout.mm_per_px;
+  if (!(width_px < kMaxImageSide + 0.5 && height_px < kMaxImageSide + 0.5)) {
+    char size[96];
+    std::snprintf(size, sizeof size, "%.4g x %.4g mm at %.4g dpi is %.4g x %.4g pixels", page.width_mm,
+                  page.height_mm, dpi, width_px, height_px);
+    throw InputError(std::string("page ") + size + ", over " + std::to_string(kMaxImageSide) +
+                     " per side: use a smaller page or --dpi");
+  }
   layout.width_px = std::max(1, int(std::lround(usable_w / layout.mm_per_px)));
   layout.height_px = std::max(1, int(std::lround(usable_h / layout.mm_per_px)));
   layout.image_x_mm = 0.5 * (page.width_mm - layout.width_px * layout.mm_per_px);

@@ -7,6 +7,7 @@
 
 #include "geometry/atomic_file.h"
 #include "geometry/error.h"
+#include "shading/source_date.h"
 
 namespace lw {
 
@@ -60,6 +61,10 @@ void write_pdf(const std::filesystem::path& path, const Image& shading,
     std::unique_ptr<cairo_surface_t, void (*)(cairo_surface_t*)> guard(surface, cairo_surface_destroy);
     throw_if_failed(cairo_surface_status(surface), path);
     cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATOR, "linework");
+    // cairo dates every PDF with the current time unless told; an empty date is left out.
+    const std::string date = source_date("%Y-%m-%dT%H:%M:%SZ");
+    cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATE_DATE, date.c_str());
+    cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_MOD_DATE, date.c_str());
     cairo_t* cr = cairo_create(surface);
     draw_page(cr, shading, strokes, options);
     cairo_show_page(cr);

@@ -16,6 +16,7 @@
 #include <zlib.h>
 
 #include "geometry/error.h"
+#include "shading/box_reduce.h"
 
 namespace lw {
 namespace fs = std::filesystem;
@@ -248,7 +249,70 @@ bool read_rows(PngReader& r, png_bytepp rows) {
   return true;
 }
 
+// Rows one at a time into the reducer (non-interlaced files only). The buffers come from the
+// caller: nothing with a destructor may live in a frame that longjmp leaves.
+bool read_rows_reduced(PngReader& r, const PngHeader& h, BoxReducer& reducer, std::vector<std::uint8_t>& row,
+                       std::vector<float>& values) {
+  if (setjmp(r.jump)) return false;
+  const std::size_t samples = values.size();
+  const float scale = h.bits == 16 ? 1.0f / 65535.0f : 1.0f / 255.0f;
+  for (png_uint_32 y = 0; y < h.height; ++y) {
+    png_read_row(r.png, row.data(), nullptr);
+    for (std::size_t i = 0; i < samples; ++i) {
+      std::uint16_t v16 = 0;
+      if (h.bits == 16) std::memcpy(&v16, row.data() + 2 * i, 2);
+      values[i] = float(h.bits == 16 ? v16 : row[i]) * scale;
+    }
+    reducer.add_row(int(y), values.data());
+  }
+  png_read_end(r.png, nullptr);
+  return true;
+}
+
 }  // namespace
+
+ReducedImage read_png_reduced(const fs::path& path, int max_side, std::int64_t max_pixels) {
+  PngReader r;
+  r.file = std::fopen(path.c_str(), "rb");
+  if (!r.file) throw InputError(path.string() + ": cannot open the image");
+  r.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &r, on_png_error, on_png_warning);
+  if (r.png) r.info = png_create_info_struct(r.png);
+  const auto close = [&] {
+    png_destroy_read_struct(&r.png, r.info ? &r.info : nullptr, nullptr);
+    std::fclose(r.file);
+  };
+  PngHeader h;
+  if (!r.png || !r.info || !read_header(r, h)) {
+    close();
+    throw InputError(path.string() + ": not a readable PNG: " + (r.error[0] ? r.error : "out of memory"));
+  }
+  const bool interlaced = png_get_interlace_type(r.png, r.info) != PNG_INTERLACE_NONE;
+  if (interlaced) {  // every pass touches every row: decoded whole, within the pixel budget
+    close();
+    const RawImage raw = read_png(path, max_pixels);
+    const int factor = reduction_factor(raw.width, raw.height, max_side);
+    BoxReducer reducer(raw.width, raw.height, raw.channels, factor);
+    const std::size_t row = std::size_t(raw.width) * std::size_t(raw.channels);
+    std::vector<float> values(row);
+    for (int y = 0; y < raw.height; ++y) {
+      for (std::size_t i = 0; i < row; ++i) {
+        const std::size_t k = std::size_t(y) * row + i;
+        values[i] = raw.bits == 16 ? float(raw.bytes16[k]) / 65535.0f : float(raw.bytes8[k]) / 255.0f;
+      }
+      reducer.add_row(y, values.data());
+    }
+    return {reducer.out_width(), reducer.out_height(), raw.channels, raw.dpi, reducer.take()};
+  }
+  const int factor = reduction_factor(h.width, h.height, max_side);
+  BoxReducer reducer(int(h.width), int(h.height), h.channels, factor);
+  const std::size_t samples = std::size_t(h.width) * std::size_t(h.channels);
+  std::vector<std::uint8_t> row(samples * (h.bits == 16 ? 2 : 1));
+  std::vector<float> values(samples);
+  const bool ok = read_rows_reduced(r, h, reducer, row, values);
+  close();
+  if (!ok) throw InputError(path.string() + ": damaged PNG: " + r.error);
+  return {reducer.out_width(), reducer.out_height(), h.channels, h.dpi, reducer.take()};
+}
 
 void write_png(const RawImage& image, const fs::path& path, const PngWriteOptions& options) {
   LW_CHECK(image.channels == 3 || image.channels == 4);

@@ -36,6 +36,17 @@ void write_png(const RawImage& image, const std::filesystem::path& path, const P
 // Throws InputError naming the file.
 RawImage read_png(const std::filesystem::path& path, std::int64_t max_pixels);
 
+// A PNG reduced by the smallest whole factor that brings both sides within max_side (box
+// filter), as samples 0..1 in the file's channels; decoded row by row, so memory follows the
+// reduced size whatever the header claims. Interlaced files are decoded whole first, refused
+// over max_pixels. Throws InputError naming the file.
+struct ReducedImage {
+  int width = 0, height = 0, channels = 0;
+  double dpi = 0;
+  std::vector<float> samples;
+};
+ReducedImage read_png_reduced(const std::filesystem::path& path, int max_side, std::int64_t max_pixels);
+
 // True when the file starts with the PNG signature.
 bool has_png_signature(const std::filesystem::path& path);
 

@@ -531,7 +531,8 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
   };
   note(c.look);
   for (const Look& look : c.object_looks) note(look);
-  c.textures = needs_color ? load_material_textures(mesh) : std::vector<Image>(mesh.materials.size());
+  c.textures = needs_color ? load_material_textures(mesh, texture_side_for(camera.width, camera.height))
+                           : std::vector<Image>(mesh.materials.size());
   if (c.textures.empty()) c.textures.resize(1);
   c.light = glm::normalize(options.light_dir);
   c.world_from_camera_rotation = glm::dmat3(camera.world_from_camera);

@@ -1,5 +1,6 @@
 #include "shading/texture.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -35,14 +36,16 @@ glm::vec4 sample_nearest(const Image& image, const glm::vec2& uv) {
   return image.at(x, y);
 }
 
-std::vector<Image> load_material_textures(const Mesh& mesh) {
+int texture_side_for(int width, int height) { return std::clamp(2 * std::max(width, height), 1024, 8192); }
+
+std::vector<Image> load_material_textures(const Mesh& mesh, int max_side) {
   std::vector<Image> textures(mesh.materials.size());
   std::map<std::filesystem::path, std::size_t> first_use;
   for (std::size_t m = 0; m < mesh.materials.size(); ++m) {
     const std::filesystem::path& path = mesh.materials[m].diffuse_texture;
     if (path.empty()) continue;
     const auto [it, inserted] = first_use.emplace(path, m);
-    textures[m] = inserted ? read_image(path) : textures[it->second];
+    textures[m] = inserted ? read_texture(path, max_side) : textures[it->second];
   }
   return textures;
 }

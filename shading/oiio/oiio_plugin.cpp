@@ -1,11 +1,17 @@
 #include "shading/oiio/oiio_plugin.h"
 
+#include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <vector>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
+
+#include "shading/box_reduce.h"
 
 namespace {
 
@@ -19,6 +25,22 @@ OIIO::TypeDesc type_of(int sample_type) {
     case lw_oiio_u16: return OIIO::TypeDesc::UINT16;
     default: return OIIO::TypeDesc::FLOAT;
   }
+}
+
+int write_whole_file(const char* path, const std::vector<unsigned char>& bytes, char* error, std::size_t error_size) {
+  std::FILE* file = std::fopen(path, "wb");
+  if (!file) {
+    set_error(error, error_size, std::strerror(errno));
+    return 0;
+  }
+  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), file) == bytes.size();
+  const int write_error = errno;
+  const bool closed = std::fclose(file) == 0;
+  if (!written || !closed) {
+    set_error(error, error_size, std::strerror(written ? errno : write_error));
+    return 0;
+  }
+  return 1;
 }
 
 }  // namespace
@@ -41,13 +63,29 @@ extern "C" __attribute__((visibility("default"))) int lw_oiio_write(const LwOiio
     }
     spec.attribute("oiio:ColorSpace", request->colour_space);
     spec.attribute("Software", "Linework");
+    // OpenImageIO writes the current time unless the spec holds a date.
+    spec.attribute("DateTime", request->date_time ? request->date_time : "");
     if (request->compression) spec.attribute("compression", request->compression);
+    // Encoded into memory, then written here: libjpeg's own file output calls exit(1) when the
+    // disk is full, and no writer's error would name the target.
+    if (!out->supports("ioproxy")) {
+      if (!out->open(request->path, spec) || !out->write_image(type_of(request->sample_type), request->pixels) ||
+          !out->close()) {
+        set_error(error, error_size, out->geterror());
+        return 0;
+      }
+      return 1;
+    }
+    std::vector<unsigned char> encoded;
+    OIIO::Filesystem::IOVecOutput memory(encoded);
+    OIIO::Filesystem::IOProxy* proxy = &memory;
+    spec.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
     if (!out->open(request->path, spec) || !out->write_image(type_of(request->sample_type), request->pixels) ||
         !out->close()) {
       set_error(error, error_size, out->geterror());
       return 0;
     }
-    return 1;
+    return write_whole_file(request->path, encoded, error, error_size);
   } catch (const std::exception& e) {
     set_error(error, error_size, e.what());
     return 0;
@@ -55,8 +93,8 @@ extern "C" __attribute__((visibility("default"))) int lw_oiio_write(const LwOiio
 }
 
 extern "C" __attribute__((visibility("default"))) int lw_oiio_read(const char* path, std::int64_t max_pixels,
-                                                                   LwOiioImage* image, char* error,
-                                                                   std::size_t error_size) {
+                                                                   int max_side, int max_channels, LwOiioImage* image,
+                                                                   char* error, std::size_t error_size) {
   try {
     // Straight alpha, as stored: read_image in image_io.cpp premultiplies itself.
     OIIO::ImageSpec config;
@@ -67,25 +105,37 @@ extern "C" __attribute__((visibility("default"))) int lw_oiio_read(const char* p
       return 0;
     }
     const OIIO::ImageSpec& spec = in->spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.nchannels > 64 ||
-        std::int64_t(spec.width) * spec.height > max_pixels) {
-      set_error(error, error_size, "unsupported image size");
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || std::int64_t(spec.width) * spec.height > max_pixels) {
+      set_error(error, error_size,
+                "unsupported image size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " (over " +
+                    std::to_string(max_pixels) + " pixels)");
       return 0;
     }
-    const std::size_t count = std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(spec.nchannels);
-    auto* pixels = static_cast<float*>(std::malloc(count * sizeof(float)));
+    // Only the channels a texture uses are decoded into memory (a 64-channel TIFF gives 4).
+    const int channels = std::min(spec.nchannels, std::max(1, max_channels));
+    const int factor = lw::reduction_factor(spec.width, spec.height, max_side > 0 ? max_side : std::max(spec.width, spec.height));
+    lw::BoxReducer reducer(spec.width, spec.height, channels, factor);
+    constexpr int kStrip = 64;
+    std::vector<float> strip(std::size_t(kStrip) * std::size_t(spec.width) * std::size_t(channels));
+    for (int y0 = 0; y0 < spec.height; y0 += kStrip) {
+      const int y1 = std::min(spec.height, y0 + kStrip);
+      if (!in->read_scanlines(0, 0, spec.y + y0, spec.y + y1, 0, 0, channels, OIIO::TypeDesc::FLOAT, strip.data())) {
+        set_error(error, error_size, in->geterror());
+        return 0;
+      }
+      for (int y = y0; y < y1; ++y)
+        reducer.add_row(y, strip.data() + std::size_t(y - y0) * std::size_t(spec.width) * std::size_t(channels));
+    }
+    const std::vector<float> reduced = reducer.take();
+    auto* pixels = static_cast<float*>(std::malloc(reduced.size() * sizeof(float)));
     if (!pixels) {
       set_error(error, error_size, "out of memory");
       return 0;
     }
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels)) {
-      std::free(pixels);
-      set_error(error, error_size, in->geterror());
-      return 0;
-    }
-    image->width = spec.width;
-    image->height = spec.height;
-    image->channels = spec.nchannels;
+    std::memcpy(pixels, reduced.data(), reduced.size() * sizeof(float));
+    image->width = reducer.out_width();
+    image->height = reducer.out_height();
+    image->channels = channels;
     image->is_float = spec.format == OIIO::TypeDesc::FLOAT || spec.format == OIIO::TypeDesc::HALF;
     image->pixels = pixels;
     image->file_bits = int(spec.format.size() * 8);

@@ -19,6 +19,7 @@ struct LwOiioWriteRequest {
   double dpi;            // 0: unset
   const char* colour_space;  // "sRGB" or "Linear"
   const char* compression;   // null: the format's default
+  const char* date_time;     // TIFF DateTime / EXR capDate, "YYYY:MM:DD HH:MM:SS"; "" for none
 };
 
 struct LwOiioImage {
@@ -31,7 +32,10 @@ struct LwOiioImage {
 
 // Both return 1 on success, or 0 with a message in error[0..error_size).
 int lw_oiio_write(const LwOiioWriteRequest* request, char* error, std::size_t error_size);
-int lw_oiio_read(const char* path, std::int64_t max_pixels, LwOiioImage* image, char* error,
-                 std::size_t error_size);
+// Reads at most the first max_channels channels, reduced by the smallest whole factor that
+// brings both sides within max_side (box filter, scanlines streamed: memory follows the
+// reduced size). Refuses more than max_pixels in the file.
+int lw_oiio_read(const char* path, std::int64_t max_pixels, int max_side, int max_channels, LwOiioImage* image,
+                 char* error, std::size_t error_size);
 void lw_oiio_free(float* pixels);
 }

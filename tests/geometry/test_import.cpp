@@ -136,6 +136,7 @@ TEST(ImportObj, MaterialsGiveColoursTexturePathsAndIds) {
              "newmtl grey\nKd 0.3\n");
   write_file(dir / "cube.obj", "mtllib mat/cube.mtl\n" + std::string(kCubeVertices) +
                                    "usemtl wood\nf 1 2 3 4\nusemtl red\nf 5 6 7 8\nusemtl nosuch\nf 1 2 6\n");
+  write_file(dir / "mat" / "textures" / "wood grain.png", "");  // a missing texture would be dropped, with a warning
   const Mesh mesh = load_mesh(dir / "cube.obj");
   ASSERT_EQ(mesh.triangle_count(), 5u);
   auto material_of = [&](std::uint32_t f) -> const Material& { return mesh.materials.at(mesh.material_ids[f]); };
