@@ -177,7 +177,7 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
   auto* import = cmd->add_option_group("Import");
   import->add_option("--scale", s.import.scale, "Scale the mesh uniformly (units)")->check(finite_range(1e-9, 1e9));
   import->add_option("--max-triangles", s.import.max_triangles, "Refuse meshes with more triangles (default 50000000)")
-      ->check(finite_range(1, 4e9));
+      ->check(finite_range(1, 18446744073709551615.0));
 
   auto* output = cmd->add_option_group("Output");
   output->add_option("--page", s.output.page,

@@ -1,5 +1,5 @@
-# libFuzzer targets for the parsers Linework owns (OBJ, PLY, STL, OFF) and for the
-# import-to-topology path. clang only; scripts/fuzz.sh configures a separate build folder:
+# libFuzzer targets for the parsers Linework owns (OBJ, PLY, STL, OFF, glTF's node graph, scene
+# files) and for the import-to-topology path. clang only; scripts/fuzz.sh configures a separate build folder:
 #   CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DLINEWORK_FUZZ=ON -DLINEWORK_SANITIZE=ON \
 #     -DLINEWORK_GL=OFF -DLINEWORK_TESTS=OFF
 # Seed inputs live in fuzz/corpus/<target>/.
@@ -20,10 +20,12 @@ function(linework_fuzz_target name source)
   target_link_libraries(${name} PRIVATE ${ARGN} lw_warnings)
 endfunction()
 
-foreach(format obj ply stl off)
+# glTF goes through assimp after Linework's own node-graph check (geometry/gltf_check.cpp).
+foreach(format obj ply stl off gltf)
   linework_fuzz_target(fuzz_${format} fuzz_load_mesh.cpp lw_geometry)
   target_compile_definitions(fuzz_${format} PRIVATE LW_FUZZ_EXTENSION=".${format}")
 endforeach()
 linework_fuzz_target(fuzz_topology fuzz_topology.cpp lw_lines)
+linework_fuzz_target(fuzz_scene fuzz_scene.cpp lw_app)
 
-add_custom_target(fuzz_targets DEPENDS fuzz_obj fuzz_ply fuzz_stl fuzz_off fuzz_topology)
+add_custom_target(fuzz_targets DEPENDS fuzz_obj fuzz_ply fuzz_stl fuzz_off fuzz_gltf fuzz_topology fuzz_scene)

@@ -25,7 +25,9 @@ namespace {
 
 // ---- the table the signal handler reads ----
 
-// A slot is free (0), being filled (1) or names a live temporary (2). Fixed storage, so the
+// A slot is free (0), being filled (1), names a temporary about to be created (3) or a live
+// one (2); the handler removes 2 and 3 (a name that does not exist yet costs one failed
+// unlink), never 1, whose path may be half written. Fixed storage, so the
 // handler touches no allocator; 128 outputs of one run at once is far more than any run writes
 // (a temporary without a slot still works, it is only not removed on a signal).
 constexpr int kSlots = 128;
@@ -40,7 +42,7 @@ std::array<struct sigaction, 3> g_previous;
 
 void remove_temporaries_and_reraise(int signal_number) {
   for (Slot& slot : g_slots)
-    if (slot.state.load() == 2) ::unlink(slot.path);
+    if (const int state = slot.state.load(); state == 2 || state == 3) ::unlink(slot.path);
   for (std::size_t i = 0; i < kSignals.size(); ++i)
     if (kSignals[i] == signal_number) ::sigaction(signal_number, &g_previous[i], nullptr);
   ::raise(signal_number);  // the previous action (by default: end the process) now runs
@@ -61,7 +63,8 @@ void install_handlers_once() {
   });
 }
 
-// Reserves a slot for `path` before the file exists (state 1: not yet removed by the handler).
+// Reserves a slot for `path` before the file exists, so no moment passes with the file there
+// and the handler not knowing it.
 int reserve_slot(const fs::path& path) {
   install_handlers_once();
   const std::string text = path.string();
@@ -70,6 +73,7 @@ int reserve_slot(const fs::path& path) {
     int expected = 0;
     if (g_slots[std::size_t(i)].state.compare_exchange_strong(expected, 1)) {
       std::memcpy(g_slots[std::size_t(i)].path, text.c_str(), text.size() + 1);
+      g_slots[std::size_t(i)].state.store(3);
       return i;
     }
   }

@@ -4,7 +4,11 @@
 # This is how a missing package in scripts/install-deps.sh is found (the project's usual machines
 # have more installed than a bare system, so CI alone does not see it).
 #
-#   sudo scripts/check-fresh.sh [ROOT]      (default ROOT: /var/tmp/linework-fresh; reused if there)
+#   sudo scripts/check-fresh.sh [--configure-only] [ROOT]   (default ROOT: /var/tmp/linework-fresh)
+#
+# --configure-only stops after scripts/install-deps.sh and CMake's configure step: what a missing
+# package breaks, in minutes instead of the hour the two full builds take on two cores. A ROOT that
+# was made before is reused (only debootstrap is skipped).
 #
 # Needs root (debootstrap, chroot, mounts) and Debian's mirror (MIRROR, default deb.debian.org).
 # The checkout is cloned into the root from this repository's HEAD, so commit first.
@@ -12,6 +16,11 @@
 set -euo pipefail
 [ "$(id -u)" -eq 0 ] || { echo "check-fresh.sh: needs root (debootstrap, chroot)" >&2; exit 2; }
 here=$(cd "$(dirname "$0")/.." && pwd)
+configure_only=0
+if [ "${1:-}" = --configure-only ]; then
+  configure_only=1
+  shift
+fi
 root=${1:-/var/tmp/linework-fresh}
 mirror=${MIRROR:-http://deb.debian.org/debian}
 log=${root}.log
@@ -66,6 +75,12 @@ step "apt-get install git ca-certificates" in_root \
 rm -rf "$root/src/linework"
 mkdir -p "$root/src"
 step "clone the checkout" git clone -q "$here" "$root/src/linework"
+if [ $configure_only = 1 ]; then
+  step "scripts/install-deps.sh" in_root "cd /src/linework && scripts/install-deps.sh"
+  step "cmake configure" in_root "cd /src/linework && cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release"
+  report
+  exit 0
+fi
 step "scripts/demo.sh (deps, build, demo)" in_root "cd /src/linework && scripts/demo.sh"
 step "scripts/test.sh (build, whole suite)" in_root "cd /src/linework && scripts/test.sh"
 report

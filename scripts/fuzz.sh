@@ -2,8 +2,8 @@
 # Builds the libFuzzer targets (clang, AddressSanitizer + UndefinedBehaviorSanitizer) in their
 # own build folder and runs each for a set time:
 #   scripts/fuzz.sh [SECONDS_PER_TARGET] [TARGET...]     (default 60 s; all targets)
-# Targets: fuzz_obj fuzz_ply fuzz_stl fuzz_off (one reader each, through load_mesh) and
-# fuzz_topology (load, build_topology, extract_feature_lines). Seeds come from
+# Targets: fuzz_obj fuzz_ply fuzz_stl fuzz_off fuzz_gltf (one reader each, through load_mesh),
+# fuzz_topology (load, build_topology, extract_feature_lines) and fuzz_scene (scene files). Seeds come from
 # fuzz/corpus/<target>/ (kept small, in git); what the fuzzer adds grows in the build folder.
 # A crash, sanitizer report, leak, time-out or memory blow-up is saved as
 # <build>/fuzz-artifacts/<target>/crash-* (or leak-, timeout-, oom-); reproduce it with
@@ -14,7 +14,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 shift $(( $# > 0 ? 1 : 0 ))
 targets=("$@")
-((${#targets[@]})) || targets=(fuzz_obj fuzz_ply fuzz_stl fuzz_off fuzz_topology)
+((${#targets[@]})) || targets=(fuzz_obj fuzz_ply fuzz_stl fuzz_off fuzz_gltf fuzz_topology fuzz_scene)
 build_dir=${LINEWORK_FUZZ_BUILD_DIR:-build-fuzz}
 export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache}
 

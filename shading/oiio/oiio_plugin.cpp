@@ -66,9 +66,10 @@ extern "C" __attribute__((visibility("default"))) int lw_oiio_write(const LwOiio
     // OpenImageIO writes the current time unless the spec holds a date.
     spec.attribute("DateTime", request->date_time ? request->date_time : "");
     if (request->compression) spec.attribute("compression", request->compression);
-    // Encoded into memory, then written here: libjpeg's own file output calls exit(1) when the
-    // disk is full, and no writer's error would name the target.
-    if (!out->supports("ioproxy")) {
+    // JPEG is encoded into memory, then written here: libjpeg's own file output calls exit(1)
+    // when the disk is full. (Only JPEG: OpenImageIO 2.4's TIFF writer through a memory proxy
+    // leaves out required tags, and TIFF and EXR report write errors themselves.)
+    if (std::string(out->format_name()) != "jpeg" || !out->supports("ioproxy")) {
       if (!out->open(request->path, spec) || !out->write_image(type_of(request->sample_type), request->pixels) ||
           !out->close()) {
         set_error(error, error_size, out->geterror());

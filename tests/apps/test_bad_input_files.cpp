@@ -112,7 +112,8 @@ TEST_P(SignalWhileWriting, RemovesEveryTemporaryAndEndsByTheSignal) {
   const fs::path mesh = box_in(dir);
   // Large 16-bit outputs: writing takes long enough to be caught with a temporary alive.
   const std::vector<std::string> args =
-      render(mesh, {(dir / "big.png").string(), (dir / "big.tif").string()}, {"--size", "5000x5000", "--bits", "16"});
+      render(mesh, {(dir / "big.png").string(), (dir / "big.tif").string()},
+             {"--size", "5000x5000", "--bits", "16", "--style", "none"});
   std::vector<std::string> argv_text{lw::testing::linework_binary().string()};
   argv_text.insert(argv_text.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -157,17 +158,24 @@ TEST(HostileFiles, ADiskFullOnTheLastOutputLeavesTheOldSetAndNamesTheOutput) {
   const fs::path disk = dir / "disk";
   if (const std::string why = mount_tmpfs(disk, 256 * 1024); !why.empty()) GTEST_SKIP() << why;
   const Unmount unmount{disk};
+  // Sizes first, written elsewhere: the disk is then made to hold a.png but not b.tif too.
+  const std::vector<std::string> extra = {"--size", "800x600", "--transparent", "--bits", "16"};
+  ASSERT_EQ(run_linework_limited(render(mesh, {(dir / "a.png").string(), (dir / "b.tif").string()}, extra)).exit_code, 0);
+  const std::uintmax_t a_bytes = fs::file_size(dir / "a.png"), b_bytes = fs::file_size(dir / "b.tif");
+  ASSERT_GT(b_bytes, 64u * 1024u) << "b.tif must be large for this test";
+  const std::size_t capacity = std::size_t((a_bytes + 4095) / 4096 * 4096 + 3 * 4096);  // a.png and the two old files
+  ASSERT_LT(capacity + 16 * 1024, a_bytes + b_bytes);
+  ::umount2(disk.c_str(), MNT_DETACH);
+  ASSERT_EQ(mount_tmpfs(disk, capacity), "");
   write_file(disk / "a.png", "old a");
   write_file(disk / "b.tif", "old b");
-  // a.png (small, compressed) fits; b.tif, 400x300 RGBA uncompressed (480 KB), does not.
-  const RunResult run = run_linework_limited(
-      render(mesh, {(disk / "a.png").string(), (disk / "b.tif").string()}, {"--size", "400x300", "--transparent"}));
+  const RunResult run = run_linework_limited(render(mesh, {(disk / "a.png").string(), (disk / "b.tif").string()}, extra));
   ASSERT_FALSE(run.crashed()) << run.describe();
   EXPECT_EQ(run.exit_code, 2) << run.describe();
   EXPECT_NE(run.output.find((disk / "b.tif").string()), std::string::npos) << run.output;
   EXPECT_EQ(run.output.find(".tmp"), std::string::npos) << "names a temporary: " << run.output;
-  EXPECT_EQ(read_file(disk / "a.png"), "old a");
-  EXPECT_EQ(read_file(disk / "b.tif"), "old b");
+  EXPECT_TRUE(read_file(disk / "a.png") == "old a") << "a.png was replaced";
+  EXPECT_TRUE(read_file(disk / "b.tif") == "old b") << "b.tif was replaced";
   EXPECT_TRUE(leftover_temporaries(disk).empty()) << leftover_temporaries(disk).front();
 }
 

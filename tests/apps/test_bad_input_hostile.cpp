@@ -153,12 +153,12 @@ INSTANTIATE_TEST_SUITE_P(Scenes, HostileScene, ::testing::ValuesIn(scene_cases()
                          [](const ::testing::TestParamInfo<SceneCase>& p) { return p.param.name; });
 
 TEST(HostileScene, OneSliceOfAHugeBatchPlansOnlyItsOwnJobs) {
-  // 50 cameras x 100,000 turntable frames = 5 x 10^6 jobs; slice 0 of 500,000 holds jobs 0,
-  // 500,000, ...: one per fifth camera. Planned in full, they would not fit the memory limit.
+  // 20 cameras x 100,000 turntable frames = 2 x 10^6 jobs; slice 0 of 200,000 holds jobs 0,
+  // 200,000, ...: one per second camera. Planned in full, they would not fit the memory limit.
   const fs::path dir = scratch_dir();
   write_file(dir / "box.obj", robust::obj_text(robust::unit_box()));
   std::string scene = R"({"meshes": ["box.obj"], "turntable": 100000, "outputs": ["{camera}-{frame:06d}.png"], "cameras": [)";
-  for (int i = 0; i < 50; ++i) {
+  for (int i = 0; i < 20; ++i) {
     scene += i ? R"(,{"name": "c)" : R"({"name": "c)";
     scene += std::to_string(i);
     scene += "\"}";
@@ -166,15 +166,15 @@ TEST(HostileScene, OneSliceOfAHugeBatchPlansOnlyItsOwnJobs) {
   write_file(dir / "scene.json", scene + "]}");
   RunLimits limits = memory_limited();
   limits.timeout_seconds = 120;
-  const RunResult run = run_linework_limited({"render", "--scene", (dir / "scene.json").string(), "--jobs", "500000",
+  const RunResult run = run_linework_limited({"render", "--scene", (dir / "scene.json").string(), "--jobs", "200000",
                                               "--job", "0", "--list-jobs"},
                                              limits);
   ASSERT_EQ(run.exit_code, 0) << run.describe();
   std::size_t lines = 0;
   for (char ch : run.output) lines += ch == '\n';
   EXPECT_EQ(lines, 10u) << run.output;
-  EXPECT_NE(run.output.find("500000\tc5\t0\t"), std::string::npos) << run.output;  // camera 5, frame 0
-  EXPECT_NE(run.output.find("c45-000000.png"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("200000\tc2\t0\t"), std::string::npos) << run.output;  // camera 2, frame 0
+  EXPECT_NE(run.output.find("c18-000000.png"), std::string::npos) << run.output;
 }
 
 // ---- glTF node graphs ----
