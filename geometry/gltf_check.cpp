@@ -118,7 +118,8 @@ void check_gltf_document(const std::filesystem::path& path, const ImportOptions&
     const std::string uri = buffer["uri"].get<std::string>();
     if (uri.rfind("data:", 0) == 0) continue;
     const std::filesystem::path file = path.parent_path() / decode_uri(uri);
-    check_input_file(file, "glTF buffer of " + path.filename().string());
+    if (const std::string problem = input_file_problem(file); !problem.empty())
+      fail(path, "glTF buffer " + file.string() + ": " + problem);
   }
 
   const Json& nodes = array_at(doc, "nodes");
