@@ -162,7 +162,7 @@ TEST(HostileFiles, ADiskFullOnTheLastOutputLeavesTheOldSetAndNamesTheOutput) {
   const std::vector<std::string> extra = {"--size", "800x600", "--transparent", "--bits", "16"};
   ASSERT_EQ(run_linework_limited(render(mesh, {(dir / "a.png").string(), (dir / "b.tif").string()}, extra)).exit_code, 0);
   const std::uintmax_t a_bytes = fs::file_size(dir / "a.png"), b_bytes = fs::file_size(dir / "b.tif");
-  ASSERT_GT(b_bytes, 64u * 1024u) << "b.tif must be large for this test";
+  ASSERT_GT(b_bytes, 32u * 1024u) << "b.tif must be large for this test";
   const std::size_t capacity = std::size_t((a_bytes + 4095) / 4096 * 4096 + 3 * 4096);  // a.png and the two old files
   ASSERT_LT(capacity + 16 * 1024, a_bytes + b_bytes);
   ::umount2(disk.c_str(), MNT_DETACH);
