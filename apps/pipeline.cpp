@@ -8,6 +8,8 @@
 #include <tbb/parallel_invoke.h>
 
 #include "apps/progress.h"
+#include "geometry/atomic_file.h"
+#include "geometry/file_policy.h"
 #include "geometry/error.h"
 #include "geometry/ray_scene.h"
 #include "geometry/topology.h"
@@ -127,9 +129,7 @@ void check_outputs(const std::vector<fs::path>& outputs) {
     if (!output_kind(out))
       throw InputError(out.string() + ": unknown output format '" + lower_extension(out) +
                        "' (use .png, .tif, .exr, .jpg, .svg or .pdf)");
-    const fs::path folder = out.has_parent_path() ? out.parent_path() : fs::path(".");
-    if (!fs::is_directory(folder))
-      throw InputError(out.string() + ": cannot write: folder " + folder.string() + " does not exist");
+    check_output_writable(out);
   }
 }
 
@@ -211,8 +211,7 @@ Mesh load_meshes(const RenderSettings& settings, std::vector<ObjectShade>& objec
         throw InputError(look.where + ": no mesh has an object named '" + look.object + "' (there are: " + names + ")");
       }
   if (!settings.texture.empty()) {
-    if (!fs::is_regular_file(settings.texture))
-      throw InputError(settings.texture.string() + ": --texture: no such file");
+    check_input_file(settings.texture, "--texture");
     for (Material& m : mesh.materials) m.diffuse_texture = settings.texture;
   }
   if (mesh.triangle_count() > settings.import.max_triangles)
@@ -312,7 +311,9 @@ void render_with_gl(const RenderSettings& settings, const Mesh& mesh, const Topo
   gl.shade = shade;
   gl.outlines = settings.lines.enabled;
   const Image image = render_gl(mesh, topology, camera, gl);
+  OutputTransaction outputs;  // every output complete before any is renamed into place
   for (const fs::path& out : settings.outputs) write_image(image, out, image_write_options(settings, canvas));
+  outputs.commit();
 }
 #endif
 
@@ -357,6 +358,7 @@ void write_outputs(const RenderSettings& settings, const Canvas& canvas, Image s
     pdf.embed_shading = shaded;
     write_pdf(out, shaded ? shading : Image(), strokes, pdf);
   };
+  OutputTransaction outputs;  // every output complete before any is renamed into place
   for (const fs::path& out : settings.outputs) {
     switch (*output_kind(out)) {
       case OutputKind::raster: write_raster_file(out); break;
@@ -364,6 +366,7 @@ void write_outputs(const RenderSettings& settings, const Canvas& canvas, Image s
       case OutputKind::pdf: write_pdf_file(out); break;
     }
   }
+  outputs.commit();
 }
 
 }  // namespace
