@@ -13,11 +13,13 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/gl_commands.h"
+#include "apps/numbers.h"
 #include "apps/parse.h"
 #include "apps/pipeline.h"
 #include "geometry/atomic_file.h"
 #include "geometry/error.h"
 #include "lines/chain.h"
+#include "lines/line_types.h"
 #include "lines/visibility.h"
 #include "shading/gl/compare.h"
 #include "shading/gl/gl_context.h"
@@ -248,11 +250,12 @@ void add_orbit_camera_options(CLI::App* cmd, RenderSettings& s, const std::strin
   auto* camera = cmd->add_option_group("Camera", description);
   camera->add_option("--view", s.camera.view, "Named view: front, back, left, right, top, bottom, iso")
       ->check(CLI::IsMember({"front", "back", "left", "right", "top", "bottom", "iso"}));
-  camera->add_option("--azimuth", s.camera.azimuth_degrees, "Orbit angle about +Y in degrees");
-  camera->add_option("--elevation", s.camera.elevation_degrees, "Orbit elevation in degrees")->check(CLI::Range(-90.0, 90.0));
+  camera->add_option("--azimuth", s.camera.azimuth_degrees, "Orbit angle about +Y in degrees")
+      ->check(finite_range(-1e6, 1e6));
+  camera->add_option("--elevation", s.camera.elevation_degrees, "Orbit elevation in degrees")->check(finite_range(-90.0, 90.0));
   camera->add_option("--fov", s.camera.fov_y_degrees, "Vertical field of view in degrees (default 30)")
-      ->check(CLI::Range(0.1, 179.0));
-  cmd->add_option("--scale", s.import.scale, "Scale the mesh uniformly")->check(CLI::PositiveNumber);
+      ->check(finite_range(0.1, 179.0));
+  cmd->add_option("--scale", s.import.scale, "Scale the mesh uniformly")->check(finite_range(1e-9, 1e9));
 }
 
 void add_compare_command(CLI::App& app) {
@@ -270,12 +273,12 @@ void add_compare_command(CLI::App& app) {
   cmd->add_option("--styles", a.styles, "Shading styles to compare (default toon gooch hatch pixel; none = skip)")
       ->delimiter(',');
   cmd->add_option("--pct-extend", a.pct_extend, "GL: PctExtend, fraction of each edge added at both ends (default 0.1)")
-      ->check(CLI::Range(0.0, 10.0));
-  cmd->add_option("--edge-width", a.edge_width, "GL: EdgeWidth in pixels (default 2)")->check(CLI::Range(0.1, 100.0));
+      ->check(finite_range(0.0, 10.0));
+  cmd->add_option("--edge-width", a.edge_width, "GL: EdgeWidth in pixels (default 2)")->check(finite_range(0.1, 100.0));
   cmd->add_flag("--no-border-quads", a.no_border_quads, "GL: no quads on border edges");
   cmd->add_option("--tolerance", a.tolerance, "Pixels within which a line counts as matched (default 1)")
-      ->check(CLI::Range(0, 10));
-  cmd->add_option("--samples", s.shade.samples, "Samples per pixel for the shading (default 4)")->check(CLI::Range(1, 64));
+      ->check(finite_range(0, 10));
+  cmd->add_option("--samples", s.shade.samples, "Samples per pixel for the shading (default 4)")->check(finite_range(1, 64));
   cmd->add_option("--format", a.format, "Report on stdout as text or json (default text)");
   cmd->add_option("--json", a.json_path, "Also write the report as JSON to this file");
   cmd->add_option("--diff", a.diff_path,

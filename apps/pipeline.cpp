@@ -244,6 +244,9 @@ LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScen
     if (settings.extract.types.has(f.type)) drawing.features.push_back(f);
   }
   drawing.visibility = resolve_visibility(mesh, topology, scene, camera, drawing.features, occluders, settings.visibility);
+  if (const std::size_t squares = drawing.visibility.stats.squares_saturated_by_budget; squares > 0)
+    drawing.warnings.push_back("visibility: the lines lie too densely to test crossings pairwise in " +
+                               std::to_string(squares) + " image squares; there their visibility is decided by rays alone");
   drawing.chains = chain_pieces(camera, drawing.features, drawing.visibility.pieces, settings.chain,
                                 &drawing.tidy);
   return drawing;

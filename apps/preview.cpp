@@ -16,10 +16,12 @@
 #include <GLFW/glfw3.h>
 
 #include "apps/gl_commands.h"
+#include "apps/numbers.h"
 #include "apps/parse.h"
 #include "apps/pipeline.h"
 #include "geometry/error.h"
 #include "geometry/math.h"
+#include "lines/line_types.h"
 #include "shading/gl/gl_context.h"
 #include "shading/gl/gl_renderer.h"
 #include "shading/gl/render_gl.h"
@@ -400,13 +402,13 @@ void add_preview_command(CLI::App& app) {
   cmd->add_option("--size", a.size, "Window size WIDTHxHEIGHT (default 1024x768)");
   cmd->add_option("--style", a.style, "Shading: toon, gooch, hatch, pixel, flat or diffuse (default toon)");
   cmd->add_option("--pct-extend", a.pct_extend, "PctExtend: fraction of each edge added at both ends (default 0.1)")
-      ->check(CLI::Range(0.0, 10.0));
-  cmd->add_option("--edge-width", a.edge_width, "EdgeWidth in pixels (default 2)")->check(CLI::Range(0.1, 100.0));
-  cmd->add_option("--samples", s.shade.samples, "MSAA samples (default 4)")->check(CLI::Range(1, 16));
+      ->check(finite_range(0.0, 10.0));
+  cmd->add_option("--edge-width", a.edge_width, "EdgeWidth in pixels (default 2)")->check(finite_range(0.1, 100.0));
+  cmd->add_option("--samples", s.shade.samples, "MSAA samples (default 4)")->check(finite_range(1, 16));
   cmd->add_flag("--overlay", a.overlay, "Start with the exact lines overlaid (key X)");
   cmd->add_option("--screenshot", a.screenshot, "Draw a few frames, write the last to this image file and exit");
   cmd->add_option("--screenshot-frames", a.screenshot_frames, "Frames drawn before the screenshot (default 3)")
-      ->check(CLI::Range(1, 1000));
+      ->check(finite_range(1, 1000));
   add_orbit_camera_options(cmd, s, "Starting view (default iso)");
   cmd->callback([args]() { run_preview(*args); });
 }

@@ -8,9 +8,9 @@
 #include <tbb/global_control.h>
 
 #include "apps/commands.h"
+#include "apps/huge_pages.h"
 #include "apps/numbers.h"
 #include "apps/parse.h"
-#include "apps/huge_pages.h"
 #include "apps/pipeline.h"
 #include "apps/progress.h"
 #include "apps/scene.h"
@@ -18,6 +18,7 @@
 #include "geometry/atomic_file.h"
 #include "geometry/error.h"
 #include "geometry/file_policy.h"
+#include "lines/line_types.h"
 
 namespace lw {
 

@@ -16,6 +16,7 @@
 #include "apps/located_json.h"
 #include "geometry/error.h"
 #include "geometry/file_policy.h"
+#include "lines/line_types.h"
 #include "shading/image.h"
 
 namespace lw {

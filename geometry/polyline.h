@@ -25,9 +25,6 @@ enum class LineType : std::uint8_t {
 };
 inline constexpr int kLineTypeCount = 8;
 
-// "contour", "border", "ridge", "valley", "material", "object", "intersection", "nonmanifold".
-const char* line_type_name(LineType type);
-
 // A set of line types as a bit mask.
 struct LineTypeSet {
   std::uint32_t bits = 0;
@@ -38,9 +35,7 @@ struct LineTypeSet {
   }
   static LineTypeSet all() { return {(1u << kLineTypeCount) - 1}; }
 };
-// Parses "contour,border,crease,..." ("crease" = ridge+valley, "all"); throws InputError.
-LineTypeSet parse_line_types(const std::string& list);
-LineTypeSet default_line_types();  // contour, border, ridge, valley, intersection
+// Names and parsing: lines/line_types.h.
 
 // One straight 3D segment of a feature line. Mesh edges carry their edge index; lines that
 // cross triangles (intersections, smooth contours) carry the faces they lie on instead.

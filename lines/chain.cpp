@@ -12,6 +12,7 @@
 #include <tbb/parallel_sort.h>
 
 #include "geometry/error.h"
+#include "lines/line_types.h"
 
 namespace lw {
 

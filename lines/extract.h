@@ -6,6 +6,7 @@
 #include "geometry/mesh.h"
 #include "geometry/polyline.h"
 #include "geometry/topology.h"
+#include "lines/line_types.h"
 
 namespace lw {
 

@@ -1,10 +1,11 @@
-// Line type names and sets (declared in geometry/polyline.h).
+// Line type names and sets.
+#include "lines/line_types.h"
+
 #include <array>
 #include <string>
 #include <string_view>
 
 #include "geometry/error.h"
-#include "geometry/polyline.h"
 
 namespace lw {
 namespace {

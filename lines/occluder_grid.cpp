@@ -72,7 +72,7 @@ void find_shared_ends(std::span<const Segment2> segments, std::span<const std::u
 // four, down to kSaturatedCellPx; a square still crowded at that size is saturated. The work is
 // bounded by the occluders' total length in smallest squares, and only crowded regions pay it.
 // The same padding as the grid, so a crossing on a square's side is seen from both squares.
-void build_crowded_cell(Grid& grid, std::span<const Segment2> segments, std::size_t c) {
+void build_crowded_cell(Grid& grid, std::span<const Segment2> segments, std::size_t c, std::size_t budget) {
   const auto root = std::uint32_t(grid.quad_nodes.size());
   grid.crowded.emplace_back(std::uint32_t(c), root);
   QuadNode top;
@@ -93,8 +93,10 @@ void build_crowded_cell(Grid& grid, std::span<const Segment2> segments, std::siz
     // A square whose occluders all end at one point (the hub of a fan) is not split further:
     // the features ending there pass over it whole, and any other feature really can cross
     // every one of them.
-    if (job.items.size() <= kCrowdedCell || node.size <= kSaturatedCellPx || node.shared_ends > 0) {
+    const bool over_budget = grid.quad_entries + 4 * job.items.size() > budget;
+    if (job.items.size() <= kCrowdedCell || node.size <= kSaturatedCellPx || node.shared_ends > 0 || over_budget) {
       node.saturated = job.items.size() > kCrowdedCell && node.shared_ends == 0;
+      if (node.saturated && over_budget && node.size > kSaturatedCellPx) ++grid.saturated_by_budget;
       node.begin = std::uint32_t(grid.quad_items.size());
       if (!node.saturated) grid.quad_items.insert(grid.quad_items.end(), job.items.begin(), job.items.end());
       node.end = std::uint32_t(grid.quad_items.size());
@@ -113,6 +115,7 @@ void build_crowded_cell(Grid& grid, std::span<const Segment2> segments, std::siz
       double s0, s1;
       for (const std::uint32_t i : job.items)
         if (clip_to_square(segments[i].p, segments[i].q, child.lo, half, grid.pad(), s0, s1)) next.items.push_back(i);
+      grid.quad_entries += next.items.size();
       stack.push_back(std::move(next));
     }
   }
@@ -120,7 +123,11 @@ void build_crowded_cell(Grid& grid, std::span<const Segment2> segments, std::siz
 
 }  // namespace
 
-Grid build_grid(const Camera& camera, std::span<const Segment2> segments) {
+std::size_t default_quad_budget(std::size_t occluders) {
+  return kQuadEntriesPerOccluder * occluders + kQuadEntriesFloor;
+}
+
+Grid build_grid(const Camera& camera, std::span<const Segment2> segments, std::size_t max_quad_entries) {
   Grid grid;
   const double side = std::max(camera.width, camera.height);
   // Cells of half the mean occluder length: a feature then meets only the occluders that pass
@@ -145,8 +152,9 @@ Grid build_grid(const Camera& camera, std::span<const Segment2> segments) {
     grid.for_each_cell(segments[i].p, segments[i].q, [&](std::size_t c) { grid.items[offsets[c]++] = std::uint32_t(i); });
   for (std::size_t c = cells; c > 0; --c) offsets[c] = offsets[c - 1];
   offsets[0] = 0;
+  const std::size_t budget = max_quad_entries > 0 ? max_quad_entries : default_quad_budget(segments.size());
   for (std::size_t c = 0; c < cells; ++c)
-    if (grid.count(c) > kCrowdedCell) build_crowded_cell(grid, segments, c);
+    if (grid.count(c) > kCrowdedCell) build_crowded_cell(grid, segments, c, budget);
   return grid;
 }
 

@@ -64,6 +64,13 @@ constexpr std::uint32_t kCrowdedCell = 256;
 // Crowded squares are not subdivided below this side (pixels); the pairs inside such a square
 // are not tested (see visibility.h).
 constexpr double kSaturatedCellPx = 0.25;
+// All quadtrees together distribute at most this many occluder entries per occluder (plus a
+// floor). Long occluders lying densely side by side (a 100000-corner star polygon's spikes,
+// 0.02 px apart) would otherwise fill squares down to kSaturatedCellPx along their whole length:
+// quadratic time and memory in the occluder count. Past the budget a crowded square is left
+// saturated, so the features crossing it are resolved by rays instead of pair tests.
+constexpr std::size_t kQuadEntriesPerOccluder = 32;
+constexpr std::size_t kQuadEntriesFloor = std::size_t(1) << 22;
 
 // The part [s_lo, s_hi] of p + s (q - p), s in [0, 1], inside the square grown by pad on every
 // side (Liang-Barsky); false when the segment misses it.
@@ -96,6 +103,8 @@ struct Grid {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> crowded;
   std::vector<QuadNode> quad_nodes;
   std::vector<std::uint32_t> quad_items;
+  std::size_t quad_entries = 0;        // occluder entries distributed by all quadtrees
+  std::size_t saturated_by_budget = 0; // squares left saturated because the budget ran out
 
   double pad() const { return 1e-7 * cell; }
   std::uint32_t count(std::size_t c) const { return offsets[c + 1] - offsets[c]; }
@@ -131,8 +140,10 @@ struct Grid {
   }
 };
 
-// The grid over the image for these occluders, crowded cells subdivided (see build_crowded_cell).
-Grid build_grid(const Camera& camera, std::span<const Segment2> segments);
+// The grid over the image for these occluders, crowded cells subdivided (see build_crowded_cell)
+// within max_quad_entries (0: kQuadEntriesPerOccluder per occluder plus kQuadEntriesFloor).
+std::size_t default_quad_budget(std::size_t occluders);
+Grid build_grid(const Camera& camera, std::span<const Segment2> segments, std::size_t max_quad_entries = 0);
 
 // The occluders' parts inside the viewing volume, projected.
 std::vector<Segment2> occluders_in_view(const Projector& projector, const Frustum& frustum,

@@ -10,6 +10,7 @@
 
 #include "geometry/error.h"
 #include "geometry/math.h"
+#include "lines/line_types.h"
 #include "lines/plot_paths.h"
 #include "lines/point_grid.h"
 

@@ -9,6 +9,7 @@
 #include "geometry/atomic_file.h"
 #include "geometry/error.h"
 #include "geometry/math.h"
+#include "lines/line_types.h"
 
 namespace lw {
 

@@ -495,7 +495,7 @@ VisibilityResult resolve_visibility(const Mesh& mesh, const Topology& topology, 
   const Projector projector(camera);
   const Frustum frustum = make_frustum(camera);
   std::vector<Segment2> segments = occluders_in_view(projector, frustum, occluders);
-  Grid grid = build_grid(camera, segments);
+  Grid grid = build_grid(camera, segments, options.max_quad_entries);
   const double radius = scene.scene_radius();
   Context ctx{mesh,
               topology,
@@ -537,6 +537,7 @@ VisibilityResult resolve_visibility(const Mesh& mesh, const Topology& topology, 
   stats.features = features.size();
   stats.occluders_in_view = ctx.occluders.size();
   stats.crowded_cells = ctx.grid.crowded.size();
+  stats.squares_saturated_by_budget = ctx.grid.saturated_by_budget;
   for (const FeatureResult& r : results) {
     stats.features_in_view += r.in_view;
     stats.crossing_tests += r.crossing_tests;

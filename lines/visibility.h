@@ -93,6 +93,9 @@ struct VisibilityOptions {
   // Self-occlusion tolerances, relative to RayScene::scene_radius() (see the header comment).
   double origin_offset_rel = 1e-5;
   double neighbor_ignore_rel = 1e-4;
+  // Bound on the occluder grid's quadtrees (lines/occluder_grid.h); 0 = the default, linear in
+  // the occluder count. Squares past it are resolved by rays instead of crossing tests.
+  std::size_t max_quad_entries = 0;
 };
 
 struct VisibilityStats {
@@ -103,6 +106,7 @@ struct VisibilityStats {
   std::size_t crossing_splits = 0;  // image-space T-junction splits
   std::size_t crowded_cells = 0;    // grid cells subdivided for holding too many occluders
   std::size_t crowded_cell_splits = 0;  // splits at the sides of saturated squares (see above)
+  std::size_t squares_saturated_by_budget = 0;  // crowded squares left whole: occluders too dense
   std::size_t pierce_splits = 0;    // where a feature passes through a triangle
   std::size_t rays = 0;             // visibility rays cast (midpoints, verification, bisection)
   std::size_t disagreements = 0;    // pieces whose verification rays disagreed (bisected)

@@ -269,26 +269,46 @@ bool read_rows_reduced(PngReader& r, const PngHeader& h, BoxReducer& reducer, st
   return true;
 }
 
+// A PNG file opened and its header read; it closes itself. The reader has a fixed address
+// (libpng's error callback holds a pointer to it), so this is neither copied nor moved.
+class OpenPng {
+ public:
+  explicit OpenPng(const fs::path& path) {
+    r_.file = std::fopen(path.c_str(), "rb");
+    if (!r_.file) throw InputError(path.string() + ": cannot open the image");
+    r_.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &r_, on_png_error, on_png_warning);
+    if (r_.png) r_.info = png_create_info_struct(r_.png);
+    if (!r_.png || !r_.info || !read_header(r_, header_)) {
+      close();  // the destructor does not run for a constructor that throws
+      throw InputError(path.string() + ": not a readable PNG: " + (r_.error[0] ? r_.error : "out of memory"));
+    }
+  }
+  ~OpenPng() { close(); }
+  OpenPng(const OpenPng&) = delete;
+  OpenPng& operator=(const OpenPng&) = delete;
+
+  PngReader& reader() { return r_; }
+  const PngHeader& header() const { return header_; }
+  bool interlaced() const { return png_get_interlace_type(r_.png, r_.info) != PNG_INTERLACE_NONE; }
+  void close() {
+    if (r_.png) png_destroy_read_struct(&r_.png, r_.info ? &r_.info : nullptr, nullptr);
+    if (r_.file) std::fclose(r_.file);
+    r_.png = nullptr;
+    r_.info = nullptr;
+    r_.file = nullptr;
+  }
+
+ private:
+  PngReader r_;
+  PngHeader header_;
+};
+
 }  // namespace
 
 ReducedImage read_png_reduced(const fs::path& path, int max_side, std::int64_t max_pixels) {
-  PngReader r;
-  r.file = std::fopen(path.c_str(), "rb");
-  if (!r.file) throw InputError(path.string() + ": cannot open the image");
-  r.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &r, on_png_error, on_png_warning);
-  if (r.png) r.info = png_create_info_struct(r.png);
-  const auto close = [&] {
-    png_destroy_read_struct(&r.png, r.info ? &r.info : nullptr, nullptr);
-    std::fclose(r.file);
-  };
-  PngHeader h;
-  if (!r.png || !r.info || !read_header(r, h)) {
-    close();
-    throw InputError(path.string() + ": not a readable PNG: " + (r.error[0] ? r.error : "out of memory"));
-  }
-  const bool interlaced = png_get_interlace_type(r.png, r.info) != PNG_INTERLACE_NONE;
-  if (interlaced) {  // every pass touches every row: decoded whole, within the pixel budget
-    close();
+  OpenPng png(path);
+  if (png.interlaced()) {  // every pass touches every row: decoded whole, within the pixel budget
+    png.close();
     const RawImage raw = read_png(path, max_pixels);
     const int factor = reduction_factor(raw.width, raw.height, max_side);
     BoxReducer reducer(raw.width, raw.height, raw.channels, factor);
@@ -303,14 +323,14 @@ ReducedImage read_png_reduced(const fs::path& path, int max_side, std::int64_t m
     }
     return {reducer.out_width(), reducer.out_height(), raw.channels, raw.dpi, reducer.take()};
   }
+  const PngHeader& h = png.header();
   const int factor = reduction_factor(h.width, h.height, max_side);
   BoxReducer reducer(int(h.width), int(h.height), h.channels, factor);
   const std::size_t samples = std::size_t(h.width) * std::size_t(h.channels);
   std::vector<std::uint8_t> row(samples * (h.bits == 16 ? 2 : 1));
   std::vector<float> values(samples);
-  const bool ok = read_rows_reduced(r, h, reducer, row, values);
-  close();
-  if (!ok) throw InputError(path.string() + ": damaged PNG: " + r.error);
+  if (!read_rows_reduced(png.reader(), h, reducer, row, values))
+    throw InputError(path.string() + ": damaged PNG: " + png.reader().error);
   return {reducer.out_width(), reducer.out_height(), h.channels, h.dpi, reducer.take()};
 }
 
@@ -333,25 +353,11 @@ bool has_png_signature(const fs::path& path) {
 }
 
 RawImage read_png(const fs::path& path, std::int64_t max_pixels) {
-  PngReader r;
-  r.file = std::fopen(path.c_str(), "rb");
-  if (!r.file) throw InputError(path.string() + ": cannot open the image");
-  r.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &r, on_png_error, on_png_warning);
-  if (r.png) r.info = png_create_info_struct(r.png);
-  const auto close = [&] {
-    png_destroy_read_struct(&r.png, r.info ? &r.info : nullptr, nullptr);
-    std::fclose(r.file);
-  };
-  PngHeader h;
-  if (!r.png || !r.info || !read_header(r, h)) {
-    close();
-    throw InputError(path.string() + ": not a readable PNG: " + (r.error[0] ? r.error : "out of memory"));
-  }
-  if (std::int64_t(h.width) * std::int64_t(h.height) > max_pixels) {
-    close();
+  OpenPng png(path);
+  const PngHeader& h = png.header();
+  if (std::int64_t(h.width) * std::int64_t(h.height) > max_pixels)
     throw InputError(path.string() + ": the image is too large (" + std::to_string(h.width) + "x" +
                      std::to_string(h.height) + ")");
-  }
   RawImage image;
   image.width = int(h.width);
   image.height = int(h.height);
@@ -370,9 +376,7 @@ RawImage read_png(const fs::path& path, std::int64_t max_pixels) {
   const std::size_t row = std::size_t(h.width) * std::size_t(h.channels) * std::size_t(image.bits / 8);
   std::vector<png_bytep> rows(h.height);
   for (std::size_t y = 0; y < h.height; ++y) rows[y] = base + y * row;
-  const bool ok = read_rows(r, rows.data());
-  close();
-  if (!ok) throw InputError(path.string() + ": damaged PNG: " + r.error);
+  if (!read_rows(png.reader(), rows.data())) throw InputError(path.string() + ": damaged PNG: " + png.reader().error);
   return image;
 }
 

@@ -187,6 +187,11 @@ float toon_band(float intensity, int levels, float edge_width);
 // Blinn-Phong term passes the threshold (only on the lit, unshadowed side).
 glm::vec3 toon_color(const glm::vec3& kd, const glm::vec3& n, const glm::vec3& l,
                      const glm::vec3& v, float visibility, float ambient, const ToonParams& p);
+// The same with toon_specular_cutoff(p) computed once by the caller: below that n.h the
+// highlight cannot reach its band, so most samples skip the pow.
+glm::vec3 toon_color(const glm::vec3& kd, const glm::vec3& n, const glm::vec3& l, const glm::vec3& v,
+                     float visibility, float ambient, const ToonParams& p, float specular_cutoff_nh);
+float toon_specular_cutoff(const ToonParams& p);
 
 struct GoochTones {
   glm::vec3 cool;

@@ -76,23 +76,26 @@ float toon_band(float intensity, int levels, float edge_width) {
 
 namespace {
 
-// (n.h) below which (n.h)^shininess < lower: one pow per parameter set, not per sample.
+// (n.h) below which (n.h)^shininess < lower, so the pow can be skipped there.
 float specular_cutoff(float lower, float shininess) {
   if (!(lower > 0.0f) || !(shininess > 0.0f)) return 0.0f;
-  thread_local float cached_lower = -1.0f, cached_shininess = -1.0f, cached_cutoff = 0.0f;
-  if (lower != cached_lower || shininess != cached_shininess) {
-    cached_lower = lower;
-    cached_shininess = shininess;
-    // A hair below the exact root, so rounding can only make us compute a pow we did not need.
-    cached_cutoff = std::pow(lower, 1.0f / shininess) * (1.0f - 1e-5f);
-  }
-  return cached_cutoff;
+  // A hair below the exact root, so rounding can only make us compute a pow we did not need.
+  return std::pow(lower, 1.0f / shininess) * (1.0f - 1e-5f);
 }
 
 }  // namespace
 
+float toon_specular_cutoff(const ToonParams& p) {
+  return p.specular ? specular_cutoff(p.specular_threshold - 0.5f * p.edge_width, p.shininess) : 0.0f;
+}
+
 glm::vec3 toon_color(const glm::vec3& kd, const glm::vec3& n, const glm::vec3& l,
                      const glm::vec3& v, float visibility, float ambient, const ToonParams& p) {
+  return toon_color(kd, n, l, v, visibility, ambient, p, toon_specular_cutoff(p));
+}
+
+glm::vec3 toon_color(const glm::vec3& kd, const glm::vec3& n, const glm::vec3& l, const glm::vec3& v,
+                     float visibility, float ambient, const ToonParams& p, float specular_cutoff_nh) {
   const float intensity = light_intensity(n, l, visibility);
   glm::vec3 color = kd * lit(toon_band(intensity, p.levels, p.edge_width), ambient);
   if (p.specular && intensity > 0.0f) {
@@ -100,7 +103,7 @@ glm::vec3 toon_color(const glm::vec3& kd, const glm::vec3& n, const glm::vec3& l
     const float half = 0.5f * p.edge_width;
     const float nh = std::max(0.0f, glm::dot(n, h));
     // Far from the highlight (most samples) the power cannot reach the band: skip it.
-    if (nh < specular_cutoff(p.specular_threshold - half, p.shininess)) return color;
+    if (nh < specular_cutoff_nh) return color;
     const float s = std::pow(nh, p.shininess);
     const float w = half > 0.0f ? smoothstep(p.specular_threshold - half, p.specular_threshold + half, s)
                                 : (s > p.specular_threshold ? 1.0f : 0.0f);
@@ -307,6 +310,7 @@ struct Look {
   const HatchParams* hatch = nullptr;
   const glm::vec3* color = nullptr;  // replaces the material colour and texture
   HatchSpace hatch_space = HatchSpace::triplanar;  // resolved (never automatic)
+  float toon_specular_cutoff = 0.0f;               // of *toon, computed once
 };
 
 HatchSpace resolve_hatch_space(HatchSpace space, bool mesh_has_uvs) {
@@ -331,6 +335,12 @@ struct StyleContext {
   double bounds_radius = 1.0;
   double shadow_offset = 1e-6;
 };
+
+Look make_look(ShadeStyle style, const ToonParams& toon, const GoochParams& gooch, const HatchParams& hatch,
+               const glm::vec3* color, bool mesh_has_uvs) {
+  return {style, &toon, &gooch, &hatch, color, resolve_hatch_space(hatch.space, mesh_has_uvs),
+          lw::toon_specular_cutoff(toon)};
+}
 
 const Look& look_of(const StyleContext& c, const SurfaceSample& s) {
   return s.object_id < c.object_looks.size() ? c.object_looks[s.object_id] : c.look;
@@ -425,7 +435,8 @@ glm::vec3 shade_sample(const StyleContext& c, const SurfaceSample& s, const glm:
   const float intensity = light_intensity(s.normal, c.light, visibility);
   switch (look.style) {
     case ShadeStyle::toon:
-      return toon_color(base_color(c, s, look), s.normal, c.light, s.view, visibility, o.ambient, *look.toon);
+      return toon_color(base_color(c, s, look), s.normal, c.light, s.view, visibility, o.ambient, *look.toon,
+                        look.toon_specular_cutoff);
     case ShadeStyle::hatch: {
       const HatchParams& hatch = *look.hatch;
       const HatchTexel h = hatch_tones(c, s, pixel, look);
@@ -530,16 +541,14 @@ ShadeResult shade_image_with_stats(const Mesh& mesh, const RayScene& scene, cons
   c.mesh = &mesh;
   c.scene = &scene;
   c.options = &options;
-  c.look = {options.style, &options.toon, &options.gooch, &options.hatch, nullptr,
-            resolve_hatch_space(options.hatch.space, mesh.has_uvs())};
+  c.look = make_look(options.style, options.toon, options.gooch, options.hatch, nullptr, mesh.has_uvs());
   // Objects with their own look; the others keep the image-wide one.
   std::size_t look_count = 0;
   for (const ObjectShade& object : options.objects) look_count = std::max<std::size_t>(look_count, object.object_id + 1u);
   if (!options.objects.empty()) c.object_looks.assign(std::max(look_count, mesh.object_names.size()), c.look);
   for (const ObjectShade& object : options.objects)
-    c.object_looks[object.object_id] = {object.style, &object.toon, &object.gooch, &object.hatch,
-                                        object.color ? &*object.color : nullptr,
-                                        resolve_hatch_space(object.hatch.space, mesh.has_uvs())};
+    c.object_looks[object.object_id] = make_look(object.style, object.toon, object.gooch, object.hatch,
+                                                 object.color ? &*object.color : nullptr, mesh.has_uvs());
   bool needs_color = false, hatch = false;
   const auto note = [&](const Look& look) {
     needs_color = needs_color || look.style != ShadeStyle::hatch || look.hatch->tint;

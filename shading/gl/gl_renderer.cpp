@@ -102,8 +102,11 @@ glm::mat4 to_float(const glm::dmat4& m) { return glm::mat4(m); }
 
 }  // namespace
 
-// Triangles drawn with one material's texture and tint.
+// Triangles drawn with one look (a scene object's own, or the image-wide one) and one
+// material's texture and tint.
+inline constexpr std::uint32_t kImageWideLook = ~std::uint32_t(0);
 struct MaterialRange {
+  std::uint32_t object = kImageWideLook;  // object id of an object with its own look
   std::uint32_t material = 0;
   std::size_t first_triangle = 0;
   std::size_t triangle_count = 0;
@@ -197,18 +200,30 @@ GlRenderer::GlRenderer(const Mesh& mesh, const Topology& topology, const ShadeOp
   const std::vector<GlVertex> vertices = build_gl_vertices(mesh, topology, shade.crease_degrees);
   const std::vector<std::uint32_t> adjacency = build_adjacency_indices(mesh, topology);
 
-  // Triangles grouped by material (stable), so each group draws with its own texture.
+  // Triangles grouped by look, then material (stable), so each group draws with its own
+  // style uniforms and texture. Objects without a look of their own share the image-wide one.
+  std::vector<bool> has_own_look;
+  for (const ObjectShade& object : shade.objects) {
+    if (object.object_id >= has_own_look.size()) has_own_look.resize(object.object_id + 1u, false);
+    has_own_look[object.object_id] = true;
+  }
+  const auto look_of = [&](std::uint32_t f) {
+    const std::uint32_t object = mesh.object_ids.empty() ? 0u : mesh.object_ids[f];
+    return object < has_own_look.size() && has_own_look[object] ? object : kImageWideLook;
+  };
+  const auto material_of = [&](std::uint32_t f) { return mesh.material_ids.empty() ? 0u : mesh.material_ids[f]; };
   std::vector<std::uint32_t> order(r.triangles);
   std::iota(order.begin(), order.end(), 0u);
-  const auto material_of = [&](std::uint32_t f) { return mesh.material_ids.empty() ? 0u : mesh.material_ids[f]; };
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::uint32_t a, std::uint32_t b) { return material_of(a) < material_of(b); });
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return std::pair(look_of(a), material_of(a)) < std::pair(look_of(b), material_of(b));
+  });
   std::vector<std::uint32_t> indices(adjacency.size());
   for (std::size_t i = 0; i < order.size(); ++i) {
     std::copy_n(adjacency.begin() + std::ptrdiff_t(6 * std::size_t(order[i])), 6,
                 indices.begin() + std::ptrdiff_t(6 * i));
-    const std::uint32_t m = material_of(order[i]);
-    if (r.ranges.empty() || r.ranges.back().material != m) r.ranges.push_back({m, i, 0});
+    const std::uint32_t look = look_of(order[i]), m = material_of(order[i]);
+    if (r.ranges.empty() || r.ranges.back().object != look || r.ranges.back().material != m)
+      r.ranges.push_back({look, m, i, 0});
     ++r.ranges.back().triangle_count;
   }
 
@@ -277,7 +292,6 @@ void GlRenderer::draw(const Camera& camera, const GlOptions& options, GlOutput o
   r.set("NearPlane", camera.near_plane);
   r.set("FarPlane", camera.far_plane);
   r.set("EdgeDepthBias", options.edge_depth_bias > 0.0 ? options.edge_depth_bias : 0.01 * r.bounds.radius());
-  r.set_style_uniforms(camera, o);
 
   if (output == GlOutput::edge_depth) {
     glDisable(GL_DEPTH_TEST);
@@ -288,16 +302,31 @@ void GlRenderer::draw(const Camera& camera, const GlOptions& options, GlOutput o
   }
   glDisable(GL_CULL_FACE);  // the report draws every triangle; back faces lose the depth test
 
-  if (o.style == ShadeStyle::hatch && output == GlOutput::shaded) {
-    if (!r.tam_texture) r.tam_texture = upload_tonal_art_map(default_tonal_art_map());
-    glBindTextureUnit(1, r.tam_texture);
-    r.set("TamSize", float(default_tonal_art_map().levels.front().size));
-  }
-
   glBindVertexArray(r.vao);
   for (const MaterialRange& range : r.ranges) {
+    // The range's look: the image-wide options, or an object's style, parameters and colour
+    // over them (as shade_image does).
+    const ObjectShade* own = nullptr;
+    for (const ObjectShade& object : o.objects)
+      if (range.object != kImageWideLook && object.object_id == range.object) own = &object;
+    ShadeOptions look = o;
+    if (own) {
+      look.style = own->style;
+      look.toon = own->toon;
+      look.gooch = own->gooch;
+      look.hatch = own->hatch;
+    }
+    r.set_style_uniforms(camera, look);
+    r.set("HasObjectColor", own != nullptr && own->color.has_value());
+    if (own && own->color) r.set("ObjectColor", *own->color);
+
+    if (look.style == ShadeStyle::hatch && output == GlOutput::shaded) {
+      if (!r.tam_texture) r.tam_texture = upload_tonal_art_map(default_tonal_art_map());
+      glBindTextureUnit(1, r.tam_texture);
+      r.set("TamSize", float(default_tonal_art_map().levels.front().size));
+    }
     const GLuint texture = range.material < r.material_textures.size() ? r.material_textures[range.material] : 0;
-    const bool textured = texture != 0 && !(o.style == ShadeStyle::hatch && !o.hatch.tint);
+    const bool textured = texture != 0 && !(look.style == ShadeStyle::hatch && !look.hatch.tint);
     r.set("HasTexture", textured);
     if (textured) {
       glBindTextureUnit(0, texture);

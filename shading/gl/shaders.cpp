@@ -205,6 +205,8 @@ uniform float TamSize;              // finest level, texels
 uniform bool HasTexture;            // the material's diffuse texture
 uniform sampler2D DiffuseTexture;
 uniform vec3 TextureTint;           // the material's diffuse colour, or 1 without one
+uniform bool HasObjectColor;        // a scene's per-object colour: replaces material and texture
+uniform vec3 ObjectColor;
 uniform float PixelTexelSize;
 uniform bool PixelLit;
 
@@ -347,6 +349,7 @@ void hatchTones(HatchFrame f, vec3 n, out float h[6]) {
 }
 
 vec3 baseColor() {
+  if (HasObjectColor) return ObjectColor;
   vec3 kd = fs_in.color;
   if (HasTexture) {
     vec4 t;

@@ -6,10 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <sys/stat.h>
+#include <zlib.h>
 
+#include "../geometry/test_robust_inputs.h"
+#include "geometry/math.h"
+#include "shading/image.h"
 #include "test_bad_input_run.h"
 #include "test_support.h"
-#include "../geometry/test_robust_inputs.h"
 
 namespace lw {
 namespace {
@@ -22,11 +25,7 @@ using lw::testing::RunResult;
 using lw::testing::scratch_dir;
 using lw::testing::write_file;
 
-RunLimits memory_limited() {
-  RunLimits limits;
-  limits.memory_bytes = std::uint64_t(2) << 30;
-  return limits;
-}
+using lw::testing::memory_limited;
 
 std::vector<std::string> small_render(const fs::path& mesh, const fs::path& out, std::vector<std::string> extra = {}) {
   std::vector<std::string> args{"render", mesh.string(), "-o", out.string(), "--size", "100x80", "--samples", "1", "--quiet"};
@@ -94,6 +93,41 @@ std::vector<NumberCase> number_cases() {
 
 INSTANTIATE_TEST_SUITE_P(Options, HostileNumber, ::testing::ValuesIn(number_cases()),
                          [](const ::testing::TestParamInfo<NumberCase>& p) { return p.param.name; });
+
+// The GL commands share the rule: their numbers are refused before a context is made.
+struct GlCommandCase {
+  std::string name;
+  std::vector<std::string> args;  // after the command and the mesh
+  std::string needle;
+};
+std::ostream& operator<<(std::ostream& os, const GlCommandCase& c) { return os << c.name; }
+
+class HostileGlNumber : public ::testing::TestWithParam<GlCommandCase> {};
+
+TEST_P(HostileGlNumber, RefusedNamingTheOption) {
+  const GlCommandCase& c = GetParam();
+  const fs::path dir = scratch_dir();
+  write_file(dir / "box.obj", robust::obj_text(robust::unit_box()));
+  std::vector<std::string> args{c.args.front(), (dir / "box.obj").string()};
+  args.insert(args.end(), c.args.begin() + 1, c.args.end());
+  const RunResult run = run_linework_limited(args, memory_limited());
+  expect_refused(run, c.needle, dir / "shot.png");
+}
+
+std::vector<GlCommandCase> gl_number_cases() {
+  return {
+      {"compare_azimuth_nan", {"compare", "--azimuth", "nan"}, "--azimuth"},
+      {"compare_elevation_inf", {"compare", "--elevation", "inf"}, "--elevation"},
+      {"compare_scale_nan", {"compare", "--scale", "nan"}, "--scale"},
+      {"compare_edge_width_nan", {"compare", "--edge-width", "nan"}, "--edge-width"},
+      {"compare_tolerance_nan", {"compare", "--tolerance", "nan"}, "--tolerance"},
+      {"preview_azimuth_inf", {"preview", "--azimuth", "inf", "--screenshot", "shot.png"}, "--azimuth"},
+      {"preview_pct_extend_nan", {"preview", "--pct-extend", "nan", "--screenshot", "shot.png"}, "--pct-extend"},
+  };
+}
+
+INSTANTIATE_TEST_SUITE_P(GlCommands, HostileGlNumber, ::testing::ValuesIn(gl_number_cases()),
+                         [](const ::testing::TestParamInfo<GlCommandCase>& p) { return p.param.name; });
 
 // The same values in a scene file: camera keys and scene-only numbers.
 struct SceneCase {
@@ -329,6 +363,102 @@ TEST(MissingTexture, WarnsNamingTheFileAndDrawsTheMaterialColour) {
   const RunResult plain = run_linework_limited(small_render(dir / "plain.obj", dir / "plain.png"));
   ASSERT_EQ(plain.exit_code, 0) << plain.describe();
   EXPECT_EQ(lw::testing::compare_png_files(dir / "out.png", dir / "plain.png"), "");
+}
+
+
+// ---- texture decompression bombs ----
+
+void put_be32(std::string& out, std::uint32_t v) {
+  for (int shift = 24; shift >= 0; shift -= 8) out.push_back(char((v >> shift) & 0xff));
+}
+
+void put_png_chunk(std::string& out, const char* type, const std::string& data) {
+  put_be32(out, std::uint32_t(data.size()));
+  const std::string body = std::string(type, 4) + data;
+  out += body;
+  put_be32(out, std::uint32_t(::crc32(0, reinterpret_cast<const Bytef*>(body.data()), uInt(body.size()))));
+}
+
+// A PNG of side x side RGBA16 pixels, every sample 0x8080 (opaque mid grey), deflated row by
+// row so the test never holds the decoded image: 8192^2 is 512 MB decoded, 2 MB on disk. With
+// `rows` = false the file stops after its header (no IDAT), as a 74-byte bomb does.
+std::string png_bomb(std::uint32_t side, bool rows) {
+  std::string png("\x89PNG\r\n\x1a\n", 8), header;
+  put_be32(header, side);
+  put_be32(header, side);
+  header += std::string("\x10\x06\x00\x00\x00", 5);  // 16 bits, RGBA, deflate, no filter type, no interlace
+  put_png_chunk(png, "IHDR", header);
+  if (rows) {
+    z_stream z{};
+    deflateInit(&z, 6);
+    std::string row(1 + std::size_t(side) * 8, char(0x80));
+    row[0] = 0;  // filter: none
+    std::string compressed;
+    std::vector<unsigned char> buffer(1 << 16);
+    for (std::uint32_t y = 0; y <= side; ++y) {
+      const bool last = y == side;
+      z.next_in = last ? nullptr : reinterpret_cast<Bytef*>(row.data());
+      z.avail_in = last ? 0 : uInt(row.size());
+      do {
+        z.next_out = buffer.data();
+        z.avail_out = uInt(buffer.size());
+        deflate(&z, last ? Z_FINISH : Z_NO_FLUSH);
+        compressed.append(reinterpret_cast<const char*>(buffer.data()), buffer.size() - z.avail_out);
+      } while (z.avail_out == 0);
+    }
+    deflateEnd(&z);
+    put_png_chunk(png, "IDAT", compressed);
+  }
+  put_png_chunk(png, "IEND", "");
+  return png;
+}
+
+std::string textured_box_obj() {
+  // The unit box's faces with texture coordinates, so the texture is really sampled.
+  const Mesh box = robust::unit_box();
+  std::string obj = "mtllib box.mtl\nusemtl grey\nvt 0 0\nvt 1 0\nvt 1 1\n";
+  for (const glm::vec3& p : box.positions)
+    obj += "v " + robust::number(p.x) + " " + robust::number(p.y) + " " + robust::number(p.z) + "\n";
+  for (const glm::uvec3& t : box.triangles)
+    obj += "f " + std::to_string(t.x + 1) + "/1 " + std::to_string(t.y + 1) + "/2 " + std::to_string(t.z + 1) + "/3\n";
+  return obj;
+}
+
+// A texture far larger than the render can use is reduced while it is read, row by row: the
+// render completes under the memory limit, and the box is drawn in the texture's grey.
+TEST(TextureBomb, HugeTextureIsReducedWithinTheMemoryLimit) {
+  const fs::path dir = scratch_dir();
+  write_file(dir / "bomb.png", png_bomb(8192, true));
+  ASSERT_LT(fs::file_size(dir / "bomb.png"), 8u << 20);
+  write_file(dir / "box.mtl", "newmtl grey\nKd 1 1 1\nmap_Kd bomb.png\n");
+  write_file(dir / "box.obj", textured_box_obj());
+  const RunResult run =
+      run_linework_limited(small_render(dir / "box.obj", dir / "out.png", {"--style", "flat", "--lines", "none"}),
+                           memory_limited());
+  ASSERT_EQ(run.exit_code, 0) << run.describe();
+  const Image out = read_image(dir / "out.png");
+  // The centre of the image is the box, in the texture's colour: 0x8080 of 0xffff is 0.502
+  // in sRGB, about 128 of 255 (the flat style draws the texture as it is).
+  const glm::vec4 centre = out.at(out.width / 2, out.height / 2);
+  const float srgb = srgb_from_linear(centre.r / std::max(centre.a, 1e-6f));
+  EXPECT_NEAR(srgb, 0.502f, 0.02f) << "centre " << centre.r << " " << centre.g << " " << centre.b;
+}
+
+// A header that claims 16384^2 RGBA16 (2 GB decoded) and ends: refused or warned about,
+// naming the file, without the allocation.
+TEST(TextureBomb, HeaderOnlyTextureAllocatesNothing) {
+  const fs::path dir = scratch_dir();
+  write_file(dir / "bomb.png", png_bomb(16384, false));
+  ASSERT_LT(fs::file_size(dir / "bomb.png"), 100u);
+  write_file(dir / "box.mtl", "newmtl grey\nKd 0.8 0.1 0.1\nmap_Kd bomb.png\n");
+  write_file(dir / "box.obj", textured_box_obj());
+  const RunResult run = run_linework_limited(small_render(dir / "box.obj", dir / "out.png"), memory_limited());
+  ASSERT_FALSE(run.crashed()) << run.describe();
+  ASSERT_FALSE(run.timed_out) << run.describe();
+  EXPECT_TRUE(run.exit_code == 0 || run.exit_code == 2) << run.describe();
+  EXPECT_NE(run.output.find("bomb.png"), std::string::npos) << run.output;
+  EXPECT_EQ(fs::exists(dir / "out.png"), run.exit_code == 0);
+  EXPECT_TRUE(leftover_temporaries(dir).empty());
 }
 
 }  // namespace

@@ -18,14 +18,8 @@ using lw::testing::RunResult;
 using lw::testing::scratch_dir;
 using lw::testing::write_file;
 
-// A normal small render needs about 1 GB of address space (thread stacks, libraries); a file
-// of 10^12 faces would need terabytes.
-RunLimits memory_limited() {
-  RunLimits limits;
-  limits.memory_bytes = std::uint64_t(2) << 30;
-  limits.timeout_seconds = 30;
-  return limits;
-}
+// Refusals are fast: 30 s is a generous hang guard.
+RunLimits memory_limited() { return lw::testing::memory_limited(30); }
 
 // `extra` replaces the small default image options.
 std::vector<std::string> render_args(const fs::path& mesh, const fs::path& out, std::vector<std::string> extra = {}) {

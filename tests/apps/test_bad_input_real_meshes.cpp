@@ -14,13 +14,14 @@
 #include <cstdlib>
 #include <set>
 
+#include "../geometry/test_robust_invariants.h"
 #include "apps/pipeline.h"
 #include "geometry/error.h"
 #include "geometry/import.h"
 #include "geometry/ray_scene.h"
 #include "geometry/topology.h"
+#include "lines/line_types.h"
 #include "test_support.h"
-#include "../geometry/test_robust_invariants.h"
 
 namespace lw {
 namespace {

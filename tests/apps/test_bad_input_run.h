@@ -43,6 +43,15 @@ struct RunLimits {
   std::uint64_t memory_bytes = 0;
 };
 
+// A normal small render needs about 1 GB of address space (thread stacks, libraries); a file of
+// 10^12 faces, or a scene built to exhaust memory, would need terabytes.
+inline RunLimits memory_limited(double timeout_seconds = RunLimits{}.timeout_seconds) {
+  RunLimits limits;
+  limits.memory_bytes = std::uint64_t(2) << 30;
+  limits.timeout_seconds = timeout_seconds;
+  return limits;
+}
+
 struct RunResult {
   int exit_code = -1;    // -1 unless it exited
   int signal = 0;        // the signal that ended it, 0 if it exited

@@ -16,35 +16,48 @@
 namespace lw {
 namespace {
 
-// Open ends of visible contour chains inside the image window [lo, hi].
-int visible_contour_ends_in(const LineDrawing& drawing, glm::dvec2 lo, glm::dvec2 hi) {
+// Open ends of visible contour chains within radius_px of where `point` projects.
+int visible_contour_ends_near(const LineDrawing& drawing, const Camera& camera, const glm::dvec3& point, double radius_px) {
+  const ImagePoint centre = project(camera, point);
   int ends = 0;
   for (const Polyline& chain : drawing.chains) {
     if (chain.closed || !chain.visible() || chain.type != LineType::contour) continue;
     for (const glm::dvec3& p : {chain.points.front(), chain.points.back()})
-      if (p.x >= lo.x && p.y >= lo.y && p.x <= hi.x && p.y <= hi.y) ++ends;
+      if (glm::distance(glm::dvec2(p), glm::dvec2(centre.x, centre.y)) <= radius_px) ++ends;
   }
   return ends;
 }
 
+// The camera is given exactly (what `linework render data/demo/demo.obj --azimuth 20
+// --elevation 28 --size 1600x1000` framed), and the place by the point of the blob's surface
+// between the two cusps: a change of framing does not move the case away.
 TEST(Drawing, DemoOutlineIsUnbrokenByDefaultAndExactWithJoinZero) {
   const Mesh mesh = load_mesh(testing::source_dir() / "data/demo/demo.obj");
   const Topology topology = build_topology(mesh);
   const RayScene scene(mesh);
-  Camera intrinsics;  // as `linework render data/demo/demo.obj --azimuth 20 --elevation 28 --size 1600x1000`
+  Camera intrinsics;
   intrinsics.width = 1600;
   intrinsics.height = 1000;
-  const Camera camera = frame_points(mesh.positions, {20.0, 28.0}, intrinsics, 0.05);
-  const glm::dvec2 lo(330, 235), hi(400, 295);
+  intrinsics.fov_y_degrees = 30.0;
+  const glm::dvec3 eye(3.1283132201451789, 5.6774806938184366, 8.262139260808361);
+  const glm::dvec3 forward(-0.30198586225866442, -0.46947156278589081, -0.8296993375502143);
+  Camera camera = look_at(eye, eye + forward, {0.0, 1.0, 0.0}, intrinsics);
+  fit_clip_planes(camera, mesh_bounds(mesh));
+  // The two cusps where the unbridged outline stops, 4.09 px apart in this view.
+  const glm::dvec3 cusp_a(-2.49085093, 1.98234212, -0.0654894784), cusp_b(-2.49281859, 1.96463203, -0.10718134);
+  const glm::dvec3 between = 0.5 * (cusp_a + cusp_b);
+  constexpr double kNear = 20.0;  // px: the cusps and nothing else (the next outline end is far)
 
   LineSettings defaults;
   const LineDrawing drawn = draw_lines(mesh, topology, scene, camera, defaults);
-  EXPECT_EQ(visible_contour_ends_in(drawn, lo, hi), 0);
+  EXPECT_EQ(visible_contour_ends_near(drawn, camera, between, kNear), 0);
 
   LineSettings unbridged;
   unbridged.extract.bridge_contour_cusps = false;
   const LineDrawing gap = draw_lines(mesh, topology, scene, camera, unbridged);
-  EXPECT_EQ(visible_contour_ends_in(gap, lo, hi), 2);  // the two cusps, 4.09 px apart
+  EXPECT_EQ(visible_contour_ends_near(gap, camera, between, kNear), 2);
+  EXPECT_EQ(visible_contour_ends_near(gap, camera, cusp_a, 0.5), 1);
+  EXPECT_EQ(visible_contour_ends_near(gap, camera, cusp_b, 0.5), 1);
 
   // Exact chains keep exactly the fold edges: no bridges.
   LineSettings exact;
@@ -56,7 +69,6 @@ TEST(Drawing, DemoOutlineIsUnbrokenByDefaultAndExactWithJoinZero) {
   EXPECT_EQ(contour_count(exact_drawing), contour_count(gap));
   EXPECT_GT(contour_count(drawn), contour_count(gap));
 }
-
 
 // Segments of polylines bucketed in a grid of square cells, for distance queries up to a bound.
 class SegmentBuckets {

@@ -16,6 +16,7 @@
 #include "geometry/topology.h"
 #include "lines/chain.h"
 #include "lines/extract.h"
+#include "lines/line_types.h"
 #include "lines/visibility.h"
 #include "stroke_fixtures.h"
 #include "test_support.h"

@@ -14,6 +14,7 @@
 #include "geometry/error.h"
 #include "geometry/primitives.h"
 #include "lines/extract.h"
+#include "lines/line_types.h"
 
 namespace lw {
 namespace {

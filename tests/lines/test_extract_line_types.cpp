@@ -3,6 +3,7 @@
 
 #include "geometry/error.h"
 #include "geometry/polyline.h"
+#include "lines/line_types.h"
 
 namespace lw {
 namespace {

@@ -200,6 +200,61 @@ TEST(HostileFans, OrdinaryMeshesHaveNoCrowdedCells) {
   EXPECT_EQ(d.result.stats.crowded_cell_splits, 0u);
 }
 
+// The star's border is 100000 spikes 0.5 units long, 0.015 px apart at the rim: long occluders
+// lying densely side by side. Quadtrees down to kSaturatedCellPx along every spike took
+// quadratic time and memory (a 1M-corner star: minutes and 10 GB); the quadtree budget
+// leaves the densest squares to rays.
+TEST(HostileFans, DenseSpikesStayWithinTheQuadtreeBudget) {
+  const Mesh mesh = star_fanned_from_centre(kFlat);
+  const Camera camera = facing_camera(kFlat, {0.0, 0.0});
+  const Drawn d = resolve_front_view(mesh, camera);
+  const VisibilityStats& s = d.result.stats;
+  EXPECT_GT(s.squares_saturated_by_budget, 0u);
+  EXPECT_LT(double(s.crossing_tests) / double(s.features), 1000.0);  // all pairs would be 100k
+  const double px_per_unit = camera.height / camera.ortho_height;
+  EXPECT_NEAR(visible_border_px(camera, d) / (ring_length(mesh, 1, kCorners) * px_per_unit), 1.0, 1e-6);
+  EXPECT_LT(d.seconds, kNotQuadraticSeconds);
+}
+
+// Squares left to rays give the answer the crossing tests give: a smaller star, partly behind
+// a bar, resolved with a tiny quadtree budget and with an unlimited one.
+TEST(HostileFans, SquaresLeftToRaysGiveTheSameVisibility) {
+  constexpr std::uint32_t n = 20'000;
+  std::vector<glm::vec3> p{glm::vec3(0.0f)};
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const double a = 2.0 * std::numbers::pi * k / n, r = k % 2 ? 0.5 : 1.0;
+    p.push_back(kFlat.at(r * std::cos(a), r * std::sin(a)));
+  }
+  std::vector<glm::uvec3> t;
+  for (std::uint32_t k = 0; k < n; ++k) t.push_back({0, 1 + k, 1 + (k + 1) % n});
+  Mesh mesh = fan_mesh(std::move(p), std::move(t));
+  append_mesh(mesh, make_box({-0.3, -1.2, 0.5}, {0.3, 1.2, 1.0}));  // between the eye and the star
+  const Camera camera = facing_camera(kFlat, {0.0, 0.0});
+  const Topology topology = build_topology(mesh);
+  const RayScene scene(mesh);
+  const testing::TestFeatures f = testing::test_features(mesh, topology, camera);
+  const auto star_border = [&](const VisibilityResult& r, bool visible) {
+    double px = 0;
+    for (const EdgePiece& piece : r.pieces) {
+      const FeatureEdge& e = f.all[piece.feature];
+      if (e.type == LineType::border && std::abs(e.a.z) < 1e-9 && (piece.qi == 0) == visible)
+        px += piece_length_px(camera, e, piece);
+    }
+    return px;
+  };
+  VisibilityOptions tiny = testing::exact_all_levels(), unlimited = tiny;
+  tiny.max_quad_entries = 50'000;
+  unlimited.max_quad_entries = std::size_t(1) << 40;
+  const VisibilityResult rays = resolve_visibility(mesh, topology, scene, camera, f.all, f.occluders, tiny);
+  const VisibilityResult pairs = resolve_visibility(mesh, topology, scene, camera, f.all, f.occluders, unlimited);
+  ASSERT_GT(rays.stats.squares_saturated_by_budget, 0u);
+  ASSERT_EQ(pairs.stats.squares_saturated_by_budget, 0u);
+  const double visible = star_border(pairs, true), hidden = star_border(pairs, false);
+  ASSERT_GT(hidden, 0.1 * (visible + hidden));  // the bar hides a good part
+  EXPECT_NEAR(star_border(rays, true) / visible, 1.0, 1e-3);
+  EXPECT_NEAR(star_border(rays, false) / hidden, 1.0, 1e-3);
+}
+
 IntersectionSearch search(const Mesh& mesh, const IntersectionOptions& options = {}) {
   return search_intersection_lines(mesh, build_topology(mesh), options);
 }

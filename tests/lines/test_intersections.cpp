@@ -13,6 +13,7 @@
 
 #include "geometry/primitives.h"
 #include "lines/extract.h"
+#include "lines/line_types.h"
 
 namespace lw {
 namespace {

@@ -15,6 +15,7 @@
 #include "geometry/topology.h"
 #include "lines/chain.h"
 #include "lines/extract.h"
+#include "lines/line_types.h"
 #include "lines/visibility.h"
 #include "stroke_fixtures.h"
 #include "test_support.h"
@@ -79,6 +80,10 @@ TEST(OutlineGaps, StrandWhollyAlongAnotherIsStillDropped) {
 }
 
 // ---- The demo scene ----
+//
+// The camera is given exactly (it is what `linework render data/demo/demo.obj --azimuth 300
+// --elevation 0 --size 1600x1000` framed when the gap was seen), and the edges by their
+// corners in the mesh: a change of framing does not move the case away.
 
 struct DemoView {
   Mesh mesh;
@@ -86,12 +91,15 @@ struct DemoView {
   RayScene rays;
   Camera camera;
   std::vector<FeatureEdge> features, occluders;
-  explicit DemoView(double azimuth)
-      : mesh(load_mesh(testing::source_dir() / "data/demo/demo.obj")), topo(build_topology(mesh)), rays(mesh) {
-    Camera intrinsics;  // the render command's camera for --azimuth/--elevation
+  DemoView() : mesh(load_mesh(testing::source_dir() / "data/demo/demo.obj")), topo(build_topology(mesh)), rays(mesh) {
+    Camera intrinsics;
     intrinsics.width = 1600;
     intrinsics.height = 1000;
-    camera = frame_points(mesh.positions, {azimuth, 0.0}, intrinsics, 0.05);
+    intrinsics.fov_y_degrees = 30.0;
+    const glm::dvec3 eye(-7.1486461734493068, 0.99435132741928101, 4.0312706239958196);
+    const glm::dvec3 forward(0.8660254037844386, 0.0, -0.5);  // azimuth 300, elevation 0
+    camera = look_at(eye, eye + forward, {0.0, 1.0, 0.0}, intrinsics);
+    fit_clip_planes(camera, mesh_bounds(mesh));
     // The render command's lines (apps/pipeline.cpp draw_lines): default types, cusp bridges
     // on (as with tidying), contours, borders and non-manifold edges as occluders.
     const LineTypeSet occluder_types =
@@ -108,14 +116,14 @@ struct DemoView {
     const ImagePoint q = project(camera, p);
     return {q.x, q.y};
   }
-  // The contour feature whose ends project to a and b (either way round), or -1.
-  std::ptrdiff_t contour_between(glm::dvec2 a, glm::dvec2 b) const {
+  // The contour feature from a to b (mesh corners, either way round), or -1.
+  std::ptrdiff_t contour_between(glm::dvec3 a, glm::dvec3 b) const {
+    constexpr double kSameCorner = 1e-6;  // the corners are given to 9 digits
     for (std::size_t i = 0; i < features.size(); ++i) {
       const FeatureEdge& f = features[i];
       if (f.type != LineType::contour) continue;
-      const glm::dvec2 fa = image(f.a), fb = image(f.b);
-      if ((glm::distance(fa, a) < 0.01 && glm::distance(fb, b) < 0.01) ||
-          (glm::distance(fa, b) < 0.01 && glm::distance(fb, a) < 0.01))
+      if ((glm::distance(f.a, a) < kSameCorner && glm::distance(f.b, b) < kSameCorner) ||
+          (glm::distance(f.a, b) < kSameCorner && glm::distance(f.b, a) < kSameCorner))
         return std::ptrdiff_t(i);
     }
     return -1;
@@ -129,24 +137,34 @@ std::vector<Polyline> visible_contours(const std::vector<Polyline>& chains) {
   return out;
 }
 
-// `linework render data/demo/demo.obj --azimuth 300 --elevation 0 --size 1600x1000`: the blob's
-// outline had a 6.5 px gap at (253.5, 221.6)-(259.5, 219.1). There the contour steps from one
-// fold to the next: the contour edge P (image (244.27, 224.99)-(258.67, 219.60)) is crossed in
-// the image at (253.45, 221.55) by the contour edge Q ((245.27, 224.89)-(259.47, 219.10)),
-// which lies 0.05 nearer the eye. Past the crossing P really is behind Q's fold: its ray meets
-// a back face at 0.032 and Q's own front face at 0.058 (0.8% and 1.5% of the scene radius,
-// 80 and 145 times the neighbour allowance, neither in P's fans, both hits well inside their
-// triangles), so QI 2 there is right. Q is visible along its whole length and draws the
-// outline over the gap; tidying dropped Q because its points and its midpoint lay beside
-// other strands.
+// Where the image segments a-b and c-d cross (they do, in this test).
+glm::dvec2 crossing_of(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c, glm::dvec2 d) {
+  const glm::dvec2 u = b - a, v = d - c, w = c - a;
+  const double s = (w.x * v.y - w.y * v.x) / (u.x * v.y - u.y * v.x);
+  return a + s * u;
+}
+
+// The blob's outline had a 6.5 px gap in that render. There the contour steps from one fold to
+// the next: the contour edge P is crossed in the image by the contour edge Q, which lies 0.05
+// nearer the eye. Past the crossing P really is behind Q's fold: its ray meets a back face at
+// 0.032 and Q's own front face at 0.058 (0.8% and 1.5% of the scene radius, 80 and 145 times
+// the neighbour allowance, neither in P's fans, both hits well inside their triangles), so
+// QI 2 there is right. Q is visible along its whole length and draws the outline over the
+// gap; tidying dropped Q because its points and its midpoint lay beside other strands.
 TEST(OutlineGaps, DemoBlobOutlineAtAzimuth300HasNoGap) {
-  const DemoView view(300.0);
-  const glm::dvec2 crossing(253.45, 221.55), q_end(259.47, 219.10);
-  const std::ptrdiff_t p = view.contour_between({244.27, 224.99}, {258.67, 219.60});
-  const std::ptrdiff_t q = view.contour_between({245.27, 224.89}, q_end);
-  // The projected ends are given to 0.01 px (rounded): look them up with that tolerance.
+  const DemoView view;
+  const glm::dvec3 p_visible_end(-2.9956634, 1.84784997, -0.357981086), p_hidden_end(-2.96571159, 1.86615908, -0.327215642);
+  const glm::dvec3 q_start(-3.02976012, 1.84083521, -0.317648858), q_far_end(-3.00134254, 1.86001968, -0.286673218);
+  const std::ptrdiff_t p = view.contour_between(p_visible_end, p_hidden_end);
+  const std::ptrdiff_t q = view.contour_between(q_start, q_far_end);
   ASSERT_GE(p, 0);
   ASSERT_GE(q, 0);
+  const glm::dvec2 crossing =
+      crossing_of(view.image(p_visible_end), view.image(p_hidden_end), view.image(q_start), view.image(q_far_end));
+  const glm::dvec2 q_end = view.image(q_far_end);
+  // Within the image and a few pixels long, as seen (about 15 px, crossing 9 px along P).
+  ASSERT_GT(glm::distance(view.image(p_visible_end), view.image(p_hidden_end)), 5.0);
+  ASSERT_GT(glm::distance(crossing, q_end), 3.0);
 
   VisibilityOptions all_levels;
   all_levels.cleanup = false;
@@ -165,8 +183,7 @@ TEST(OutlineGaps, DemoBlobOutlineAtAzimuth300HasNoGap) {
   const FeatureEdge& pf = view.features[std::size_t(p)];
   const glm::dvec3 split = pf.a + p_pieces[0].t1 * (pf.b - pf.a);
   EXPECT_LT(glm::distance(view.image(split), crossing), 0.01);
-  const glm::dvec2 pa = view.image(pf.a);
-  const bool a_first = glm::distance(pa, glm::dvec2(244.27, 224.99)) < 0.01;  // the visible part is at a
+  const bool a_first = glm::distance(pf.a, p_visible_end) < 1e-6;  // pieces run from a to b
   EXPECT_EQ(p_pieces[a_first ? 0 : 1].qi, 0);
   EXPECT_EQ(p_pieces[a_first ? 1 : 0].qi, 2);
 

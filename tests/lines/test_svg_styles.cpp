@@ -1,6 +1,7 @@
 // Stylize: the style table per line type and visibility, width by depth and tapered ends.
 #include <gtest/gtest.h>
 
+#include "lines/line_types.h"
 #include "lines/stylize.h"
 
 namespace lw {

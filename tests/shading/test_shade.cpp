@@ -69,6 +69,44 @@ TEST(ToonColor, SpecularBandIsTheHighlightColour) {
   expect_near_rgb(glm::vec4(toon_color(kd, n, n, v, 0.0f, 0.2f, p), 1), kd * 0.2f, 1e-6f, "shadow");
 }
 
+TEST(ToonColor, SpecularCutoffIsTheRootOfTheBandsLowerEdge) {
+  ToonParams p;
+  p.shininess = 40.0f;
+  p.specular_threshold = 0.9f;
+  p.edge_width = 0.04f;
+  const float lower = p.specular_threshold - 0.5f * p.edge_width;
+  const float cutoff = toon_specular_cutoff(p);
+  EXPECT_LT(std::pow(cutoff, p.shininess), lower);
+  EXPECT_NEAR(cutoff, std::pow(lower, 1.0f / p.shininess), 1e-4f);
+  p.specular = false;
+  EXPECT_EQ(toon_specular_cutoff(p), 0.0f);
+}
+
+TEST(ToonColor, PrecomputedCutoffGivesTheSameColoursForInterleavedLooks) {
+  // Two looks shaded alternately, as two objects in one image are: each keeps its own highlight.
+  ToonParams tight, broad;
+  tight.shininess = 200.0f;
+  broad.shininess = 4.0f;
+  broad.edge_width = 0.1f;
+  const float tight_cut = toon_specular_cutoff(tight), broad_cut = toon_specular_cutoff(broad);
+  const glm::vec3 kd(0.3f, 0.5f, 0.7f), l(0, 0, 1), v(0, 0, 1);
+  int highlighted_broad = 0, highlighted_tight = 0;
+  for (int i = 0; i <= 200; ++i) {
+    const float a = 0.5f * float(i) / 200.0f;  // angle from the half vector, radians
+    const glm::vec3 n(std::sin(a), 0.0f, std::cos(a));
+    for (const auto& [p, cut] : {std::pair{tight, tight_cut}, std::pair{broad, broad_cut}}) {
+      const glm::vec3 direct = toon_color(kd, n, l, v, 1.0f, 0.2f, p);
+      const glm::vec3 cached = toon_color(kd, n, l, v, 1.0f, 0.2f, p, cut);
+      expect_near_rgb(glm::vec4(cached, 1), direct, 0.0f, "same colour");
+      const bool white = direct == p.specular_color;
+      (p.shininess > 100.0f ? highlighted_tight : highlighted_broad) += white ? 1 : 0;
+    }
+  }
+  // The broad highlight covers more angles than the tight one, and both exist.
+  EXPECT_GT(highlighted_tight, 0);
+  EXPECT_GT(highlighted_broad, highlighted_tight);
+}
+
 TEST(Gooch, TonesFollowThePaper) {
   const GoochParams p;  // b = y = 0.4, alpha = 0.2, beta = 0.6
   const glm::vec3 kd(1.0f, 0.0f, 0.0f);
