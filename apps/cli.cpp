@@ -1,14 +1,64 @@
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <new>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include "apps/commands.h"
 #ifdef LINEWORK_HAVE_GL
 #include "apps/gl_commands.h"
 #endif
 #include "geometry/error.h"
+#include "geometry/suggest.h"
 
 namespace lw {
+namespace {
+
+// Long option names of a command and of its option groups (CLI11 keeps each group's options in
+// a nameless sub-app).
+void collect_long_options(const CLI::App& app, std::vector<std::string>& names) {
+  for (const CLI::Option* option : app.get_options())
+    for (const std::string& name : option->get_lnames()) names.push_back("--" + name);
+  for (const CLI::App* group : app.get_subcommands([](const CLI::App* sub) { return sub->get_name().empty(); }))
+    collect_long_options(*group, names);
+}
+
+// Misspelt commands and options, caught before CLI11 sees them: it would take `--stlye gooch`
+// as an unknown option and then "gooch" as a mesh file that does not exist. Throws InputError
+// with the nearest name.
+void check_names(CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return;
+  std::vector<std::string_view> commands;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App* sub) { return !sub->get_name().empty(); }))
+    commands.push_back(sub->get_name());
+  const std::string_view command = argv[1];
+  CLI::App* sub = nullptr;
+  try {
+    sub = app.get_subcommand(std::string(command));
+  } catch (const CLI::OptionNotFound&) {
+    throw InputError("unknown command '" + std::string(command) + "' (commands: render, generate, montage, bench"
+#ifdef LINEWORK_HAVE_GL
+                     ", preview, compare"
+#endif
+                     ")" + did_you_mean(command, commands));
+  }
+  std::vector<std::string> names{"--help"};
+  collect_long_options(*sub, names);
+  const std::vector<std::string_view> candidates(names.begin(), names.end());
+  for (int i = 2; i < argc; ++i) {
+    std::string_view arg = argv[i];
+    if (arg == "--") break;  // the rest are values
+    if (arg.size() < 3 || arg.substr(0, 2) != "--") continue;
+    arg = arg.substr(0, arg.find('='));
+    if (std::find(candidates.begin(), candidates.end(), arg) != candidates.end()) continue;
+    throw InputError("unknown option " + std::string(arg) + " for '" + std::string(command) + "'" +
+                     did_you_mean(arg, candidates) + " (see linework " + std::string(command) + " --help)");
+  }
+}
+
+}  // namespace
 
 int run_linework(int argc, char** argv) {
   CLI::App app{"linework: exact line drawings and non-photorealistic shading from triangle meshes.\n"
@@ -26,6 +76,7 @@ int run_linework(int argc, char** argv) {
   add_compare_command(app);
 #endif
   try {
+    check_names(app, argc, argv);
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);

@@ -169,7 +169,7 @@ void run_compare(CompareArgs& a) {
     if (!path->empty()) check_outputs({*path});
   std::vector<ShadeStyle> styles;
   for (const std::string& name : a.styles)
-    if (name != "none") styles.push_back(parse_shade_style(name.c_str()));
+    if (name != "none") styles.push_back(parse_shade_style(name.c_str(), true));
   const LineTypeSet types = parse_line_types(a.lines);
   const ContourMode contours = a.contours == "smooth" ? ContourMode::smooth : ContourMode::mesh;
   if (a.contours != "mesh" && a.contours != "smooth") throw InputError("--contours " + a.contours + ": expected mesh or smooth");
@@ -249,7 +249,7 @@ void run_compare(CompareArgs& a) {
 void add_orbit_camera_options(CLI::App* cmd, RenderSettings& s, const std::string& description) {
   auto* camera = cmd->add_option_group("Camera", description);
   camera->add_option("--view", s.camera.view, "Named view: front, back, left, right, top, bottom, iso")
-      ->check(CLI::IsMember({"front", "back", "left", "right", "top", "bottom", "iso"}));
+      ->check(one_of({"front", "back", "left", "right", "top", "bottom", "iso"}));
   camera->add_option("--azimuth", s.camera.azimuth_degrees, "Orbit angle about +Y in degrees")
       ->check(finite_range(-1e6, 1e6));
   camera->add_option("--elevation", s.camera.elevation_degrees, "Orbit elevation in degrees")->check(finite_range(-90.0, 90.0));

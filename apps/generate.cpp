@@ -6,6 +6,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "apps/commands.h"
+#include "apps/numbers.h"
 #include "geometry/error.h"
 #include "geometry/export.h"
 #include "geometry/primitives.h"
@@ -62,7 +63,7 @@ void add_generate_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("generate", "Write a procedural mesh (OBJ or binary PLY) to try or benchmark.");
   cmd->add_option("shape", args->shape, "blob, sphere, icosphere, box, torus, cylinder, tube, hex-nut or demo")
       ->required()
-      ->check(CLI::IsMember({"blob", "sphere", "icosphere", "box", "torus", "cylinder", "tube", "hex-nut", "demo"}));
+      ->check(one_of({"blob", "sphere", "icosphere", "box", "torus", "cylinder", "tube", "hex-nut", "demo"}));
   cmd->add_option("-o,--output", args->output, "Output mesh: .obj (with .mtl) or .ply")->required();
   cmd->add_option("--triangles", args->triangles, "blob: about this many triangles (default 100000)")
       ->check(CLI::Range(std::uint64_t(100), std::uint64_t(50'000'000)));

@@ -1,9 +1,12 @@
 #include "apps/numbers.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <string_view>
 
 #include "geometry/error.h"
+#include "geometry/suggest.h"
 
 namespace lw {
 
@@ -38,6 +41,18 @@ CLI::Validator finite_range(double lo, double hi) {
         return problem.empty() ? problem : "'" + text + "': " + problem;
       },
       "NUMBER in [" + shortest(lo) + " - " + shortest(hi) + "]", "FINITE_RANGE");
+}
+
+CLI::Validator one_of(std::vector<std::string> words) {
+  std::string list;
+  for (const std::string& w : words) list += (list.empty() ? "" : ", ") + w;
+  return CLI::Validator(
+      [words, list](std::string& value) -> std::string {
+        if (std::find(words.begin(), words.end(), value) != words.end()) return {};
+        const std::vector<std::string_view> candidates(words.begin(), words.end());
+        return "'" + value + "' is not one of " + list + did_you_mean(value, candidates);
+      },
+      "{" + list + "}");
 }
 
 }  // namespace lw

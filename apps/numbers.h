@@ -3,6 +3,7 @@
 // finite number inside the option's range. CLI11's own CLI::Range lets NaN through (every
 // comparison with NaN is false), and a NaN camera angle reaches Embree as a NaN ray.
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -24,5 +25,9 @@ void check_number(const std::string& what, double value, double lo, double hi);
 
 // The same rule as a CLI11 check: `->check(finite_range(0.1, 179.0))`.
 CLI::Validator finite_range(double lo, double hi);
+
+// A word from a fixed list, as a CLI11 check; a misspelt one is answered with the list and the
+// nearest word: `->check(one_of({"front", "back"}))`.
+CLI::Validator one_of(std::vector<std::string> words);
 
 }  // namespace lw

@@ -115,7 +115,7 @@ void apply(RenderCommandArgs& a) {
     s.camera.ortho_height = *a.ortho;
   }
   s.shading = a.style != "none";
-  if (s.shading) s.shade.style = parse_shade_style(a.style.c_str());
+  if (s.shading) s.shade.style = parse_shade_style(a.style.c_str(), true);
   if (a.lines == "none") {
     s.lines.enabled = false;
   } else if (a.lines != "default") {
@@ -202,7 +202,7 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
 
   auto* camera = cmd->add_option_group("Camera", "Default: the iso view, auto-framed with a 5% margin");
   camera->add_option("--view", s.camera.view, "Named view: front, back, left, right, top, bottom, iso")
-      ->check(CLI::IsMember({"front", "back", "left", "right", "top", "bottom", "iso"}));
+      ->check(one_of({"front", "back", "left", "right", "top", "bottom", "iso"}));
   camera->add_option("--azimuth", s.camera.azimuth_degrees, "Orbit angle about +Y in degrees (0 = front, 90 = right)")
       ->check(finite_range(-1e6, 1e6));
   camera->add_option("--elevation", s.camera.elevation_degrees, "Orbit elevation in degrees (90 = top)")
@@ -230,7 +230,7 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
   output->add_option("--page", s.output.page,
                      "Print size: A3, A4, A5, letter, legal or WxHmm / WxHin; sets the pixel size with --dpi");
   output->add_option("--orientation", s.output.orientation, "portrait or landscape (with --page)")
-      ->check(CLI::IsMember({"portrait", "landscape"}));
+      ->check(one_of({"portrait", "landscape"}));
   output->add_option("--dpi", s.output.dpi, "Print resolution (default 300 with --page); written into PNG/TIFF")
       ->check(finite_range(1.0, 100000.0));
   output->add_option("--margin", s.output.margin_mm, "Page margin in mm (with --page)")->check(finite_range(0.0, 1000.0));
@@ -248,7 +248,7 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
   cmd->add_option("--backend", args->backend,
                   "cpu: exact lines over CPU shading (default); gl: the report's OpenGL geometry-shader "
                   "outlines, headless (raster outputs only)")
-      ->check(CLI::IsMember({"cpu", "gl"}));
+      ->check(one_of({"cpu", "gl"}));
   cmd->add_flag("-q,--quiet", s.quiet, "No progress line on stderr");
   cmd->add_flag("--timings", args->timings, "Print the time of each stage on stderr at the end");
   cmd->add_option("--timings-json", args->timings_json,

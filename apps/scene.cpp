@@ -10,12 +10,15 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <string_view>
+#include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "apps/located_json.h"
 #include "geometry/error.h"
 #include "geometry/file_policy.h"
+#include "geometry/suggest.h"
 #include "lines/line_types.h"
 #include "shading/image.h"
 
@@ -127,7 +130,9 @@ ShadeStyle style_from_json(const SceneReader& r, const Node& node) {
   try {
     return parse_shade_style(name.c_str());
   } catch (const InputError&) {
-    r.fail(node, node.path + ": unknown style '" + name + "' (expected toon, gooch, hatch, pixel, flat or diffuse)");
+    const std::vector<std::string_view> styles{"toon", "gooch", "hatch", "pixel", "flat", "diffuse"};
+    r.fail(node, node.path + ": unknown style '" + name + "' (expected toon, gooch, hatch, pixel, flat or diffuse)" +
+                     did_you_mean(name, styles));
   }
 }
 

@@ -4,8 +4,10 @@
 #include <array>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "geometry/error.h"
+#include "geometry/suggest.h"
 
 namespace lw {
 namespace {
@@ -64,8 +66,10 @@ LineTypeSet parse_line_types(const std::string& list) {
     const std::string_view word = trim(rest.substr(0, comma));
     // Empty words (",," or a trailing comma) are tolerated; an empty list is an error below.
     if (!word.empty() && !add_line_type_word(word, set)) {
-      throw InputError("line types: unknown type '" + std::string(word) +
-                       "' (valid: " + valid_line_type_words() + ")");
+      std::vector<std::string_view> words(kLineTypeNames.begin(), kLineTypeNames.end());
+      words.insert(words.end(), {"crease", "all"});
+      throw InputError("line types: unknown type '" + std::string(word) + "' (valid: " + valid_line_type_words() + ")" +
+                       did_you_mean(word, words));
     }
     if (comma == std::string_view::npos) break;
     rest.remove_prefix(comma + 1);

@@ -31,7 +31,9 @@ enum class ShadeStyle { toon, gooch, hatch, pixel, flat, diffuse };
 
 // "toon", "gooch", "hatch", "pixel", "flat", "diffuse"; parse throws InputError naming --style.
 const char* shade_style_name(ShadeStyle style);
-ShadeStyle parse_shade_style(const char* name);
+// Throws InputError listing the styles (and "none" when the caller takes it, handled there)
+// with the nearest one if the name looks like a typo.
+ShadeStyle parse_shade_style(const char* name, bool none_allowed = false);
 
 struct ToonParams {
   int levels = 4;             // distinct shades (>= 2); darkest = ambient only, brightest = full

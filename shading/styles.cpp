@@ -9,6 +9,8 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include <tbb/blocked_range.h>
 #include <tbb/blocked_range2d.h>
@@ -16,6 +18,7 @@
 
 #include "geometry/error.h"
 #include "geometry/math.h"
+#include "geometry/suggest.h"
 #include "shading/gbuffer.h"
 #include "shading/hatch_textures.h"
 #include "shading/shade.h"
@@ -35,12 +38,16 @@ const char* shade_style_name(ShadeStyle style) {
   return "toon";
 }
 
-ShadeStyle parse_shade_style(const char* name) {
+ShadeStyle parse_shade_style(const char* name, bool none_allowed) {
+  std::vector<std::string_view> names;
   for (ShadeStyle s : {ShadeStyle::toon, ShadeStyle::gooch, ShadeStyle::hatch, ShadeStyle::pixel,
-                       ShadeStyle::flat, ShadeStyle::diffuse})
+                       ShadeStyle::flat, ShadeStyle::diffuse}) {
     if (std::string(name) == shade_style_name(s)) return s;
-  throw InputError(std::string("--style: unknown style '") + name +
-                   "' (expected toon, gooch, hatch, pixel, flat or diffuse)");
+    names.push_back(shade_style_name(s));
+  }
+  if (none_allowed) names.push_back("none");
+  throw InputError(std::string("--style: unknown style '") + name + "' (expected toon, gooch, hatch, pixel, flat" +
+                   (none_allowed ? ", diffuse or none)" : " or diffuse)") + did_you_mean(name, names));
 }
 
 // ---- pure per-pixel functions ----

@@ -40,6 +40,37 @@ TEST(Cli, HelpAnswersForEverySubcommand) {
     EXPECT_NE(render.output.find(option), std::string::npos) << option;
 }
 
+// Misspelt commands, options and values are answered with the nearest name, exit 2, and no
+// output; CLI11 alone took `--stlye gooch` for an unknown flag and "gooch" for a missing mesh.
+TEST(Cli, MisspeltNamesGetTheNearestOne) {
+  const fs::path dir = scratch_dir();
+  const fs::path mesh = write_box(dir);
+  const fs::path out = dir / "out.png";
+  struct Case {
+    std::vector<std::string> args;
+    std::string expected;
+  };
+  const std::vector<Case> cases{
+      {{"rendr", mesh.string()}, "did you mean 'render'?"},
+      {{"render", mesh.string(), "-o", out.string(), "--stlye", "gooch"}, "unknown option --stlye for 'render'; did you mean '--style'?"},
+      {{"render", mesh.string(), "-o", out.string(), "--smaples=4"}, "did you mean '--samples'?"},
+      {{"render", mesh.string(), "-o", out.string(), "--style", "gooc"}, "toon, gooch, hatch, pixel, flat, diffuse or none); did you mean 'gooch'?"},
+      {{"render", mesh.string(), "-o", out.string(), "--lines", "contour,bordr"}, "did you mean 'border'?"},
+      {{"render", mesh.string(), "-o", out.string(), "--view", "fornt"}, "did you mean 'front'?"},
+      {{"generate", "torsu", "-o", (dir / "t.obj").string()}, "did you mean 'torus'?"},
+      {{"render", mesh.string(), "-o", out.string(), "--watercolour"}, "unknown option --watercolour for 'render' (see"},
+  };
+  for (const Case& c : cases) {
+    const auto run = run_linework(c.args);
+    EXPECT_EQ(run.exit_code, 2) << run.output;
+    EXPECT_NE(run.output.find(c.expected), std::string::npos) << "expected '" << c.expected << "' in: " << run.output;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  // A known option written with "=" is still known.
+  const auto ok = run_linework({"render", mesh.string(), "-o", out.string(), "--size=64x48", "--samples", "1", "--quiet"});
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+}
+
 TEST(Cli, RenderWritesAnImageOfTheRequestedSizeAndDpi) {
   const fs::path dir = scratch_dir();
   const fs::path mesh = write_box(dir);
