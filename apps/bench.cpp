@@ -188,6 +188,47 @@ nlohmann::json to_json(const CaseResult& r) {
           {"primary_rays_per_second", r.primary_rays_per_s}, {"visibility_rays_per_second", r.visibility_rays_per_s}};
 }
 
+// Curvature (once per mesh) and what suggestive contours add to the lines stage: the lines
+// command with and without them, stages from --timings, medians of the runs.
+struct CurvatureResult {
+  Spread curvature, lines, lines_suggestive;
+};
+
+CurvatureResult bench_curvature(const fs::path& mesh_path, const BenchArgs& args, const fs::path& dir) {
+  const fs::path svg = dir / "bench-curv.svg", timings_path = dir / "bench-curv-timings.json";
+  const auto command = [&](const std::string& lines) {
+    return std::vector<std::string>{"render", mesh_path.string(), "--style", "none", "--lines",    lines,
+                                    "--size", args.image,         "-o",      svg.string(), "--quiet", "--timings-json",
+                                    timings_path.string()};
+  };
+  std::vector<double> curvature, lines, lines_suggestive;
+  const auto stage = [](const ProcessTimings& t, const std::string& name) {
+    for (const auto& [stage_name, seconds] : t.stages)
+      if (stage_name == name) return seconds;
+    return 0.0;
+  };
+  for (int r = 0; r < args.runs; ++r) {
+    if (run_self(command("contour,crease,border")).exit_code != 0)
+      throw InputError(mesh_path.string() + ": bench: the render failed");
+    lines.push_back(stage(read_timings(timings_path), "lines"));
+    if (run_self(command("contour,crease,border,suggestive")).exit_code != 0)
+      throw InputError(mesh_path.string() + ": bench: the render failed");
+    const ProcessTimings t = read_timings(timings_path);
+    curvature.push_back(stage(t, "curvature"));
+    lines_suggestive.push_back(stage(t, "lines"));
+  }
+  fs::remove(svg);
+  fs::remove(timings_path);
+  return {spread(curvature), spread(lines), spread(lines_suggestive)};
+}
+
+void print_curvature(const std::string& name, const CurvatureResult& r) {
+  const double added = r.lines.median > 0 ? 100.0 * (r.lines_suggestive.median / r.lines.median - 1.0) : 0.0;
+  std::printf("%-28s curvature %s  lines %s, with suggestive contours %s (%+.0f%%)\n", name.c_str(),
+              fmt(r.curvature).c_str(), fmt(r.lines).c_str(), fmt(r.lines_suggestive).c_str(), added);
+  std::fflush(stdout);
+}
+
 // Time against pixels: the whole toon command on one mesh at growing square image sizes.
 nlohmann::json sweep_pixels(const fs::path& mesh_path, const BenchArgs& args, const fs::path& dir) {
   nlohmann::json rows = nlohmann::json::array();
@@ -253,6 +294,11 @@ void add_bench_command(CLI::App& app) {
         print_result(r);
         all.push_back(to_json(r));
       }
+      const CurvatureResult c = bench_curvature(ply, *args, dir);
+      print_curvature(ply.filename().string(), c);
+      auto s = [](const Spread& x) { return nlohmann::json{{"median", x.median}, {"min", x.min}, {"max", x.max}}; };
+      all.push_back({{"kind", "curvature"}, {"name", ply.filename().string()}, {"curvature_seconds", s(c.curvature)},
+                     {"lines_seconds", s(c.lines)}, {"lines_with_suggestive_seconds", s(c.lines_suggestive)}});
     }
     if (!args->pixel_sweep.empty() && !args->sizes.empty()) {
       const std::uint64_t largest = *std::max_element(args->sizes.begin(), args->sizes.end());

@@ -18,6 +18,7 @@
 #include "lines/svg.h"
 #include "shading/composite.h"
 #include "shading/gbuffer.h"
+#include "shading/hatch_field.h"
 #include "shading/image.h"
 #include "shading/page.h"
 #include "shading/pdf.h"
@@ -88,6 +89,16 @@ void check_image_size(const Canvas& canvas, const RenderSettings& s) {
     throw InputError("image size " + size + " with --samples " + std::to_string(s.shade.samples) + " is " +
                      std::to_string(samples) + " samples, over 16 x --max-pixels " + std::to_string(s.max_pixels) +
                      ": use fewer --samples or a smaller image, or raise --max-pixels");
+}
+
+// Whether some look hatches in a space that follows the curvature (auto or curvature).
+bool hatches_along_form(const ShadeOptions& shade) {
+  const auto along = [](ShadeStyle style, const HatchParams& hatch) {
+    return style == ShadeStyle::hatch && (hatch.space == HatchSpace::automatic || hatch.space == HatchSpace::curvature);
+  };
+  if (along(shade.style, shade.hatch)) return true;
+  return std::any_of(shade.objects.begin(), shade.objects.end(),
+                     [&](const ObjectShade& o) { return along(o.style, o.hatch); });
 }
 
 PageLayout layout_for(const Canvas& canvas) {
@@ -221,7 +232,7 @@ Mesh load_meshes(const RenderSettings& settings, std::vector<ObjectShade>& objec
 }
 
 LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScene& scene, const Camera& camera,
-                       const LineSettings& settings) {
+                       const LineSettings& settings, const Curvature* curvature) {
   LineDrawing drawing;
   ExtractOptions all = settings.extract;
   all.types.bits |= occluder_types().bits;
@@ -231,7 +242,7 @@ LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScen
   // keep that order and the search's figures are kept for --timings.
   const bool intersections = all.types.has(LineType::intersection);
   all.types.bits &= ~LineTypeSet{}.add(LineType::intersection).bits;
-  std::vector<FeatureEdge> extracted = extract_feature_lines(mesh, topology, camera, all);
+  std::vector<FeatureEdge> extracted = extract_feature_lines(mesh, topology, camera, all, curvature);
   if (intersections) {
     IntersectionSearch search = search_intersection_lines(mesh, topology, settings.intersections);
     extracted.insert(extracted.end(), search.lines.begin(), search.lines.end());
@@ -283,8 +294,8 @@ void check_gl_outputs(const RenderSettings& settings) {
 // resolution scales them to keep their size on paper.
 std::vector<Stroke> draw_strokes(const Mesh& mesh, const Topology& topology, const RayScene& scene,
                                  const Camera& camera, const LineSettings& settings, const Canvas& canvas,
-                                 RenderReport& report) {
-  LineDrawing drawing = draw_lines(mesh, topology, scene, camera, settings);
+                                 const Curvature* curvature, RenderReport& report) {
+  LineDrawing drawing = draw_lines(mesh, topology, scene, camera, settings, curvature);
   report.feature_edges = drawing.features.size();
   report.chains = drawing.chains.size();
   report.chain_stats = chain_statistics(drawing.chains);
@@ -407,17 +418,30 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   }
 #endif
 
+  // Curvature is a property of the mesh: computed once, for the curvature lines and for
+  // hatching along the form alike.
+  const bool hatch_along_form = needed.shading && hatches_along_form(shade);
+  std::optional<Curvature> curvature;
+  if ((needed.lines && needs_curvature(settings.lines.extract.types)) || hatch_along_form) {
+    timer.start("curvature");
+    curvature.emplace(compute_curvature(mesh, *topology));
+  }
+
   std::vector<Stroke> strokes;
   if (needed.lines) {
     timer.start("lines");
-    strokes = draw_strokes(mesh, *topology, *scene, camera, settings.lines, canvas, report);
+    strokes = draw_strokes(mesh, *topology, *scene, camera, settings.lines, canvas, curvature ? &*curvature : nullptr,
+                           report);
   }
 
   Image shading;
   if (needed.shading) {
     timer.start("shade");
-    ShadeResult shaded =
-        shade_image_with_stats(mesh, *scene, camera, shade, shading_normals(mesh, *topology, shade.crease_degrees));
+    std::optional<HatchDirections> directions;
+    if (hatch_along_form) directions.emplace(hatch_directions(mesh, *topology, *curvature));
+    ShadeResult shaded = shade_image_with_stats(mesh, *scene, camera, shade,
+                                                shading_normals(mesh, *topology, shade.crease_degrees),
+                                                directions ? &*directions : nullptr);
     shading = std::move(shaded.image);
     report.shading = shaded.stats;
   }

@@ -146,8 +146,9 @@ struct LineDrawing {
   std::optional<IntersectionStats> intersections;
   std::vector<std::string> warnings;  // one line each, for the command to print
 };
+// `curvature` is the mesh's (needed by the curvature line types; computed here if null).
 LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScene& scene,
-                       const Camera& camera, const LineSettings& settings);
+                       const Camera& camera, const LineSettings& settings, const Curvature* curvature = nullptr);
 
 RenderReport render(const RenderSettings& settings, Progress& progress);
 

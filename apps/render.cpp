@@ -27,7 +27,7 @@ namespace {
 struct RenderCommandArgs {
   RenderSettings settings;
   std::vector<std::string> meshes, outputs;
-  std::string size, up, eye, target, style = "toon", projection_view;
+  std::string size, up, eye, target, style = "toon", projection_view, hatch = "auto";
   std::optional<int> width, height;
   std::optional<double> ortho;
   std::string lines = "default", contours = "mesh", pens = "one";
@@ -116,6 +116,7 @@ void apply(RenderCommandArgs& a) {
   }
   s.shading = a.style != "none";
   if (s.shading) s.shade.style = parse_shade_style(a.style.c_str(), true);
+  s.shade.hatch.space = parse_hatch_space(a.hatch);
   if (a.lines == "none") {
     s.lines.enabled = false;
   } else if (a.lines != "default") {
@@ -157,6 +158,10 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
       ->check(finite_range(1, 256));
   cmd->add_option("--style", args->style,
                   "Shading: toon, gooch, hatch, pixel, flat, diffuse, or none for lines on white (default toon)");
+  cmd->add_option("--hatch", args->hatch,
+                  "Hatch strokes (--style hatch): auto (= curvature), curvature (along the principal "
+                  "directions of smooth surfaces, triplanar on flat facets), triplanar (along world axes), uv "
+                  "(the mesh's texture coordinates), screen (image space)");
   cmd->add_option("--texture", args->texture, "Image to use as every material's diffuse texture (uses the mesh's uvs)")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--transparent", s.shade.transparent, "Transparent background (alpha) instead of white");
@@ -166,11 +171,24 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
   auto* lines = cmd->add_option_group("Lines", "Exact feature lines, visibility by ray casting");
   lines->add_option("--lines", args->lines,
                     "Line types, comma separated: contour, border, crease (= ridge,valley), ridge, valley, "
-                    "material, object, intersection, nonmanifold, all, or none (default: "
+                    "material, object, intersection, nonmanifold, suggestive (suggestive contours), "
+                    "curvature-ridge, curvature-valley (lines of extremal curvature), all, or none (default: "
                     "contour,border,crease,intersection)");
   lines->add_option("--crease-angle", s.lines.extract.crease_degrees,
                     "Dihedral angle in degrees above which an edge is a crease (default 30)")
       ->check(finite_range(0.0, 180.0));
+  lines->add_option("--suggestive-threshold", s.lines.extract.suggestive_threshold,
+                    "Suggestive contours: keep those whose radial-curvature derivative over n.v exceeds this "
+                    "over the squared median edge length (rtsc's threshold; default 0.01, 0 = all)")
+      ->check(finite_range(0.0, 1e6));
+  lines->add_option("--suggestive-min-length", s.lines.extract.suggestive_min_length_px,
+                    "Suggestive contours: leave out runs shorter than this many pixels in the image, the "
+                    "specks of noisy or finely tessellated meshes (default 10, 0 = keep all)")
+      ->check(finite_range(0.0, 1e6));
+  lines->add_option("--curvature-threshold", s.lines.extract.curvature_line_threshold,
+                    "Curvature ridges and valleys: keep those whose curvature exceeds this over the median "
+                    "edge length (rtsc's threshold; default 0.1, 0 = all)")
+      ->check(finite_range(0.0, 1e6));
   lines->add_option("--contours", args->contours,
                     "mesh: exact mesh-edge contours (default); smooth: the n.v = 0 curve of interpolated "
                     "normals, for low-poly smooth models");

@@ -1,6 +1,7 @@
 #include "geometry/mesh.h"
 
 #include <algorithm>
+#include <tuple>
 #include <array>
 
 #include <tbb/parallel_sort.h>
@@ -38,10 +39,13 @@ std::vector<std::uint8_t> duplicate_triangles(const Mesh& mesh) {
     std::sort(v.begin(), v.end());
     keys[f] = {v, f};
   }
-  tbb::parallel_sort(keys.begin(), keys.end(),
-                     [](const Key& a, const Key& b) { return a.v != b.v ? a.v < b.v : a.face < b.face; });
+  // Element by element: std::array's == and < go through memcmp, which was most of the sort.
+  const auto same = [](const Key& a, const Key& b) { return a.v[0] == b.v[0] && a.v[1] == b.v[1] && a.v[2] == b.v[2]; };
+  tbb::parallel_sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
+    return std::tie(a.v[0], a.v[1], a.v[2], a.face) < std::tie(b.v[0], b.v[1], b.v[2], b.face);
+  });
   for (std::size_t i = 1; i < n; ++i)
-    if (keys[i].v == keys[i - 1].v) duplicate[keys[i].face] = 1;
+    if (same(keys[i], keys[i - 1])) duplicate[keys[i].face] = 1;
   return duplicate;
 }
 

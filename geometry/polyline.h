@@ -22,8 +22,12 @@ enum class LineType : std::uint8_t {
   object,        // between triangles of different object ids
   intersection,  // where two surfaces pass through each other (not a mesh edge)
   nonmanifold,   // edges with more than two faces
+  // From curvature (geometry/curvature.h), across triangles like intersections; not defaults.
+  suggestive,        // suggestive contours: zeros of radial curvature, derivative positive
+  curvature_ridge,   // maxima of the larger positive principal curvature along its direction
+  curvature_valley,  // minima of the larger negative principal curvature along its direction
 };
-inline constexpr int kLineTypeCount = 8;
+inline constexpr int kLineTypeCount = 11;
 
 // A set of line types as a bit mask.
 struct LineTypeSet {

@@ -18,8 +18,8 @@ namespace lw {
 namespace {
 
 
-using TypeMask = std::uint8_t;  // bit t set: the edge is a feature of LineType t
-static_assert(kLineTypeCount <= 8, "TypeMask holds one bit per line type");
+using TypeMask = std::uint16_t;  // bit t set: the edge is a feature of LineType t
+static_assert(kLineTypeCount <= 16, "TypeMask holds one bit per line type");
 
 TypeMask bit(LineType t) { return TypeMask(1u << unsigned(t)); }
 
@@ -203,6 +203,15 @@ void check_inputs(const Mesh& mesh, const Topology& topology, const ExtractOptio
   if (!(options.crease_degrees >= 0.0 && options.crease_degrees <= 180.0))
     throw InputError("crease angle: " + std::to_string(options.crease_degrees) +
                      " degrees is outside [0, 180]");
+  if (!(options.suggestive_threshold >= 0.0 && std::isfinite(options.suggestive_threshold)))
+    throw InputError("suggestive contour threshold: " + std::to_string(options.suggestive_threshold) +
+                     " is not a number >= 0");
+  if (!(options.suggestive_min_length_px >= 0.0 && std::isfinite(options.suggestive_min_length_px)))
+    throw InputError("suggestive contour minimum length: " + std::to_string(options.suggestive_min_length_px) +
+                     " px is not a number >= 0");
+  if (!(options.curvature_line_threshold >= 0.0 && std::isfinite(options.curvature_line_threshold)))
+    throw InputError("curvature line threshold: " + std::to_string(options.curvature_line_threshold) +
+                     " is not a number >= 0");
 }
 
 }  // namespace
@@ -251,8 +260,19 @@ bool is_front_facing(const Mesh& mesh, const Topology& topology, const Camera& c
   return FacingTest(camera)(mesh, topology, f) > 0;
 }
 
+bool needs_curvature(LineTypeSet types) {
+  return types.has(LineType::suggestive) || types.has(LineType::curvature_ridge) ||
+         types.has(LineType::curvature_valley);
+}
+
 std::vector<FeatureEdge> extract_feature_lines(const Mesh& mesh, const Topology& topology,
                                                const Camera& camera, const ExtractOptions& options) {
+  return extract_feature_lines(mesh, topology, camera, options, nullptr);
+}
+
+std::vector<FeatureEdge> extract_feature_lines(const Mesh& mesh, const Topology& topology,
+                                               const Camera& camera, const ExtractOptions& options,
+                                               const Curvature* curvature) {
   check_inputs(mesh, topology, options);
   const LineTypeSet types = options.types;
   const bool contours = types.has(LineType::contour);
@@ -287,6 +307,22 @@ std::vector<FeatureEdge> extract_feature_lines(const Mesh& mesh, const Topology&
   if (smooth) smooth_segments = detail::find_smooth_contours(mesh, camera, smooth_normals);
   std::vector<FeatureEdge> intersections;
   if (types.has(LineType::intersection)) intersections = find_intersection_lines(mesh, topology);
+  std::optional<Curvature> own_curvature;
+  if (needs_curvature(types) && !curvature) curvature = &own_curvature.emplace(compute_curvature(mesh, topology));
+  // Lines across triangles of one type each, drawn after that type's mesh edges.
+  auto across_faces = [&](LineType type) -> std::vector<FeatureEdge> {
+    if (!types.has(type)) return {};
+    switch (type) {
+      case LineType::contour: return std::move(smooth_segments);
+      case LineType::suggestive:
+        return detail::find_suggestive_contours(mesh, topology, camera, *curvature, options.suggestive_threshold,
+                                                 options.suggestive_min_length_px);
+      case LineType::curvature_ridge:
+      case LineType::curvature_valley:
+        return detail::find_curvature_extrema(mesh, *curvature, type, options.curvature_line_threshold);
+      default: return {};
+    }
+  };
 
   std::vector<FeatureEdge> out;
   out.reserve(total + smooth_segments.size() + intersections.size());
@@ -294,8 +330,8 @@ std::vector<FeatureEdge> extract_feature_lines(const Mesh& mesh, const Topology&
     const auto type = LineType(t);
     if (type == LineType::intersection) continue;  // not mesh edges: they come last
     if (counts[std::size_t(t)] > 0) append_edges_of_type(mesh, topology, masks, type, out);
-    if (type == LineType::contour)
-      out.insert(out.end(), smooth_segments.begin(), smooth_segments.end());
+    const std::vector<FeatureEdge> segments = across_faces(type);
+    out.insert(out.end(), segments.begin(), segments.end());
   }
   out.insert(out.end(), intersections.begin(), intersections.end());
   return out;

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "geometry/camera.h"
+#include "geometry/curvature.h"
 #include "geometry/mesh.h"
 #include "geometry/polyline.h"
 #include "geometry/topology.h"
@@ -24,6 +25,17 @@ struct ExtractOptions {
   // bridges_contour_cusps in extract.cpp) is reported as a contour edge too, so the outline
   // runs on along it; the mesh does not fold there, so it is not an exact contour.
   bool bridge_contour_cusps = false;
+  // Suggestive contours are kept where D_w k_r / (n.v) exceeds this over the squared feature
+  // size (Curvature::feature_size): rtsc's sug_thresh, so 0 keeps every zero of k_r with a
+  // positive derivative, and larger values keep the stronger ones.
+  double suggestive_threshold = 0.01;
+  // Suggestive contours whose run (segments meeting end to end, before visibility) is shorter
+  // than this in the image are left out: on noisy or finely tessellated meshes most are such
+  // specks (on the 1M-triangle blob at 2048 px, 33k segments in 2500 chains, nearly all noise).
+  double suggestive_min_length_px = 10.0;
+  // Curvature ridges and valleys are kept where |k| exceeds this over the feature size:
+  // rtsc's rv_thresh.
+  double curvature_line_threshold = 0.1;
 };
 
 // Is triangle f front-facing for this camera? Against the eye point for perspective, the view
@@ -36,8 +48,16 @@ bool is_front_facing(const Mesh& mesh, const Topology& topology, const Camera& c
 // order (type by type as listed in LineType), then intersection curves in a canonical order.
 // An edge that qualifies for several types appears once per type. Mesh contours are the edges
 // between a front- and a back-facing face, plus cusp bridges when options ask for them.
+// Suggestive contours and curvature ridges and valleys use `curvature` (compute_curvature of
+// this mesh, computed once per mesh); with none given they compute it, for this call only.
 std::vector<FeatureEdge> extract_feature_lines(const Mesh& mesh, const Topology& topology,
                                                const Camera& camera, const ExtractOptions& options);
+std::vector<FeatureEdge> extract_feature_lines(const Mesh& mesh, const Topology& topology,
+                                               const Camera& camera, const ExtractOptions& options,
+                                               const Curvature* curvature);
+
+// Whether the types need the mesh's Curvature.
+bool needs_curvature(LineTypeSet types);
 
 // Camera-independent curves where surfaces of the mesh pass through each other (between
 // objects and within one), as segments lying on two faces each. Deterministic order.

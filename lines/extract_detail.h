@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "geometry/camera.h"
+#include "geometry/curvature.h"
 #include "geometry/mesh.h"
 #include "geometry/polyline.h"
 #include "geometry/topology.h"
@@ -36,6 +37,19 @@ std::vector<std::uint8_t> normal_seam_edges(const Mesh& mesh, const Topology& to
 // in face order, faces = {f, kNoFace}, edge = kNoEdge, type contour.
 std::vector<FeatureEdge> find_smooth_contours(const Mesh& mesh, const Camera& camera,
                                               std::span<const glm::vec3> corner_normals);
+
+// Suggestive contours (lines/curvature_lines.cpp): at most one segment per triangle, in face
+// order, faces = {f, kNoFace}, edge = kNoEdge; threshold as ExtractOptions::suggestive_threshold.
+// No two segments have the same two end points. Runs of segments (meeting end to end) shorter
+// than min_length_px in the image are left out (ExtractOptions::suggestive_min_length_px).
+std::vector<FeatureEdge> find_suggestive_contours(const Mesh& mesh, const Topology& topology, const Camera& camera,
+                                                  const Curvature& curvature, double threshold,
+                                                  double min_length_px);
+
+// Curvature ridges or valleys (type curvature_ridge or curvature_valley): up to three segments
+// per triangle, in face order; threshold as ExtractOptions::curvature_line_threshold.
+std::vector<FeatureEdge> find_curvature_extrema(const Mesh& mesh, const Curvature& curvature, LineType type,
+                                                double threshold);
 
 }  // namespace lw::detail
 

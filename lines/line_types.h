@@ -7,7 +7,8 @@
 
 namespace lw {
 
-// "contour", "border", "ridge", "valley", "material", "object", "intersection", "nonmanifold".
+// "contour", "border", "ridge", "valley", "material", "object", "intersection", "nonmanifold",
+// "suggestive", "curvature-ridge", "curvature-valley".
 const char* line_type_name(LineType type);
 
 // Parses "contour,border,crease,..." ("crease" = ridge+valley, "all"); throws InputError.

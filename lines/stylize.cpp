@@ -66,6 +66,9 @@ StyleTable default_style_table() {
       2.0,  // object
       2.5,  // intersection
       1.5,  // nonmanifold
+      2.0,  // suggestive: thinner than contours, which they continue
+      1.5,  // curvature-ridge
+      1.5,  // curvature-valley
   };
   for (int t = 0; t < kLineTypeCount; ++t) {
     StrokeStyle& v = table.visible[std::size_t(t)];

@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -59,14 +60,20 @@ struct GoochParams {
 };
 
 enum class HatchSpace {
-  automatic,   // triplanar (see below)
+  automatic,   // curvature when the directions are given (shade_image), else triplanar
   uv,          // mesh texture coordinates, as the report does (triplanar if the mesh has none)
   screen,      // image space: even everywhere, but strokes swim over the form ("shower door")
   triplanar,   // object space, three axis projections blended by the normal
+  curvature,   // along the principal directions (shading/hatch_field.h) on smooth-shaded faces,
+               // triplanar on flat facets; triplanar everywhere without directions
 };
-// Why triplanar by default: it needs no uvs, has no seams, and keeps stroke density even over
-// the whole mesh; real uv layouts are atlases (spot's head and neck change stroke direction
-// at every chart border) and stretch towards poles. Choose uv for meshes laid out for it.
+// "auto", "uv", "screen", "triplanar", "curvature"; parse throws InputError naming --hatch.
+const char* hatch_space_name(HatchSpace space);
+HatchSpace parse_hatch_space(const std::string& name);
+// Why triplanar without curvature: it needs no uvs, has no seams, and keeps stroke density even
+// over the whole mesh; real uv layouts are atlases (spot's head and neck change stroke
+// direction at every chart border) and stretch towards poles. Choose uv for meshes laid out
+// for it. Curvature hatching follows the form: strokes run around tubes, not along world axes.
 
 struct HatchParams {
   HatchSpace space = HatchSpace::automatic;
@@ -173,6 +180,12 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
 // The same, with what it cast.
 ShadeResult shade_image_with_stats(const Mesh& mesh, const RayScene& scene, const Camera& camera,
                                    const ShadeOptions& options, std::span<const glm::vec3> corner_normals);
+// The same with the mesh's hatch directions (shading/hatch_field.h, from its Curvature; null:
+// none), which hatching in the curvature and automatic spaces follows.
+struct HatchDirections;
+ShadeResult shade_image_with_stats(const Mesh& mesh, const RayScene& scene, const Camera& camera,
+                                   const ShadeOptions& options, std::span<const glm::vec3> corner_normals,
+                                   const HatchDirections* directions);
 
 // ---- pure per-pixel functions (tests and GL shaders match these) ----
 

@@ -20,6 +20,7 @@
 #include "geometry/math.h"
 #include "geometry/suggest.h"
 #include "shading/gbuffer.h"
+#include "shading/hatch_field.h"
 #include "shading/hatch_textures.h"
 #include "shading/shade.h"
 #include "shading/texture.h"
@@ -320,8 +321,9 @@ struct Look {
   float toon_specular_cutoff = 0.0f;               // of *toon, computed once
 };
 
-HatchSpace resolve_hatch_space(HatchSpace space, bool mesh_has_uvs) {
-  if (space == HatchSpace::automatic) return HatchSpace::triplanar;
+HatchSpace resolve_hatch_space(HatchSpace space, bool mesh_has_uvs, bool has_directions) {
+  if (space == HatchSpace::automatic || space == HatchSpace::curvature)
+    return has_directions ? HatchSpace::curvature : HatchSpace::triplanar;
   if (space == HatchSpace::uv && !mesh_has_uvs) return HatchSpace::triplanar;
   return space;
 }
@@ -338,14 +340,16 @@ struct StyleContext {
   Look look;                         // image-wide
   std::vector<Look> object_looks;    // by object id; empty when no object has its own look
   const TonalArtMap* tam = nullptr;
+  HatchRankMap hatch_ranks;                 // curvature hatching: strokes per pixel
+  std::vector<std::uint8_t> smooth_faces;   // curvature hatching: faces that follow it
   glm::dvec3 bounds_center{0.0};
   double bounds_radius = 1.0;
   double shadow_offset = 1e-6;
 };
 
 Look make_look(ShadeStyle style, const ToonParams& toon, const GoochParams& gooch, const HatchParams& hatch,
-               const glm::vec3* color, bool mesh_has_uvs) {
-  return {style, &toon, &gooch, &hatch, color, resolve_hatch_space(hatch.space, mesh_has_uvs),
+               const glm::vec3* color, bool mesh_has_uvs, bool has_directions) {
+  return {style, &toon, &gooch, &hatch, color, resolve_hatch_space(hatch.space, mesh_has_uvs, has_directions),
           lw::toon_specular_cutoff(toon)};
 }
 
@@ -396,6 +400,7 @@ HatchTexel hatch_tones(const StyleContext& c, const SurfaceSample& s, const glm:
       const float inv = 1.0f / p.screen_tile_px;
       return sample_tam_footprint(*c.tam, glm::vec2(pixel) * inv, {k * inv, 0.0f}, {0.0f, k * inv});
     }
+    case HatchSpace::curvature:  // on flat facets (smooth faces never get here)
     case HatchSpace::triplanar: {
       const float scale = float(p.triplanar_tiles / c.bounds_radius);
       const glm::vec3 q = glm::vec3(s.position - c.bounds_center) * scale;
@@ -446,8 +451,11 @@ glm::vec3 shade_sample(const StyleContext& c, const SurfaceSample& s, const glm:
                         look.toon_specular_cutoff);
     case ShadeStyle::hatch: {
       const HatchParams& hatch = *look.hatch;
-      const HatchTexel h = hatch_tones(c, s, pixel, look);
-      const float paper = hatch_blend(lit(intensity, o.ambient), h);
+      const HatchRankTexel* strokes = look.hatch_space == HatchSpace::curvature ? c.hatch_ranks.at(pixel.x, pixel.y) : nullptr;
+      const bool along_form = strokes != nullptr && strokes->valid && s.triangle < c.smooth_faces.size() &&
+                              c.smooth_faces[s.triangle];
+      const float paper = along_form ? curvature_hatch_paper(*strokes, 1.0f - intensity)
+                                     : hatch_blend(lit(intensity, o.ambient), hatch_tones(c, s, pixel, look));
       const glm::vec3 paper_color = hatch.tint ? hatch.paper * base_color(c, s, look) : hatch.paper;
       return glm::mix(hatch.ink, paper_color, paper);
     }
@@ -538,7 +546,15 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
 
 ShadeResult shade_image_with_stats(const Mesh& mesh, const RayScene& scene, const Camera& camera,
                                    const ShadeOptions& options, std::span<const glm::vec3> normals) {
+  return shade_image_with_stats(mesh, scene, camera, options, normals, nullptr);
+}
+
+ShadeResult shade_image_with_stats(const Mesh& mesh, const RayScene& scene, const Camera& camera,
+                                   const ShadeOptions& options, std::span<const glm::vec3> normals,
+                                   const HatchDirections* directions) {
   validate(options, camera);
+  const bool has_directions = directions != nullptr && directions->primary.size() == mesh.vertex_count() &&
+                              mesh.vertex_count() > 0;
   if (normals.size() != mesh.triangle_count() * 3)
     throw InputError("shading normals: expected " + std::to_string(mesh.triangle_count() * 3) +
                      " corner normals, got " + std::to_string(normals.size()));
@@ -548,18 +564,19 @@ ShadeResult shade_image_with_stats(const Mesh& mesh, const RayScene& scene, cons
   c.mesh = &mesh;
   c.scene = &scene;
   c.options = &options;
-  c.look = make_look(options.style, options.toon, options.gooch, options.hatch, nullptr, mesh.has_uvs());
+  c.look = make_look(options.style, options.toon, options.gooch, options.hatch, nullptr, mesh.has_uvs(), has_directions);
   // Objects with their own look; the others keep the image-wide one.
   std::size_t look_count = 0;
   for (const ObjectShade& object : options.objects) look_count = std::max<std::size_t>(look_count, object.object_id + 1u);
   if (!options.objects.empty()) c.object_looks.assign(std::max(look_count, mesh.object_names.size()), c.look);
   for (const ObjectShade& object : options.objects)
     c.object_looks[object.object_id] = make_look(object.style, object.toon, object.gooch, object.hatch,
-                                                 object.color ? &*object.color : nullptr, mesh.has_uvs());
-  bool needs_color = false, hatch = false;
+                                                 object.color ? &*object.color : nullptr, mesh.has_uvs(), has_directions);
+  bool needs_color = false, hatch = false, along_form = false;
   const auto note = [&](const Look& look) {
     needs_color = needs_color || look.style != ShadeStyle::hatch || look.hatch->tint;
     hatch = hatch || look.style == ShadeStyle::hatch;
+    along_form = along_form || (look.style == ShadeStyle::hatch && look.hatch_space == HatchSpace::curvature);
   };
   note(c.look);
   for (const Look& look : c.object_looks) note(look);
@@ -574,6 +591,11 @@ ShadeResult shade_image_with_stats(const Mesh& mesh, const RayScene& scene, cons
   c.bounds_radius = std::max(bounds.radius(), 1e-30);
   c.shadow_offset = 1e-5 * std::max(scene.scene_radius(), 1e-30);
   if (hatch) c.tam = &default_tonal_art_map();
+  if (along_form) {
+    // One stroke layout for the image (its strokes cross the objects' looks alike).
+    c.smooth_faces = smooth_shaded_faces(mesh, normals);
+    c.hatch_ranks = make_hatch_rank_map(samples, *directions, c.smooth_faces, options.hatch.stroke_width_px);
+  }
   const int n = options.samples;
   const SamplePattern pattern = make_sample_pattern(n, options.seed);
 

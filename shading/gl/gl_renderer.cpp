@@ -169,9 +169,10 @@ void GlRenderer::Impl::set_style_uniforms(const Camera& camera, const ShadeOptio
   set("GoochSpecular", o.gooch.specular);
   set("GoochShininess", o.gooch.shininess);
   // shade_image's choice of hatch space (styles.cpp resolve_hatch_space): automatic is
-  // triplanar, and uv falls back to triplanar on a mesh without uvs.
+  // triplanar without hatch directions (GL has none: curvature hatching is CPU only), and uv
+  // falls back to triplanar on a mesh without uvs.
   HatchSpace space = o.hatch.space;
-  if (space == HatchSpace::automatic) space = HatchSpace::triplanar;
+  if (space == HatchSpace::automatic || space == HatchSpace::curvature) space = HatchSpace::triplanar;
   if (space == HatchSpace::uv && !has_uvs) space = HatchSpace::triplanar;
   set("HatchSpace", int(space));
   set("HatchUvRepeats", o.hatch.uv_repeats);

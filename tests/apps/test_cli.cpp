@@ -259,8 +259,15 @@ TEST(Cli, BenchReportsEveryStageOfTheWholeCommand) {
                                  "--pixel-sweep", "32", "96"});
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json results = nlohmann::json::parse(lw::testing::read_file(json_path));
-  ASSERT_EQ(results.size(), 4u);  // OBJ and PLY, then the two sweep sizes
+  ASSERT_EQ(results.size(), 5u);  // OBJ, PLY and the curvature case, then the two sweep sizes
   for (const nlohmann::json& r : results) {
+    if (r.contains("kind") && r["kind"] == "curvature") {
+      // Curvature is its own stage (milliseconds here: --timings may print 0.000).
+      EXPECT_GE(r["curvature_seconds"]["median"].get<double>(), 0.0) << r.dump();
+      EXPECT_LE(r["curvature_seconds"]["min"].get<double>(), r["curvature_seconds"]["max"].get<double>());
+      EXPECT_TRUE(r.contains("lines_seconds") && r.contains("lines_with_suggestive_seconds")) << r.dump();
+      continue;
+    }
     if (r.contains("kind")) {
       EXPECT_EQ(r["kind"], "pixel_sweep");
       EXPECT_GT(r["toon_png_seconds"]["median"].get<double>(), 0.0);

@@ -400,7 +400,7 @@ TEST(ExtractOrder, TypeByTypeInEdgeOrderWithIntersectionsLast) {
     seen.insert(lines[i].type);
     const int r0 = rank(lines[i - 1].type), r1 = rank(lines[i].type);
     ASSERT_LE(r0, r1) << i;
-    if (r0 == r1 && lines[i].type != LineType::intersection) {
+    if (r0 == r1 && lines[i].edge != kNoEdge) {
       EXPECT_LT(lines[i - 1].edge, lines[i].edge) << i;
     }
   }
@@ -488,7 +488,7 @@ TEST(ExtractCorpus, InvariantsHoldForEveryMeshAndCamera) {
       EXPECT_TRUE(same_lines(lines, extract_feature_lines(mesh, topo, cam, all_types())));
       std::set<std::pair<std::uint32_t, LineType>> reported;
       for (const FeatureEdge& fe : lines) {
-        if (fe.type == LineType::intersection) continue;
+        if (fe.edge == kNoEdge) continue;  // intersections and curvature lines cross faces
         ASSERT_LT(fe.edge, topo.edges.size());
         EXPECT_TRUE(reported.insert({fe.edge, fe.type}).second) << "edge reported twice";
         const TopoEdge& e = topo.edges[fe.edge];

@@ -1,0 +1,398 @@
+// Lines from curvature (geometry/curvature.h), one straight segment per triangle, as rtsc
+// (DeCarlo and Rusinkiewicz) draws them:
+//   suggestive contours (DeCarlo et al. 2003): the zero set of the radial curvature k_r, kept
+//     where its derivative along the projected view direction, D_w k_r, over n.v exceeds a
+//     threshold (and n.v > 0): the contours that would appear from a nearby view;
+//   curvature ridges and valleys (Ohtake, Belyaev and Seidel 2004): where the larger-magnitude
+//     principal curvature is extremal along its own direction, k1 > 0 for ridges, k2 < 0 for
+//     valleys, kept where that curvature exceeds a threshold.
+// Thresholds are over the mesh's feature size (median edge length), so they do not depend on
+// the model's scale. Zero crossings on an edge are computed from its vertex of smaller index,
+// so the two triangles of an edge find the same point bit for bit and the segments chain.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <optional>
+#include <tuple>
+
+#include <tbb/parallel_for.h>
+
+#include "geometry/error.h"
+#include "lines/extract_detail.h"
+
+namespace lw::detail {
+namespace {
+
+using glm::dvec3;
+
+// Runs segments_of(f, out) for every face, in blocks, and joins the blocks in face order, so
+// the result does not depend on the scheduling.
+template <typename SegmentsOf>
+std::vector<FeatureEdge> per_face_segments(std::size_t face_count, const SegmentsOf& segments_of) {
+  constexpr std::size_t kBlock = 4096;
+  const std::size_t blocks = (face_count + kBlock - 1) / kBlock;
+  std::vector<std::vector<FeatureEdge>> parts(blocks);
+  tbb::parallel_for(std::size_t(0), blocks, [&](std::size_t b) {
+    const std::size_t end = std::min(face_count, (b + 1) * kBlock);
+    for (std::size_t f = b * kBlock; f < end; ++f) segments_of(std::uint32_t(f), parts[b]);
+  });
+  std::size_t total = 0;
+  for (const auto& p : parts) total += p.size();
+  std::vector<FeatureEdge> out;
+  out.reserve(total);
+  for (const auto& p : parts) out.insert(out.end(), p.begin(), p.end());
+  return out;
+}
+
+// Stacked copies of a triangle give the same segment bit for bit, because every end is computed
+// from the face's vertices in index order, whatever their order in the face: the first face
+// stands for them all (two equal segments would chain into a closed chain of two points).
+// Sorting the segments is far cheaper than finding the mesh's stacked faces in every view.
+void drop_repeated_segments(std::vector<FeatureEdge>& segments) {
+  const auto less = [](const dvec3& p, const dvec3& q) { return std::tie(p.x, p.y, p.z) < std::tie(q.x, q.y, q.z); };
+  struct Key {
+    dvec3 lo, hi;
+    std::uint32_t index;
+  };
+  std::vector<Key> keys(segments.size());
+  for (std::uint32_t i = 0; i < segments.size(); ++i) {
+    const FeatureEdge& s = segments[i];
+    keys[i] = less(s.b, s.a) ? Key{s.b, s.a, i} : Key{s.a, s.b, i};
+  }
+  std::sort(keys.begin(), keys.end(), [&](const Key& x, const Key& y) {
+    if (x.lo != y.lo) return less(x.lo, y.lo);
+    if (x.hi != y.hi) return less(x.hi, y.hi);
+    return x.index < y.index;
+  });
+  std::vector<std::uint8_t> repeated(segments.size(), 0);
+  for (std::size_t i = 1; i < keys.size(); ++i)
+    if (keys[i].lo == keys[i - 1].lo && keys[i].hi == keys[i - 1].hi) repeated[keys[i].index] = 1;
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < segments.size(); ++i)
+    if (!repeated[i]) segments[kept++] = segments[i];
+  segments.resize(kept);
+}
+
+// Drops the segments of every connected run (segments meeting end to end, at the same point)
+// shorter than min_px in the image. On a noisy or finely tessellated surface most suggestive
+// contours are such runs, a few pixels long, that only add hatching-like noise, and each would
+// still cost rays and chaining; a run is dropped whole, so what is kept is unchanged.
+void drop_short_runs(std::vector<FeatureEdge>& segments, const Camera& camera, double min_px) {
+  if (!(min_px > 0.0) || segments.empty()) return;
+  const auto n = std::uint32_t(segments.size());
+  std::vector<std::uint32_t> parent(n);
+  for (std::uint32_t i = 0; i < n; ++i) parent[i] = i;
+  const auto root = [&](std::uint32_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  struct End {
+    dvec3 p;
+    std::uint32_t segment;
+  };
+  std::vector<End> ends;
+  ends.reserve(2 * std::size_t(n));
+  for (std::uint32_t i = 0; i < n; ++i) ends.push_back({segments[i].a, i}), ends.push_back({segments[i].b, i});
+  std::sort(ends.begin(), ends.end(), [](const End& x, const End& y) {
+    return std::tie(x.p.x, x.p.y, x.p.z, x.segment) < std::tie(y.p.x, y.p.y, y.p.z, y.segment);
+  });
+  for (std::size_t i = 1; i < ends.size(); ++i)
+    if (ends[i].p == ends[i - 1].p) parent[root(ends[i].segment)] = root(ends[i - 1].segment);
+  const Projector projector(camera);
+  std::vector<double> length(n, 0.0);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const ImagePoint a = projector.project(segments[i].a), b = projector.project(segments[i].b);
+    // Behind the eye the image length means nothing: keep such runs.
+    const double l = a.depth > 0.0 && b.depth > 0.0 ? std::hypot(a.x - b.x, a.y - b.y) : min_px;
+    length[root(i)] += l;
+  }
+  std::size_t kept = 0;
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (length[root(i)] >= min_px) segments[kept++] = segments[i];
+  segments.resize(kept);
+}
+
+FeatureEdge face_segment(const dvec3& a, const dvec3& b, LineType type, std::uint32_t f) {
+  FeatureEdge fe;
+  fe.a = a;
+  fe.b = b;
+  fe.type = type;
+  fe.edge = kNoEdge;
+  fe.faces = {f, kNoFace};
+  return fe;
+}
+
+// The parameter along the edge (from the smaller vertex index) where the linear function with
+// values ga, gb at vertices a, b crosses zero.
+struct EdgeCrossing {
+  std::uint32_t from = 0, to = 0;
+  double t = 0.0;
+};
+EdgeCrossing zero_on_edge(std::uint32_t a, std::uint32_t b, double ga, double gb) {
+  if (a > b) {
+    std::swap(a, b);
+    std::swap(ga, gb);
+  }
+  const double d = ga - gb;
+  return {a, b, d != 0.0 ? std::clamp(ga / d, 0.0, 1.0) : 0.5};
+}
+
+dvec3 point_at(const Mesh& mesh, const EdgeCrossing& x) {
+  const dvec3 pa = mesh.position(x.from), pb = mesh.position(x.to);
+  return pa + x.t * (pb - pa);
+}
+
+template <typename Values>
+double value_at(const Values& values, const EdgeCrossing& x) {
+  return (1.0 - x.t) * double(values[x.from]) + x.t * double(values[x.to]);
+}
+
+// The part [s0, s1] of [0, 1] where a linear function with end values f0, f1 is positive.
+struct Interval {
+  double lo = 0.0, hi = 1.0;
+  bool empty() const { return !(hi > lo); }
+};
+Interval positive_part(double f0, double f1) {
+  if (f0 > 0.0 && f1 > 0.0) return {0.0, 1.0};
+  if (!(f0 > 0.0) && !(f1 > 0.0)) return {0.0, 0.0};
+  const double s = f0 / (f0 - f1);
+  return f0 > 0.0 ? Interval{0.0, s} : Interval{s, 1.0};
+}
+
+// Per-vertex view-dependent fields of rtsc's compute_perview.
+struct SuggestiveFields {
+  std::vector<float> kr;    // radial curvature times sin^2(theta): its sign and zeros are k_r's
+  std::vector<float> test;  // D_w k_r sin(theta)/cos(theta) less threshold n.v: > 0 keeps
+  std::vector<float> ndotv;
+};
+
+// |k_r| times the feature size below this is taken as exactly zero. Flat parts of CAD meshes
+// have k_r = 0 exactly; a value this small beside ordinary curvatures would put its crossing
+// so close to the vertex that it rounds onto it, and two faces would give the same segment.
+constexpr double kZeroRadialCurvature = 1e-9;
+
+SuggestiveFields suggestive_fields(const Mesh& mesh, const Camera& camera, const Curvature& c, double threshold) {
+  const bool perspective = camera.projection == Projection::perspective;
+  const dvec3 eye = camera_eye(camera), toward_viewer = -camera_forward(camera);
+  const double fs = c.feature_size > 0.0 ? c.feature_size : 1.0;
+  const double scaled_threshold = threshold / (fs * fs);
+  const std::size_t nv = c.size();
+  SuggestiveFields out{std::vector<float>(nv), std::vector<float>(nv), std::vector<float>(nv)};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t v = r.begin(); v != r.end(); ++v) {
+      const dvec3 to_eye = perspective ? eye - mesh.position(std::uint32_t(v)) : toward_viewer;
+      const double len = glm::length(to_eye);
+      const dvec3 view = len > 0.0 ? to_eye / len : toward_viewer;
+      const double ndotv = glm::dot(view, dvec3(c.normals[v]));
+      const double u = glm::dot(view, dvec3(c.dir1[v])), w = glm::dot(view, dvec3(c.dir2[v]));
+      const double u2 = u * u, w2 = w * w;
+      const double k1 = c.k1[v], k2 = c.k2[v];
+      const std::array<float, 4>& d = c.dcurv[v];
+      double test = -1.0;
+      if (u2 + w2 > 0.0) {
+        // D_w k_r (sin/cos folded in), rtsc's sctest_num: the cubic term plus the torsion term.
+        const double csc2 = 1.0 / (u2 + w2);
+        const double tr = (k2 - k1) * u * w * csc2;
+        const double num = (u2 * (u * d[0] + 3.0 * w * d[1]) + w2 * (3.0 * u * d[2] + w * d[3])) * csc2 -
+                           2.0 * ndotv * tr * tr;
+        test = num - scaled_threshold * ndotv;
+      }
+      const double kr = k1 * u2 + k2 * w2;
+      out.kr[v] = std::abs(kr) * fs < kZeroRadialCurvature ? 0.0f : float(kr);
+      out.test[v] = std::isfinite(test) ? float(test) : -1.0f;
+      out.ndotv[v] = float(ndotv);
+    }
+  });
+  return out;
+}
+
+int sign_of(float x) { return (x > 0.0f) - (x < 0.0f); }
+
+// A segment end at a vertex: an edge crossing at its start.
+EdgeCrossing at_vertex(std::uint32_t v) { return {v, v, 0.0}; }
+
+// Whether face f draws the zero set along its edge k, whose two vertices have k_r = 0 and whose
+// third is positive. That edge is a zero crossing only where k_r has the other sign across it
+// (not beside a flat patch, where it is zero on one side), and every positive face of the edge
+// would find it: the first one draws it, once.
+bool draws_zero_edge(const Mesh& mesh, const Topology& topology, const SuggestiveFields& fields, std::uint32_t f,
+                     int k) {
+  const std::uint32_t e = topology.face_edges[f][std::size_t(k)];
+  if (e == kNoEdge) return false;
+  bool negative_across = false;
+  std::uint32_t first_positive = kNoFace;
+  for (const std::uint32_t g : topology.faces_of(e)) {
+    const int s = sign_of(fields.kr[opposite_vertex(mesh, g, topology.edges[e])]);
+    negative_across = negative_across || s < 0;
+    if (s > 0) first_positive = std::min(first_positive, g);
+  }
+  return negative_across && first_positive == f;
+}
+
+// The ends of face f's piece of the zero set of k_r, as marching triangles finds it with three
+// signs (+, 0, -): the crossing on each edge whose ends have opposite signs, and each vertex
+// where k_r is zero between a positive and a negative vertex. No segment lies along an edge
+// unless draws_zero_edge says so, and no two ends are the same point, so no two faces give
+// the same segment (two such would chain into a closed chain of two points).
+std::optional<std::array<EdgeCrossing, 2>> zero_set_ends(const Mesh& mesh, const Topology& topology,
+                                                        const SuggestiveFields& fields, std::uint32_t f) {
+  const glm::uvec3& tri = mesh.triangles[f];
+  std::array<int, 3> s{};
+  int positive = 0, negative = 0;
+  for (int k = 0; k < 3; ++k) {
+    s[std::size_t(k)] = sign_of(fields.kr[tri[k]]);
+    positive += s[std::size_t(k)] > 0;
+    negative += s[std::size_t(k)] < 0;
+  }
+  if (positive == 0 || negative == 0) {
+    // The only zero set without a sign change here: an edge between two zero vertices.
+    if (positive != 1 || negative != 0) return std::nullopt;
+    for (int k = 0; k < 3; ++k) {
+      const int k1 = (k + 1) % 3;
+      if (s[std::size_t(k)] == 0 && s[std::size_t(k1)] == 0 && draws_zero_edge(mesh, topology, fields, f, k))
+        return std::array<EdgeCrossing, 2>{at_vertex(tri[k]), at_vertex(tri[k1])};
+    }
+    return std::nullopt;
+  }
+  std::array<EdgeCrossing, 2> ends;
+  int n = 0;
+  for (int k = 0; k < 3; ++k) {
+    const int k1 = (k + 1) % 3;
+    if (s[std::size_t(k)] == 0) ends[std::size_t(n++)] = at_vertex(tri[k]);
+    else if (s[std::size_t(k)] * s[std::size_t(k1)] < 0)
+      ends[std::size_t(n++)] = zero_on_edge(tri[k], tri[k1], fields.kr[tri[k]], fields.kr[tri[k1]]);
+  }
+  LW_CHECK(n == 2);
+  // In index order, so that a stacked copy of the face trims it the same way, bit for bit.
+  if (std::tie(ends[1].from, ends[1].to) < std::tie(ends[0].from, ends[0].to)) std::swap(ends[0], ends[1]);
+  return ends;
+}
+
+void suggestive_segment(const Mesh& mesh, const Topology& topology, const SuggestiveFields& fields, std::uint32_t f,
+                        std::vector<FeatureEdge>& out) {
+  const glm::uvec3& tri = mesh.triangles[f];
+  if (tri[0] == tri[1] || tri[1] == tri[2] || tri[2] == tri[0]) return;
+  // Quick rejects: no part of the face passes the derivative test, or it faces away.
+  if (!(fields.test[tri[0]] > 0.0f || fields.test[tri[1]] > 0.0f || fields.test[tri[2]] > 0.0f)) return;
+  if (!(fields.ndotv[tri[0]] > 0.0f || fields.ndotv[tri[1]] > 0.0f || fields.ndotv[tri[2]] > 0.0f)) return;
+  const std::optional<std::array<EdgeCrossing, 2>> ends = zero_set_ends(mesh, topology, fields, f);
+  if (!ends) return;
+  const auto& [e0, e1] = *ends;
+  // Trim to where both the derivative test and n.v are positive (rtsc's draw_face_isoline2).
+  const Interval keep = positive_part(value_at(fields.test, e0), value_at(fields.test, e1));
+  const Interval front = positive_part(value_at(fields.ndotv, e0), value_at(fields.ndotv, e1));
+  const Interval both{std::max(keep.lo, front.lo), std::min(keep.hi, front.hi)};
+  if (both.empty()) return;
+  const dvec3 p = point_at(mesh, e0), q = point_at(mesh, e1);
+  // Whole segments keep their exact shared end points, so they chain with their neighbours.
+  const dvec3 a = both.lo == 0.0 ? p : p + both.lo * (q - p);
+  const dvec3 b = both.hi == 1.0 ? q : p + both.hi * (q - p);
+  if (a != b) out.push_back(face_segment(a, b, LineType::suggestive, f));
+}
+
+// Per-vertex fields of rtsc's draw_face_ridges for ridges (k1) or valleys (k2).
+struct ExtremalFields {
+  std::vector<std::uint8_t> eligible;  // the principal curvature of this kind dominates
+  std::vector<float> k;                // its magnitude
+  std::vector<float> e;                // its derivative along its own direction
+  std::vector<glm::vec3> t;            // that direction times the derivative, signed to point
+                                       // uphill (towards larger |k|): invariant to the
+                                       // direction's arbitrary sign
+};
+
+ExtremalFields extremal_fields(const Curvature& c, bool ridge) {
+  const std::size_t nv = c.size();
+  ExtremalFields out{std::vector<std::uint8_t>(nv), std::vector<float>(nv), std::vector<float>(nv),
+                     std::vector<glm::vec3>(nv)};
+  tbb::parallel_for(std::size_t(0), nv, [&](std::size_t v) {
+    const float k1 = c.k1[v], k2 = c.k2[v];
+    out.eligible[v] = ridge ? (k1 > 0.0f && k1 >= -k2) : (k2 < 0.0f && -k2 >= k1);
+    out.k[v] = ridge ? k1 : -k2;
+    out.e[v] = ridge ? c.dcurv[v][0] : c.dcurv[v][3];
+    out.t[v] = ridge ? c.dcurv[v][0] * c.dir1[v] : -c.dcurv[v][3] * c.dir2[v];
+  });
+  return out;
+}
+
+EdgeCrossing extremum_on_edge(const ExtremalFields& x, std::uint32_t a, std::uint32_t b) {
+  if (a > b) std::swap(a, b);
+  const double ea = std::abs(double(x.e[a])), eb = std::abs(double(x.e[b]));
+  return {a, b, ea + eb > 0.0 ? ea / (ea + eb) : 0.5};
+}
+
+void extremal_segments(const Mesh& mesh, const ExtremalFields& x, double threshold, LineType type, std::uint32_t f,
+                       std::vector<FeatureEdge>& out) {
+  // In index order, so that a stacked copy of the face gives the same segments, bit for bit
+  // (the tests below do not depend on the face's orientation).
+  glm::uvec3 v = mesh.triangles[f];
+  if (v[0] > v[1]) std::swap(v[0], v[1]);
+  if (v[1] > v[2]) std::swap(v[1], v[2]);
+  if (v[0] > v[1]) std::swap(v[0], v[1]);
+  if (v[0] == v[1] || v[1] == v[2]) return;
+  if (!(x.eligible[v[0]] && x.eligible[v[1]] && x.eligible[v[2]])) return;
+  // An extremum on edge (i, j): the uphill vectors point against each other, and at least
+  // one of them points along the edge the right way (a maximum, not a minimum).
+  std::array<bool, 3> crossed{};  // crossed[k]: on edge (v[k], v[k+1])
+  int count = 0;
+  for (int k = 0; k < 3; ++k) {
+    const std::uint32_t i = v[k], j = v[(k + 1) % 3];
+    const dvec3 ti(x.t[i]), tj(x.t[j]);
+    const dvec3 along = mesh.position(j) - mesh.position(i);
+    const bool opposed = glm::dot(ti, tj) <= 0.0;
+    const bool maximum = glm::dot(ti, along) >= 0.0 || glm::dot(tj, along) <= 0.0;
+    crossed[std::size_t(k)] = opposed && maximum;
+    count += crossed[std::size_t(k)];
+  }
+  if (count < 2) return;
+  auto strong = [&](const EdgeCrossing& e) { return std::abs(value_at(x.k, e)) > threshold; };
+  if (count == 2) {
+    std::array<EdgeCrossing, 2> ends;
+    int n = 0;
+    for (int k = 0; k < 3; ++k)
+      if (crossed[std::size_t(k)]) ends[std::size_t(n++)] = extremum_on_edge(x, v[k], v[(k + 1) % 3]);
+    const dvec3 a = point_at(mesh, ends[0]), b = point_at(mesh, ends[1]);
+    // A ridge through a vertex crosses both its edges there: a point, not a segment.
+    if (a != b && (strong(ends[0]) || strong(ends[1]))) out.push_back(face_segment(a, b, type, f));
+    return;
+  }
+  // Three crossings: each joins the centre, as in rtsc.
+  const dvec3 centre = (mesh.position(v[0]) + mesh.position(v[1]) + mesh.position(v[2])) / 3.0;
+  const double k_centre = (double(x.k[v[0]]) + double(x.k[v[1]]) + double(x.k[v[2]])) / 3.0;
+  for (int k = 0; k < 3; ++k) {
+    const EdgeCrossing e = extremum_on_edge(x, v[k], v[(k + 1) % 3]);
+    if (crossed[std::size_t(k)] && (strong(e) || k_centre > threshold))
+      out.push_back(face_segment(point_at(mesh, e), centre, type, f));
+  }
+}
+
+}  // namespace
+
+std::vector<FeatureEdge> find_suggestive_contours(const Mesh& mesh, const Topology& topology, const Camera& camera,
+                                                  const Curvature& curvature, double threshold, double min_length_px) {
+  LW_CHECK(curvature.size() == mesh.vertex_count());
+  const SuggestiveFields fields = suggestive_fields(mesh, camera, curvature, threshold);
+  std::vector<FeatureEdge> segments =
+      per_face_segments(mesh.triangle_count(), [&](std::uint32_t f, std::vector<FeatureEdge>& out) {
+        suggestive_segment(mesh, topology, fields, f, out);
+      });
+  drop_repeated_segments(segments);
+  drop_short_runs(segments, camera, min_length_px);
+  return segments;
+}
+
+std::vector<FeatureEdge> find_curvature_extrema(const Mesh& mesh, const Curvature& curvature, LineType type,
+                                                double threshold) {
+  LW_CHECK(curvature.size() == mesh.vertex_count());
+  LW_CHECK(type == LineType::curvature_ridge || type == LineType::curvature_valley);
+  const ExtremalFields fields = extremal_fields(curvature, type == LineType::curvature_ridge);
+  const double fs = curvature.feature_size > 0.0 ? curvature.feature_size : 1.0;
+  const double scaled_threshold = threshold / fs;
+  std::vector<FeatureEdge> segments =
+      per_face_segments(mesh.triangle_count(), [&](std::uint32_t f, std::vector<FeatureEdge>& out) {
+        extremal_segments(mesh, fields, scaled_threshold, type, f, out);
+      });
+  drop_repeated_segments(segments);
+  return segments;
+}
+
+}  // namespace lw::detail

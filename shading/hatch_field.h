@@ -1,0 +1,77 @@
+#pragma once
+// Hatching that follows the form (Hertzmann and Zorin 2000, "Illustrating smooth surfaces"):
+// strokes run along a smoothed field of principal directions (the direction of largest
+// curvature, around a tube), cross-hatching along the second direction in darker tones.
+//
+// The strokes are found in image space, once per image, as a "rank map": seeds on a jittered
+// grid, each with a random rank in [0, 1), grow into streamlines of the projected direction
+// field (line integral convolution, Cabral and Leedom 1993, of a sparse dot pattern); a pixel
+// covered by a stroke keeps the smallest rank among those covering it. A tone then draws every
+// stroke whose rank is below its density, so darker tones hold every stroke of lighter ones
+// (nested, as in a tonal art map) and strokes never blend into grey: they bend with the field.
+//
+// The directions come from the mesh's Curvature, computed once per mesh by the caller
+// (apps/pipeline.cpp), never from lines/.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "geometry/curvature.h"
+#include "geometry/mesh.h"
+#include "geometry/topology.h"
+#include "shading/gbuffer.h"
+
+namespace lw {
+
+// Per-vertex stroke directions (#V, unit tangents, sign arbitrary: a line field).
+struct HatchDirections {
+  std::vector<glm::vec3> primary;  // largest principal curvature's direction, smoothed
+  std::vector<glm::vec3> normals;  // the curvature's vertex normals
+  bool empty() const { return primary.empty(); }
+};
+
+// Smooths the principal directions: each vertex averages its neighbours' directions (signs
+// aligned), weighted by how anisotropic their curvature is ((k1 - k2) / (|k1| + |k2|)), so
+// near umbilics (a sphere) the field follows its well-defined surroundings, and where there
+// are none, rings around the world's vertical axis (a weak prior). Vertices on creases and
+// non-manifold edges have no say (their estimate sees the fold).
+HatchDirections hatch_directions(const Mesh& mesh, const Topology& topology, const Curvature& curvature,
+                                 int iterations = 10);
+
+// Faces that are smooth-shaded (their corner normals differ, by more than about 0.08 degrees):
+// hatched along the directions. Flat facets keep the triplanar mapping. #F.
+std::vector<std::uint8_t> smooth_shaded_faces(const Mesh& mesh, std::span<const glm::vec3> corner_normals);
+
+struct HatchRankTexel {
+  float rank1 = 2.0f, cover1 = 0.0f;  // along the primary direction: smallest rank, its coverage
+  float rank2 = 2.0f, cover2 = 0.0f;  // along the second direction (cross-hatching)
+  bool valid = false;                  // the pixel's centre sees a smooth face
+};
+
+struct HatchRankMap {
+  int width = 0, height = 0;
+  std::vector<HatchRankTexel> texels;
+  const HatchRankTexel* at(double x, double y) const {
+    const int ix = int(x), iy = int(y);
+    if (x < 0 || y < 0 || ix >= width || iy >= height) return nullptr;
+    return &texels[std::size_t(iy) * std::size_t(width) + std::size_t(ix)];
+  }
+};
+
+// Stroke layout: spacing between seeds and stroke length, in multiples of the stroke width.
+inline constexpr float kHatchSeedSpacing = 6.0f;
+inline constexpr float kHatchStrokeLength = 18.0f;
+
+// The rank map of the image the context's camera sees: one primary ray per pixel centre, the
+// directions interpolated in the hit face and projected, then the streamlines.
+HatchRankMap make_hatch_rank_map(const SampleContext& context, const HatchDirections& directions,
+                                 std::span<const std::uint8_t> smooth_faces, float stroke_width_px);
+
+// Paper brightness in [0, 1] at a texel for darkness in [0, 1] (1 - light intensity): none in
+// highlights, sparse primary strokes in lit areas, all of them by mid tones, cross-hatching in
+// the darker half, and a solid fill approaching black in the darkest.
+float curvature_hatch_paper(const HatchRankTexel& texel, float darkness);
+
+}  // namespace lw

@@ -1,0 +1,101 @@
+// The curvature lines through the whole command: their own SVG layers, options on the command
+// line and in scene files, and clear errors for bad thresholds.
+#include <gtest/gtest.h>
+
+#include "geometry/export.h"
+#include "geometry/primitives.h"
+#include "test_support.h"
+
+namespace lw {
+namespace {
+
+namespace fs = std::filesystem;
+using lw::testing::read_file;
+using lw::testing::run_linework;
+using lw::testing::scratch_dir;
+using lw::testing::write_file;
+
+fs::path torus_file(const fs::path& dir) {
+  const fs::path mesh = dir / "torus.obj";
+  write_obj(mesh, make_torus(1.0, 0.35, 192, 96));
+  return mesh;
+}
+
+bool has_layer(const std::string& svg, const std::string& label) {
+  return svg.find("inkscape:label=\"" + label + "\"") != std::string::npos;
+}
+
+TEST(CurvatureCommand, CurvatureLinesAreTheirOwnSvgLayers) {
+  const fs::path dir = scratch_dir();
+  const fs::path svg = dir / "torus.svg";
+  const auto result = run_linework({"render", torus_file(dir).string(), "--style", "none", "--size", "600x400",
+                                    "--elevation", "35", "--lines", "contour,suggestive,curvature-ridge,curvature-valley",
+                                    "-o", svg.string()});
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const std::string text = read_file(svg);
+  EXPECT_TRUE(has_layer(text, "contour visible"));
+  EXPECT_TRUE(has_layer(text, "suggestive visible"));
+  // A torus's curvature around the tube is constant: no extremum along it, so no ridge there.
+  EXPECT_FALSE(has_layer(text, "curvature-valley visible"));
+}
+
+TEST(CurvatureCommand, NotDrawnByDefault) {
+  const fs::path dir = scratch_dir();
+  const fs::path svg = dir / "torus.svg";
+  const auto result = run_linework({"render", torus_file(dir).string(), "--style", "none", "--size", "600x400",
+                                    "--elevation", "35", "-o", svg.string()});
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const std::string text = read_file(svg);
+  EXPECT_TRUE(has_layer(text, "contour visible"));
+  EXPECT_FALSE(has_layer(text, "suggestive visible"));
+}
+
+TEST(CurvatureCommand, SceneFileLineSetAndThreshold) {
+  const fs::path dir = scratch_dir();
+  torus_file(dir);
+  const fs::path scene = dir / "scene.json";
+  write_file(scene, R"({
+  "meshes": "torus.obj",
+  "size": "600x400",
+  "elevation": 35,
+  "style": "none",
+  "suggestive-threshold": 0.02,
+  "suggestive-min-length": 0,
+  "lines": [{"types": "contour"}, {"types": "suggestive", "color": "#c03020", "width": 1.2}],
+  "output": "out.svg"
+})");
+  const auto result = run_linework({"render", "--scene", scene.string()});
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const std::string text = read_file(dir / "out.svg");
+  EXPECT_TRUE(has_layer(text, "suggestive visible"));
+  EXPECT_NE(text.find("#c03020"), std::string::npos);
+}
+
+// From this view the torus's suggestive contours are two hooks a few pixels long at the ends
+// of the inner contour: the default minimum length (10 px) leaves them out, 0 keeps them.
+TEST(CurvatureCommand, MinimumLengthLeavesOutShortRuns) {
+  const fs::path dir = scratch_dir();
+  const fs::path mesh = torus_file(dir);
+  const auto svg_with = [&](const std::string& min_length) {
+    const fs::path out = dir / ("min" + min_length + ".svg");
+    const auto result = run_linework({"render", mesh.string(), "--style", "none", "--lines", "contour,suggestive",
+                                      "--suggestive-threshold", "0.02", "--elevation", "35", "--size", "600x400",
+                                      "--suggestive-min-length", min_length, "-o", out.string()});
+    EXPECT_EQ(result.exit_code, 0) << result.output;
+    return read_file(out);
+  };
+  EXPECT_TRUE(has_layer(svg_with("0"), "suggestive visible"));
+  EXPECT_FALSE(has_layer(svg_with("10"), "suggestive visible"));
+}
+
+TEST(CurvatureCommand, BadThresholdIsRefusedWithExitTwo) {
+  const fs::path dir = scratch_dir();
+  const auto result = run_linework({"render", torus_file(dir).string(), "--lines", "suggestive",
+                                    "--suggestive-threshold", "-1", "-o", (dir / "x.png").string()});
+  EXPECT_EQ(result.exit_code, 2) << result.output;
+  EXPECT_NE(result.output.find("--suggestive-threshold"), std::string::npos) << result.output;
+  EXPECT_FALSE(fs::exists(dir / "x.png"));
+}
+
+}  // namespace
+}  // namespace lw
