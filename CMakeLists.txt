@@ -40,7 +40,6 @@ get_target_property(_oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DI
 list(FILTER _oiio_includes EXCLUDE REGEX "opencv")
 set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_includes}"
   INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "")
-find_package(tinyobjloader REQUIRED)
 find_package(assimp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)

@@ -58,6 +58,24 @@ void check_names(CLI::App& app, int argc, char** argv) {
   }
 }
 
+// The command as typed, words with spaces or quotes quoted, for the metadata of vector files.
+std::string command_line(int argc, char** argv) {
+  std::string line = "linework";
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    const bool plain = !arg.empty() && arg.find_first_of(" \t\"'\\$`") == std::string_view::npos;
+    line += ' ';
+    if (plain) {
+      line += arg;
+    } else {
+      line += '\'';
+      for (const char c : arg) line += c == '\'' ? std::string("'\\''") : std::string(1, c);
+      line += '\'';
+    }
+  }
+  return line;
+}
+
 }  // namespace
 
 int run_linework(int argc, char** argv) {
@@ -67,7 +85,7 @@ int run_linework(int argc, char** argv) {
                "pixel shading into PNG, TIFF, EXR, PDF or layered SVG."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "linework 0.1.0");
-  add_render_command(app);
+  add_render_command(app, command_line(argc, argv));
   add_generate_command(app);
   add_montage_command(app);
   add_bench_command(app);

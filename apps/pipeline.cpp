@@ -320,11 +320,37 @@ void render_with_gl(const RenderSettings& settings, const Mesh& mesh, const Topo
 }
 #endif
 
+std::string vec3_text(const glm::dvec3& v) {
+  char text[96];
+  std::snprintf(text, sizeof text, "%.6g,%.6g,%.6g", v.x, v.y, v.z);
+  return text;
+}
+
+// What a vector file says about how it was made: the command and the exact camera, so the
+// drawing can be made again (the camera as --eye/--target/--up/--fov or --ortho options).
+std::string drawing_description(const RenderSettings& settings, const Camera& camera) {
+  const glm::dvec3 eye(camera.world_from_camera[3]), forward(-camera.world_from_camera[2]),
+      up(camera.world_from_camera[1]);
+  std::string camera_text = "--eye " + vec3_text(eye) + " --target " + vec3_text(eye + forward) + " --up " + vec3_text(up);
+  char lens[64];
+  if (camera.projection == Projection::orthographic)
+    std::snprintf(lens, sizeof lens, " --ortho %.6g", camera.ortho_height);
+  else
+    std::snprintf(lens, sizeof lens, " --fov %.6g", camera.fov_y_degrees);
+  camera_text += lens;
+  std::string text = "Drawn by Linework";
+  if (!settings.output.command_line.empty()) text += ": " + settings.output.command_line;
+  return text + ". Camera: " + camera_text;
+}
+
 // The outputs, each by its own writer. Raster outputs share one composited image; it takes
 // the shading over (no 64 MB copy at 2048x2048) unless a PDF or SVG still needs the shading
 // alone.
-void write_outputs(const RenderSettings& settings, const Canvas& canvas, Image shading, bool shaded,
-                   const std::vector<Stroke>& strokes, RenderReport& report) {
+void write_outputs(const RenderSettings& settings, const Canvas& canvas, const Camera& camera, Image shading,
+                   bool shaded, const std::vector<Stroke>& strokes, RenderReport& report) {
+  const std::string title = settings.meshes.empty() ? std::string("Linework drawing")
+                                                    : settings.meshes.front().stem().string();
+  const std::string description = drawing_description(settings, camera);
   const bool shading_needed_alone = std::any_of(settings.outputs.begin(), settings.outputs.end(), [](const fs::path& out) {
     return *output_kind(out) != OutputKind::raster;
   });
@@ -343,6 +369,16 @@ void write_outputs(const RenderSettings& settings, const Canvas& canvas, Image s
     svg.width_px = canvas.width;
     svg.height_px = canvas.height;
     svg.mm_per_px = canvas.mm_per_px;
+    if (canvas.page) {  // the whole page, the drawing inside its margins, as in the PDF
+      const PageLayout layout = layout_for(canvas);
+      svg.page_width_mm = layout.page.width_mm;
+      svg.page_height_mm = layout.page.height_mm;
+      svg.image_x_mm = layout.image_x_mm;
+      svg.image_y_mm = layout.image_y_mm;
+    }
+    svg.title = title;
+    svg.description = description;
+    svg.id_prefix = out.stem().string();
     if (settings.output.plotter) {
       PlotterOptions plot = settings.output.plotter_options;
       plot.mm_per_px = canvas.mm_per_px;
@@ -359,6 +395,8 @@ void write_outputs(const RenderSettings& settings, const Canvas& canvas, Image s
     PdfOptions pdf;
     pdf.layout = layout_for(canvas);
     pdf.embed_shading = shaded;
+    pdf.title = title;
+    pdf.subject = description;
     write_pdf(out, shaded ? shading : Image(), strokes, pdf);
   };
   OutputTransaction outputs;  // every output complete before any is renamed into place
@@ -423,7 +461,7 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   }
 
   timer.start("write");
-  write_outputs(settings, canvas, std::move(shading), needed.shading, strokes, report);
+  write_outputs(settings, canvas, camera, std::move(shading), needed.shading, strokes, report);
   timer.stop();
   progress.finish();
   return report;

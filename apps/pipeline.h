@@ -60,6 +60,7 @@ struct OutputSettings {
   bool plotter = false;                // plotter-ready SVG (merged, simplified, ordered)
   PlotterOptions plotter_options;
   double pen_width_mm = 0.3;
+  std::string command_line;            // for the metadata of SVG and PDF files; empty: none
 };
 
 // "cpu": exact lines over CPU shading; "gl": the report's geometry-shader technique.

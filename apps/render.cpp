@@ -292,7 +292,7 @@ std::vector<RenderOptionInfo> render_options() {
   return options;
 }
 
-void add_render_command(CLI::App& app) {
+void add_render_command(CLI::App& app, const std::string& command_line) {
   auto args = std::make_shared<RenderCommandArgs>();
   CLI::App* cmd = add_render_options(app, args);
   auto scene = std::make_shared<SceneCommandArgs>();
@@ -304,7 +304,7 @@ void add_render_command(CLI::App& app) {
                   "textures, material libraries, glTF buffers and outputs elsewhere are refused, after symlinks "
                   "and .. are resolved. For rendering scene files from others");
 
-  cmd->callback([args, scene, cmd, confine]() {
+  cmd->callback([args, scene, cmd, confine, command_line]() {
     if (!confine->empty()) {
       std::vector<std::filesystem::path> folders(confine->begin(), confine->end());
       if (!scene->output_dir.empty()) {
@@ -323,6 +323,7 @@ void add_render_command(CLI::App& app) {
     }
     if (args->meshes.empty()) throw InputError("render: no mesh given (give MESH files, or --scene FILE)");
     apply(*args);
+    args->settings.output.command_line = command_line;
     if (!args->timings_json.empty()) check_timings_json_path(args->timings_json);  // before the work
     Progress progress(!args->settings.quiet && stderr_is_terminal());
     const RenderReport report = render(args->settings, progress);

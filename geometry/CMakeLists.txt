@@ -3,4 +3,4 @@ file(GLOB lw_geometry_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cp
 add_library(lw_geometry STATIC ${lw_geometry_sources})
 target_include_directories(lw_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lw_geometry PUBLIC glm::glm TBB::tbb Threads::Threads
-  PRIVATE lw_warnings embree tinyobjloader::tinyobjloader assimp::assimp nlohmann_json::nlohmann_json)
+  PRIVATE lw_warnings embree assimp::assimp nlohmann_json::nlohmann_json)

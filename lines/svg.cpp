@@ -151,8 +151,17 @@ std::string xml_escape(const std::string& s) {
   return out;
 }
 
-std::string layer_id(const std::string& label, std::size_t index) {
-  std::string id = "layer" + std::to_string(index + 1) + "-";
+// An XML name from a file stem: "lw-" first unless it starts with a letter, and any character
+// but letters, digits, '-' and '_' replaced by '-'. Empty stays empty.
+std::string id_prefix(const std::string& stem) {
+  if (stem.empty()) return {};
+  std::string id = std::isalpha(static_cast<unsigned char>(stem.front())) ? "" : "lw-";
+  for (char c : stem) id += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '-';
+  return id + "-";
+}
+
+std::string layer_id(const std::string& prefix, const std::string& label, std::size_t index) {
+  std::string id = prefix + "layer" + std::to_string(index + 1) + "-";
   for (char c : label) id += std::isalnum(static_cast<unsigned char>(c)) ? c : '-';
   return id;
 }
@@ -207,21 +216,41 @@ std::string svg_document(const std::vector<Stroke>& strokes, const std::vector<S
   LW_CHECK(o.mm_per_px > 0 && o.margin_mm >= 0 && o.decimals >= 0 && o.decimals <= 6);
   for (const Stroke& stroke : strokes)
     LW_CHECK(stroke.widths_px.empty() || stroke.widths_px.size() == stroke.line.points.size());
+  // The document: the page when one is given, else the canvas and its margin, in user units
+  // of one image pixel with the canvas at the origin.
+  const bool page = o.page_width_mm > 0 && o.page_height_mm > 0;
   const double margin_px = o.margin_mm / o.mm_per_px;
-  const double view_w = o.width_px + 2 * margin_px, view_h = o.height_px + 2 * margin_px;
+  const double view_x = page ? -o.image_x_mm / o.mm_per_px : -margin_px;
+  const double view_y = page ? -o.image_y_mm / o.mm_per_px : -margin_px;
+  const double view_w = page ? o.page_width_mm / o.mm_per_px : o.width_px + 2 * margin_px;
+  const double view_h = page ? o.page_height_mm / o.mm_per_px : o.height_px + 2 * margin_px;
+  const std::string prefix = id_prefix(o.id_prefix);
 
   std::string s;
   s += "<?xml version=\"1.0\" encoding=\"UTF-8\" standalone=\"no\"?>\n";
   s += "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\"\n"
-       "     xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\"\n";
+       "     xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\"\n"
+       "     xmlns:sodipodi=\"http://sodipodi.sourceforge.net/DTD/sodipodi-0.dtd\"\n";
+  if (!o.title.empty() || !o.description.empty())
+    s += "     xmlns:rdf=\"http://www.w3.org/1999/02/22-rdf-syntax-ns#\" xmlns:cc=\"http://creativecommons.org/ns#\"\n"
+         "     xmlns:dc=\"http://purl.org/dc/elements/1.1/\"\n";
   s += "     version=\"1.1\" width=\"" + number(view_w * o.mm_per_px) + "mm\" height=\"" +
        number(view_h * o.mm_per_px) + "mm\"\n";
-  s += "     viewBox=\"" + number(-margin_px) + " " + number(-margin_px) + " " + number(view_w) +
-       " " + number(view_h) + "\">\n";
+  s += "     viewBox=\"" + number(view_x) + " " + number(view_y) + " " + number(view_w) + " " + number(view_h) + "\">\n";
   s += "<!-- linework: 1 user unit = 1 image pixel = " + number(o.mm_per_px, 5) + " mm -->\n";
+  if (!o.title.empty()) s += "<title>" + xml_escape(o.title) + "</title>\n";
+  if (!o.description.empty()) s += "<desc>" + xml_escape(o.description) + "</desc>\n";
+  if (!o.title.empty() || !o.description.empty()) {
+    s += "<metadata><rdf:RDF><cc:Work rdf:about=\"\">";
+    if (!o.title.empty()) s += "<dc:title>" + xml_escape(o.title) + "</dc:title>";
+    if (!o.description.empty()) s += "<dc:description>" + xml_escape(o.description) + "</dc:description>";
+    s += "<dc:creator><cc:Agent><dc:title>Linework</dc:title></cc:Agent></dc:creator></cc:Work></rdf:RDF></metadata>\n";
+  }
+  // Inkscape shows lengths in millimetres, the unit the document is made in.
+  s += "<sodipodi:namedview id=\"" + prefix + "namedview\" inkscape:document-units=\"mm\"/>\n";
 
   if (!o.underlay_png.empty()) {
-    s += "<g inkscape:groupmode=\"layer\" id=\"layer0-shading\" inkscape:label=\"shading\">\n";
+    s += "<g inkscape:groupmode=\"layer\" id=\"" + prefix + "layer0-shading\" inkscape:label=\"shading\">\n";
     s += "<image x=\"0\" y=\"0\" width=\"" + std::to_string(o.width_px) + "\" height=\"" +
          std::to_string(o.height_px) + "\" preserveAspectRatio=\"none\" xlink:href=\"data:image/png;base64,";
     s += base64_encode(o.underlay_png);
@@ -232,7 +261,7 @@ std::string svg_document(const std::vector<Stroke>& strokes, const std::vector<S
     const SvgLayer& layer = layers[l];
     if (layer.strokes.empty()) continue;
     const StrokeStyle& group_style = strokes[layer.strokes.front()].style;
-    s += "<g inkscape:groupmode=\"layer\" id=\"" + layer_id(layer.label, l) + "\" inkscape:label=\"" +
+    s += "<g inkscape:groupmode=\"layer\" id=\"" + layer_id(prefix, layer.label, l) + "\" inkscape:label=\"" +
          xml_escape(layer.label) + "\" fill=\"none\"" + stroke_attributes(group_style) +
          " stroke-linecap=\"round\" stroke-linejoin=\"round\">\n";
     for (std::size_t index : layer.strokes) {

@@ -17,6 +17,15 @@ struct SvgOptions {
   int height_px = 0;
   double mm_per_px = 25.4 / 96.0;   // physical scale (PageLayout::mm_per_px); 96 dpi = CSS px
   double margin_mm = 0.0;           // blank page border around the canvas
+  // A whole page (mm), the canvas's top-left corner on it at (image_x_mm, image_y_mm), as the
+  // PDF places it (shading/page.h PageLayout). page_width_mm = 0: the canvas and its margin.
+  double page_width_mm = 0.0, page_height_mm = 0.0;
+  double image_x_mm = 0.0, image_y_mm = 0.0;
+  // Document title and description (<title>, <desc>, Dublin Core metadata); empty: none.
+  std::string title, description;
+  // Prefix of every id, so the layers of several files imported into one document stay
+  // apart; made an XML name (letters, digits, '-', '_'; a letter first).
+  std::string id_prefix;
   int decimals = 2;                 // coordinates rounded to 10^-decimals px
   // PNG bytes (shading/composite.h encode_png) drawn under the lines, filling the canvas, in a
   // layer of its own; empty: none.

@@ -8,7 +8,7 @@ packages=(
   libembree-dev libtbb-dev
   libopenimageio-dev openimageio-tools libopenexr-dev
   libglm-dev libeigen3-dev
-  libtinyobjloader-dev libassimp-dev
+  libassimp-dev
   libcairo2-dev libpng-dev zlib1g-dev  # PNG is written and read natively (shading/png_io.cpp)
   libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -61,6 +61,9 @@ void write_pdf(const std::filesystem::path& path, const Image& shading,
     std::unique_ptr<cairo_surface_t, void (*)(cairo_surface_t*)> guard(surface, cairo_surface_destroy);
     throw_if_failed(cairo_surface_status(surface), path);
     cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATOR, "linework");
+    if (!options.title.empty()) cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_TITLE, options.title.c_str());
+    if (!options.subject.empty())
+      cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_SUBJECT, options.subject.c_str());
     // cairo dates every PDF with the current time unless told; an empty date is left out.
     const std::string date = source_date("%Y-%m-%dT%H:%M:%SZ");
     cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATE_DATE, date.c_str());

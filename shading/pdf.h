@@ -2,6 +2,7 @@
 // PDF output: one page of the requested physical size, the shading as an embedded image and
 // the strokes as vector paths above it (cairo's PDF surface). Written atomically.
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "geometry/polyline.h"
@@ -16,6 +17,7 @@ struct PdfOptions {
   // (image_x_mm + x * mm_per_px, image_y_mm + y * mm_per_px). page_layout() fills it.
   PageLayout layout;
   bool embed_shading = true;  // false: lines only, on white paper
+  std::string title, subject;  // document information; empty: none
 };
 
 // `shading` may be empty (0 x 0): lines only. Stroke coordinates are the shading's pixels.

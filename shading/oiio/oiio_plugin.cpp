@@ -59,7 +59,9 @@ extern "C" __attribute__((visibility("default"))) int lw_oiio_write(const LwOiio
     if (request->dpi > 0) {
       spec.attribute("XResolution", float(request->dpi));
       spec.attribute("YResolution", float(request->dpi));
-      spec.attribute("ResolutionUnit", "inch");
+      // OpenImageIO's JPEG writer knows the unit only as "in" (JFIF units 1); "inch" leaves the
+      // density without a unit. Its TIFF writer takes "inch".
+      spec.attribute("ResolutionUnit", std::string(out->format_name()) == "jpeg" ? "in" : "inch");
     }
     spec.attribute("oiio:ColorSpace", request->colour_space);
     spec.attribute("Software", "Linework");

@@ -53,7 +53,9 @@ TEST(Determinism, SameBytesRunAfterRunAndForAnyThreadCount) {
   for (const auto& [tag, extra] : runs) {
     const Outputs again = render(mesh, dir, tag, extra);
     EXPECT_TRUE(again.png == first.png) << tag << ".png differs from default-a.png";
-    EXPECT_TRUE(again.svg == first.svg) << tag << ".svg differs from default-a.svg";
+    // The drawing; the metadata names the command, which differs.
+    EXPECT_TRUE(lw::testing::svg_drawing(again.svg) == lw::testing::svg_drawing(first.svg))
+        << tag << ".svg differs from default-a.svg";
   }
 }
 

@@ -307,10 +307,12 @@ TEST_P(SameBytesEveryRun, WithoutSourceDateEpochAndWithIt) {
   const fs::path mesh = box_in(dir);
   const std::string ext = GetParam();
   ::unsetenv("SOURCE_DATE_EPOCH");
+  // The same command twice (vector files carry the command line in their metadata).
   ASSERT_EQ(run_linework_limited(render(mesh, {(dir / ("a" + ext)).string()})).exit_code, 0);
+  fs::rename(dir / ("a" + ext), dir / ("first" + ext));
   std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // a clock in seconds has moved on
-  ASSERT_EQ(run_linework_limited(render(mesh, {(dir / ("b" + ext)).string()})).exit_code, 0);
-  EXPECT_TRUE(read_file(dir / ("a" + ext)) == read_file(dir / ("b" + ext))) << ext << " differs between runs";
+  ASSERT_EQ(run_linework_limited(render(mesh, {(dir / ("a" + ext)).string()})).exit_code, 0);
+  EXPECT_TRUE(read_file(dir / ("first" + ext)) == read_file(dir / ("a" + ext))) << ext << " differs between runs";
 
   ::setenv("SOURCE_DATE_EPOCH", "1000000000", 1);  // 2001-09-09 01:46:40 UTC
   const RunResult dated = run_linework_limited(render(mesh, {(dir / ("c" + ext)).string()}));

@@ -245,7 +245,8 @@ TEST(Cli, LargeInputsRunWithHugePages) {
   EXPECT_EQ(big_image.exit_code, 0) << big_image.output;
   EXPECT_NE(big_image.output.find("huge pages   on"), std::string::npos) << big_image.output;
   // The drawings are the same: the padding is only comments.
-  EXPECT_EQ(lw::testing::read_file(dir / "large.svg"), lw::testing::read_file(dir / "small.svg"));
+  EXPECT_EQ(lw::testing::svg_drawing(lw::testing::read_file(dir / "large.svg")),
+            lw::testing::svg_drawing(lw::testing::read_file(dir / "small.svg")));
 }
 
 // `linework bench` on a small blob: both formats, every stage from the render processes' own

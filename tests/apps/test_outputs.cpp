@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <regex>
+#include <set>
 
 #include "geometry/export.h"
 #include "geometry/primitives.h"
@@ -82,6 +83,70 @@ TEST(Outputs, PdfPageHasTheRequestedSizeAndRasterTheRequestedDpi) {
   ASSERT_TRUE(tiff.ok());
   EXPECT_NEAR(tiff.dpi, 72.0, 1e-3);
   EXPECT_EQ(tiff.width, int(std::lround((210.0 - 10.0) / 25.4 * 72.0)));
+}
+
+// JPEG's JFIF header carries the density in dots per inch (units 1), as PNG's pHYs and TIFF's
+// resolution tags do: a JPEG for print keeps its size.
+TEST(Outputs, JpegKeepsItsDpiInTheJfifHeader) {
+  const fs::path dir = scratch_dir();
+  const fs::path mesh = dir / "box.obj";
+  write_obj(mesh, make_box({-1, -1, -1}, {1, 1, 1}));
+  const auto result = run_linework({"render", mesh.string(), "--size", "200x100", "--dpi", "300", "--samples", "1",
+                                    "--quiet", "-o", (dir / "box.jpg").string()});
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const std::string jpeg = lw::testing::read_file(dir / "box.jpg");
+  const std::size_t jfif = jpeg.find(std::string("JFIF\0", 5));
+  ASSERT_NE(jfif, std::string::npos);
+  ASSERT_GT(jpeg.size(), jfif + 12);
+  const auto byte = [&](std::size_t i) { return int(static_cast<unsigned char>(jpeg[jfif + i])); };
+  EXPECT_EQ(byte(7), 1) << "density units: 1 = dots per inch";
+  EXPECT_EQ(byte(8) * 256 + byte(9), 300);
+  EXPECT_EQ(byte(10) * 256 + byte(11), 300);
+}
+
+// With --page the SVG is the whole page, the drawing inside its margins where the PDF puts it;
+// Inkscape gets millimetres as document units, a title and the command and camera as its
+// description; layer ids carry the file's name, so two files' layers stay apart in one document.
+TEST(Outputs, PageSvgIsTheWholePageWithTheDrawingWhereThePdfHasIt) {
+  const fs::path dir = scratch_dir();
+  const fs::path mesh = dir / "box.obj";
+  write_obj(mesh, make_box({-1, -1, -1}, {1, 1, 1}));
+  const auto result = run_linework({"render", mesh.string(), "--page", "A5", "--dpi", "100", "--margin", "10",
+                                    "--style", "none", "--quiet", "-o", (dir / "a5.svg").string(), "-o",
+                                    (dir / "other.svg").string()});
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const std::string svg = lw::testing::read_file(dir / "a5.svg");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(svg, m, std::regex(R"re(width="([0-9.]+)mm" height="([0-9.]+)mm")re")));
+  EXPECT_NEAR(std::stod(m[1]), 148.0, 0.01);  // A5 portrait
+  EXPECT_NEAR(std::stod(m[2]), 210.0, 0.01);
+  // User units are image pixels (0.254 mm at 100 dpi); the canvas starts 10 mm (39.37 px) in,
+  // plus half the rounding remainder, as in PdfOptions' layout.
+  ASSERT_TRUE(std::regex_search(svg, m, std::regex(R"re(viewBox="([-0-9.]+) ([-0-9.]+) ([0-9.]+) ([0-9.]+)")re")));
+  const double px_per_mm = 100.0 / 25.4;
+  EXPECT_NEAR(std::stod(m[3]), 148.0 * px_per_mm, 0.01);
+  EXPECT_NEAR(std::stod(m[4]), 210.0 * px_per_mm, 0.01);
+  EXPECT_NEAR(-std::stod(m[1]), 10.0 * px_per_mm, 0.5);
+  EXPECT_NEAR(-std::stod(m[2]), 10.0 * px_per_mm, 0.5);
+  EXPECT_NE(svg.find("inkscape:document-units=\"mm\""), std::string::npos);
+  EXPECT_NE(svg.find("<title>box</title>"), std::string::npos);
+  ASSERT_TRUE(std::regex_search(svg, m, std::regex(R"(<desc>([^<]*)</desc>)")));
+  const std::string desc = m[1];
+  EXPECT_NE(desc.find("linework render"), std::string::npos) << desc;
+  EXPECT_NE(desc.find("--page A5"), std::string::npos) << desc;
+  for (const char* option : {"--eye ", "--target ", "--up ", "--fov "}) EXPECT_NE(desc.find(option), std::string::npos) << desc;
+  // Ids: the file's stem first, so a5.svg and other.svg share none.
+  std::set<std::string> ids, other_ids;
+  const std::regex id(R"re( id="([^"]+)")re");
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), id); it != std::sregex_iterator(); ++it) ids.insert((*it)[1]);
+  const std::string other = lw::testing::read_file(dir / "other.svg");
+  for (auto it = std::sregex_iterator(other.begin(), other.end(), id); it != std::sregex_iterator(); ++it)
+    other_ids.insert((*it)[1]);
+  ASSERT_GE(ids.size(), 2u);  // the named view and at least one layer
+  for (const std::string& i : ids) {
+    EXPECT_EQ(i.rfind("a5-", 0), 0u) << i;
+    EXPECT_EQ(other_ids.count(i), 0u) << i;
+  }
 }
 
 }  // namespace

@@ -1,9 +1,11 @@
 #include "test_support.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -150,6 +152,20 @@ std::string compare_png_files(const fs::path& actual, const fs::path& expected, 
       << " (tolerance " << options.mean_tolerance << "), " << bad_fraction * 100 << "% of pixels off by more than "
       << options.pixel_tolerance << "; difference image: " << diff_path.string();
   return msg.str();
+}
+
+std::string svg_drawing(const std::string& svg) {
+  std::string out;
+  std::size_t at = 0;
+  while (at < svg.size()) {
+    const std::size_t end = std::min(svg.find('\n', at), svg.size());
+    const std::string line = svg.substr(at, end - at);
+    at = end + 1;
+    if (line.rfind("<title>", 0) == 0 || line.rfind("<desc>", 0) == 0 || line.rfind("<metadata>", 0) == 0) continue;
+    out += line + "\n";
+  }
+  static const std::regex prefixed_id(R"re( id="[^"]*?(layer[0-9]+-|namedview))re");
+  return std::regex_replace(out, prefixed_id, " id=\"$1");
 }
 
 }  // namespace lw::testing

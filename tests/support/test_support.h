@@ -21,6 +21,9 @@ std::filesystem::path source_dir();       // the checkout
 // Writes text to a file (creating folders), for tests that build their own input files.
 void write_file(const std::filesystem::path& path, const std::string& text);
 std::string read_file(const std::filesystem::path& path);
+// An SVG document without what names its making (title, description, metadata, and the file's
+// name in ids): two files of the same drawing made by different commands compare equal.
+std::string svg_drawing(const std::string& svg);
 
 // An image file (PNG, or any format through the OpenImageIO plugin) as 8-bit RGBA rows: grey
 // expanded, opaque alpha added where the file has none. Empty (ok() false) when unreadable.
