@@ -9,6 +9,7 @@
 
 #include "apps/progress.h"
 #include "geometry/error.h"
+#include "geometry/normals.h"
 #include "geometry/ray_scene.h"
 #include "geometry/topology.h"
 #include "lines/bezier.h"
@@ -243,8 +244,11 @@ Mesh load_meshes(const RenderSettings& settings, std::vector<ObjectShade>& objec
   return mesh;
 }
 
-LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScene& scene, const Camera& camera,
-                       const LineSettings& settings) {
+namespace {
+
+// view: the view mesh that mesh is, if it is one.
+LineDrawing draw_lines_on(const Mesh& mesh, const Topology& topology, const RayScene& scene, const Camera& camera,
+                          const LineSettings& settings, const ViewMesh* view = nullptr) {
   LineDrawing drawing;
   ExtractOptions all = settings.extract;
   all.types.bits |= occluder_types().bits;
@@ -266,9 +270,38 @@ LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScen
     if (occluder_types().has(f.type)) occluders.push_back(f);
     if (settings.extract.types.has(f.type)) drawing.features.push_back(f);
   }
-  drawing.visibility = resolve_visibility(mesh, topology, scene, camera, drawing.features, occluders, settings.visibility);
+  VisibilityOptions visibility = settings.visibility;
+  std::vector<std::uint8_t> smooth;
+  if (view) smooth = smooth_contour_flags(*view, drawing.features);
+  visibility.smooth_features = smooth;
+  drawing.visibility = resolve_visibility(mesh, topology, scene, camera, drawing.features, occluders, visibility);
   drawing.chains = chain_pieces(camera, drawing.features, drawing.visibility.pieces, settings.chain,
                                 &drawing.tidy);
+  return drawing;
+}
+
+}  // namespace
+
+LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScene& scene, const Camera& camera,
+                       const LineSettings& settings, std::span<const glm::vec3> corner_normals) {
+  if (settings.extract.contours == ContourMode::mesh) return draw_lines_on(mesh, topology, scene, camera, settings);
+  // Forced smooth contours ignore creases where normals are computed: not the shared ones.
+  std::vector<glm::vec3> own;
+  if (corner_normals.empty() || (settings.extract.contours == ContourMode::smooth && !mesh.has_normals())) {
+    own = contour_normals(mesh, topology, settings.extract);
+    corner_normals = own;
+  }
+  LineSettings on_view = settings;
+  std::optional<ViewMesh> view = refine_for_view(mesh, topology, camera, corner_normals);
+  if (!view) {
+    on_view.extract.corner_normals = corner_normals;
+    return draw_lines_on(mesh, topology, scene, camera, on_view);
+  }
+  // The view mesh's own contour is the smooth contour: extraction and visibility run on it.
+  const RayScene view_scene(view->mesh);
+  on_view.extract.corner_normals = view->mesh.corner_normals;
+  LineDrawing drawing = draw_lines_on(view->mesh, view->topology, view_scene, camera, on_view, &*view);
+  drawing.view_mesh = view->stats;
   return drawing;
 }
 
@@ -298,11 +331,16 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   tbb::parallel_invoke([&] { topology.emplace(build_topology(mesh)); }, [&] { scene.emplace(mesh); });
 
   const Camera camera = make_camera(settings.camera, mesh, canvas.width, canvas.height);
+  // Normals once per mesh (its own, computed where missing): lines and shading share them.
+  // --crease-angle splits them for both.
+  std::vector<glm::vec3> normals;
+  if (need_shading || (need_lines && settings.lines.extract.contours != ContourMode::mesh))
+    normals = complete_corner_normals(mesh, *topology, settings.lines.extract.crease_degrees);
 
   std::vector<Stroke> strokes;
   if (need_lines && settings.backend == Backend::cpu) {
     timer.start("lines");
-    const LineDrawing drawing = draw_lines(mesh, *topology, *scene, camera, settings.lines);
+    const LineDrawing drawing = draw_lines(mesh, *topology, *scene, camera, settings.lines, normals);
     report.feature_edges = drawing.features.size();
     report.chains = drawing.chains.size();
     report.chain_stats = chain_statistics(drawing.chains);
@@ -353,7 +391,7 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   Image shading;
   if (need_shading) {
     timer.start("shade");
-    shading = shade_image(mesh, *scene, camera, shade, shading_normals(mesh, *topology, shade.crease_degrees));
+    shading = shade_image(mesh, *scene, camera, shade, normals);
     report.primary_rays = std::size_t(canvas.width) * std::size_t(canvas.height) * std::size_t(settings.shade.samples);
   }
 

@@ -3,6 +3,7 @@
 // shade, composite, write. RenderSettings is what the command line (or a scene file) asks for.
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "lines/intersections.h"
 #include "lines/plotter.h"
 #include "lines/stylize.h"
+#include "lines/view_mesh.h"
 #include "lines/visibility.h"
 #include "shading/shade.h"
 
@@ -36,9 +38,10 @@ struct CameraSettings {
 
 struct LineSettings {
   bool enabled = true;                 // false: shading only (--lines none)
-  // Types, crease angle, mesh or smooth contours; cusp bridges (one-edge gaps where a fold of
-  // a fine mesh vanishes) for drawing, while tidying is on (chain.join_distance_px > 0).
-  ExtractOptions extract{.bridge_contour_cusps = true};
+  // Types, crease angle, contours (automatic: smooth ones where the surface is smooth, see
+  // ContourMode); cusp bridges (one-edge gaps where a fold of a fine mesh vanishes) for
+  // drawing, while tidying is on (chain.join_distance_px > 0).
+  ExtractOptions extract{.contours = ContourMode::automatic, .corner_normals = {}, .bridge_contour_cusps = true};
   VisibilityOptions visibility;        // cleanup, QI range
   // Mesh contours of fine meshes fold into overlapping branches 0.7-2 px apart: tidying within
   // 2 px (less than a default line's width) gives the long strokes people and plotters want.
@@ -130,9 +133,16 @@ struct LineDrawing {
   TidyReport tidy;  // what drawing cleanup of the chains did (--join)
   // The intersection-line search, when intersection lines were asked for (--timings).
   std::optional<IntersectionStats> intersections;
+  // Smooth contours: the view mesh the lines were found on (lines/view_mesh.h), when the
+  // smooth contour crossed any face.
+  std::optional<ViewMeshStats> view_mesh;
 };
+// Smooth and automatic contours are drawn on the view mesh for this camera (refine_for_view),
+// with its own topology and BVH; corner_normals (#F*3, e.g. the shading's, computed once) are
+// interpolated, or, when empty, the mesh's own completed by contour_normals.
 LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScene& scene,
-                       const Camera& camera, const LineSettings& settings);
+                       const Camera& camera, const LineSettings& settings,
+                       std::span<const glm::vec3> corner_normals = {});
 
 RenderReport render(const RenderSettings& settings, Progress& progress);
 

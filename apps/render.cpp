@@ -25,7 +25,7 @@ struct RenderCommandArgs {
   std::string size, up, eye, target, style = "toon", projection_view;
   std::optional<int> width, height;
   std::optional<double> ortho;
-  std::string lines = "default", contours = "mesh", pens = "one";
+  std::string lines = "default", contours = "auto", pens = "one";
   bool hidden = false, exact_visibility = false, no_hidden_dash = false;
   std::optional<int> qi_max;
   std::string texture, backend = "cpu";
@@ -77,8 +77,12 @@ void apply(RenderCommandArgs& a) {
   }
   if (a.contours == "smooth")
     s.lines.extract.contours = ContourMode::smooth;
-  else if (a.contours != "mesh")
-    throw InputError("--contours " + a.contours + ": expected mesh or smooth");
+  else if (a.contours == "mesh")
+    s.lines.extract.contours = ContourMode::mesh;
+  else if (a.contours == "auto")
+    s.lines.extract.contours = ContourMode::automatic;
+  else
+    throw InputError("--contours " + a.contours + ": expected auto, mesh or smooth");
   // Hidden lines: --hidden draws every level; --qi-max N draws those behind at most N surfaces.
   if (a.hidden) s.lines.visibility.max_qi = 1000;
   if (a.qi_max) s.lines.visibility.max_qi = *a.qi_max;
@@ -126,8 +130,11 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
                     "Dihedral angle in degrees above which an edge is a crease (default 30)")
       ->check(CLI::Range(0.0, 180.0));
   lines->add_option("--contours", args->contours,
-                    "mesh: exact mesh-edge contours (default); smooth: the n.v = 0 curve of interpolated "
-                    "normals, for low-poly smooth models");
+                    "auto (default): the smooth surface's contour (n.v = 0 of interpolated normals, on a "
+                    "mesh refined along it) where the surface is smooth (normals given, or dihedral angles "
+                    "below --crease-angle), exact mesh contours on faceted parts bounded by creases; "
+                    "mesh: exact mesh-edge contours everywhere; smooth: smooth contours everywhere "
+                    "(missing normals computed without creases)");
   lines->add_flag("--hidden", args->hidden, "Also draw hidden lines (grey, dashed)");
   lines->add_option("--qi-max", args->qi_max, "Draw lines hidden by at most N surfaces (0 = visible only)")
       ->check(CLI::Range(0, 1000));

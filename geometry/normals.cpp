@@ -141,4 +141,19 @@ std::vector<glm::vec3> compute_corner_normals(const Mesh& mesh, const Topology& 
   return normals;
 }
 
+std::vector<glm::vec3> complete_corner_normals(const Mesh& mesh, const Topology& topology, double crease_degrees) {
+  auto given = [&](std::size_t c) { return mesh.corner_normals[c] != glm::vec3(0.0f); };
+  if (mesh.has_normals()) {
+    LW_CHECK(mesh.corner_normals.size() == 3 * mesh.triangle_count());
+    bool complete = true;
+    for (std::size_t c = 0; c < mesh.corner_normals.size() && complete; ++c) complete = given(c);
+    if (complete) return mesh.corner_normals;
+  }
+  std::vector<glm::vec3> computed = compute_corner_normals(mesh, topology, crease_degrees);
+  if (mesh.has_normals())
+    for (std::size_t c = 0; c < computed.size(); ++c)
+      if (given(c)) computed[c] = mesh.corner_normals[c];
+  return computed;
+}
+
 }  // namespace lw

@@ -12,4 +12,11 @@ namespace lw {
 std::vector<glm::vec3> compute_corner_normals(const Mesh& mesh, const Topology& topology,
                                               double crease_degrees = 30.0);
 
+// The one source of a mesh's normals for lines and shading alike: the mesh's own corner
+// normals where it has them (non-zero), computed ones (as above) elsewhere, so a scene where
+// a mesh with normals was appended to one without (append_mesh fills zeros) is complete.
+// #F*3 unit normals; returns the mesh's own without computing when they are complete.
+std::vector<glm::vec3> complete_corner_normals(const Mesh& mesh, const Topology& topology,
+                                               double crease_degrees = 30.0);
+
 }  // namespace lw

@@ -11,6 +11,7 @@
 #include <tbb/parallel_for.h>
 
 #include "geometry/error.h"
+#include "geometry/normals.h"
 #include "lines/extract_detail.h"
 
 namespace lw {
@@ -56,15 +57,13 @@ struct EdgeClassifier {
   const Topology& topology;
   LineTypeSet types;
   double crease_radians = 0.0;
-  std::span<const detail::Facing> facings;     // empty unless mesh contours are wanted
-  std::span<const std::uint8_t> contour_edges;  // smooth mode: the seams that use the mesh rule
+  std::span<const detail::Facing> facings;  // empty unless contours are wanted
 
   TypeMask operator()(std::uint32_t e) const {
     const TopoEdge& edge = topology.edges[e];
     const std::span<const std::uint32_t> faces = topology.faces_of(e);
     TypeMask mask = 0;
-    if (!facings.empty() && (contour_edges.empty() || contour_edges[e]) &&
-        detail::is_mesh_contour(topology, e, facings))
+    if (!facings.empty() && detail::is_mesh_contour(topology, e, facings))
       mask |= bit(LineType::contour);
     if (edge.is_border()) mask |= bit(LineType::border);
     if (edge.is_manifold() && edge.dihedral > crease_radians)
@@ -245,6 +244,10 @@ bool is_mesh_contour(const Topology& topology, std::uint32_t e, std::span<const 
 
 }  // namespace detail
 
+std::vector<glm::vec3> contour_normals(const Mesh& mesh, const Topology& topology, const ExtractOptions& options) {
+  return complete_corner_normals(mesh, topology, options.contours == ContourMode::smooth ? 180.0 : options.crease_degrees);
+}
+
 bool is_front_facing(const Mesh& mesh, const Topology& topology, const Camera& camera,
                      std::uint32_t f) {
   LW_CHECK(f < mesh.triangle_count());
@@ -256,24 +259,27 @@ std::vector<FeatureEdge> extract_feature_lines(const Mesh& mesh, const Topology&
   check_inputs(mesh, topology, options);
   const LineTypeSet types = options.types;
   const bool contours = types.has(LineType::contour);
-  const bool smooth = contours && options.contours == ContourMode::smooth;
+  const bool smooth = contours && options.contours != ContourMode::mesh;
 
-  // Smooth mode interpolates n.v across faces; where the corner normals jump (hard edges)
-  // the zero set runs along the edge instead, so those edges keep the mesh rule.
-  std::vector<glm::vec3> smooth_normals;
-  std::vector<std::uint8_t> seams;
-  if (smooth) {
-    smooth_normals = detail::smooth_contour_normals(mesh, topology, options.crease_degrees);
-    seams = detail::normal_seam_edges(mesh, topology, smooth_normals);
-  }
+  // The field rule for smooth contours (on a view mesh, see ContourMode), the plane rule for
+  // mesh contours.
   std::vector<detail::Facing> facings;
-  if (contours) facings = detail::face_facings(mesh, topology, camera);
+  if (smooth) {
+    std::vector<glm::vec3> own;
+    if (options.corner_normals.empty()) own = contour_normals(mesh, topology, options);
+    const std::span<const glm::vec3> normals = options.corner_normals.empty() ? std::span<const glm::vec3>(own)
+                                                                               : options.corner_normals;
+    LW_CHECK(normals.size() == 3 * mesh.triangle_count());
+    facings = detail::field_facings(mesh, topology, camera, normals);
+  } else if (contours) {
+    facings = detail::face_facings(mesh, topology, camera);
+  }
 
-  EdgeClassifier classify{mesh, topology, types, options.crease_degrees * kPi / 180.0, facings, seams};
+  EdgeClassifier classify{mesh, topology, types, options.crease_degrees * kPi / 180.0, facings};
   std::vector<TypeMask> masks = classify_edges(classify, topology.edges.size());
-  // Cusp bridges (a serial pass, only when asked for) join mesh contours, so smooth mode, whose
-  // contours cross faces, has none.
-  if (contours && !smooth && options.bridge_contour_cusps)
+  // Cusp bridges (a serial pass, only when asked for) join mesh contours where a fold vanishes
+  // for one edge; the facings decide, so flat-shaded parts get them in every mode.
+  if (contours && options.bridge_contour_cusps)
     for (const std::uint32_t e : bridges_contour_cusps(mesh, topology, camera, masks, facings))
       masks[e] |= bit(LineType::contour);
 
@@ -283,19 +289,15 @@ std::vector<FeatureEdge> extract_feature_lines(const Mesh& mesh, const Topology&
   std::size_t total = 0;
   for (const std::size_t c : counts) total += c;
 
-  std::vector<FeatureEdge> smooth_segments;
-  if (smooth) smooth_segments = detail::find_smooth_contours(mesh, camera, smooth_normals);
   std::vector<FeatureEdge> intersections;
   if (types.has(LineType::intersection)) intersections = find_intersection_lines(mesh, topology);
 
   std::vector<FeatureEdge> out;
-  out.reserve(total + smooth_segments.size() + intersections.size());
+  out.reserve(total + intersections.size());
   for (int t = 0; t < kLineTypeCount; ++t) {
     const auto type = LineType(t);
     if (type == LineType::intersection) continue;  // not mesh edges: they come last
     if (counts[std::size_t(t)] > 0) append_edges_of_type(mesh, topology, masks, type, out);
-    if (type == LineType::contour)
-      out.insert(out.end(), smooth_segments.begin(), smooth_segments.end());
   }
   out.insert(out.end(), intersections.begin(), intersections.end());
   return out;

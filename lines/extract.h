@@ -1,5 +1,6 @@
 #pragma once
 // Feature-line extraction on the mesh itself, per camera, never from the image.
+#include <span>
 #include <vector>
 
 #include "geometry/camera.h"
@@ -9,12 +10,22 @@
 
 namespace lw {
 
-enum class ContourMode { mesh, smooth };
+// mesh: the edges between front- and back-facing faces (exact contours of the polygons).
+// smooth, automatic: the field rule (extract_detail.h field_facings): flat-shaded faces face
+// as their planes do, all others as interpolated n.v says; run on a view mesh
+// (lines/view_mesh.h refine_for_view), whose edges then follow the smooth contour. automatic
+// interpolates the mesh's normals, computed split at the crease angle where it has none, so
+// faceted parts bounded by creases keep mesh contours; smooth computes missing normals
+// without splitting, so every part is drawn as a smooth surface.
+enum class ContourMode { mesh, smooth, automatic };
 
 struct ExtractOptions {
   LineTypeSet types = default_line_types();
   double crease_degrees = 30.0;  // ridge/valley when the dihedral angle exceeds this
   ContourMode contours = ContourMode::mesh;
+  // smooth and automatic: the corner normals to interpolate (#F*3); empty: the mesh's own,
+  // completed by contour_normals below.
+  std::span<const glm::vec3> corner_normals;
   // A drawing aid for mesh contours, off by default so that contour edges stay exactly the
   // fold edges (one front- and one back-facing face). On a fine, slightly noisy mesh seen near
   // grazing, a fold can vanish for a single edge: two cusps, where the contour doubles back in
@@ -24,6 +35,10 @@ struct ExtractOptions {
   // runs on along it; the mesh does not fold there, so it is not an exact contour.
   bool bridge_contour_cusps = false;
 };
+
+// The normals smooth contours interpolate for this mode: the mesh's own where it has them,
+// computed elsewhere (split at the crease angle for automatic, not at all for smooth).
+std::vector<glm::vec3> contour_normals(const Mesh& mesh, const Topology& topology, const ExtractOptions& options);
 
 // Is triangle f front-facing for this camera? Against the eye point for perspective, the view
 // direction for orthographic; the triangle's own plane decides, so this matches the report's

@@ -22,20 +22,28 @@ std::vector<Facing> face_facings(const Mesh& mesh, const Topology& topology,
 // Mesh-contour rule for edge e given all face facings (see extract.cpp for the rule).
 bool is_mesh_contour(const Topology& topology, std::uint32_t e, std::span<const Facing> facings);
 
-// Corner normals to interpolate for smooth contours: the mesh's own, or computed ones.
-std::vector<glm::vec3> smooth_contour_normals(const Mesh& mesh, const Topology& topology,
-                                              double crease_degrees);
+// n.v for the smooth surface of interpolated normals: g(n, p) = n.(eye - p) (perspective) or
+// n.(-forward) (orthographic); positive where that surface faces the eye.
+struct ViewField {
+  bool perspective = true;
+  glm::dvec3 eye{0.0};
+  glm::dvec3 toward_viewer{0.0};
 
-// Edges where the corner normals of the faces on both sides differ (hard edges, seams,
-// borders excluded, non-manifold included): the smooth n.v field jumps there, so smooth mode
-// uses the mesh rule on them. #E flags.
-std::vector<std::uint8_t> normal_seam_edges(const Mesh& mesh, const Topology& topology,
-                                            std::span<const glm::vec3> corner_normals);
+  explicit ViewField(const Camera& camera)
+      : perspective(camera.projection == Projection::perspective),
+        eye(camera_eye(camera)),
+        toward_viewer(-camera_forward(camera)) {}
 
-// The zero set of n.v interpolated from corner normals: at most one segment per triangle,
-// in face order, faces = {f, kNoFace}, edge = kNoEdge, type contour.
-std::vector<FeatureEdge> find_smooth_contours(const Mesh& mesh, const Camera& camera,
-                                              std::span<const glm::vec3> corner_normals);
+  double operator()(const glm::dvec3& n, const glm::dvec3& p) const {
+    return glm::dot(n, perspective ? eye - p : toward_viewer);
+  }
+};
+
+// The field rule for smooth contours, #F: a flat-shaded face (lines/view_mesh.h is_faceted)
+// faces as its plane does (face_facings); any other face as g at its corner of largest |g|
+// (the corners of a view-mesh face agree, or lie on the contour where g is about 0).
+std::vector<Facing> field_facings(const Mesh& mesh, const Topology& topology, const Camera& camera,
+                                  std::span<const glm::vec3> corner_normals);
 
 }  // namespace lw::detail
 

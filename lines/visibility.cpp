@@ -327,9 +327,15 @@ struct VertexFans {
   }
 };
 
-// The vertices whose fans a feature's neighbour rule looks at.
+// The vertices whose fans a feature's neighbour rule looks at; for a smooth contour edge
+// (VisibilityOptions::smooth_features), all corners of its faces.
 template <typename Fn>
-void for_each_neighbor_vertex(const Mesh& mesh, const Topology& topology, const FeatureEdge& f, Fn&& fn) {
+void for_each_neighbor_vertex(const Mesh& mesh, const Topology& topology, const FeatureEdge& f, bool smooth, Fn&& fn) {
+  if (f.edge != kNoEdge && smooth) {
+    for (const std::uint32_t face : topology.faces_of(f.edge))
+      for (int k = 0; k < 3; ++k) fn(mesh.triangles[face][k]);
+    return;
+  }
   if (f.edge != kNoEdge) {
     fn(topology.edges[f.edge].v0);
     fn(topology.edges[f.edge].v1);
@@ -340,12 +346,13 @@ void for_each_neighbor_vertex(const Mesh& mesh, const Topology& topology, const 
       for (int k = 0; k < 3; ++k) fn(mesh.triangles[face][k]);
 }
 
-VertexFans build_fans(const Mesh& mesh, const Topology& topology, std::span<const FeatureEdge> features) {
+VertexFans build_fans(const Mesh& mesh, const Topology& topology, std::span<const FeatureEdge> features,
+                      std::span<const std::uint8_t> smooth) {
   VertexFans fans;
   fans.slot.assign(mesh.vertex_count(), kNone);
   std::uint32_t used = 0;
-  for (const FeatureEdge& f : features)
-    for_each_neighbor_vertex(mesh, topology, f, [&](std::uint32_t v) {
+  for (std::size_t i = 0; i < features.size(); ++i)
+    for_each_neighbor_vertex(mesh, topology, features[i], !smooth.empty() && smooth[i], [&](std::uint32_t v) {
       if (fans.slot[v] == kNone) fans.slot[v] = used++;
     });
   // A degenerate triangle may name a vertex twice: list it once in that vertex's fan.
@@ -414,6 +421,7 @@ struct IgnoreSets {
   // Neighbour vertices whose fans are too large to list (a fan of 100k slivers around one
   // corner): their faces are left out of `all` and recognised by their corners instead.
   std::vector<std::uint32_t> hubs;
+  bool whole_ray = false;  // neighbours ignored along the whole ray (VisibilityOptions::smooth_features)
 };
 
 // Fans larger than this are not copied into a feature's ignore list: with many features at one
@@ -430,7 +438,7 @@ struct Scratch {
   std::vector<std::uint32_t> nodes;  // quadtree squares still to look at
 };
 
-void fill_ignore_sets(const Context& ctx, const FeatureEdge& f, IgnoreSets& s) {
+void fill_ignore_sets(const Context& ctx, const FeatureEdge& f, bool smooth, IgnoreSets& s) {
   s.own.clear();
   s.all.clear();
   if (f.edge != kNoEdge) {
@@ -444,7 +452,8 @@ void fill_ignore_sets(const Context& ctx, const FeatureEdge& f, IgnoreSets& s) {
   s.own.erase(std::unique(s.own.begin(), s.own.end()), s.own.end());
   s.all = s.own;
   s.hubs.clear();
-  for_each_neighbor_vertex(ctx.mesh, ctx.topology, f, [&](std::uint32_t v) {
+  s.whole_ray = smooth;
+  for_each_neighbor_vertex(ctx.mesh, ctx.topology, f, smooth, [&](std::uint32_t v) {
     const auto fan = ctx.fans.fan(v);
     if (fan.size() > kMaxListedFan)
       s.hubs.push_back(v);
@@ -573,7 +582,7 @@ int qi_at(const Context& ctx, const IgnoreSets& ignore, const glm::dvec3& p) {
   if (ray.tmax <= ray.tmin) return 0;
   // Beyond neighbor_ignore every face but the own ones counts; before it, the neighbours do
   // not either. Two queries, so Embree merges hits at one distance into one surface in each.
-  const double split = std::clamp(ctx.neighbor_ignore, ray.tmin, ray.tmax);
+  const double split = ignore.whole_ray ? ray.tmax : std::clamp(ctx.neighbor_ignore, ray.tmin, ray.tmax);
   Ray far = ray;
   far.tmin = split;
   const ExactHitContext far_ignores{&ctx, ignore.own, {}};
@@ -810,13 +819,14 @@ FeatureResult process_feature(const Context& ctx, const FeatureEdge& f, std::uin
   if (f.a == f.b || !clip_segment(ctx.frustum, f.a, f.b, lo, hi)) return result;
   result.in_view = true;
   result.t_lo = lo, result.t_hi = hi;
-  if (ctx.hidden_when_back_facing && faces_away(ctx, f)) {
+  const bool smooth = !ctx.options.smooth_features.empty() && ctx.options.smooth_features[feature];
+  if (ctx.hidden_when_back_facing && !smooth && faces_away(ctx, f)) {
     result.pieces.push_back({lo, hi, 1, length_px(ctx, f, lo, hi)});
     ++result.skipped;
     return result;
   }
   const IgnoreSets& ignore = scratch.ignore;
-  fill_ignore_sets(ctx, f, scratch.ignore);
+  fill_ignore_sets(ctx, f, smooth, scratch.ignore);
 
   std::vector<double>& ts = scratch.ts;
   ts.assign({lo, hi});
@@ -1079,7 +1089,7 @@ VisibilityResult resolve_visibility(const Mesh& mesh, const Topology& topology, 
               frustum,
               std::move(segments),
               std::move(grid),
-              build_fans(mesh, topology, features),
+              build_fans(mesh, topology, features, options.smooth_features),
               camera_eye(camera),
               camera_forward(camera),
               effective_near(camera),
@@ -1091,6 +1101,7 @@ VisibilityResult resolve_visibility(const Mesh& mesh, const Topology& topology, 
   ctx.hidden_when_back_facing = ctx.qi_cap == 1 && closed_and_beyond_near_plane(mesh, topology, camera);
 
   LW_CHECK(features.size() < kNone);
+  LW_CHECK(options.smooth_features.empty() || options.smooth_features.size() == features.size());
   const double seconds_setup = seconds_since(t0);
   t0 = Clock::now();
   std::vector<FeatureResult> results(features.size());

@@ -93,6 +93,13 @@ struct VisibilityOptions {
   // Self-occlusion tolerances, relative to RayScene::scene_radius() (see the header comment).
   double origin_offset_rel = 1e-5;
   double neighbor_ignore_rel = 1e-4;
+  // Per feature (#features, or empty): 1 for a smooth contour edge of a view mesh
+  // (lines/view_mesh.h). Its rays ignore the faces around its two vertices along their whole
+  // length, not only near the origin, and the back-facing shortcut does not apply: the edge is
+  // a chord of the smooth contour, inside the surface by its sag, so the faces next to it can
+  // cover it in the image by up to that much (about a pixel) without hiding it; a real fold
+  // within one ring of faces is a cusp, where visibility changes anyway.
+  std::span<const std::uint8_t> smooth_features;
 };
 
 struct VisibilityStats {

@@ -30,14 +30,7 @@ std::vector<glm::vec3> shading_normals(const Mesh& mesh, double crease_degrees) 
 }
 
 std::vector<glm::vec3> shading_normals(const Mesh& mesh, const Topology& topology, double crease_degrees) {
-  if (has_complete_normals(mesh)) return mesh.corner_normals;
-  // Missing (or, after append_mesh, partly zero) normals: compute them, split at creases, and
-  // keep the mesh's own wherever it has them.
-  std::vector<glm::vec3> computed = compute_corner_normals(mesh, topology, crease_degrees);
-  if (mesh.has_normals())
-    for (std::size_t c = 0; c < computed.size(); ++c)
-      if (mesh.corner_normals[c] != glm::vec3(0.0f)) computed[c] = mesh.corner_normals[c];
-  return computed;
+  return complete_corner_normals(mesh, topology, crease_degrees);
 }
 
 SampleContext make_sample_context(const Mesh& mesh, const RayScene& scene, const Camera& camera,

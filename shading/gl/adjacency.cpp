@@ -32,25 +32,12 @@ std::uint32_t adjacent_slot_index(const Mesh& mesh, const Topology& topology, st
   return own_corner;  // border: a degenerate adjacent triangle (see the header)
 }
 
-// The shading normals shade_image uses (shading/gbuffer.h shading_normals: the mesh's own,
-// computed where missing or zero), computed with the topology we already have.
-std::vector<glm::vec3> corner_normals_like_cpu(const Mesh& mesh, const Topology& topology, double crease) {
-  const bool complete = mesh.has_normals() && std::none_of(mesh.corner_normals.begin(), mesh.corner_normals.end(),
-                                                           [](const glm::vec3& n) { return n == glm::vec3(0.0f); });
-  if (complete) return mesh.corner_normals;
-  std::vector<glm::vec3> computed = compute_corner_normals(mesh, topology, crease);
-  if (mesh.has_normals())
-    for (std::size_t c = 0; c < computed.size(); ++c)
-      if (mesh.corner_normals[c] != glm::vec3(0.0f)) computed[c] = mesh.corner_normals[c];
-  return computed;
-}
-
 }  // namespace
 
 std::vector<GlVertex> build_gl_vertices(const Mesh& mesh, const Topology& topology, double crease_degrees) {
   const std::size_t face_count = mesh.triangle_count();
   LW_CHECK(topology.face_edges.size() == face_count);
-  const std::vector<glm::vec3> normals = corner_normals_like_cpu(mesh, topology, crease_degrees);
+  const std::vector<glm::vec3> normals = complete_corner_normals(mesh, topology, crease_degrees);
   LW_CHECK(normals.size() == 3 * face_count);
 
   std::vector<GlVertex> vertices(3 * face_count);

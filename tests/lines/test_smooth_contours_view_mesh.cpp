@@ -1,0 +1,264 @@
+// Smooth contours (ContourMode::smooth and automatic): the zero set of n.v interpolated from
+// corner normals, as the contour of the view mesh (lines/view_mesh.h) refined along it.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <set>
+#include <tuple>
+
+#include "geometry/camera.h"
+#include "geometry/primitives.h"
+#include "geometry/normals.h"
+#include "lines/extract.h"
+#include "lines/view_mesh.h"
+
+namespace lw {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+ExtractOptions smooth_contours_only() {
+  ExtractOptions o;
+  o.types = LineTypeSet{}.add(LineType::contour);
+  o.contours = ContourMode::smooth;
+  return o;
+}
+
+Camera camera_looking_from(const glm::dvec3& eye, Projection projection) {
+  Camera intrinsics;
+  intrinsics.projection = projection;
+  intrinsics.ortho_height = 3.0;
+  return look_at(eye, {0, 0, 0}, {0, 1, 0}, intrinsics);
+}
+
+// The unit sphere with its exact normals (the positions) at every corner.
+Mesh sphere_with_exact_normals(int rings, int segments) {
+  Mesh m = make_uv_sphere({0, 0, 0}, 1.0, rings, segments);
+  m.corner_normals.clear();
+  for (const glm::uvec3& t : m.triangles)
+    for (int k = 0; k < 3; ++k) m.corner_normals.push_back(glm::normalize(m.positions[t[k]]));
+  return m;
+}
+
+using Key = std::tuple<double, double, double>;
+
+// Number of loops and whether every endpoint is shared by exactly two segments.
+std::pair<int, bool> loops_of(const std::vector<FeatureEdge>& segments) {
+  std::map<Key, std::vector<Key>> adjacent;
+  for (const FeatureEdge& s : segments) {
+    const Key a{s.a.x, s.a.y, s.a.z}, b{s.b.x, s.b.y, s.b.z};
+    adjacent[a].push_back(b);
+    adjacent[b].push_back(a);
+  }
+  bool degree_two = !adjacent.empty();
+  for (const auto& [p, around] : adjacent) degree_two &= around.size() == 2;
+  std::set<Key> seen;
+  int loops = 0;
+  for (const auto& [start, around] : adjacent) {
+    if (!seen.insert(start).second) continue;
+    ++loops;
+    std::vector<Key> stack{start};
+    while (!stack.empty()) {
+      const Key p = stack.back();
+      stack.pop_back();
+      for (const Key& q : adjacent[p])
+        if (seen.insert(q).second) stack.push_back(q);
+    }
+  }
+  return {loops, degree_two};
+}
+
+// The view mesh for the camera and its contour edges under the field rule.
+struct ViewContours {
+  std::optional<ViewMesh> view;
+  std::vector<FeatureEdge> contours;
+};
+
+ViewContours view_contours(const Mesh& mesh, const Camera& camera, ContourMode mode = ContourMode::smooth) {
+  const Topology topology = build_topology(mesh);
+  ExtractOptions options = smooth_contours_only();
+  options.contours = mode;
+  const std::vector<glm::vec3> normals = contour_normals(mesh, topology, options);
+  ViewContours out;
+  out.view = refine_for_view(mesh, topology, camera, normals);
+  if (!out.view) return out;
+  options.corner_normals = out.view->mesh.corner_normals;
+  out.contours = extract_feature_lines(out.view->mesh, out.view->topology, camera, options);
+  return out;
+}
+
+// The number of faces whose interpolated n.v changes sign (the faces the contour crosses).
+std::size_t crossed_faces(const Mesh& mesh, const std::vector<glm::vec3>& normals, const Camera& camera) {
+  const glm::dvec3 eye = camera_eye(camera), toward = -camera_forward(camera);
+  std::size_t n = 0;
+  for (std::uint32_t f = 0; f < mesh.triangle_count(); ++f) {
+    int positive = 0;
+    for (int k = 0; k < 3; ++k) {
+      const glm::dvec3 v = camera.projection == Projection::perspective ? eye - mesh.corner(f, k) : toward;
+      positive += glm::dot(glm::dvec3(normals[3 * f + k]), v) > 0;
+    }
+    n += positive == 1 || positive == 2;
+  }
+  return n;
+}
+
+
+TEST(SmoothContours, ExactSphereNormalsOrthographicGiveTheGreatCircle) {
+  const Mesh sphere = sphere_with_exact_normals(24, 48);
+  const glm::dvec3 d = glm::normalize(glm::dvec3(0.3, 0.2, 1.0));
+  const Camera cam = camera_looking_from(5.0 * d, Projection::orthographic);
+  const ViewContours got = view_contours(sphere, cam);
+  ASSERT_TRUE(got.view.has_value());
+  // Two contour edges per face the zero set crosses, between new vertices.
+  EXPECT_EQ(got.contours.size(), 2 * crossed_faces(sphere, sphere.corner_normals, cam));
+  EXPECT_EQ(2 * got.view->stats.crossed_faces, got.contours.size());
+  const auto first_new = std::uint32_t(sphere.vertex_count());
+  for (const FeatureEdge& s : got.contours) {
+    EXPECT_EQ(s.type, LineType::contour);
+    ASSERT_NE(s.edge, kNoEdge);
+    EXPECT_GE(got.view->topology.edges[s.edge].v0, first_new);
+    // On the great circle p.d = 0 of the unit sphere: the Phong lift (shape 1/2) puts edge
+    // points on the circle through the two ends to second order, so within float rounding
+    // and a fourth-order term, where a flat edge's point would sit 5e-4 inside.
+    for (const glm::dvec3& p : {s.a, s.b}) {
+      EXPECT_NEAR(glm::dot(p, d), 0.0, 1e-5);
+      EXPECT_NEAR(glm::length(p), 1.0, 2e-5);
+    }
+  }
+  const auto [loops, degree_two] = loops_of(got.contours);
+  EXPECT_EQ(loops, 1);
+  EXPECT_TRUE(degree_two);
+}
+
+TEST(SmoothContours, ExactSphereNormalsPerspectiveGiveTheTangentCircle) {
+  // From an eye e outside the unit sphere the contour is the circle p.e = 1.
+  const Mesh sphere = sphere_with_exact_normals(24, 48);
+  const glm::dvec3 eye(1.2, 2.0, 3.5);
+  const ViewContours got = view_contours(sphere, camera_looking_from(eye, Projection::perspective));
+  ASSERT_FALSE(got.contours.empty());
+  double length = 0;
+  for (const FeatureEdge& s : got.contours) {
+    for (const glm::dvec3& p : {s.a, s.b}) {
+      EXPECT_NEAR(glm::dot(p, eye), 1.0, 1e-4);
+      EXPECT_NEAR(glm::length(p), 1.0, 2e-5);
+    }
+    length += glm::length(s.b - s.a);
+  }
+  // Chords of the circle of radius sqrt(1 - 1/|e|^2): a little shorter than it.
+  const double circle = 2 * kPi * std::sqrt(1.0 - 1.0 / glm::dot(eye, eye));
+  EXPECT_LT(length, circle);
+  EXPECT_GT(length, 0.998 * circle);
+  EXPECT_EQ(loops_of(got.contours).first, 1);
+}
+
+TEST(SmoothContours, ComputedNormalsWhenTheMeshHasNone) {
+  const int rings = 24, segments_around = 48;
+  const Mesh sphere = make_uv_sphere({0, 0, 0}, 1.0, rings, segments_around);
+  ASSERT_FALSE(sphere.has_normals());
+  const glm::dvec3 d = glm::normalize(glm::dvec3(-0.4, 0.3, 1.0));
+  for (const ContourMode mode : {ContourMode::smooth, ContourMode::automatic}) {
+    const ViewContours got = view_contours(sphere, camera_looking_from(5.0 * d, Projection::orthographic), mode);
+    ASSERT_FALSE(got.contours.empty());
+    // Averaged normals are within a face's angular size of the radius.
+    const double bound = std::sin(std::max(kPi / rings, 2 * kPi / segments_around));
+    for (const FeatureEdge& s : got.contours) {
+      EXPECT_LT(std::abs(glm::dot(s.a, d)), bound);
+      EXPECT_LT(std::abs(glm::dot(s.b, d)), bound);
+    }
+    const auto [loops, degree_two] = loops_of(got.contours);
+    EXPECT_EQ(loops, 1);
+    EXPECT_TRUE(degree_two);
+  }
+}
+
+TEST(SmoothContours, HardEdgesKeepTheMeshContour) {
+  // A cube's normals split at every edge: n.v is the plane's own on each face, so no face is
+  // crossed, there is no view mesh, and the contour runs along the edges as in mesh mode:
+  // the hexagon from a corner view.
+  const Mesh cube = make_box({0, 0, 0}, {1, 1, 1});
+  const Topology topo = build_topology(cube);
+  const glm::dvec3 c(0.5);
+  for (const Projection projection : {Projection::perspective, Projection::orthographic}) {
+    Camera intrinsics;
+    intrinsics.projection = projection;
+    const Camera cam = look_at(c + glm::dvec3(3.0), c, {0, 1, 0}, intrinsics);
+    ExtractOptions mesh_mode = smooth_contours_only();
+    mesh_mode.contours = ContourMode::mesh;
+    const auto expected = extract_feature_lines(cube, topo, cam, mesh_mode);
+    ASSERT_EQ(expected.size(), 6u);
+    for (const ContourMode mode : {ContourMode::automatic}) {
+      ExtractOptions options = smooth_contours_only();
+      options.contours = mode;
+      EXPECT_FALSE(refine_for_view(cube, topo, cam, contour_normals(cube, topo, options)).has_value());
+      const auto got = extract_feature_lines(cube, topo, cam, options);
+      ASSERT_EQ(got.size(), expected.size());
+      for (std::size_t i = 0; i < got.size(); ++i) EXPECT_EQ(got[i].edge, expected[i].edge);
+    }
+  }
+}
+
+TEST(SmoothContours, ForcedSmoothRoundsACube) {
+  // smooth computes missing normals without creases: the cube becomes a smooth blob whose
+  // contour crosses faces (automatic keeps its edges, above).
+  const Mesh cube = make_box({0, 0, 0}, {1, 1, 1});
+  const ViewContours got = view_contours(cube, camera_looking_from({2.0, 1.3, 3.0}, Projection::perspective));
+  ASSERT_TRUE(got.view.has_value());
+  EXPECT_GT(got.view->stats.crossed_faces, 0u);
+  EXPECT_TRUE(loops_of(got.contours).second);
+}
+
+TEST(SmoothContours, ViewMeshIsAWatertightRefinement) {
+  const Mesh torus = make_torus(1.0, 0.4, 48, 24);
+  const Topology topo = build_topology(torus);
+  const Camera cam = camera_looking_from({0.5, 2.5, 3.0}, Projection::perspective);
+  const std::vector<glm::vec3> normals = compute_corner_normals(torus, topo);
+  const std::optional<ViewMesh> view = refine_for_view(torus, topo, cam, normals);
+  ASSERT_TRUE(view.has_value());
+  const Mesh& m = view->mesh;
+  ASSERT_EQ(m.corner_normals.size(), 3 * m.triangle_count());
+  ASSERT_EQ(view->parent_faces.size(), m.triangle_count());
+  // Closed and consistently wound like the input: every edge has two faces that agree.
+  for (const TopoEdge& e : view->topology.edges) {
+    EXPECT_TRUE(e.is_manifold());
+    EXPECT_TRUE(e.consistent);
+  }
+  // One new vertex per crossed edge and one inside each crossed face; a crossed face becomes
+  // five (its neighbours across seams would become two; the torus has none).
+  EXPECT_EQ(m.vertex_count(), torus.vertex_count() + view->stats.split_edges + view->stats.crossed_faces);
+  EXPECT_EQ(m.triangle_count(), torus.triangle_count() + 4 * view->stats.crossed_faces);
+  // Parents in order; each face's corners lie on its parent's corners or edges (the lift
+  // moves new vertices off the flat faces only by the Phong term, a fraction of the edge).
+  EXPECT_TRUE(std::is_sorted(view->parent_faces.begin(), view->parent_faces.end()));
+  // Input vertices keep their places.
+  for (std::size_t v = 0; v < torus.vertex_count(); ++v) EXPECT_EQ(m.positions[v], torus.positions[v]);
+  // The input is smooth at this scale: no view-mesh edge is a crease.
+  for (const TopoEdge& e : view->topology.edges) EXPECT_LT(e.dihedral, 30.0 * kPi / 180.0);
+}
+
+TEST(SmoothContours, StableAndOnlyWhenAsked) {
+  const Mesh torus = make_torus(1.0, 0.4, 48, 24);
+  const Camera cam = camera_looking_from({0.5, 2.5, 3.0}, Projection::perspective);
+  const ViewContours first = view_contours(torus, cam);
+  const ViewContours second = view_contours(torus, cam);
+  ASSERT_FALSE(first.contours.empty());
+  ASSERT_EQ(first.contours.size(), second.contours.size());
+  for (std::size_t i = 0; i < first.contours.size(); ++i) {
+    EXPECT_EQ(first.contours[i].a, second.contours[i].a);
+    EXPECT_EQ(first.contours[i].b, second.contours[i].b);
+    EXPECT_EQ(first.contours[i].faces, second.contours[i].faces);
+  }
+  EXPECT_EQ(first.view->mesh.positions, second.view->mesh.positions);
+  EXPECT_EQ(first.view->mesh.triangles, second.view->mesh.triangles);
+  // On a closed smooth surface the zero set closes: every endpoint joins two segments.
+  EXPECT_TRUE(loops_of(first.contours).second);
+  ExtractOptions no_contours = smooth_contours_only();
+  no_contours.types = LineTypeSet{}.add(LineType::border);
+  no_contours.corner_normals = first.view->mesh.corner_normals;
+  EXPECT_TRUE(extract_feature_lines(first.view->mesh, first.view->topology, cam, no_contours).empty());
+}
+
+}  // namespace
+}  // namespace lw
