@@ -300,6 +300,7 @@ LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScen
   // The view mesh's own contour is the smooth contour: extraction and visibility run on it.
   const RayScene view_scene(view->mesh);
   on_view.extract.corner_normals = view->mesh.corner_normals;
+  on_view.extract.faceted_faces = view->faceted_faces;
   LineDrawing drawing = draw_lines_on(view->mesh, view->topology, view_scene, camera, on_view, &*view);
   drawing.view_mesh = view->stats;
   return drawing;

@@ -270,7 +270,7 @@ std::vector<FeatureEdge> extract_feature_lines(const Mesh& mesh, const Topology&
     const std::span<const glm::vec3> normals = options.corner_normals.empty() ? std::span<const glm::vec3>(own)
                                                                                : options.corner_normals;
     LW_CHECK(normals.size() == 3 * mesh.triangle_count());
-    facings = detail::field_facings(mesh, topology, camera, normals);
+    facings = detail::field_facings(mesh, topology, camera, normals, options.faceted_faces);
   } else if (contours) {
     facings = detail::face_facings(mesh, topology, camera);
   }

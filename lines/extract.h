@@ -26,6 +26,8 @@ struct ExtractOptions {
   // smooth and automatic: the corner normals to interpolate (#F*3); empty: the mesh's own,
   // completed by contour_normals below.
   std::span<const glm::vec3> corner_normals;
+  // smooth and automatic on a view mesh: ViewMesh::faceted_faces (#F); empty: each face tested.
+  std::span<const std::uint8_t> faceted_faces;
   // A drawing aid for mesh contours, off by default so that contour edges stay exactly the
   // fold edges (one front- and one back-facing face). On a fine, slightly noisy mesh seen near
   // grazing, a fold can vanish for a single edge: two cusps, where the contour doubles back in

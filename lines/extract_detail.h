@@ -42,8 +42,9 @@ struct ViewField {
 // The field rule for smooth contours, #F: a flat-shaded face (lines/view_mesh.h is_faceted)
 // faces as its plane does (face_facings); any other face as g at its corner of largest |g|
 // (the corners of a view-mesh face agree, or lie on the contour where g is about 0).
+// faceted: #F flags (ViewMesh::faceted_faces), or empty to test each face.
 std::vector<Facing> field_facings(const Mesh& mesh, const Topology& topology, const Camera& camera,
-                                  std::span<const glm::vec3> corner_normals);
+                                  std::span<const glm::vec3> corner_normals, std::span<const std::uint8_t> faceted = {});
 
 }  // namespace lw::detail
 

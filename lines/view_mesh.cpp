@@ -177,8 +177,8 @@ SurfacePoint contour_midpoint(const Mesh& mesh, std::span<const glm::vec3> norma
 
 class ViewMeshWriter {
  public:
-  ViewMeshWriter(const Mesh& mesh, const detail::ViewField& field, ViewMesh& out)
-      : mesh_(mesh), field_(field), out_(out) {}
+  ViewMeshWriter(const Mesh& mesh, const detail::ViewField& field, std::span<const std::uint8_t> faceted, ViewMesh& out)
+      : mesh_(mesh), field_(field), faceted_(faceted), out_(out) {}
 
   void emit(std::uint32_t parent, const Corner& a, const Corner& b, const Corner& c) {
     out_.mesh.triangles.emplace_back(a.vertex, b.vertex, c.vertex);
@@ -186,6 +186,7 @@ class ViewMeshWriter {
     if (!mesh_.object_ids.empty()) out_.mesh.object_ids.push_back(mesh_.object_ids[parent]);
     if (!mesh_.material_ids.empty()) out_.mesh.material_ids.push_back(mesh_.material_ids[parent]);
     out_.parent_faces.push_back(parent);
+    out_.faceted_faces.push_back(faceted_[parent]);
   }
 
   glm::dvec3 position(const Corner& c) const { return glm::dvec3(out_.mesh.positions[c.vertex]); }
@@ -198,6 +199,7 @@ class ViewMeshWriter {
  private:
   const Mesh& mesh_;
   const detail::ViewField& field_;
+  std::span<const std::uint8_t> faceted_;
   ViewMesh& out_;
 };
 
@@ -281,11 +283,12 @@ std::optional<ViewMesh> refine_for_view(const Mesh& mesh, const Topology& topolo
   const detail::ViewField field(camera);
 
   // Crossed faces: smooth, with corners on both sides of g = 0.
-  std::vector<std::uint8_t> crossed(face_count, 0);
+  std::vector<std::uint8_t> crossed(face_count, 0), faceted(face_count, 0);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, face_count, 4096), [&](const auto& r) {
     for (std::size_t f = r.begin(); f != r.end(); ++f) {
       const std::array<bool, 3> s = positive_corners(mesh, field, corner_normals, std::uint32_t(f));
-      crossed[f] = !(s[0] == s[1] && s[1] == s[2]) && !is_faceted(mesh, topology, corner_normals, std::uint32_t(f));
+      faceted[f] = is_faceted(mesh, topology, corner_normals, std::uint32_t(f));
+      crossed[f] = !(s[0] == s[1] && s[1] == s[2]) && !faceted[f];
     }
   });
   // The edges they cross, each placed once, by its first crossed face (deterministic).
@@ -327,7 +330,8 @@ std::optional<ViewMesh> refine_for_view(const Mesh& mesh, const Topology& topolo
                                      [](const EdgeSplit& s, std::uint32_t x) { return s.edge < x; });
     return it != splits.end() && it->edge == e ? &*it : nullptr;
   };
-  ViewMeshWriter writer(mesh, field, view);
+  view.faceted_faces.reserve(reserve);
+  ViewMeshWriter writer(mesh, field, faceted, view);
   const auto first_new = std::uint32_t(mesh.positions.size());
   view.first_new_vertex = first_new;
   for (std::uint32_t f = 0; f < face_count; ++f) {
@@ -349,7 +353,8 @@ std::optional<ViewMesh> refine_for_view(const Mesh& mesh, const Topology& topolo
   view.topology = build_topology(out);
   inherit_dihedrals(topology, view.parent_faces, view.topology);
 
-  const std::vector<detail::Facing> by_field = detail::field_facings(out, view.topology, camera, out.corner_normals);
+  const std::vector<detail::Facing> by_field =
+      detail::field_facings(out, view.topology, camera, out.corner_normals, view.faceted_faces);
   const std::vector<detail::Facing> by_plane = detail::face_facings(out, view.topology, camera);
   view.stats.faces = out.triangles.size();
   view.stats.inconsistent_faces = tbb::parallel_reduce(

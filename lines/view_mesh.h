@@ -52,6 +52,9 @@ struct ViewMesh {
   Topology topology;
   std::vector<std::uint32_t> parent_faces;  // #F of mesh: the input face each lies in
   std::uint32_t first_new_vertex = 0;       // vertices from here on lie on the smooth contour
+  // #F: 1 where the input face is flat-shaded (is_faceted), for ExtractOptions::faceted_faces:
+  // a small face of the view mesh can look flat-shaded without being so.
+  std::vector<std::uint8_t> faceted_faces;
   ViewMeshStats stats;
 };
 

@@ -67,6 +67,7 @@ Drawn draw_contours(const Mesh& mesh, const Camera& camera, ContourMode mode) {
   const Mesh& m = view ? view->mesh : mesh;
   const Topology& t = view ? view->topology : topology;
   extract.corner_normals = view ? std::span<const glm::vec3>(view->mesh.corner_normals) : normals;
+  if (view) extract.faceted_faces = view->faceted_faces;
   const RayScene scene(m);
   const std::vector<FeatureEdge> features = extract_feature_lines(m, t, camera, extract);
   VisibilityOptions visibility;
