@@ -90,14 +90,15 @@ TEST(SmoothContourRegions, HexNutKeepsFlatFacesAndSmoothsTheBore) {
     const bool smooth = e.v0 >= lines.view->first_new_vertex && e.v1 >= lines.view->first_new_vertex;
     for (const glm::dvec3& p : {f.a, f.b}) {
       const double radius = std::hypot(p.x, p.z);
+      const bool on_rim = std::abs(p.y) < 1e-6 || std::abs(p.y - height) < 1e-6;
       if (smooth) {
         // On the bore, lifted off its flat facets onto the circle (a flat facet's middle is
-        // 0.5 (1 - cos 7.5 deg) = 0.004 inside it).
-        EXPECT_NEAR(radius, hole, 5e-4);
+        // 0.5 (1 - cos 7.5 deg) = 0.004 inside it), except where the curve ends on a rim: the
+        // rim is a crease, so the point there stays on the flat edge.
+        EXPECT_NEAR(radius, hole, on_rim ? 0.0045 : 5e-4);
       } else {
         // Along input edges: the prism's, or the bore's rims (a crease between the flat top
         // and the bore, where the contour may run too), never across the bore's wall.
-        const bool on_rim = std::abs(p.y) < 1e-6 || std::abs(p.y - height) < 1e-6;
         EXPECT_TRUE(radius > hole + 0.1 || on_rim) << radius << " " << p.y;
       }
     }
