@@ -128,6 +128,9 @@ struct CaseResult {
   Spread lines_svg, toon_png, peak_mb;
   std::map<std::string, Spread> stages;  // in-process, lines + toon, one run's stages
   double primary_rays_per_s = 0, visibility_rays_per_s = 0;
+  // The lines stage of the SVG run with the default contours (auto: smooth where the surface
+  // is) and with --contours mesh, so the cost of smooth contours shows.
+  Spread lines_stage_auto, lines_stage_mesh;
 };
 
 std::string fmt(const Spread& s, const char* unit = "s") {
@@ -148,13 +151,26 @@ CaseResult bench_mesh(const std::string& name, const fs::path& mesh_path, const 
   std::vector<std::string> toon_timed = toon_cmd;
   toon_timed.push_back("--timings");
   const fs::path timings_path = dir / "bench-timings.txt";
-  std::vector<double> lines_s, toon_s, peak;
+  std::vector<double> lines_s, toon_s, peak, stage_auto, stage_mesh;
+  std::vector<std::string> lines_timed = lines_cmd, mesh_timed = lines_cmd;
+  lines_timed.push_back("--timings");
+  mesh_timed.insert(mesh_timed.end(), {"--contours", "mesh", "--timings"});
+  auto lines_stage = [&](const std::vector<std::string>& cmd) {
+    const ProcessRun run = run_self(cmd, timings_path);
+    if (run.exit_code != 0) throw InputError(mesh_path.string() + ": bench: the render failed");
+    double seconds = 0;
+    for (const auto& [stage, t] : read_timings(timings_path).stages)
+      if (stage == "lines") seconds += t;
+    return seconds;
+  };
   // Stages come from the toon processes themselves (--timings), so they add up to what the
   // whole command costs, huge pages and all.
   std::map<std::string, std::vector<double>> stage_runs;
   double samples = 0, visibility = 0, shade_s = 0, lines_stage_s = 0;
   const ImageSize size = parse_size("--size", args.image);
   for (int r = 0; r < args.runs; ++r) {
+    stage_auto.push_back(lines_stage(lines_timed));
+    stage_mesh.push_back(lines_stage(mesh_timed));
     const ProcessRun a = run_self(lines_cmd);
     const ProcessRun b = run_self(toon_timed, timings_path);
     if (a.exit_code != 0 || b.exit_code != 0) throw InputError(mesh_path.string() + ": bench: the render failed");
@@ -172,6 +188,8 @@ CaseResult bench_mesh(const std::string& name, const fs::path& mesh_path, const 
     visibility += timings.visibility_rays;
   }
   result.lines_svg = spread(lines_s);
+  result.lines_stage_auto = spread(stage_auto);
+  result.lines_stage_mesh = spread(stage_mesh);
   result.toon_png = spread(toon_s);
   result.peak_mb = spread(peak);
   for (auto& [stage, runs] : stage_runs) result.stages[stage] = spread(runs);
@@ -190,6 +208,9 @@ void print_result(const CaseResult& r) {
   for (const auto& [stage, s] : r.stages) std::printf(" %s %.3f", stage.c_str(), s.median);
   std::printf("\n%-28s samples shaded %.1f M/s, visibility rays %.2f M/s\n", "", r.primary_rays_per_s / 1e6,
               r.visibility_rays_per_s / 1e6);
+  const double extra = r.lines_stage_mesh.median > 0 ? 100.0 * (r.lines_stage_auto.median / r.lines_stage_mesh.median - 1.0) : 0.0;
+  std::printf("%-28s lines stage: contours auto %s, mesh %s (%+.0f%%)\n", "", fmt(r.lines_stage_auto).c_str(),
+              fmt(r.lines_stage_mesh).c_str(), extra);
   std::fflush(stdout);
 }
 
@@ -198,6 +219,7 @@ nlohmann::json to_json(const CaseResult& r) {
   nlohmann::json stages;
   for (const auto& [stage, x] : r.stages) stages[stage] = s(x);
   return {{"name", r.name},           {"triangles", r.triangles},     {"lines_svg_seconds", s(r.lines_svg)},
+          {"lines_stage_auto_seconds", s(r.lines_stage_auto)}, {"lines_stage_mesh_seconds", s(r.lines_stage_mesh)},
           {"toon_png_seconds", s(r.toon_png)}, {"peak_mb", s(r.peak_mb)}, {"stages_seconds", stages},
           {"primary_rays_per_second", r.primary_rays_per_s}, {"visibility_rays_per_second", r.visibility_rays_per_s}};
 }

@@ -302,6 +302,8 @@ LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScen
   on_view.extract.corner_normals = view->mesh.corner_normals;
   on_view.extract.faceted_faces = view->faceted_faces;
   LineDrawing drawing = draw_lines_on(view->mesh, view->topology, view_scene, camera, on_view, &*view);
+  // Callers get features of the mesh they gave (the pieces and chains keep their indices).
+  for (FeatureEdge& f : drawing.features) f = input_feature(*view, topology, f);
   drawing.view_mesh = view->stats;
   return drawing;
 }

@@ -378,4 +378,29 @@ std::vector<std::uint8_t> smooth_contour_flags(const ViewMesh& view, std::span<c
   return flags;
 }
 
+FeatureEdge input_feature(const ViewMesh& view, const Topology& input, const FeatureEdge& f) {
+  FeatureEdge out = f;
+  out.edge = kNoEdge;
+  out.faces = {kNoFace, kNoFace};
+  if (f.edge == kNoEdge) {
+    for (std::size_t i = 0; i < 2; ++i)
+      if (f.faces[i] != kNoFace) out.faces[i] = view.parent_faces[f.faces[i]];
+    return out;
+  }
+  const TopoEdge& e = view.topology.edges[f.edge];
+  out.faces[0] = view.parent_faces[e.face0];
+  if (e.face1 != kNoFace) out.faces[1] = view.parent_faces[e.face1];
+  if (e.v1 < view.first_new_vertex) {  // both ends input vertices: an input edge, unsplit
+    const auto it = std::lower_bound(input.edges.begin(), input.edges.end(), std::pair(e.v0, e.v1),
+                                     [](const TopoEdge& x, const std::pair<std::uint32_t, std::uint32_t>& key) {
+                                       return std::pair(x.v0, x.v1) < key;
+                                     });
+    if (it != input.edges.end() && it->v0 == e.v0 && it->v1 == e.v1) {
+      out.edge = std::uint32_t(it - input.edges.begin());
+      out.faces = {it->face0, it->face1};
+    }
+  }
+  return out;
+}
+
 }  // namespace lw

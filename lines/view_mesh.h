@@ -71,6 +71,11 @@ bool is_faceted(const Mesh& mesh, const Topology& topology, std::span<const glm:
 std::optional<ViewMesh> refine_for_view(const Mesh& mesh, const Topology& topology, const Camera& camera,
                                         std::span<const glm::vec3> corner_normals);
 
+// A feature found on the view mesh in terms of the input mesh: faces its parent faces, edge
+// the input edge when it is one, unsplit, else kNoEdge (a smooth contour, or part of a split
+// input edge).
+FeatureEdge input_feature(const ViewMesh& view, const Topology& input, const FeatureEdge& f);
+
 // Per feature, 1 for the contour edges that run along the smooth contour (both ends on it),
 // for VisibilityOptions::smooth_features.
 std::vector<std::uint8_t> smooth_contour_flags(const ViewMesh& view, std::span<const FeatureEdge> features);

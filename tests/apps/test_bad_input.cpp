@@ -261,13 +261,15 @@ std::vector<Case> bad_inputs() {
         one_triangle);
   drawn("duplicate_triangles_stacked", text_file("stacked.obj", duplicate_triangles_obj(666'667)), Outcome::drawn);
 
-  // Orientation: contours must not depend on the winding. (Creases are found too, but which
+  // Orientation: mesh contours must not depend on the winding (smooth ones do: computed
+  // normals do not join faces across an edge whose windings disagree). (Creases are found too, but which
   // are ridges and which valleys depends on which side is out, which the file no longer says.)
   drawn("inconsistent_orientation", text_file("flipped.obj", obj_text(with_flipped_faces(make_torus(1, 0.4, 24, 12)))),
-        Outcome::drawn_like, [] { return make_torus(1, 0.4, 24, 12); }, {"--style", "none", "--lines", "contour"});
+        Outcome::drawn_like, [] { return make_torus(1, 0.4, 24, 12); },
+        {"--style", "none", "--lines", "contour", "--contours", "mesh"});
   drawn("inconsistent_orientation_hidden", text_file("flipped.obj", obj_text(with_flipped_faces(make_torus(1, 0.4, 24, 12)))),
         Outcome::drawn_like, [] { return make_torus(1, 0.4, 24, 12); },
-        {"--style", "none", "--lines", "contour", "--hidden"});
+        {"--style", "none", "--lines", "contour", "--hidden", "--contours", "mesh"});
   drawn("inverted_orientation", file("inverted.obj", [] {
           Mesh m = make_uv_sphere({0, 0, 0}, 1, 10, 16);
           for (glm::uvec3& t : m.triangles) std::swap(t.y, t.z);

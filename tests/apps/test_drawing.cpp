@@ -33,17 +33,19 @@ TEST(Drawing, DemoOutlineIsUnbrokenByDefaultAndExactWithJoinZero) {
   const Camera camera = frame_points(mesh.positions, {20.0, 28.0}, intrinsics, 0.05);
   const glm::dvec2 lo(330, 235), hi(400, 295);
 
+  // Cusp bridges are a drawing aid for mesh contours.
   LineSettings defaults;
+  defaults.extract.contours = ContourMode::mesh;
   const LineDrawing drawn = draw_lines(mesh, topology, scene, camera, defaults);
   EXPECT_EQ(visible_contour_ends_in(drawn, lo, hi), 0);
 
-  LineSettings unbridged;
+  LineSettings unbridged = defaults;
   unbridged.extract.bridge_contour_cusps = false;
   const LineDrawing gap = draw_lines(mesh, topology, scene, camera, unbridged);
   EXPECT_EQ(visible_contour_ends_in(gap, lo, hi), 2);  // the two cusps, 4.09 px apart
 
   // Exact chains keep exactly the fold edges: no bridges.
-  LineSettings exact;
+  LineSettings exact = defaults;
   exact.chain.join_distance_px = 0;
   const LineDrawing exact_drawing = draw_lines(mesh, topology, scene, camera, exact);
   const auto contour_count = [](const LineDrawing& d) {
