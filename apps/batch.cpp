@@ -10,19 +10,18 @@
 #include <set>
 #include <tuple>
 
+#include <tbb/parallel_sort.h>
+
 #include "apps/progress.h"
 #include "apps/scene.h"
 #include "geometry/error.h"
+#include "geometry/math.h"
 #include "shading/page.h"
 
 namespace lw {
 namespace fs = std::filesystem;
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-double radians(double degrees) { return degrees * kPi / 180.0; }
-double degrees(double radians) { return radians * 180.0 / kPi; }
 
 // ---- layering ----
 
@@ -154,59 +153,28 @@ void apply_scene(RenderSettings& settings, const Scene& scene, const SceneOutput
     }
 }
 
-// The image size the settings ask for (a page decides it when given), as render() does.
-std::pair<int, int> canvas_size(const RenderSettings& s) {
-  if (s.output.page.empty()) return {s.width, s.height};
-  const PageLayout layout = page_layout(parse_page(s.output.page, parse_orientation(s.output.orientation)),
-                                        s.output.dpi > 0 ? s.output.dpi : 300.0, s.output.margin_mm);
-  return {layout.width_px, layout.height_px};
-}
-
 std::string style_name(const RenderSettings& s) { return s.shading ? shade_style_name(s.shade.style) : "none"; }
 
-glm::dvec3 direction_for(double azimuth_degrees, double elevation_degrees) {
-  const double az = radians(azimuth_degrees), el = radians(elevation_degrees);
-  return {std::sin(az) * std::cos(el), std::sin(el), std::cos(az) * std::cos(el)};
-}
-
-// World +Y, except looking straight down or up (as geometry/camera.cpp's orbit views).
-glm::dvec3 up_for(double azimuth_degrees, double elevation_degrees) {
-  if (std::abs(elevation_degrees) < 89.999) return {0.0, 1.0, 0.0};
-  const glm::dvec3 toward_front = direction_for(azimuth_degrees, 0.0);
-  return elevation_degrees > 0 ? -toward_front : toward_front;
-}
-
-struct ViewFit {
-  double distance = 0;      // perspective: eye distance from the pivot that fits every point
-  double ortho_height = 0;  // orthographic: view height that fits every point
-  double depth = 0;         // farthest point towards the eye, from the pivot
-};
-
-// The camera at pivot + d * toward_eye looking at the pivot: what fits the points with the
-// margin (the pinhole bound of frame_points, but about a fixed pivot instead of the view's
-// own centre, so every frame of a turntable turns about the same axis).
-ViewFit fit_view(const Mesh& mesh, const glm::dvec3& pivot, const glm::dvec3& toward_eye, const glm::dvec3& up,
-                 const CameraSettings& camera, double aspect) {
-  const glm::dvec3 back = glm::normalize(toward_eye);
-  const glm::dvec3 right = glm::normalize(glm::cross(up, back));
-  const glm::dvec3 true_up = glm::cross(back, right);
-  const double usable = std::max(1e-3, 1.0 - 2.0 * camera.margin);
-  const double ty = std::tan(0.5 * radians(camera.fov_y_degrees)) * usable, tx = ty * aspect;
-  ViewFit fit;
-  double half_height = 0;
-  fit.depth = -1e300;
-  for (const glm::vec3& p : mesh.positions) {
-    const glm::dvec3 q = glm::dvec3(p) - pivot;
-    const double x = glm::dot(q, right), y = glm::dot(q, true_up), z = glm::dot(q, back);
-    fit.distance = std::max({fit.distance, z + std::abs(x) / tx, z + std::abs(y) / ty});
-    half_height = std::max({half_height, std::abs(y), std::abs(x) / aspect});
-    fit.depth = std::max(fit.depth, z);
-  }
-  fit.ortho_height = std::max(2.0 * half_height / usable, 1e-30);
-  return fit;
-}
-
 // ---- patterns ----
+
+constexpr int kMaxFrameWidth = 20;  // a 64-bit number has 20 digits
+
+// The name two jobs must not share: the normal form of base / name, made cheaply for the
+// common case of a name without "." or ".." parts or doubled separators.
+// `base_prefix` is base_prefix_of(base), made once per batch.
+std::string base_prefix_of(const fs::path& base) {
+  std::string prefix = base.lexically_normal().string();
+  if (prefix == ".") return {};
+  if (!prefix.empty() && prefix.back() != '/') prefix += '/';
+  return prefix;
+}
+std::string file_key(const fs::path& base, const std::string& base_prefix, const std::string& name) {
+  const bool plain = !name.empty() && name[0] != '/' && name[0] != '.' && name.find("/.") == std::string::npos &&
+                     name.find("//") == std::string::npos && name.back() != '/';
+  if (plain) return base_prefix + name;
+  const fs::path p(name);
+  return (p.is_absolute() || base.empty() ? p : base / p).lexically_normal().string();
+}
 
 std::string pad(int value, int width) {
   std::string digits = std::to_string(std::abs(value));
@@ -235,7 +203,13 @@ std::string expand_pattern(const std::string& pattern, const std::string& camera
       out += std::to_string(frame);
     } else if (field.rfind("frame:", 0) == 0 && field.size() >= 8 && field[6] == '0' && field.back() == 'd' &&
                std::all_of(field.begin() + 7, field.end() - 1, [](char c) { return std::isdigit(static_cast<unsigned char>(c)); })) {
-      out += pad(frame, std::stoi(field.substr(7, field.size() - 8)));
+      // The width is a few digits; {frame:0999999999d} must not build a 1 GB file name.
+      const std::string digits = field.substr(7, field.size() - 8);
+      const int width = digits.empty() ? 0 : digits.size() > 2 ? kMaxFrameWidth + 1 : std::stoi(digits);
+      if (width > kMaxFrameWidth)
+        throw InputError(pattern + ": frame width in {" + field + "} is over " + std::to_string(kMaxFrameWidth) +
+                         " digits");
+      out += pad(frame, width);
     } else {
       throw InputError(pattern + ": unknown field {" + field + "} (use {camera}, {frame}, {frame:04d} or {style})");
     }
@@ -256,7 +230,6 @@ bool in_slice(std::size_t index, int job, int jobs) { return index % std::size_t
 std::vector<CameraSettings> turntable_cameras(const CameraSettings& camera, const Mesh& mesh, int width, int height,
                                               int frames) {
   LW_CHECK(frames >= 1 && width > 0 && height > 0);
-  const double aspect = double(width) / double(height);
   glm::dvec3 pivot = mesh_bounds(mesh).center();
   double azimuth = 0, elevation = 0, distance = 0;
   glm::dvec3 up;
@@ -279,7 +252,13 @@ std::vector<CameraSettings> turntable_cameras(const CameraSettings& camera, cons
   double fitted_distance = 0, ortho_height = 0, depth = 0;
   for (int f = 0; f < frames; ++f) {
     const double a = azimuth + 360.0 * f / frames;
-    const ViewFit fit = fit_view(mesh, pivot, direction_for(a, elevation), camera.eye ? up : up_for(a, elevation), camera, aspect);
+    const glm::dvec3 toward_eye = orbit_direction({a, elevation});
+    Camera oriented;
+    oriented.fov_y_degrees = camera.fov_y_degrees;
+    oriented.width = width;
+    oriented.height = height;
+    oriented = look_at(pivot + toward_eye, pivot, camera.eye ? up : orbit_up({a, elevation}), oriented);
+    const PivotFit fit = fit_about_pivot(mesh.positions, oriented, pivot, camera.margin);
     fitted_distance = std::max(fitted_distance, fit.distance);
     ortho_height = std::max(ortho_height, fit.ortho_height);
     depth = std::max(depth, fit.depth);
@@ -290,9 +269,9 @@ std::vector<CameraSettings> turntable_cameras(const CameraSettings& camera, cons
   for (int f = 0; f < frames; ++f) {
     const double a = azimuth + 360.0 * f / frames;
     CameraSettings c = camera;
-    c.eye = pivot + distance * direction_for(a, elevation);
+    c.eye = pivot + distance * orbit_direction({a, elevation});
     c.target = pivot;
-    c.up = camera.eye ? up : up_for(a, elevation);
+    c.up = camera.eye ? up : orbit_up({a, elevation});
     c.azimuth_degrees.reset();
     c.elevation_degrees.reset();
     if (ortho && camera.ortho_height <= 0) c.ortho_height = ortho_height;
@@ -301,7 +280,8 @@ std::vector<CameraSettings> turntable_cameras(const CameraSettings& camera, cons
   return cameras;
 }
 
-std::vector<RenderJob> plan_batch(const Scene& scene, const BatchOptions& options) {
+std::vector<RenderJob> plan_batch(const Scene& scene, const BatchOptions& options, int job, int jobs_total) {
+  check_slice(job, jobs_total);
   const std::string file = scene.file.string();
   std::vector<SceneCamera> cameras = scene.cameras;
   if (cameras.empty()) cameras.push_back({"default", {}, file});
@@ -337,17 +317,45 @@ std::vector<RenderJob> plan_batch(const Scene& scene, const BatchOptions& option
     output_base = options.output_dir;
   }
 
-  struct Planned {
-    std::size_t camera, frame, output, style;
-    RenderJob job;
+  // Job numbers follow (camera, frame, output, style): with F frames per camera and T
+  // (output, style) pairs per frame, job = (camera * F + frame) * T + pair. So a slice is
+  // planned without building the others: every (camera, output, style) is parsed once (its
+  // style names the files), but only the slice's jobs are made; for the rest only a hash of
+  // each file name is kept, for the check that no two jobs write one file.
+  const std::size_t frames = turntable > 0 ? std::size_t(turntable) : 1;
+  std::vector<std::size_t> pair_offset;  // first pair number of each output entry
+  std::size_t pairs = 0;
+  const auto styles_of = [&](const SceneOutput& output) {
+    return output.styles.empty() || command_line_style ? std::vector<std::string>{""} : output.styles;
   };
-  std::vector<Planned> planned;
+  for (const SceneOutput& output : outputs) {
+    pair_offset.push_back(pairs);
+    pairs += styles_of(output).size();
+  }
+  struct NamedFile {
+    std::size_t hash, job;
+    bool operator<(const NamedFile& o) const { return std::tie(hash, job) < std::tie(o.hash, o.job); }
+  };
+  std::vector<NamedFile> names;
+  std::size_t files_per_frame = 0;
+  for (const SceneOutput& output : outputs) files_per_frame += output.files.size() * styles_of(output).size();
+  names.reserve(cameras.size() * frames * files_per_frame);
+  const std::string base_prefix = base_prefix_of(output_base);
+  std::vector<RenderJob> jobs;
   std::optional<Mesh> framing_mesh;  // loaded once, only for turntables
+  const auto expand_outputs = [&](const SceneOutput& output, const std::string& camera, int frame,
+                                  const std::string& style) {
+    std::vector<fs::path> files;
+    for (const std::string& pattern : output.files) {
+      const fs::path expanded = expand_pattern(pattern, camera, frame, style);
+      files.push_back(expanded.is_absolute() || output_base.empty() ? expanded : output_base / expanded);
+    }
+    return files;
+  };
   for (std::size_t ci = 0; ci < cameras.size(); ++ci)
     for (std::size_t oi = 0; oi < outputs.size(); ++oi) {
       const SceneOutput& output = outputs[oi];
-      std::vector<std::string> styles = output.styles;
-      if (styles.empty() || command_line_style) styles = {""};
+      const std::vector<std::string> styles = styles_of(output);
       for (std::size_t si = 0; si < styles.size(); ++si) {
         std::vector<SceneOption> style_layer;
         if (!styles[si].empty()) style_layer.push_back({"style", {styles[si]}, output.where});
@@ -355,45 +363,66 @@ std::vector<RenderJob> plan_batch(const Scene& scene, const BatchOptions& option
             merge_layers({&scene.options, &cameras[ci].options, &output.options, &style_layer, &options.command_line});
         RenderSettings settings = parse_job(merged, meshes, cameras[ci].where + ": camera '" + cameras[ci].name + "'");
         apply_scene(settings, scene, output, scene_meshes, command_line_lines);
-        std::vector<CameraSettings> views{settings.camera};
-        if (turntable > 0) {
-          if (!framing_mesh) framing_mesh = load_meshes(settings);
-          const auto [width, height] = canvas_size(settings);
-          views = turntable_cameras(settings.camera, *framing_mesh, width, height, turntable);
-        }
-        for (std::size_t f = 0; f < views.size(); ++f) {
-          RenderJob job;
-          job.camera = cameras[ci].name;
-          job.frame = turntable > 0 ? int(f) : int(ci);
-          job.style = style_name(settings);
-          job.settings = settings;
-          job.settings.camera = views[f];
-          job.settings.outputs.clear();
-          for (const std::string& pattern : output.files) {
-            const fs::path expanded = expand_pattern(pattern, job.camera, job.frame, job.style);
-            job.settings.outputs.push_back(expanded.is_absolute() || output_base.empty() ? expanded : output_base / expanded);
+        const std::string style = style_name(settings);
+        std::vector<CameraSettings> views;
+        for (std::size_t f = 0; f < frames; ++f) {
+          const std::size_t index = (ci * frames + f) * pairs + pair_offset[oi] + si;
+          const int frame = turntable > 0 ? int(f) : int(ci);
+          // 10^7 of these for a big batch: strings only, no paths.
+          for (const std::string& pattern : output.files)
+            names.push_back(
+                {std::hash<std::string>{}(file_key(output_base, base_prefix, expand_pattern(pattern, cameras[ci].name, frame, style))),
+                 index});
+          if (!in_slice(index, job, jobs_total)) continue;
+          const std::vector<fs::path> files = expand_outputs(output, cameras[ci].name, frame, style);
+          if (views.empty()) {
+            views = {settings.camera};
+            if (turntable > 0) {
+              if (!framing_mesh) framing_mesh = load_meshes(settings);
+              const Canvas canvas = make_canvas(settings);
+              views = turntable_cameras(settings.camera, *framing_mesh, canvas.width, canvas.height, turntable);
+            }
           }
-          planned.push_back({ci, f, oi, si, std::move(job)});
+          RenderJob& made = jobs.emplace_back();
+          made.index = index;
+          made.camera = cameras[ci].name;
+          made.frame = frame;
+          made.style = style;
+          made.settings = settings;
+          made.settings.camera = views[f];
+          made.settings.outputs = files;
         }
       }
     }
-  std::stable_sort(planned.begin(), planned.end(), [](const Planned& a, const Planned& b) {
-    return std::tie(a.camera, a.frame, a.output, a.style) < std::tie(b.camera, b.frame, b.output, b.style);
-  });
+  std::sort(jobs.begin(), jobs.end(), [](const RenderJob& a, const RenderJob& b) { return a.index < b.index; });
+  for (const RenderJob& made : jobs) check_outputs(made.settings.outputs);
 
-  std::vector<RenderJob> jobs;
-  std::map<std::string, std::size_t> writer;  // output file -> job writing it
-  for (Planned& p : planned) {
-    RenderJob& job = jobs.emplace_back(std::move(p.job));
-    job.index = jobs.size() - 1;
-    check_outputs(job.settings.outputs);
-    for (const fs::path& out : job.settings.outputs) {
-      const std::string key = out.lexically_normal().string();
-      const auto [it, fresh] = writer.emplace(key, job.index);
-      if (!fresh)
-        throw InputError(file + ": jobs " + std::to_string(it->second) + " and " + std::to_string(job.index) +
-                         " would both write " + key + " (put {camera}, {frame} or {style} in the file name)");
-    }
+  // Equal hashes are rare; only for those are the names made again and compared.
+  tbb::parallel_sort(names.begin(), names.end());
+  const auto files_of_job = [&](std::size_t index) {
+    const std::size_t pair = index % pairs, f = (index / pairs) % frames, ci = index / pairs / frames;
+    const std::size_t oi = std::size_t(std::upper_bound(pair_offset.begin(), pair_offset.end(), pair) - pair_offset.begin()) - 1;
+    std::vector<SceneOption> style_layer;
+    const std::vector<std::string> styles = styles_of(outputs[oi]);
+    if (!styles[pair - pair_offset[oi]].empty()) style_layer.push_back({"style", {styles[pair - pair_offset[oi]]}, ""});
+    const std::vector<SceneOption> merged = merge_layers(
+        {&scene.options, &cameras[ci].options, &outputs[oi].options, &style_layer, &options.command_line});
+    const RenderSettings settings = parse_job(merged, meshes, cameras[ci].where);
+    std::vector<std::string> keys;
+    for (const std::string& pattern : outputs[oi].files)
+      keys.push_back(file_key(output_base, base_prefix, expand_pattern(pattern, cameras[ci].name, turntable > 0 ? int(f) : int(ci),
+                                                          style_name(settings))));
+    return keys;
+  };
+  for (std::size_t i = 1; i < names.size(); ++i) {
+    if (names[i].hash != names[i - 1].hash) continue;
+    const std::size_t a = names[i - 1].job, b = names[i].job;
+    const std::vector<std::string> first = files_of_job(a), second = files_of_job(b);
+    for (std::size_t x = 0; x < first.size(); ++x)
+      for (std::size_t y = 0; y < second.size(); ++y)
+        if ((a != b || x < y) && first[x] == second[y])
+          throw InputError(file + ": jobs " + std::to_string(a) + " and " + std::to_string(b) + " would both write " +
+                           first[x] + " (put {camera}, {frame} or {style} in the file name)");
   }
   return jobs;
 }
@@ -450,6 +479,7 @@ std::size_t run_batch(const std::vector<RenderJob>& jobs, int job, int jobs_tota
     bar.draw(i, job_label(*mine[i]));
     Progress silent(false);  // the batch bar speaks for the job
     const RenderReport report = render(mine[i]->settings, silent);
+    for (const std::string& warning : report.warnings) std::fprintf(stderr, "linework: warning: %s\n", warning.c_str());
     bar.draw(i + 1, job_label(*mine[i]));
     double seconds = 0;
     for (const auto& stage : report.stage_seconds) seconds += stage.second;
@@ -506,7 +536,7 @@ void run_scene_command(const CLI::App& render, const SceneCommandArgs& args) {
   batch.turntable = args.turntable;
   batch.output_dir = args.output_dir;
   bool quiet = false, timings = false;
-  static const std::set<std::string> kSceneOnly = {"help", "scene", "turntable", "job", "jobs", "output-dir", "list-jobs"};
+  static const std::set<std::string> kSceneOnly = {"help", "scene", "turntable", "job", "jobs", "output-dir", "list-jobs", "confine"};
   for (const CLI::Option* option : command_options(render)) {
     if (option->count() == 0) continue;
     if (option->get_positional()) {
@@ -524,7 +554,7 @@ void run_scene_command(const CLI::App& render, const SceneCommandArgs& args) {
     batch.command_line.push_back({name, option->results(), ""});
   }
   if (!batch.output_dir.empty()) fs::create_directories(batch.output_dir);
-  const std::vector<RenderJob> jobs = plan_batch(scene, batch);
+  const std::vector<RenderJob> jobs = plan_batch(scene, batch, args.job, args.jobs);
   if (args.list_jobs) {
     for (const RenderJob& job : jobs) {
       if (!in_slice(job.index, args.job, args.jobs)) continue;

@@ -3,6 +3,7 @@
 // tile by tile over all cores.
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <numeric>
 #include <optional>
@@ -14,6 +15,7 @@
 #include <tbb/parallel_for.h>
 
 #include "geometry/error.h"
+#include "geometry/math.h"
 #include "shading/gbuffer.h"
 #include "shading/hatch_textures.h"
 #include "shading/shade.h"
@@ -166,10 +168,7 @@ glm::vec3 palette_color(std::uint32_t object_id) {
   // Decoded once: this runs for every sample of every object without a material colour.
   static const std::array<glm::vec3, kPalette.size()> linear = [] {
     std::array<glm::vec3, kPalette.size()> out;
-    const auto channel = [](std::uint32_t c) {
-      const float s = float(c & 0xffu) / 255.0f;
-      return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f);
-    };
+    const auto channel = [](std::uint32_t c) { return linear_from_srgb(float(c & 0xffu) / 255.0f); };
     for (std::size_t i = 0; i < kPalette.size(); ++i)
       out[i] = {channel(kPalette[i] >> 16), channel(kPalette[i] >> 8), channel(kPalette[i])};
     return out;
@@ -388,8 +387,13 @@ HatchTexel hatch_tones(const StyleContext& c, const SurfaceSample& s, const glm:
       glm::vec3 w = n * n * n * n;  // sharp blend: mostly one projection, short transitions
       w /= (w.x + w.y + w.z);
       HatchTexel sum{};
+      // A projection weighing less than this is skipped, saving its texture lookups (with the
+      // sharp blend most pixels need one or two of the three); the others are divided by their
+      // own total, so the tone stays whole.
+      constexpr float kMinProjectionWeight = 0.01f;
+      const auto counted = [&](float weight) { return weight >= kMinProjectionWeight ? weight : 0.0f; };
       const auto add = [&](float weight, glm::vec2 uv, glm::vec2 ddx, glm::vec2 ddy) {
-        if (weight < 0.01f) return;
+        if (weight < kMinProjectionWeight) return;
         const HatchTexel t = sample_tam_footprint(*c.tam, uv, ddx, ddy);
         for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += weight * t[i];
       };
@@ -397,7 +401,7 @@ HatchTexel hatch_tones(const StyleContext& c, const SurfaceSample& s, const glm:
       add(w.x, {q.z, q.y}, {dx.z, dx.y}, {dy.z, dy.y});
       add(w.y, {q.x, q.z}, {dx.x, dx.z}, {dy.x, dy.z});
       add(w.z, {q.x, q.y}, {dx.x, dx.y}, {dy.x, dy.y});
-      const float total = (w.x >= 0.01f ? w.x : 0.0f) + (w.y >= 0.01f ? w.y : 0.0f) + (w.z >= 0.01f ? w.z : 0.0f);
+      const float total = counted(w.x) + counted(w.y) + counted(w.z);
       for (float& v : sum) v /= total;
       return sum;
     }
@@ -458,6 +462,13 @@ void validate(const ShadeOptions& o, const Camera& camera) {
     throw InputError("hatch scale must be positive");
 }
 
+// Neighbouring first samples whose depths differ by at most this fraction of the pixel's depth
+// lie on one continuous surface: a step in depth that large between two pixels is a fold or
+// an object in front, whose silhouette may cross the pixel. At a 30 degree field of view and
+// 1000 px of image height a pixel spans 0.00054 of its depth, so a plane tilted up to 88
+// degrees from facing the camera stays within the ratio and still lends its hits.
+constexpr float kSameSurfaceDepthRatio = 0.02f;
+
 // A pixel whose first sample may lend its triangle to the pixel's other samples: it and its
 // four neighbours' first samples hit one object at depths that differ by little, so no
 // silhouette of anything in front crosses the pixel (short of sub-pixel geometry).
@@ -465,7 +476,7 @@ bool can_reuse_first_hit(const SurfaceSample& s, const std::array<const SurfaceS
   if (!s.hit) return false;
   for (const SurfaceSample* n : neighbours) {
     if (n == nullptr || !n->hit || n->object_id != s.object_id) return false;
-    if (std::abs(n->depth - s.depth) > 0.02f * s.depth) return false;
+    if (std::abs(n->depth - s.depth) > kSameSurfaceDepthRatio * s.depth) return false;
   }
   return true;
 }
@@ -504,6 +515,11 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
 
 Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
                   const ShadeOptions& options, std::span<const glm::vec3> normals) {
+  return shade_image_with_stats(mesh, scene, camera, options, normals).image;
+}
+
+ShadeResult shade_image_with_stats(const Mesh& mesh, const RayScene& scene, const Camera& camera,
+                                   const ShadeOptions& options, std::span<const glm::vec3> normals) {
   validate(options, camera);
   if (normals.size() != mesh.triangle_count() * 3)
     throw InputError("shading normals: expected " + std::to_string(mesh.triangle_count() * 3) +
@@ -531,7 +547,8 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
   };
   note(c.look);
   for (const Look& look : c.object_looks) note(look);
-  c.textures = needs_color ? load_material_textures(mesh) : std::vector<Image>(mesh.materials.size());
+  c.textures = needs_color ? load_material_textures(mesh, texture_side_for(camera.width, camera.height))
+                           : std::vector<Image>(mesh.materials.size());
   if (c.textures.empty()) c.textures.resize(1);
   c.light = glm::normalize(options.light_dir);
   c.world_from_camera_rotation = glm::dmat3(camera.world_from_camera);
@@ -550,6 +567,8 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
   // 13% extra at 32 against 27% at 16.
   constexpr int kTile = 32;
   const float flat_tolerance = options.shade_once_where_flat ? options.flat_tolerance : -1.0f;
+  // Added once per tile, from the tile's own counts.
+  std::atomic<std::size_t> rays_traced{0}, hits_reused{0};
   tbb::parallel_for(tbb::blocked_range2d<int>(0, camera.height, kTile, 0, camera.width, kTile),
                     [&](const tbb::blocked_range2d<int>& r) {
     // First samples of the tile and a one-pixel border, with their colours (one allocation per
@@ -574,6 +593,7 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
       if (!reuse || x < bx0 || x >= bx1 || y < by0 || y >= by1) return nullptr;
       return &first_colour[slot(x, y)];
     };
+    std::size_t traced = 0, reused = 0;
     std::array<SurfaceSample, RayScene::kPacketSize> hits;
     if (reuse)
       // In 4x4 blocks, one ray packet each: neighbouring primary rays share their BVH path.
@@ -588,6 +608,7 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
               slots[count++] = slot(x, y);
             }
           trace_sample_packet(samples, std::span(points).first(count), hits, hatch);
+          traced += count;
           for (std::size_t i = 0; i < count; ++i) {
             first[slots[i]] = hits[i];
             first_colour[slots[i]] = hits[i].hit ? glm::vec4(shade_sample(c, hits[i], points[i]), 1.0f) : background;
@@ -624,24 +645,32 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
           const glm::dvec2 p = sample_position(x, y, k, pattern);
           SurfaceSample s;
           if (lend) {
-            const Ray ray = clipped_camera_ray(samples.rays, p.x, p.y);
+            const Ray ray = samples.projector.clipped_ray(p.x, p.y);
             // This pixel's triangle, else a neighbour's (small triangles often straddle).
             std::optional<RayHit> hit = hit_triangle_plane(mesh, ray, s0->triangle);
             for (const SurfaceSample* nb : around)
               if (!hit && nb->triangle != s0->triangle) hit = hit_triangle_plane(mesh, ray, nb->triangle);
             s = hit ? surface_from_hit(samples, ray, *hit, p.x, p.y, hatch) : trace_sample(samples, p.x, p.y, hatch);
+            ++(hit ? reused : traced);
           } else {
             s = trace_sample(samples, p.x, p.y, hatch);
+            ++traced;
           }
           sum += s.hit ? glm::vec4(shade_sample(c, s, p), 1.0f) : background;
         }
         image.at(x, y) = sum / float(n);
       }
+    rays_traced.fetch_add(traced, std::memory_order_relaxed);
+    hits_reused.fetch_add(reused, std::memory_order_relaxed);
   });
   const int block = effective_pixel_block(options);
   if (block > 1 || options.pixelate.palette_colors > 0)
     pixelate_image(image, std::max(block, 1), options.pixelate.mode, options.pixelate.palette_colors);
-  return image;
+  ShadeStats stats;
+  stats.primary_rays = rays_traced.load();
+  stats.reused_hits = hits_reused.load();
+  stats.samples = std::size_t(camera.width) * std::size_t(camera.height) * std::size_t(n);
+  return {std::move(image), stats};
 }
 
 }  // namespace lw
