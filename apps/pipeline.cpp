@@ -1,8 +1,6 @@
 #include "apps/pipeline.h"
 
 #include <algorithm>
-#include <chrono>
-#include <cstdio>
 #include <optional>
 
 #include <tbb/parallel_invoke.h>
@@ -223,7 +221,8 @@ Mesh load_meshes(const RenderSettings& settings, std::vector<ObjectShade>& objec
 
 namespace {
 
-// view: the view mesh that mesh is, if it is one.
+// The drawing on mesh, or, with a view mesh, on the view surface it makes of mesh (scene then
+// the layered rays for it); features come back in the surface's ids.
 LineDrawing draw_lines_on(const Mesh& mesh, const Topology& topology, const RayScene& scene, const Camera& camera,
                           const LineSettings& settings, const ViewMesh* view = nullptr) {
   LineDrawing drawing;
@@ -235,7 +234,8 @@ LineDrawing draw_lines_on(const Mesh& mesh, const Topology& topology, const RayS
   // keep that order and the search's figures are kept for --timings.
   const bool intersections = all.types.has(LineType::intersection);
   all.types.bits &= ~LineTypeSet{}.add(LineType::intersection).bits;
-  std::vector<FeatureEdge> extracted = extract_feature_lines(mesh, topology, camera, all);
+  std::vector<FeatureEdge> extracted = view ? extract_view_features(mesh, topology, *view, camera, all)
+                                            : extract_feature_lines(mesh, topology, camera, all);
   if (intersections) {
     IntersectionSearch search = search_intersection_lines(mesh, topology, settings.intersections);
     extracted.insert(extracted.end(), search.lines.begin(), search.lines.end());
@@ -247,13 +247,17 @@ LineDrawing draw_lines_on(const Mesh& mesh, const Topology& topology, const RayS
     if (occluder_types().has(f.type)) occluders.push_back(f);
     if (settings.extract.types.has(f.type)) drawing.features.push_back(f);
   }
+  const ViewSurface surface = view ? view_surface(mesh, topology, *view) : ViewSurface(mesh, topology);
   VisibilityOptions visibility = settings.visibility;
   std::vector<std::uint8_t> smooth;
-  if (view) smooth = smooth_contour_flags(*view, drawing.features);
+  if (view) smooth = smooth_contour_flags(surface, drawing.features);
   visibility.smooth_features = smooth;
-  drawing.visibility = resolve_visibility(mesh, topology, scene, camera, drawing.features, occluders, visibility);
+  drawing.visibility = resolve_visibility(surface, scene, camera, drawing.features, occluders, visibility);
   drawing.chains = chain_pieces(camera, drawing.features, drawing.visibility.pieces, settings.chain,
                                 &drawing.tidy);
+  // Callers get features of the mesh they gave (the pieces and chains keep their indices).
+  if (view)
+    for (FeatureEdge& f : drawing.features) f = input_feature(surface, *view, f);
   return drawing;
 }
 
@@ -269,18 +273,12 @@ LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScen
     corner_normals = own;
   }
   LineSettings on_view = settings;
-  std::optional<ViewMesh> view = refine_for_view(mesh, topology, camera, corner_normals);
-  if (!view) {
-    on_view.extract.corner_normals = corner_normals;
-    return draw_lines_on(mesh, topology, scene, camera, on_view);
-  }
+  on_view.extract.corner_normals = corner_normals;
+  const std::optional<ViewMesh> view = refine_for_view(mesh, topology, camera, corner_normals);
+  if (!view) return draw_lines_on(mesh, topology, scene, camera, on_view);
   // The view mesh's own contour is the smooth contour: extraction and visibility run on it.
-  const RayScene view_scene(view->mesh);
-  on_view.extract.corner_normals = view->mesh.corner_normals;
-  on_view.extract.faceted_faces = view->faceted_faces;
-  LineDrawing drawing = draw_lines_on(view->mesh, view->topology, view_scene, camera, on_view, &*view);
-  // Callers get features of the mesh they gave (the pieces and chains keep their indices).
-  for (FeatureEdge& f : drawing.features) f = input_feature(*view, topology, f);
+  const RayScene view_scene = view_rays(scene, *view);
+  LineDrawing drawing = draw_lines_on(mesh, topology, view_scene, camera, on_view, &*view);
   drawing.view_mesh = view->stats;
   return drawing;
 }

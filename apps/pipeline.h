@@ -42,7 +42,7 @@ struct LineSettings {
   // Types, crease angle, contours (automatic: smooth ones where the surface is smooth, see
   // ContourMode); cusp bridges (one-edge gaps where a fold of a fine mesh vanishes) for
   // drawing, while tidying is on (chain.join_distance_px > 0).
-  ExtractOptions extract{.contours = ContourMode::automatic, .corner_normals = {}, .faceted_faces = {}, .bridge_contour_cusps = true};
+  ExtractOptions extract{.contours = ContourMode::automatic, .corner_normals = {}, .faceted_faces = {}, .facings = {}, .bridge_contour_cusps = true};
   VisibilityOptions visibility;        // cleanup, QI range
   // Mesh contours of fine meshes fold into overlapping branches 0.7-2 px apart: tidying within
   // 2 px (less than a default line's width) gives the long strokes people and plotters want.

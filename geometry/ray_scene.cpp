@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <vector>
 
 #include <embree3/rtcore.h>
 
@@ -27,6 +28,10 @@ void embree_error(void*, RTCError code, const char* message) {
 struct QueryContext {
   RTCIntersectContext embree;
   std::span<const std::uint32_t> ignore;
+  // A layered scene (RayScene::layered): hits on replaced triangles of the base are passed
+  // over, and the extra scene's triangle ids start at id_offset.
+  const std::uint8_t* replaced = nullptr;
+  std::uint32_t id_offset = 0;
   // With a check: the world ray, and scene t per world t, to hand it hits in world terms.
   const HitCheck* check = nullptr;
   const Ray* world_ray = nullptr;
@@ -47,8 +52,8 @@ void filter_hits(const RTCFilterFunctionNArguments* args) {
   auto* q = reinterpret_cast<QueryContext*>(args->context);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
-    const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
-    if (is_ignored(*q, prim)) {
+    const unsigned prim = RTCHitN_primID(args->hit, args->N, i) + q->id_offset;
+    if ((q->replaced != nullptr && q->replaced[prim]) || is_ignored(*q, prim)) {
       args->valid[i] = 0;
       continue;
     }
@@ -92,10 +97,16 @@ void set_filter_inputs(QueryContext& q, std::span<const std::uint32_t> ignore, c
 struct RayScene::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
+  // Layered (see RayScene::layered): the base's replaced triangles, and the extra triangles'
+  // own scene, whose ids start at first_extra.
+  std::vector<std::uint8_t> replaced;
+  RTCScene extra = nullptr;
+  std::uint32_t first_extra = 0;
   glm::dvec3 center{0.0};
   double scale = 1.0;  // scene units = (world - center) / scale
 
   ~Impl() {
+    if (extra) rtcReleaseScene(extra);
     if (scene) rtcReleaseScene(scene);
     if (device) rtcReleaseDevice(device);
   }
@@ -159,6 +170,46 @@ RayScene::RayScene(const Mesh& mesh) : impl_(std::make_unique<Impl>()) {
   rtcCommitScene(impl_->scene);
 }
 
+RayScene::RayScene() : impl_(std::make_unique<Impl>()) {}
+
+RayScene RayScene::layered(std::span<const std::uint8_t> replaced, std::span<const glm::vec3> extra_positions,
+                           std::span<const glm::uvec3> extra_triangles, std::uint32_t first_extra) const {
+  LW_CHECK(impl_->extra == nullptr);  // one layer over a plain scene
+  RayScene out;
+  Impl& o = *out.impl_;
+  o.device = impl_->device;
+  rtcRetainDevice(o.device);
+  o.scene = impl_->scene;
+  rtcRetainScene(o.scene);
+  o.center = impl_->center;
+  o.scale = impl_->scale;
+  o.replaced.assign(replaced.begin(), replaced.end());
+  o.first_extra = first_extra;
+  if (extra_triangles.empty()) return out;
+  o.extra = rtcNewScene(o.device);
+  rtcSetSceneFlags(o.extra, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
+  RTCGeometry geometry = rtcNewGeometry(o.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                               3 * sizeof(float), std::max<std::size_t>(extra_positions.size(), 1)));
+  // The base's map to scene units, so both layers agree to the last bit on shared vertices.
+  for (std::size_t i = 0; i < extra_positions.size(); ++i) {
+    const glm::dvec3 p = (glm::dvec3(extra_positions[i]) - o.center) / o.scale;
+    vertices[3 * i + 0] = float(p.x), vertices[3 * i + 1] = float(p.y), vertices[3 * i + 2] = float(p.z);
+  }
+  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                 3 * sizeof(unsigned), extra_triangles.size()));
+  for (std::size_t f = 0; f < extra_triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      LW_CHECK(extra_triangles[f][k] < extra_positions.size());
+      indices[3 * f + std::size_t(k)] = extra_triangles[f][k];
+    }
+  rtcCommitGeometry(geometry);
+  rtcAttachGeometry(o.extra, geometry);
+  rtcReleaseGeometry(geometry);
+  rtcCommitScene(o.extra);
+  return out;
+}
+
 RayScene::~RayScene() = default;
 RayScene::RayScene(RayScene&&) noexcept = default;
 RayScene& RayScene::operator=(RayScene&&) noexcept = default;
@@ -175,18 +226,34 @@ std::optional<RayHit> RayScene::intersect(const Ray& ray, std::span<const std::u
   rtcInitIntersectContext(&q.embree);
   const Impl::EmbreeRay er = impl_->to_embree(ray);
   set_filter_inputs(q, ignore, check, ray, er.t_scale);
-  if (!ignore.empty() || q.check != nullptr) q.embree.filter = filter_hits;
+  if (!impl_->replaced.empty()) q.replaced = impl_->replaced.data();
+  if (!ignore.empty() || q.check != nullptr || q.replaced != nullptr) q.embree.filter = filter_hits;
   RTCRayHit rh{};
   rh.ray = er.ray;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(impl_->scene, &q.embree, &rh);
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-  return RayHit{double(rh.ray.tfar) / er.t_scale, rh.hit.primID, double(rh.hit.u), double(rh.hit.v)};
+  std::optional<RayHit> hit;
+  if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID)
+    hit = RayHit{double(rh.ray.tfar) / er.t_scale, rh.hit.primID, double(rh.hit.u), double(rh.hit.v)};
+  if (impl_->extra == nullptr) return hit;
+  // The extra layer, up to the base's hit: a nearer hit there wins.
+  q.replaced = nullptr;
+  q.id_offset = impl_->first_extra;
+  q.embree.filter = (!ignore.empty() || q.check != nullptr) ? filter_hits : nullptr;
+  RTCRayHit rx{};
+  rx.ray = er.ray;
+  rx.ray.tfar = rh.ray.tfar;
+  rx.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rx.hit.primID = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(impl_->extra, &q.embree, &rx);
+  if (rx.hit.geomID == RTC_INVALID_GEOMETRY_ID) return hit;
+  return RayHit{double(rx.ray.tfar) / er.t_scale, rx.hit.primID + impl_->first_extra, double(rx.hit.u), double(rx.hit.v)};
 }
 
 void RayScene::intersect_packet(std::span<const Ray> rays, std::span<std::optional<RayHit>> hits) const {
   LW_CHECK(rays.size() <= kPacketSize && hits.size() >= rays.size());
+  LW_CHECK(impl_->extra == nullptr && impl_->replaced.empty());
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -221,10 +288,19 @@ bool RayScene::occluded(const Ray& ray, std::span<const std::uint32_t> ignore) c
   QueryContext q;
   rtcInitIntersectContext(&q.embree);
   q.ignore = ignore;
-  if (!ignore.empty()) q.embree.filter = filter_hits;
-  RTCRay r = impl_->to_embree(ray).ray;
+  if (!impl_->replaced.empty()) q.replaced = impl_->replaced.data();
+  if (!ignore.empty() || q.replaced != nullptr) q.embree.filter = filter_hits;
+  const RTCRay start = impl_->to_embree(ray).ray;
+  RTCRay r = start;
   rtcOccluded1(impl_->scene, &q.embree, &r);
-  return r.tfar < 0.0f;  // Embree sets tfar to -inf on a hit
+  if (r.tfar < 0.0f) return true;  // Embree sets tfar to -inf on a hit
+  if (impl_->extra == nullptr) return false;
+  q.replaced = nullptr;
+  q.id_offset = impl_->first_extra;
+  q.embree.filter = ignore.empty() ? nullptr : filter_hits;
+  r = start;
+  rtcOccluded1(impl_->extra, &q.embree, &r);
+  return r.tfar < 0.0f;
 }
 
 int RayScene::count_hits(const Ray& ray, std::span<const std::uint32_t> ignore, int max_count) const {
@@ -243,8 +319,17 @@ int RayScene::count_hits(const Ray& ray, std::span<const std::uint32_t> ignore, 
   // In scene units, where the scene radius is 1 (see Impl::scale).
   q.same_surface_t = kSameSurfaceRelative;
   q.embree.filter = filter_hits;
+  if (!impl_->replaced.empty()) q.replaced = impl_->replaced.data();
   RTCRay r = er.ray;
   rtcOccluded1(impl_->scene, &q.embree, &r);
+  // The extra layer goes on counting with the surfaces the base met (a ray through an edge
+  // between a base and an extra triangle meets one surface there, not two).
+  if (impl_->extra != nullptr && q.count < max_count) {
+    q.replaced = nullptr;
+    q.id_offset = impl_->first_extra;
+    r = er.ray;
+    rtcOccluded1(impl_->extra, &q.embree, &r);
+  }
   return std::min(q.count, max_count);
 }
 

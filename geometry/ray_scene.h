@@ -52,6 +52,14 @@ class RayScene {
   std::optional<RayHit> intersect(const Ray& ray, std::span<const std::uint32_t> ignore, const HitCheck& check) const;
   int count_hits(const Ray& ray, std::span<const std::uint32_t> ignore, int max_count, const HitCheck& check) const;
 
+  // This scene with some of its triangles replaced, without rebuilding its BVH: the triangles
+  // flagged in `replaced` (#triangles, or empty) are never hit, and `extra_triangles` (indices
+  // into extra_positions) are hit as triangles first_extra, first_extra + 1, ... (a small BVH of
+  // their own, queried after this one's). The result shares this scene's BVH (Embree counts the
+  // references) and copies `replaced`; intersect_packet is not available on it.
+  RayScene layered(std::span<const std::uint8_t> replaced, std::span<const glm::vec3> extra_positions,
+                   std::span<const glm::uvec3> extra_triangles, std::uint32_t first_extra) const;
+
   // Scale of the scene (radius of its bounds), for tolerances relative to its size.
   double scene_radius() const;
 
@@ -61,6 +69,7 @@ class RayScene {
   double same_surface_distance() const { return kSameSurfaceRelative * scene_radius(); }
 
  private:
+  RayScene();
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

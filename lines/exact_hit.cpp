@@ -22,8 +22,8 @@ double edge_side(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& p, 
 
 // Bit k set: the ray passes outside triangle f across its edge from corner k to corner k + 1.
 // 0: it passes through f (edges included). 7: f is edge-on to the ray or degenerate.
-unsigned outside_edges(const Mesh& mesh, std::uint32_t f, const Ray& ray) {
-  const glm::dvec3 v[3] = {mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2)};
+unsigned outside_edges(const ViewSurface& surface, std::uint32_t f, const Ray& ray) {
+  const glm::dvec3 v[3] = {surface.corner(f, 0), surface.corner(f, 1), surface.corner(f, 2)};
   const double facing = glm::dot(ray.direction, glm::cross(v[1] - v[0], v[2] - v[0]));
   if (!(facing != 0.0)) return 7;
   unsigned outside = 0;
@@ -36,7 +36,7 @@ unsigned outside_edges(const Mesh& mesh, std::uint32_t f, const Ray& ray) {
 
 bool is_ignored_face(const ExactHitContext& c, std::uint32_t f) {
   if (std::binary_search(c.ignored.begin(), c.ignored.end(), f)) return true;
-  const glm::uvec3& t = c.mesh->triangles[f];
+  const glm::uvec3 t = c.surface->triangle(f);
   return std::any_of(c.hubs.begin(), c.hubs.end(), [&](std::uint32_t v) { return t.x == v || t.y == v || t.z == v; });
 }
 
@@ -44,24 +44,23 @@ bool is_ignored_face(const ExactHitContext& c, std::uint32_t f) {
 
 bool accept_exact_hit(const void* context, const Ray& ray, const RayHit& hit) {
   const ExactHitContext& c = *static_cast<const ExactHitContext*>(context);
-  const Mesh& mesh = *c.mesh;
-  const Topology& topology = *c.topology;
-  const unsigned outside = outside_edges(mesh, hit.triangle, ray);
+  const ViewSurface& surface = *c.surface;
+  const unsigned outside = outside_edges(surface, hit.triangle, ray);
   if (outside == 0 || std::popcount(outside) != 1) return true;
   const int k = std::countr_zero(outside);
-  const std::uint32_t e = topology.face_edges[hit.triangle][std::size_t(k)];
+  const std::uint32_t e = surface.face_edge(hit.triangle, k);
   // Past a border the hit stands too: another object's face may touch it there unwelded.
-  if (e == kNoEdge || topology.faces_of(e).size() < 2) return true;
-  const glm::dvec3 a = mesh.corner(hit.triangle, k), b = mesh.corner(hit.triangle, (k + 1) % 3);
-  for (const std::uint32_t g : topology.faces_of(e)) {
+  if (e == kNoEdge || surface.faces_of(e).size() < 2) return true;
+  const glm::dvec3 a = surface.corner(hit.triangle, k), b = surface.corner(hit.triangle, (k + 1) % 3);
+  for (const std::uint32_t g : surface.faces_of(e)) {
     if (g == hit.triangle || is_ignored_face(c, g)) continue;
-    const unsigned beyond = outside_edges(mesh, g, ray);
+    const unsigned beyond = outside_edges(surface, g, ray);
     if (beyond == 0) return true;  // the ray meets g: a surface is there
     // Outside g only across the same edge (its two ends): the ray passes over a contour edge.
     bool same_edge = std::popcount(beyond) == 1;
     if (same_edge) {
       const int j = std::countr_zero(beyond);
-      const glm::dvec3 p = mesh.corner(g, j), q = mesh.corner(g, (j + 1) % 3);
+      const glm::dvec3 p = surface.corner(g, j), q = surface.corner(g, (j + 1) % 3);
       same_edge = (p == a && q == b) || (p == b && q == a);
     }
     if (!same_edge) return true;

@@ -7,14 +7,14 @@
 #include "geometry/mesh.h"
 #include "geometry/ray_scene.h"
 #include "geometry/topology.h"
+#include "lines/view_surface.h"
 
 namespace lw::detail {
 
 // What a query ignores, for the check: a sorted list of faces and the hub vertices whose faces
 // are ignored too (see IgnoreSets).
 struct ExactHitContext {
-  const Mesh* mesh = nullptr;
-  const Topology* topology = nullptr;
+  const ViewSurface* surface = nullptr;
   std::span<const std::uint32_t> ignored;  // sorted
   std::span<const std::uint32_t> hubs;
 };

@@ -263,16 +263,20 @@ std::vector<FeatureEdge> extract_feature_lines(const Mesh& mesh, const Topology&
 
   // The field rule for smooth contours (on a view mesh, see ContourMode), the plane rule for
   // mesh contours.
-  std::vector<detail::Facing> facings;
-  if (smooth) {
+  std::vector<detail::Facing> computed;
+  std::span<const detail::Facing> facings;
+  if (smooth && !options.facings.empty()) {
+    LW_CHECK(options.facings.size() == mesh.triangle_count());
+    facings = options.facings;
+  } else if (smooth) {
     std::vector<glm::vec3> own;
     if (options.corner_normals.empty()) own = contour_normals(mesh, topology, options);
     const std::span<const glm::vec3> normals = options.corner_normals.empty() ? std::span<const glm::vec3>(own)
                                                                                : options.corner_normals;
     LW_CHECK(normals.size() == 3 * mesh.triangle_count());
-    facings = detail::field_facings(mesh, topology, camera, normals, options.faceted_faces);
+    facings = computed = detail::field_facings(mesh, topology, camera, normals, options.faceted_faces);
   } else if (contours) {
-    facings = detail::face_facings(mesh, topology, camera);
+    facings = computed = detail::face_facings(mesh, topology, camera);
   }
 
   EdgeClassifier classify{mesh, topology, types, radians(options.crease_degrees), facings};

@@ -28,6 +28,9 @@ struct ExtractOptions {
   std::span<const glm::vec3> corner_normals;
   // smooth and automatic on a view mesh: ViewMesh::faceted_faces (#F); empty: each face tested.
   std::span<const std::uint8_t> faceted_faces;
+  // smooth and automatic: the field rule's facings (#F: +1 front, -1 back, 0 none) when the
+  // caller has them (ViewMesh::input_facings, found in the same pass); empty: computed here.
+  std::span<const std::int8_t> facings;
   // A drawing aid for mesh contours, off by default so that contour edges stay exactly the
   // fold edges (one front- and one back-facing face). On a fine, slightly noisy mesh seen near
   // grazing, a fold can vanish for a single edge: two cusps, where the contour doubles back in

@@ -19,6 +19,11 @@ namespace {
 // Shape factor of the Phong lift: 1/2 puts edge points on the osculating circle (view_mesh.h).
 constexpr double kPhongShape = 0.5;
 
+// A crossed face gets a contour point inside it (two chords instead of one) only where that
+// point lies this far from the chord in the image: on fine meshes one chord per face is within
+// a tenth of a pixel of the curve, and half the contour edges are half the visibility work.
+constexpr double kMidpointMinPx = 0.1;
+
 // A point on the contour along one input edge, parameter t from edge.v0 (the smaller index).
 struct EdgeSplit {
   std::uint32_t edge = kNoEdge;
@@ -175,44 +180,43 @@ SurfacePoint contour_midpoint(const Mesh& mesh, std::span<const glm::vec3> norma
   return at(0.5 * (lo + hi));
 }
 
+// The new faces being written, in surface ids.
 class ViewMeshWriter {
  public:
-  ViewMeshWriter(const Mesh& mesh, const detail::ViewField& field, std::span<const std::uint8_t> faceted, ViewMesh& out)
-      : mesh_(mesh), field_(field), faceted_(faceted), out_(out) {}
+  ViewMeshWriter(std::uint32_t first_new_vertex, ViewMesh& out) : first_new_vertex_(first_new_vertex), out_(out) {}
 
   void emit(std::uint32_t parent, const Corner& a, const Corner& b, const Corner& c) {
-    out_.mesh.triangles.emplace_back(a.vertex, b.vertex, c.vertex);
-    out_.mesh.corner_normals.insert(out_.mesh.corner_normals.end(), {a.normal, b.normal, c.normal});
-    if (!mesh_.object_ids.empty()) out_.mesh.object_ids.push_back(mesh_.object_ids[parent]);
-    if (!mesh_.material_ids.empty()) out_.mesh.material_ids.push_back(mesh_.material_ids[parent]);
-    out_.parent_faces.push_back(parent);
-    out_.faceted_faces.push_back(faceted_[parent]);
+    out_.new_triangles.emplace_back(a.vertex, b.vertex, c.vertex);
+    normals.insert(normals.end(), {a.normal, b.normal, c.normal});
+    out_.parents.push_back(parent);
   }
 
-  glm::dvec3 position(const Corner& c) const { return glm::dvec3(out_.mesh.positions[c.vertex]); }
   Corner add_vertex(const SurfacePoint& p) {
-    out_.mesh.positions.push_back(glm::vec3(p.position));
+    out_.new_positions.push_back(glm::vec3(p.position));
     const double len = glm::length(p.normal);
-    return {std::uint32_t(out_.mesh.positions.size() - 1), glm::vec3(len > 0.0 ? p.normal / len : p.normal)};
+    return {first_new_vertex_ + std::uint32_t(out_.new_positions.size() - 1),
+            glm::vec3(len > 0.0 ? p.normal / len : p.normal)};
   }
+
+  glm::dvec3 new_position(const Corner& c) const { return glm::dvec3(out_.new_positions[c.vertex - first_new_vertex_]); }
+
+  std::vector<glm::vec3> normals;  // of the new faces, #new faces * 3
 
  private:
-  const Mesh& mesh_;
-  const detail::ViewField& field_;
-  std::span<const std::uint8_t> faceted_;
+  std::uint32_t first_new_vertex_;
   ViewMesh& out_;
 };
 
 // Writes the faces of input face f, whose edges k carry the new vertices split[k] (or none).
 void write_face(const Mesh& mesh, std::span<const glm::vec3> normals, const detail::ViewField& field,
-                std::uint32_t f, const std::array<std::optional<Corner>, 3>& split, ViewMeshWriter& out) {
+                const Projector& projector, std::uint32_t f, const std::array<std::optional<Corner>, 3>& split,
+                ViewMeshWriter& out) {
+  // (count 0 is never asked for: unchanged faces stay the input's)
   std::array<Corner, 3> c;
   for (int k = 0; k < 3; ++k) c[std::size_t(k)] = {mesh.triangles[f][k], normals[3 * std::size_t(f) + std::size_t(k)]};
   const int count = int(split[0].has_value()) + int(split[1].has_value()) + int(split[2].has_value());
   auto at = [](int k) { return std::size_t(k % 3); };
-  if (count == 0) {
-    out.emit(f, c[0], c[1], c[2]);
-  } else if (count == 1) {
+  if (count == 1) {
     const int k = split[0] ? 0 : (split[1] ? 1 : 2);
     const Corner& m = *split[at(k)];
     out.emit(f, c[at(k)], m, c[at(k + 2)]);
@@ -227,7 +231,22 @@ void write_face(const Mesh& mesh, std::span<const glm::vec3> normals, const deta
     mid[k] = 1.0 - 0.5 * (p.along + (1.0 - q.along));
     mid[(k + 1) % 3] = 0.5 * p.along;
     mid[(k + 2) % 3] = 0.5 * (1.0 - q.along);
-    const Corner m = out.add_vertex(contour_midpoint(mesh, normals, field, f, k, mid));
+    const SurfacePoint inside = contour_midpoint(mesh, normals, field, f, k, mid);
+    const glm::dvec3 pp = out.new_position(p), qp = out.new_position(q);
+    const ImagePoint chord_center = projector.project(0.5 * (pp + qp)), inside_image = projector.project(inside.position);
+    if (std::hypot(inside_image.x - chord_center.x, inside_image.y - chord_center.y) < kMidpointMinPx) {
+      // One chord is as good in the image: the quad (p, b, cc, q) split along its shorter diagonal.
+      out.emit(f, a, p, q);
+      if (glm::distance(pp, mesh.position(cc.vertex)) <= glm::distance(mesh.position(b.vertex), qp)) {
+        out.emit(f, p, b, cc);
+        out.emit(f, p, cc, q);
+      } else {
+        out.emit(f, p, b, q);
+        out.emit(f, b, cc, q);
+      }
+      return;
+    }
+    const Corner m = out.add_vertex(inside);
     out.emit(f, a, p, m);
     out.emit(f, a, m, q);
     out.emit(f, p, b, m);
@@ -281,16 +300,44 @@ std::optional<ViewMesh> refine_for_view(const Mesh& mesh, const Topology& topolo
   LW_CHECK(corner_normals.size() == 3 * face_count);
   LW_CHECK(topology.face_edges.size() == face_count);
   const detail::ViewField field(camera);
+  const glm::dvec3 eye = camera_eye(camera), toward_viewer = -camera_forward(camera);
+  const bool perspective = camera.projection == Projection::perspective;
 
-  // Crossed faces: smooth, with corners on both sides of g = 0.
-  std::vector<std::uint8_t> crossed(face_count, 0), faceted(face_count, 0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, face_count, 4096), [&](const auto& r) {
-    for (std::size_t f = r.begin(); f != r.end(); ++f) {
-      const std::array<bool, 3> s = positive_corners(mesh, field, corner_normals, std::uint32_t(f));
-      faceted[f] = is_faceted(mesh, topology, corner_normals, std::uint32_t(f));
-      crossed[f] = !(s[0] == s[1] && s[1] == s[2]) && !faceted[f];
-    }
-  });
+  // Crossed faces: smooth, with corners on both sides of g = 0. Smooth faces whose corners
+  // agree but whose plane faces the other way are counted (ViewMeshStats::inconsistent_faces).
+  ViewMesh view;
+  std::vector<std::uint8_t> crossed(face_count, 0);
+  view.input_faceted.assign(face_count, 0);
+  view.input_facings.assign(face_count, 0);
+  std::size_t inconsistent = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, face_count, 4096), std::size_t(0),
+      [&](const auto& r, std::size_t n) {
+        for (std::size_t f = r.begin(); f != r.end(); ++f) {
+          const auto face = std::uint32_t(f);
+          const glm::dvec3& normal = topology.face_normals[f];
+          const double plane = glm::dot(normal, perspective ? eye - mesh.corner(face, 0) : toward_viewer);
+          const detail::Facing by_plane = normal == glm::dvec3(0.0) ? 0 : (plane > 0.0 ? 1 : -1);
+          const bool faceted = is_faceted(mesh, topology, corner_normals, face);
+          view.input_faceted[f] = faceted;
+          if (faceted) {
+            view.input_facings[f] = by_plane;
+            continue;
+          }
+          // The field rule (extract_detail.h field_facings): the corner of largest |g| decides.
+          std::array<double, 3> g;
+          double strongest = 0.0;
+          for (int k = 0; k < 3; ++k) {
+            g[std::size_t(k)] = field(corner_normal(corner_normals, face, k), mesh.corner(face, k));
+            if (std::abs(g[std::size_t(k)]) > std::abs(strongest)) strongest = g[std::size_t(k)];
+          }
+          const detail::Facing by_field = strongest > 0.0 ? 1 : (strongest < 0.0 ? -1 : 0);
+          view.input_facings[f] = by_field;
+          crossed[f] = !((g[0] > 0.0) == (g[1] > 0.0) && (g[1] > 0.0) == (g[2] > 0.0));
+          if (!crossed[f]) n += by_plane != 0 && by_field != 0 && by_plane != by_field;
+        }
+        return n;
+      },
+      [](std::size_t x, std::size_t y) { return x + y; });
   // The edges they cross, each placed once, by its first crossed face (deterministic).
   std::vector<std::pair<std::uint32_t, std::uint32_t>> wanted;  // (edge, face)
   std::size_t crossed_count = 0;
@@ -310,31 +357,28 @@ std::optional<ViewMesh> refine_for_view(const Mesh& mesh, const Topology& topolo
   tbb::parallel_for(std::size_t(0), wanted.size(), [&](std::size_t i) {
     splits[i] = place_split(mesh, topology, corner_normals, field, wanted[i].first, wanted[i].second);
   });
-
-  ViewMesh view;
-  view.stats.crossed_faces = crossed_count;
-  view.stats.split_edges = splits.size();
-  Mesh& out = view.mesh;
-  out.positions = mesh.positions;
-  for (const EdgeSplit& s : splits) out.positions.push_back(glm::vec3(s.position));
-  out.materials = mesh.materials;
-  out.object_names = mesh.object_names;
-  out.source = mesh.source;
-  const std::size_t reserve = face_count + 2 * splits.size() + 16;
-  out.triangles.reserve(reserve);
-  out.corner_normals.reserve(3 * reserve);
-  view.parent_faces.reserve(reserve);
-
   auto split_of = [&](std::uint32_t e) -> const EdgeSplit* {
     const auto it = std::lower_bound(splits.begin(), splits.end(), e,
                                      [](const EdgeSplit& s, std::uint32_t x) { return s.edge < x; });
     return it != splits.end() && it->edge == e ? &*it : nullptr;
   };
-  view.faceted_faces.reserve(reserve);
-  ViewMeshWriter writer(mesh, field, faceted, view);
-  const auto first_new = std::uint32_t(mesh.positions.size());
-  view.first_new_vertex = first_new;
-  for (std::uint32_t f = 0; f < face_count; ++f) {
+
+  // Replaced: every face on a split edge (crossed ones, and the faceted or seam faces beyond).
+  const auto V = std::uint32_t(mesh.vertex_count());
+  const auto F = std::uint32_t(face_count);
+  const auto E = std::uint32_t(topology.edges.size());
+  view.replaced.assign(face_count, 0);
+  std::vector<std::uint32_t> changed;
+  for (const EdgeSplit& s : splits)
+    for (const std::uint32_t f : topology.faces_of(s.edge)) changed.push_back(f);
+  std::sort(changed.begin(), changed.end());
+  changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+  for (const std::uint32_t f : changed) view.replaced[f] = 1;
+
+  for (const EdgeSplit& s : splits) view.new_positions.push_back(glm::vec3(s.position));
+  ViewMeshWriter writer(V, view);
+  const Projector projector(camera);
+  for (const std::uint32_t f : changed) {
     std::array<std::optional<Corner>, 3> split;
     for (int k = 0; k < 3; ++k) {
       const std::uint32_t e = topology.face_edges[f][std::size_t(k)];
@@ -345,60 +389,221 @@ std::optional<ViewMesh> refine_for_view(const Mesh& mesh, const Topology& topolo
       const double along = mesh.triangles[f][k] == topology.edges[e].v0 ? s->t : 1.0 - s->t;
       const glm::dvec3 n = (1.0 - along) * corner_normal(corner_normals, f, k) + along * corner_normal(corner_normals, f, k1);
       const double len = glm::length(n);
-      split[std::size_t(k)] = Corner{first_new + std::uint32_t(s - splits.data()),
+      split[std::size_t(k)] = Corner{V + std::uint32_t(s - splits.data()),
                                      glm::vec3(len > 0.0 ? n / len : topology.face_normals[f]), along};
     }
-    write_face(mesh, corner_normals, field, f, split, writer);
+    write_face(mesh, corner_normals, field, projector, f, split, writer);
   }
-  view.topology = build_topology(out);
-  inherit_dihedrals(topology, view.parent_faces, view.topology);
+  view.new_faces = std::uint32_t(view.new_triangles.size());
 
+  // Context: the unchanged faces across the changed faces' edges.
+  std::vector<std::uint32_t> context;
+  for (const std::uint32_t f : changed)
+    for (const std::uint32_t e : topology.face_edges[f])
+      if (e != kNoEdge)
+        for (const std::uint32_t g : topology.faces_of(e))
+          if (!view.replaced[g]) context.push_back(g);
+  std::sort(context.begin(), context.end());
+  context.erase(std::unique(context.begin(), context.end()), context.end());
+
+  // The patch as a mesh of its own: input vertices it uses (ascending), then the new ones.
+  std::vector<std::uint32_t> used;
+  for (const glm::uvec3& t : view.new_triangles)
+    for (int k = 0; k < 3; ++k)
+      if (t[k] < V) used.push_back(t[k]);
+  for (const std::uint32_t g : context)
+    for (int k = 0; k < 3; ++k) used.push_back(mesh.triangles[g][k]);
+  std::sort(used.begin(), used.end());
+  used.erase(std::unique(used.begin(), used.end()), used.end());
+  auto local_vertex = [&](std::uint32_t v) {
+    return v >= V ? std::uint32_t(used.size()) + (v - V)
+                  : std::uint32_t(std::lower_bound(used.begin(), used.end(), v) - used.begin());
+  };
+  Mesh& patch = view.patch;
+  patch.positions.reserve(used.size() + view.new_positions.size());
+  for (const std::uint32_t v : used) patch.positions.push_back(mesh.positions[v]);
+  patch.positions.insert(patch.positions.end(), view.new_positions.begin(), view.new_positions.end());
+  view.patch_vertex = used;
+  for (std::uint32_t j = 0; j < view.new_positions.size(); ++j) view.patch_vertex.push_back(V + j);
+  patch.materials = mesh.materials;
+  patch.object_names = mesh.object_names;
+  patch.source = mesh.source;
+  const std::size_t patch_faces = view.new_faces + context.size();
+  patch.triangles.reserve(patch_faces);
+  std::vector<std::uint32_t> patch_parents;
+  patch_parents.reserve(patch_faces);
+  auto add_patch_face = [&](const glm::uvec3& t, std::uint32_t parent, std::uint32_t surface_face) {
+    patch.triangles.emplace_back(local_vertex(t[0]), local_vertex(t[1]), local_vertex(t[2]));
+    if (!mesh.object_ids.empty()) patch.object_ids.push_back(mesh.object_ids[parent]);
+    if (!mesh.material_ids.empty()) patch.material_ids.push_back(mesh.material_ids[parent]);
+    patch.corner_normals.insert(patch.corner_normals.end(), {glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(0.0f)});
+    view.patch_faceted.push_back(view.input_faceted[parent]);
+    view.patch_face.push_back(surface_face);
+    patch_parents.push_back(parent);
+  };
+  for (std::uint32_t i = 0; i < view.new_faces; ++i) {
+    add_patch_face(view.new_triangles[i], view.parents[i], F + i);
+    std::copy_n(writer.normals.begin() + 3 * std::ptrdiff_t(i), 3, patch.corner_normals.end() - 3);
+  }
+  for (const std::uint32_t g : context) {
+    add_patch_face(mesh.triangles[g], g, g);
+    std::copy_n(corner_normals.begin() + 3 * std::ptrdiff_t(g), 3, patch.corner_normals.end() - 3);
+  }
+  view.patch_topology = build_topology(patch);
+  inherit_dihedrals(topology, patch_parents, view.patch_topology);
+  const Topology& pt = view.patch_topology;
+
+  // Patch edges in surface ids: an edge between two input vertices is that input edge.
+  view.patch_edge.resize(pt.edges.size());
+  view.edges = pt.edges;
+  view.edge_faces.resize(pt.edge_faces.size());
+  for (std::size_t i = 0; i < pt.edge_faces.size(); ++i) view.edge_faces[i] = view.patch_face[pt.edge_faces[i]];
+  for (std::uint32_t le = 0; le < pt.edges.size(); ++le) {
+    TopoEdge& edge = view.edges[le];
+    edge.v0 = view.patch_vertex[edge.v0];
+    edge.v1 = view.patch_vertex[edge.v1];
+    if (edge.face0 != kNoFace) edge.face0 = view.patch_face[edge.face0];
+    if (edge.face1 != kNoFace) edge.face1 = view.patch_face[edge.face1];
+    view.patch_edge[le] = E + le;
+    if (edge.v0 >= V || edge.v1 >= V) continue;
+    // Both ends are corners of the input face its first patch face lies in: that face's edge.
+    const auto faces = pt.faces_of(le);
+    const std::uint32_t parent = patch_parents[faces[0]];
+    const glm::uvec3& t = mesh.triangles[parent];
+    std::uint32_t found = kNoEdge;
+    for (int k = 0; k < 3; ++k)
+      if (std::minmax(t[k], t[(k + 1) % 3]) == std::minmax(edge.v0, edge.v1)) found = topology.face_edges[parent][std::size_t(k)];
+    if (found == kNoEdge) continue;
+    view.patch_edge[le] = found;
+    if (std::any_of(faces.begin(), faces.end(), [&](std::uint32_t lf) { return lf < view.new_faces; }))
+      view.input_edges.emplace_back(view.patch_edge[le], le);
+  }
+  std::sort(view.input_edges.begin(), view.input_edges.end());
+  for (std::uint32_t i = 0; i < view.new_faces; ++i) {
+    view.new_face_normals.push_back(pt.face_normals[i]);
+    std::array<std::uint32_t, 3> fe = pt.face_edges[i];
+    for (std::uint32_t& e : fe)
+      if (e != kNoEdge) e = view.patch_edge[e];
+    view.new_face_edges.push_back(fe);
+  }
+
+  // The new faces' own consistency (their corners agree or lie on the contour).
   const std::vector<detail::Facing> by_field =
-      detail::field_facings(out, view.topology, camera, out.corner_normals, view.faceted_faces);
-  const std::vector<detail::Facing> by_plane = detail::face_facings(out, view.topology, camera);
-  view.stats.faces = out.triangles.size();
-  view.stats.inconsistent_faces = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, by_field.size(), 4096), std::size_t(0),
-      [&](const auto& r, std::size_t n) {
-        for (std::size_t f = r.begin(); f != r.end(); ++f) n += by_field[f] * by_plane[f] < 0;
-        return n;
-      },
-      [](std::size_t a, std::size_t b) { return a + b; });
+      detail::field_facings(patch, pt, camera, patch.corner_normals, view.patch_faceted);
+  const std::vector<detail::Facing> by_plane = detail::face_facings(patch, pt, camera);
+  for (std::uint32_t i = 0; i < view.new_faces; ++i) inconsistent += by_field[i] * by_plane[i] < 0;
+
+  view.stats.crossed_faces = crossed_count;
+  view.stats.split_edges = splits.size();
+  view.stats.replaced_faces = changed.size();
+  view.stats.faces = face_count - changed.size() + view.new_faces;
+  view.stats.inconsistent_faces = inconsistent;
   return view;
 }
 
-std::vector<std::uint8_t> smooth_contour_flags(const ViewMesh& view, std::span<const FeatureEdge> features) {
+SurfacePatch ViewMesh::surface_patch() const {
+  SurfacePatch p;
+  p.replaced = replaced;
+  p.triangles = new_triangles;
+  p.parents = parents;
+  p.face_normals = new_face_normals;
+  p.positions = new_positions;
+  p.face_edges = new_face_edges;
+  p.edges = edges;
+  p.edge_face_offsets = patch_topology.edge_face_offsets;
+  p.edge_faces = edge_faces;
+  p.input_edges = input_edges;
+  return p;
+}
+
+RayScene view_rays(const RayScene& input, const ViewMesh& view) {
+  return input.layered(view.replaced, view.patch.positions,
+                       std::span<const glm::uvec3>(view.patch.triangles).first(view.new_faces),
+                       std::uint32_t(view.replaced.size()));
+}
+
+std::vector<FeatureEdge> extract_view_features(const Mesh& mesh, const Topology& topology, const ViewMesh& view,
+                                               const Camera& camera, ExtractOptions options) {
+  // An input edge next to a replaced face is the patch's (split, or with a new face on it).
+  const auto untouched = [&](std::uint32_t e) {
+    const auto faces = topology.faces_of(e);
+    return std::none_of(faces.begin(), faces.end(), [&](std::uint32_t g) { return view.replaced[g] != 0; });
+  };
+  options.faceted_faces = view.input_faceted;
+  options.facings = view.input_facings;
+  std::vector<FeatureEdge> out;
+  for (const FeatureEdge& f : extract_feature_lines(mesh, topology, camera, options))
+    if (f.edge == kNoEdge || untouched(f.edge)) out.push_back(f);
+  options.corner_normals = view.patch.corner_normals;
+  options.faceted_faces = view.patch_faceted;
+  options.facings = {};
+  const Topology& pt = view.patch_topology;
+  for (FeatureEdge f : extract_feature_lines(view.patch, pt, camera, options)) {
+    if (f.edge == kNoEdge) continue;
+    const auto faces = pt.faces_of(f.edge);
+    if (!std::any_of(faces.begin(), faces.end(), [&](std::uint32_t lf) { return lf < view.new_faces; })) continue;
+    for (std::uint32_t& g : f.faces)
+      if (g != kNoFace) g = view.patch_face[g];
+    f.edge = view.patch_edge[f.edge];
+    out.push_back(f);
+  }
+  return out;
+}
+
+std::vector<std::uint8_t> smooth_contour_flags(const ViewSurface& surface, std::span<const FeatureEdge> features) {
   std::vector<std::uint8_t> flags(features.size(), 0);
+  const std::uint32_t first_new = surface.first_new_vertex();
   for (std::size_t i = 0; i < features.size(); ++i) {
     const FeatureEdge& f = features[i];
     if (f.type != LineType::contour || f.edge == kNoEdge) continue;
-    const TopoEdge& e = view.topology.edges[f.edge];
-    flags[i] = e.v0 >= view.first_new_vertex && e.v1 >= view.first_new_vertex;
+    const TopoEdge& e = surface.edge(f.edge);
+    flags[i] = e.v0 >= first_new && e.v1 >= first_new;
   }
   return flags;
 }
 
-FeatureEdge input_feature(const ViewMesh& view, const Topology& input, const FeatureEdge& f) {
+FeatureEdge input_feature(const ViewSurface& surface, const ViewMesh& view, const FeatureEdge& f) {
+  const std::uint32_t F = surface.first_new_face();
+  auto parent = [&](std::uint32_t g) { return g == kNoFace || g < F ? g : view.parents[g - F]; };
   FeatureEdge out = f;
-  out.edge = kNoEdge;
-  out.faces = {kNoFace, kNoFace};
-  if (f.edge == kNoEdge) {
-    for (std::size_t i = 0; i < 2; ++i)
-      if (f.faces[i] != kNoFace) out.faces[i] = view.parent_faces[f.faces[i]];
+  if (f.edge != kNoEdge && f.edge < surface.first_new_edge()) {
+    const TopoEdge& e = surface.input_topology().edges[f.edge];
+    out.faces = {e.face0, e.face1};
     return out;
   }
-  const TopoEdge& e = view.topology.edges[f.edge];
-  out.faces[0] = view.parent_faces[e.face0];
-  if (e.face1 != kNoFace) out.faces[1] = view.parent_faces[e.face1];
-  if (e.v1 < view.first_new_vertex) {  // both ends input vertices: an input edge, unsplit
-    const auto it = std::lower_bound(input.edges.begin(), input.edges.end(), std::pair(e.v0, e.v1),
-                                     [](const TopoEdge& x, const std::pair<std::uint32_t, std::uint32_t>& key) {
-                                       return std::pair(x.v0, x.v1) < key;
-                                     });
-    if (it != input.edges.end() && it->v0 == e.v0 && it->v1 == e.v1) {
-      out.edge = std::uint32_t(it - input.edges.begin());
-      out.faces = {it->face0, it->face1};
-    }
+  out.faces = {kNoFace, kNoFace};
+  if (f.edge == kNoEdge) {
+    for (std::size_t i = 0; i < 2; ++i) out.faces[i] = parent(f.faces[i]);
+    return out;
+  }
+  const TopoEdge& e = surface.edge(f.edge);
+  out.edge = kNoEdge;
+  out.faces = {parent(e.face0), parent(e.face1)};
+  return out;
+}
+
+Mesh assemble_view_mesh(const Mesh& mesh, std::span<const glm::vec3> corner_normals, const ViewMesh& view) {
+  LW_CHECK(corner_normals.size() == 3 * mesh.triangle_count());
+  Mesh out;
+  out.positions = mesh.positions;
+  out.positions.insert(out.positions.end(), view.new_positions.begin(), view.new_positions.end());
+  out.materials = mesh.materials;
+  out.object_names = mesh.object_names;
+  out.source = mesh.source;
+  for (std::uint32_t f = 0; f < mesh.triangle_count(); ++f) {
+    if (view.replaced[f]) continue;
+    out.triangles.push_back(mesh.triangles[f]);
+    out.corner_normals.insert(out.corner_normals.end(), corner_normals.begin() + 3 * std::ptrdiff_t(f),
+                              corner_normals.begin() + 3 * std::ptrdiff_t(f) + 3);
+    if (!mesh.object_ids.empty()) out.object_ids.push_back(mesh.object_ids[f]);
+    if (!mesh.material_ids.empty()) out.material_ids.push_back(mesh.material_ids[f]);
+  }
+  for (std::uint32_t i = 0; i < view.new_faces; ++i) {
+    out.triangles.push_back(view.new_triangles[i]);
+    out.corner_normals.insert(out.corner_normals.end(), view.patch.corner_normals.begin() + 3 * std::ptrdiff_t(i),
+                              view.patch.corner_normals.begin() + 3 * std::ptrdiff_t(i) + 3);
+    if (!mesh.object_ids.empty()) out.object_ids.push_back(mesh.object_ids[view.parents[i]]);
+    if (!mesh.material_ids.empty()) out.material_ids.push_back(mesh.material_ids[view.parents[i]]);
   }
   return out;
 }

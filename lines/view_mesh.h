@@ -20,11 +20,17 @@
 // smooth contour crosses, with vertices on the smooth surface, so the visibility rays start
 // from the surface they are tested against, not from inside the polygons.
 //
+// Only the faces that change are built (the patch): every other face, and the input's BVH and
+// topology, are the input's, seen through a ViewSurface (lines/view_surface.h) and a layered
+// RayScene, so a view costs about the contour's size, not the mesh's.
+//
 // Invariants:
-//   mesh.triangles[f] lies inside input face parent_faces[f] (same winding), faces in input
-//   order; input vertices keep their indices, new ones follow
-//   mesh.corner_normals is complete (#F*3); corner uvs are dropped (lines do not use them)
-//   topology.edges[e].dihedral is the input edge's (0 inside an input face), so creases,
+//   patch faces [0, new_faces) replace the input faces flagged in `replaced`, each inside its
+//   parent (same winding), in parent order; faces [new_faces, patch F) are the unchanged input
+//   faces next to them (context, so each patch edge sees both its sides), copied
+//   new vertices (surface ids V, V + 1, ...) follow the input's; patch.corner_normals is
+//   complete; corner uvs are dropped (lines do not use them)
+//   patch_topology.edges[e].dihedral is the input edge's (0 inside an input face), so creases,
 //   material and object lines are those of the input mesh
 #include <cstdint>
 #include <optional>
@@ -34,28 +40,48 @@
 #include "geometry/camera.h"
 #include "geometry/mesh.h"
 #include "geometry/polyline.h"
+#include "geometry/ray_scene.h"
 #include "geometry/topology.h"
+#include "lines/extract.h"
+#include "lines/view_surface.h"
 
 namespace lw {
 
 struct ViewMeshStats {
   std::size_t crossed_faces = 0;       // input faces the smooth contour crosses
   std::size_t split_edges = 0;         // input edges given a vertex on the contour
-  std::size_t faces = 0;               // faces of the view mesh
-  // View-mesh faces whose plane faces the other way than their corners' g: where the mesh is
-  // too coarse for the contour's shape (ConTesse refines further there). Counted, not fixed.
+  std::size_t replaced_faces = 0;      // input faces the patch replaces (crossed, or on a split edge)
+  std::size_t faces = 0;               // faces of the view mesh (input faces left + new ones)
+  // Faces whose plane faces the other way than their corners' g (smooth faces only): where the
+  // mesh is too coarse for the contour's shape (ConTesse refines further there). Counted, not
+  // fixed; the field rule decides their facing, so they change no contour.
   std::size_t inconsistent_faces = 0;
 };
 
 struct ViewMesh {
-  Mesh mesh;
-  Topology topology;
-  std::vector<std::uint32_t> parent_faces;  // #F of mesh: the input face each lies in
-  std::uint32_t first_new_vertex = 0;       // vertices from here on lie on the smooth contour
-  // #F: 1 where the input face is flat-shaded (is_faceted), for ExtractOptions::faceted_faces:
-  // a small face of the view mesh can look flat-shaded without being so.
-  std::vector<std::uint8_t> faceted_faces;
+  Mesh patch;                // new faces, then context faces (see the invariants)
+  Topology patch_topology;
+  std::uint32_t new_faces = 0;
+  std::vector<std::uint8_t> patch_faceted;    // #patch F, for ExtractOptions::faceted_faces
+  std::vector<std::uint32_t> patch_vertex;    // #patch V: its surface vertex id
+  std::vector<std::uint32_t> patch_face;      // #patch F: its surface face id
+  std::vector<std::uint32_t> patch_edge;      // #patch E: its surface edge id
+  // Input faces (#F): flat-shaded ones (is_faceted), and those the patch replaces; the field
+  // rule's facings (ExtractOptions::facings), found in the same pass.
+  std::vector<std::uint8_t> input_faceted, replaced;
+  std::vector<std::int8_t> input_facings;
+  // The patch in surface ids (SurfacePatch), #new_faces where per face.
+  std::vector<glm::uvec3> new_triangles;
+  std::vector<std::uint32_t> parents;
+  std::vector<glm::dvec3> new_face_normals;
+  std::vector<glm::vec3> new_positions;
+  std::vector<std::array<std::uint32_t, 3>> new_face_edges;
+  std::vector<TopoEdge> edges;                 // #patch E
+  std::vector<std::uint32_t> edge_faces;       // patch_topology.edge_faces in surface ids
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> input_edges;
   ViewMeshStats stats;
+
+  SurfacePatch surface_patch() const;
 };
 
 // Corner normals that differ by more than about 0.8 degrees count as a jump (a seam).
@@ -71,13 +97,30 @@ bool is_faceted(const Mesh& mesh, const Topology& topology, std::span<const glm:
 std::optional<ViewMesh> refine_for_view(const Mesh& mesh, const Topology& topology, const Camera& camera,
                                         std::span<const glm::vec3> corner_normals);
 
-// A feature found on the view mesh in terms of the input mesh: faces its parent faces, edge
+// The view surface and the rays for it: the input's BVH with the replaced faces passed over and
+// the new faces in a small BVH of their own.
+inline ViewSurface view_surface(const Mesh& mesh, const Topology& topology, const ViewMesh& view) {
+  return ViewSurface(mesh, topology, view.surface_patch());
+}
+RayScene view_rays(const RayScene& input, const ViewMesh& view);
+
+// The feature lines of the view surface, in its ids: the input's (options as given, with
+// options.corner_normals the input's) on the edges the patch does not touch, the patch's on
+// the others; the smooth contour runs along new edges. Input order, then the patch's.
+std::vector<FeatureEdge> extract_view_features(const Mesh& mesh, const Topology& topology, const ViewMesh& view,
+                                               const Camera& camera, ExtractOptions options);
+
+// A feature of the view surface in terms of the input mesh: faces its parent faces, edge
 // the input edge when it is one, unsplit, else kNoEdge (a smooth contour, or part of a split
 // input edge).
-FeatureEdge input_feature(const ViewMesh& view, const Topology& input, const FeatureEdge& f);
+FeatureEdge input_feature(const ViewSurface& surface, const ViewMesh& view, const FeatureEdge& f);
 
-// Per feature, 1 for the contour edges that run along the smooth contour (both ends on it),
-// for VisibilityOptions::smooth_features.
-std::vector<std::uint8_t> smooth_contour_flags(const ViewMesh& view, std::span<const FeatureEdge> features);
+// Per feature (in surface ids), 1 for the contour edges that run along the smooth contour
+// (both ends on it), for VisibilityOptions::smooth_features.
+std::vector<std::uint8_t> smooth_contour_flags(const ViewSurface& surface, std::span<const FeatureEdge> features);
+
+// The whole view mesh as one Mesh (input faces left, then the new ones; corner normals the
+// input's, corner_normals, and the new faces'), for tests and looking.
+Mesh assemble_view_mesh(const Mesh& mesh, std::span<const glm::vec3> corner_normals, const ViewMesh& view);
 
 }  // namespace lw

@@ -43,45 +43,47 @@ struct VertexFans {
 // The vertices whose fans a feature's neighbour rule looks at; for a smooth contour edge
 // (VisibilityOptions::smooth_features), all corners of its faces.
 template <typename Fn>
-void for_each_neighbor_vertex(const Mesh& mesh, const Topology& topology, const FeatureEdge& f, bool smooth, Fn&& fn) {
+void for_each_neighbor_vertex(const ViewSurface& surface, const FeatureEdge& f, bool smooth, Fn&& fn) {
   if (f.edge != kNoEdge && smooth) {
-    for (const std::uint32_t face : topology.faces_of(f.edge))
-      for (int k = 0; k < 3; ++k) fn(mesh.triangles[face][k]);
+    for (const std::uint32_t face : surface.faces_of(f.edge))
+      for (int k = 0; k < 3; ++k) fn(surface.triangle(face)[k]);
     return;
   }
   if (f.edge != kNoEdge) {
-    fn(topology.edges[f.edge].v0);
-    fn(topology.edges[f.edge].v1);
+    fn(surface.edge(f.edge).v0);
+    fn(surface.edge(f.edge).v1);
     return;
   }
   for (const std::uint32_t face : f.faces)
     if (face != kNoFace)
-      for (int k = 0; k < 3; ++k) fn(mesh.triangles[face][k]);
+      for (int k = 0; k < 3; ++k) fn(surface.triangle(face)[k]);
 }
 
-VertexFans build_fans(const Mesh& mesh, const Topology& topology, std::span<const FeatureEdge> features,
+VertexFans build_fans(const ViewSurface& surface, std::span<const FeatureEdge> features,
                       std::span<const std::uint8_t> smooth) {
   VertexFans fans;
-  fans.slot.assign(mesh.vertex_count(), kNone);
+  fans.slot.assign(surface.vertex_count(), kNone);
   std::uint32_t used = 0;
   for (std::size_t i = 0; i < features.size(); ++i)
-    for_each_neighbor_vertex(mesh, topology, features[i], !smooth.empty() && smooth[i], [&](std::uint32_t v) {
+    for_each_neighbor_vertex(surface, features[i], !smooth.empty() && smooth[i], [&](std::uint32_t v) {
       if (fans.slot[v] == kNone) fans.slot[v] = used++;
     });
   // A degenerate triangle may name a vertex twice: list it once in that vertex's fan.
   auto distinct = [](const glm::uvec3& t, int k) { return k == 0 || (t[k] != t[0] && (k == 1 || t[2] != t[1])); };
   fans.offsets.assign(std::size_t(used) + 1, 0);
-  for (const glm::uvec3& t : mesh.triangles)
+  surface.for_each_face([&](std::uint32_t f) {
+    const glm::uvec3 t = surface.triangle(f);
     for (int k = 0; k < 3; ++k)
       if (const std::uint32_t s = fans.slot[t[k]]; s != kNone && distinct(t, k)) ++fans.offsets[s + 1];
+  });
   for (std::size_t s = 0; s < used; ++s) fans.offsets[s + 1] += fans.offsets[s];
   fans.faces.resize(fans.offsets[used]);
   std::vector<std::uint32_t> fill(fans.offsets.begin(), fans.offsets.end() - 1);
-  for (std::size_t f = 0; f < mesh.triangle_count(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const glm::uvec3& t = mesh.triangles[f];
-      if (const std::uint32_t s = fans.slot[t[k]]; s != kNone && distinct(t, k)) fans.faces[fill[s]++] = std::uint32_t(f);
-    }
+  surface.for_each_face([&](std::uint32_t f) {
+    const glm::uvec3 t = surface.triangle(f);
+    for (int k = 0; k < 3; ++k)
+      if (const std::uint32_t s = fans.slot[t[k]]; s != kNone && distinct(t, k)) fans.faces[fill[s]++] = f;
+  });
   return fans;
 }
 
@@ -89,8 +91,7 @@ VertexFans build_fans(const Mesh& mesh, const Topology& topology, std::span<cons
 // Per-feature work
 
 struct Context {
-  const Mesh& mesh;
-  const Topology& topology;
+  const ViewSurface& surface;
   const RayScene& scene;
   const Camera& camera;
   const VisibilityOptions& options;
@@ -140,18 +141,21 @@ void fill_ignore_sets(const Context& ctx, const FeatureEdge& f, bool smooth, Ign
   s.own.clear();
   s.all.clear();
   if (f.edge != kNoEdge) {
-    LW_CHECK(f.edge < ctx.topology.edges.size());
-    const auto faces = ctx.topology.faces_of(f.edge);
+    const auto faces = ctx.surface.faces_of(f.edge);
     s.own.assign(faces.begin(), faces.end());
   }
   for (const std::uint32_t face : f.faces)
     if (face != kNoFace) s.own.push_back(face);
+  // An input face the patch replaced (an intersection line's, say) is never hit: its new faces
+  // are the feature's own instead.
+  for (std::size_t i = 0, n = s.own.size(); i < n; ++i)
+    if (ctx.surface.replaced(s.own[i])) ctx.surface.for_each_new_face_of(s.own[i], [&](std::uint32_t g) { s.own.push_back(g); });
   std::sort(s.own.begin(), s.own.end());
   s.own.erase(std::unique(s.own.begin(), s.own.end()), s.own.end());
   s.all = s.own;
   s.hubs.clear();
   s.whole_ray = smooth;
-  for_each_neighbor_vertex(ctx.mesh, ctx.topology, f, smooth, [&](std::uint32_t v) {
+  for_each_neighbor_vertex(ctx.surface, f, smooth, [&](std::uint32_t v) {
     const auto fan = ctx.fans.fan(v);
     if (fan.size() > kMaxListedFan)
       s.hubs.push_back(v);
@@ -175,13 +179,13 @@ constexpr int kMaxBisections = 48;
 // one-surface distance (1e-6 of the scene radius) are one surface, as there.
 int count_hits_past_hubs(const Context& ctx, const IgnoreSets& ignore, Ray ray, int max_count) {
   const double same_surface = ctx.scene.same_surface_distance();
-  const ExactHitContext ignores{&ctx.mesh, &ctx.topology, ignore.all, ignore.hubs};
+  const ExactHitContext ignores{&ctx.surface, ignore.all, ignore.hubs};
   int count = 0;
   double last = -1.0;
   for (int k = 0; k < kMaxHubHits && count < max_count && ray.tmin < ray.tmax; ++k) {
     const std::optional<RayHit> hit = ctx.scene.intersect(ray, ignore.all, HitCheck{accept_exact_hit, &ignores});
     if (!hit) break;
-    const glm::uvec3& t = ctx.mesh.triangles[hit->triangle];
+    const glm::uvec3 t = ctx.surface.triangle(hit->triangle);
     const bool at_hub = std::any_of(ignore.hubs.begin(), ignore.hubs.end(),
                                     [&](std::uint32_t v) { return t.x == v || t.y == v || t.z == v; });
     if (!at_hub && (last < 0 || hit->t - last > same_surface)) {
@@ -214,12 +218,12 @@ int qi_at(const Context& ctx, const IgnoreSets& ignore, const glm::dvec3& p) {
   const double split = ignore.whole_ray ? ray.tmax : std::clamp(ctx.neighbor_ignore, ray.tmin, ray.tmax);
   Ray far = ray;
   far.tmin = split;
-  const ExactHitContext far_ignores{&ctx.mesh, &ctx.topology, ignore.own, {}};
+  const ExactHitContext far_ignores{&ctx.surface, ignore.own, {}};
   int count = ctx.scene.count_hits(far, ignore.own, ctx.qi_cap, HitCheck{accept_exact_hit, &far_ignores});
   if (count < ctx.qi_cap && split > ray.tmin) {
     Ray near = ray;
     near.tmax = split;
-    const ExactHitContext near_ignores{&ctx.mesh, &ctx.topology, ignore.all, ignore.hubs};
+    const ExactHitContext near_ignores{&ctx.surface, ignore.all, ignore.hubs};
     count += ignore.hubs.empty()
                  ? ctx.scene.count_hits(near, ignore.all, ctx.qi_cap - count, HitCheck{accept_exact_hit, &near_ignores})
                  : count_hits_past_hubs(ctx, ignore, near, ctx.qi_cap - count);
@@ -412,13 +416,13 @@ void resolve_piece(const Context& ctx, const FeatureEdge& f, const IgnoreSets& i
 // A mesh edge whose faces all face away from the eye, seen from anywhere along it.
 bool faces_away(const Context& ctx, const FeatureEdge& f) {
   if (f.edge == kNoEdge) return false;
-  const TopoEdge& e = ctx.topology.edges[f.edge];
+  const TopoEdge& e = ctx.surface.edge(f.edge);
   if (!e.is_manifold() || !e.consistent) return false;
-  for (const std::uint32_t face : ctx.topology.faces_of(f.edge)) {
-    const glm::dvec3& n = ctx.topology.face_normals[face];
+  for (const std::uint32_t face : ctx.surface.faces_of(f.edge)) {
+    const glm::dvec3& n = ctx.surface.face_normal(face);
     if (n == glm::dvec3(0.0)) return false;
     // The face's plane, not the edge, decides: dot(n, p - eye) is the same for all its points.
-    const double away = (ctx.camera.projection == Projection::perspective) ? glm::dot(n, ctx.mesh.corner(face, 0) - ctx.eye)
+    const double away = (ctx.camera.projection == Projection::perspective) ? glm::dot(n, ctx.surface.corner(face, 0) - ctx.eye)
                                                   : glm::dot(n, ctx.forward);
     if (!(away > 0)) return false;
   }
@@ -492,6 +496,14 @@ double piece_length_px(const Camera& camera, const FeatureEdge& feature, const E
 VisibilityResult resolve_visibility(const Mesh& mesh, const Topology& topology, const RayScene& scene,
                                     const Camera& camera, std::span<const FeatureEdge> features,
                                     std::span<const FeatureEdge> occluders, const VisibilityOptions& options) {
+  return resolve_visibility(ViewSurface(mesh, topology), scene, camera, features, occluders, options);
+}
+
+VisibilityResult resolve_visibility(const ViewSurface& surface, const RayScene& scene, const Camera& camera,
+                                    std::span<const FeatureEdge> features, std::span<const FeatureEdge> occluders,
+                                    const VisibilityOptions& options) {
+  const Mesh& mesh = surface.input_mesh();
+  const Topology& topology = surface.input_topology();
   LW_CHECK(topology.face_edges.size() == mesh.triangle_count());
   if (options.max_qi < options.min_qi || options.min_qi < 0)
     throw InputError("visibility: QI range [" + std::to_string(options.min_qi) + ", " +
@@ -507,8 +519,7 @@ VisibilityResult resolve_visibility(const Mesh& mesh, const Topology& topology, 
   std::vector<Segment2> segments = occluders_in_view(projector, frustum, occluders);
   Grid grid = build_grid(camera, segments);
   const double radius = scene.scene_radius();
-  Context ctx{mesh,
-              topology,
+  Context ctx{surface,
               scene,
               camera,
               options,
@@ -516,7 +527,7 @@ VisibilityResult resolve_visibility(const Mesh& mesh, const Topology& topology, 
               frustum,
               std::move(segments),
               std::move(grid),
-              build_fans(mesh, topology, features, options.smooth_features),
+              build_fans(surface, features, options.smooth_features),
               camera_eye(camera),
               camera_forward(camera),
               effective_near(camera),

@@ -70,6 +70,7 @@
 #include "geometry/polyline.h"
 #include "geometry/ray_scene.h"
 #include "geometry/topology.h"
+#include "lines/view_surface.h"
 
 namespace lw {
 
@@ -141,6 +142,11 @@ struct VisibilityResult {
 VisibilityResult resolve_visibility(const Mesh& mesh, const Topology& topology, const RayScene& scene,
                                     const Camera& camera, std::span<const FeatureEdge> features,
                                     std::span<const FeatureEdge> occluders,
+                                    const VisibilityOptions& options = {});
+// The same on a view surface (a mesh with a view mesh's patch, lines/view_surface.h): feature
+// edges and faces in its ids; `scene` must hold its faces in those ids (RayScene::layered).
+VisibilityResult resolve_visibility(const ViewSurface& surface, const RayScene& scene, const Camera& camera,
+                                    std::span<const FeatureEdge> features, std::span<const FeatureEdge> occluders,
                                     const VisibilityOptions& options = {});
 
 // Length of a piece in the image (pixels): its 3D segment projects to a straight 2D segment.

@@ -64,18 +64,18 @@ Drawn draw_contours(const Mesh& mesh, const Camera& camera, ContourMode mode) {
   const std::vector<glm::vec3> normals = contour_normals(mesh, topology, extract);
   std::optional<ViewMesh> view;
   if (mode != ContourMode::mesh) view = refine_for_view(mesh, topology, camera, normals);
-  const Mesh& m = view ? view->mesh : mesh;
-  const Topology& t = view ? view->topology : topology;
-  extract.corner_normals = view ? std::span<const glm::vec3>(view->mesh.corner_normals) : normals;
-  if (view) extract.faceted_faces = view->faceted_faces;
-  const RayScene scene(m);
-  const std::vector<FeatureEdge> features = extract_feature_lines(m, t, camera, extract);
+  extract.corner_normals = normals;
+  const RayScene input_scene(mesh);
+  const RayScene scene = view ? view_rays(input_scene, *view) : RayScene(mesh);
+  const std::vector<FeatureEdge> features = view ? extract_view_features(mesh, topology, *view, camera, extract)
+                                                 : extract_feature_lines(mesh, topology, camera, extract);
+  const ViewSurface surface = view ? view_surface(mesh, topology, *view) : ViewSurface(mesh, topology);
   VisibilityOptions visibility;
   visibility.max_qi = 1000;
   std::vector<std::uint8_t> smooth;
-  if (view) smooth = smooth_contour_flags(*view, features);
+  if (view) smooth = smooth_contour_flags(surface, features);
   visibility.smooth_features = smooth;
-  const VisibilityResult result = resolve_visibility(m, t, scene, camera, features, features, visibility);
+  const VisibilityResult result = resolve_visibility(surface, scene, camera, features, features, visibility);
   Drawn drawn;
   drawn.chains = chain_pieces(camera, features, result.pieces);
   drawn.stats = result.stats;

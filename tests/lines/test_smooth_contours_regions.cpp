@@ -25,31 +25,35 @@ Camera camera_at(const glm::dvec3& eye, const glm::dvec3& target) {
 }
 
 struct Lines {
+  Mesh mesh;
+  Topology topology;
   std::optional<ViewMesh> view;
-  std::vector<FeatureEdge> features;
+  std::vector<FeatureEdge> features;  // in the view surface's ids
   std::vector<Polyline> chains;
+  ViewSurface surface() const { return view ? view_surface(mesh, topology, *view) : ViewSurface(mesh, topology); }
 };
 
 // All default line types, found and resolved as the pipeline does for this mode.
 Lines draw(const Mesh& mesh, const Camera& camera, ContourMode mode) {
-  const Topology topology = build_topology(mesh);
+  Lines out;
+  out.mesh = mesh;
+  out.topology = build_topology(mesh);
   ExtractOptions extract;
   extract.types = LineTypeSet{}.add(LineType::contour).add(LineType::border).add(LineType::ridge).add(LineType::valley);
   extract.contours = mode;
-  const std::vector<glm::vec3> normals = contour_normals(mesh, topology, extract);
-  Lines out;
-  if (mode != ContourMode::mesh) out.view = refine_for_view(mesh, topology, camera, normals);
-  const Mesh& m = out.view ? out.view->mesh : mesh;
-  const Topology& t = out.view ? out.view->topology : topology;
-  extract.corner_normals = out.view ? std::span<const glm::vec3>(out.view->mesh.corner_normals) : normals;
-  if (out.view) extract.faceted_faces = out.view->faceted_faces;
-  out.features = extract_feature_lines(m, t, camera, extract);
-  const RayScene scene(m);
+  const std::vector<glm::vec3> normals = contour_normals(out.mesh, out.topology, extract);
+  if (mode != ContourMode::mesh) out.view = refine_for_view(out.mesh, out.topology, camera, normals);
+  extract.corner_normals = normals;
+  out.features = out.view ? extract_view_features(out.mesh, out.topology, *out.view, camera, extract)
+                          : extract_feature_lines(out.mesh, out.topology, camera, extract);
+  const RayScene input_scene(out.mesh);
+  const RayScene scene = out.view ? view_rays(input_scene, *out.view) : RayScene(out.mesh);
+  const ViewSurface surface = out.surface();
   VisibilityOptions visibility;
   std::vector<std::uint8_t> smooth;
-  if (out.view) smooth = smooth_contour_flags(*out.view, out.features);
+  if (out.view) smooth = smooth_contour_flags(surface, out.features);
   visibility.smooth_features = smooth;
-  const VisibilityResult result = resolve_visibility(m, t, scene, camera, out.features, out.features, visibility);
+  const VisibilityResult result = resolve_visibility(surface, scene, camera, out.features, out.features, visibility);
   out.chains = chain_pieces(camera, out.features, result.pieces, ChainOptions{2.0});
   return out;
 }
@@ -83,11 +87,12 @@ TEST(SmoothContourRegions, HexNutKeepsFlatFacesAndSmoothsTheBore) {
   const Lines lines = draw(nut, camera, ContourMode::automatic);
   ASSERT_TRUE(lines.view.has_value());
   std::size_t on_bore = 0, on_prism = 0;
+  const ViewSurface surface = lines.surface();
   for (const FeatureEdge& f : lines.features) {
     if (f.type != LineType::contour) continue;
     ASSERT_NE(f.edge, kNoEdge);
-    const TopoEdge& e = lines.view->topology.edges[f.edge];
-    const bool smooth = e.v0 >= lines.view->first_new_vertex && e.v1 >= lines.view->first_new_vertex;
+    const TopoEdge& e = surface.edge(f.edge);
+    const bool smooth = e.v0 >= surface.first_new_vertex() && e.v1 >= surface.first_new_vertex();
     for (const glm::dvec3& p : {f.a, f.b}) {
       const double radius = std::hypot(p.x, p.z);
       const bool on_rim = std::abs(p.y) < 1e-6 || std::abs(p.y - height) < 1e-6;

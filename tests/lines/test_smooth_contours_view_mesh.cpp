@@ -71,23 +71,30 @@ std::pair<int, bool> loops_of(const std::vector<FeatureEdge>& segments) {
   return {loops, degree_two};
 }
 
-// The view mesh for the camera and its contour edges under the field rule.
+// The view mesh for the camera and its contour edges under the field rule (in the view
+// surface's ids).
 struct ViewContours {
+  Mesh mesh;
+  Topology topology;
+  std::vector<glm::vec3> normals;
   std::optional<ViewMesh> view;
   std::vector<FeatureEdge> contours;
+  ViewSurface surface() const { return view_surface(mesh, topology, *view); }
+  // New vertices inside crossed faces (the rest lie on split edges).
+  std::size_t midpoints() const { return view->new_positions.size() - view->stats.split_edges; }
 };
 
 ViewContours view_contours(const Mesh& mesh, const Camera& camera, ContourMode mode = ContourMode::smooth) {
-  const Topology topology = build_topology(mesh);
+  ViewContours out;
+  out.mesh = mesh;
+  out.topology = build_topology(mesh);
   ExtractOptions options = smooth_contours_only();
   options.contours = mode;
-  const std::vector<glm::vec3> normals = contour_normals(mesh, topology, options);
-  ViewContours out;
-  out.view = refine_for_view(mesh, topology, camera, normals);
+  out.normals = contour_normals(mesh, out.topology, options);
+  out.view = refine_for_view(out.mesh, out.topology, camera, out.normals);
   if (!out.view) return out;
-  options.corner_normals = out.view->mesh.corner_normals;
-  options.faceted_faces = out.view->faceted_faces;
-  out.contours = extract_feature_lines(out.view->mesh, out.view->topology, camera, options);
+  options.corner_normals = out.normals;
+  out.contours = extract_view_features(out.mesh, out.topology, *out.view, camera, options);
   return out;
 }
 
@@ -113,14 +120,18 @@ TEST(SmoothContours, ExactSphereNormalsOrthographicGiveTheGreatCircle) {
   const Camera cam = camera_looking_from(5.0 * d, Projection::orthographic);
   const ViewContours got = view_contours(sphere, cam);
   ASSERT_TRUE(got.view.has_value());
-  // Two contour edges per face the zero set crosses, between new vertices.
-  EXPECT_EQ(got.contours.size(), 2 * crossed_faces(sphere, sphere.corner_normals, cam));
-  EXPECT_EQ(2 * got.view->stats.crossed_faces, got.contours.size());
+  // One contour edge per face the zero set crosses, between new vertices, and one more for
+  // each face given a contour point inside (where one chord would stray 0.1 px or more).
+  EXPECT_EQ(got.view->stats.crossed_faces, crossed_faces(sphere, sphere.corner_normals, cam));
+  EXPECT_EQ(got.contours.size(), got.view->stats.crossed_faces + got.midpoints());
+  EXPECT_GT(got.midpoints(), 0u);  // a coarse sphere: 20 px faces
   const auto first_new = std::uint32_t(sphere.vertex_count());
+  const ViewSurface surface = got.surface();
   for (const FeatureEdge& s : got.contours) {
     EXPECT_EQ(s.type, LineType::contour);
     ASSERT_NE(s.edge, kNoEdge);
-    EXPECT_GE(got.view->topology.edges[s.edge].v0, first_new);
+    EXPECT_GE(surface.edge(s.edge).v0, first_new);
+    EXPECT_GE(surface.edge(s.edge).v1, first_new);
     // On the great circle p.d = 0 of the unit sphere: the Phong lift (shape 1/2) puts edge
     // points on the circle through the two ends to second order, so within a higher-order
     // term, where a flat edge's point would sit up to 5e-4 inside.
@@ -218,25 +229,39 @@ TEST(SmoothContours, ViewMeshIsAWatertightRefinement) {
   const std::vector<glm::vec3> normals = compute_corner_normals(torus, topo);
   const std::optional<ViewMesh> view = refine_for_view(torus, topo, cam, normals);
   ASSERT_TRUE(view.has_value());
-  const Mesh& m = view->mesh;
+  const Mesh m = assemble_view_mesh(torus, normals, *view);
   ASSERT_EQ(m.corner_normals.size(), 3 * m.triangle_count());
-  ASSERT_EQ(view->parent_faces.size(), m.triangle_count());
   // Closed and consistently wound like the input: every edge has two faces that agree.
-  for (const TopoEdge& e : view->topology.edges) {
+  for (const TopoEdge& e : build_topology(m).edges) {
     EXPECT_TRUE(e.is_manifold());
     EXPECT_TRUE(e.consistent);
   }
-  // One new vertex per crossed edge and one inside each crossed face; a crossed face becomes
-  // five (its neighbours across seams would become two; the torus has none).
-  EXPECT_EQ(m.vertex_count(), torus.vertex_count() + view->stats.split_edges + view->stats.crossed_faces);
-  EXPECT_EQ(m.triangle_count(), torus.triangle_count() + 4 * view->stats.crossed_faces);
-  // Parents in order; each face's corners lie on its parent's corners or edges (the lift
-  // moves new vertices off the flat faces only by the Phong term, a fraction of the edge).
-  EXPECT_TRUE(std::is_sorted(view->parent_faces.begin(), view->parent_faces.end()));
+  // One new vertex per crossed edge, and one inside each crossed face that needs it; a crossed
+  // face becomes five faces with it and three without (its neighbours across seams would
+  // become two; the torus has none, so only crossed faces are replaced).
+  const std::size_t crossed = view->stats.crossed_faces, inside = view->new_positions.size() - view->stats.split_edges;
+  EXPECT_EQ(view->stats.replaced_faces, crossed);
+  EXPECT_EQ(m.vertex_count(), torus.vertex_count() + view->stats.split_edges + inside);
+  EXPECT_EQ(view->new_faces, 5 * inside + 3 * (crossed - inside));
+  EXPECT_EQ(m.triangle_count(), torus.triangle_count() - crossed + view->new_faces);
+  EXPECT_EQ(view->stats.faces, m.triangle_count());
+  EXPECT_TRUE(std::is_sorted(view->parents.begin(), view->parents.end()));
   // Input vertices keep their places.
   for (std::size_t v = 0; v < torus.vertex_count(); ++v) EXPECT_EQ(m.positions[v], torus.positions[v]);
-  // The input is smooth at this scale: no view-mesh edge is a crease.
-  for (const TopoEdge& e : view->topology.edges) EXPECT_LT(e.dihedral, 30.0 * kPi / 180.0);
+  // The input is smooth at this scale: no patch edge is a crease.
+  for (const TopoEdge& e : view->patch_topology.edges) EXPECT_LT(e.dihedral, 30.0 * kPi / 180.0);
+  // The view surface sees the same faces around every edge as the assembled mesh's topology:
+  // each patch edge has two faces, and the input edges it touches have their new faces.
+  const ViewSurface surface = view_surface(torus, topo, *view);
+  for (const auto& [edge, local] : view->input_edges) {
+    const auto faces = surface.faces_of(edge);
+    ASSERT_EQ(faces.size(), 2u);
+    for (const std::uint32_t f : faces) EXPECT_FALSE(surface.replaced(f));
+  }
+  for (std::uint32_t e = 0; e < view->edges.size(); ++e) {
+    if (view->patch_edge[e] < surface.first_new_edge()) continue;
+    EXPECT_EQ(surface.faces_of(view->patch_edge[e]).size(), 2u);
+  }
 }
 
 TEST(SmoothContours, StableAndOnlyWhenAsked) {
@@ -251,14 +276,14 @@ TEST(SmoothContours, StableAndOnlyWhenAsked) {
     EXPECT_EQ(first.contours[i].b, second.contours[i].b);
     EXPECT_EQ(first.contours[i].faces, second.contours[i].faces);
   }
-  EXPECT_EQ(first.view->mesh.positions, second.view->mesh.positions);
-  EXPECT_EQ(first.view->mesh.triangles, second.view->mesh.triangles);
+  EXPECT_EQ(first.view->new_positions, second.view->new_positions);
+  EXPECT_EQ(first.view->new_triangles, second.view->new_triangles);
   // On a closed smooth surface the zero set closes: every endpoint joins two segments.
   EXPECT_TRUE(loops_of(first.contours).second);
   ExtractOptions no_contours = smooth_contours_only();
   no_contours.types = LineTypeSet{}.add(LineType::border);
-  no_contours.corner_normals = first.view->mesh.corner_normals;
-  EXPECT_TRUE(extract_feature_lines(first.view->mesh, first.view->topology, cam, no_contours).empty());
+  no_contours.corner_normals = first.normals;
+  EXPECT_TRUE(extract_view_features(first.mesh, first.topology, *first.view, cam, no_contours).empty());
 }
 
 }  // namespace
