@@ -266,15 +266,23 @@ LineDrawing draw_lines_on(const Mesh& mesh, const Topology& topology, const RayS
 LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScene& scene, const Camera& camera,
                        const LineSettings& settings, std::span<const glm::vec3> corner_normals) {
   if (settings.extract.contours == ContourMode::mesh) return draw_lines_on(mesh, topology, scene, camera, settings);
-  // Forced smooth contours ignore creases where normals are computed: not the shared ones.
-  std::vector<glm::vec3> own;
-  if (corner_normals.empty() || (settings.extract.contours == ContourMode::smooth && !mesh.has_normals())) {
-    own = contour_normals(mesh, topology, settings.extract);
-    corner_normals = own;
-  }
+  const double crease = settings.extract.contours == ContourMode::smooth ? 180.0 : settings.extract.crease_degrees;
   LineSettings on_view = settings;
+  std::optional<ViewMesh> view;
+  std::vector<glm::vec3> own;
+  if (corner_normals.empty() && !mesh.has_normals()) {
+    // Nothing else needs this mesh's normals: compute them near its mesh contours only.
+    ContourBand band;
+    view = refine_for_view(mesh, topology, camera, contour_band_normals(mesh, topology, camera, crease, band));
+    if (!view) own = compute_corner_normals(mesh, topology, crease);
+  } else {
+    // Forced smooth contours ignore creases where normals are computed: not the shared ones.
+    if (corner_normals.empty() || (settings.extract.contours == ContourMode::smooth && !mesh.has_normals()))
+      corner_normals = own = contour_normals(mesh, topology, settings.extract);
+    view = refine_for_view(mesh, topology, camera, corner_normals);
+  }
+  if (!own.empty()) corner_normals = own;
   on_view.extract.corner_normals = corner_normals;
-  const std::optional<ViewMesh> view = refine_for_view(mesh, topology, camera, corner_normals);
   if (!view) return draw_lines_on(mesh, topology, scene, camera, on_view);
   // The view mesh's own contour is the smooth contour: extraction and visibility run on it.
   const RayScene view_scene = view_rays(scene, *view);
@@ -432,9 +440,16 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   // Normals once per mesh (its own, computed where missing): lines and shading share them.
   // --crease-angle splits them for both (and for the GL path's shading).
   shade.crease_degrees = settings.lines.extract.crease_degrees;
-  std::vector<glm::vec3> normals;
-  if (needed.shading || (needed.lines && settings.lines.extract.contours != ContourMode::mesh))
-    normals = complete_corner_normals(mesh, *topology, shade.crease_degrees);
+  // Lines alone on a mesh without normals compute them only near its contours (draw_lines).
+  std::vector<glm::vec3> computed;
+  std::span<const glm::vec3> normals;
+  const bool smooth_lines = needed.lines && settings.lines.extract.contours != ContourMode::mesh;
+  if (needed.shading || (smooth_lines && mesh.has_normals())) {
+    if (has_complete_normals(mesh))
+      normals = mesh.corner_normals;
+    else
+      normals = computed = complete_corner_normals(mesh, *topology, shade.crease_degrees);
+  }
 
 #ifdef LINEWORK_HAVE_GL
   if (settings.backend == Backend::gl) {

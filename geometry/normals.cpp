@@ -69,20 +69,58 @@ struct Scratch {
   }
 };
 
+// The smooth-group normals of the corners at one vertex, `first` (ascending, count of them),
+// written through out(i, normal) for the i-th; degenerate faces' corners are left alone.
+struct VertexNormals {
+  const Mesh& mesh;
+  const Topology& topology;
+  double crease = 0.0;
+
+  bool degenerate(std::uint32_t f) const { return topology.face_normals[f] == glm::dvec3(0.0); }
+  bool smooth(std::uint32_t e) const {
+    if (e == kNoEdge) return false;
+    const TopoEdge& edge = topology.edges[e];
+    return edge.is_manifold() && edge.consistent && edge.dihedral <= crease && !degenerate(edge.face0) &&
+           !degenerate(edge.face1);
+  }
+
+  template <typename Out>
+  void operator()(const std::uint32_t* first, std::uint32_t count, Scratch& s, Out&& out) const {
+    s.parent.resize(count);
+    s.sum.assign(count, glm::dvec3(0.0));
+    for (std::uint32_t i = 0; i < count; ++i) s.parent[i] = i;
+    // Join corners whose faces meet across a smooth edge through v.
+    for (std::uint32_t i = 0; i < count; ++i) {
+      const std::uint32_t f = first[i] / 3, k = first[i] % 3;
+      for (std::uint32_t e : {topology.face_edges[f][k], topology.face_edges[f][(k + 2) % 3]}) {
+        if (!smooth(e)) continue;
+        const TopoEdge& edge = topology.edges[e];
+        const std::uint32_t g = edge.face0 == f ? edge.face1 : edge.face0;
+        const std::uint32_t* at = std::lower_bound(first, first + count, 3 * g);
+        if (at != first + count && *at / 3 == g) s.unite(i, std::uint32_t(at - first));
+      }
+    }
+    for (std::uint32_t i = 0; i < count; ++i) {
+      const std::uint32_t f = first[i] / 3;
+      if (!degenerate(f)) s.sum[s.find(i)] += corner_angle(mesh, f, first[i] % 3) * topology.face_normals[f];
+    }
+    for (std::uint32_t i = 0; i < count; ++i) {
+      const std::uint32_t f = first[i] / 3;
+      if (degenerate(f)) continue;
+      const glm::dvec3 sum = s.sum[s.find(i)];
+      const double len = glm::length(sum);
+      // The angles can all vanish only on numerically flat faces: use the face normal.
+      out(i, glm::vec3(len > 0.0 ? sum / len : topology.face_normals[f]));
+    }
+  }
+};
+
 }  // namespace
 
 std::vector<glm::vec3> compute_corner_normals(const Mesh& mesh, const Topology& topology, double crease_degrees) {
   const auto faces = std::uint32_t(mesh.triangles.size());
   LW_CHECK(topology.face_edges.size() == faces && topology.face_normals.size() == faces);
-  const double crease = radians(crease_degrees);
-  const std::vector<glm::dvec3>& face_normals = topology.face_normals;
-  auto degenerate = [&](std::uint32_t f) { return face_normals[f] == glm::dvec3(0.0); };
-  auto smooth = [&](std::uint32_t e) {
-    if (e == kNoEdge) return false;
-    const TopoEdge& edge = topology.edges[e];
-    return edge.is_manifold() && edge.consistent && edge.dihedral <= crease && !degenerate(edge.face0) &&
-           !degenerate(edge.face1);
-  };
+  const VertexNormals vertex_normals{mesh, topology, radians(crease_degrees)};
 
   const VertexCorners vc = corners_by_vertex(mesh);
   std::vector<glm::vec3> normals(3 * std::size_t(faces), glm::vec3(0.0f, 0.0f, 1.0f));
@@ -91,47 +129,22 @@ std::vector<glm::vec3> compute_corner_normals(const Mesh& mesh, const Topology& 
     Scratch& s = scratch.local();
     for (std::size_t v = range.begin(); v != range.end(); ++v) {
       const std::uint32_t* first = vc.corners.data() + vc.offsets[v];
-      const auto count = std::uint32_t(vc.offsets[v + 1] - vc.offsets[v]);
-      s.parent.resize(count);
-      s.sum.assign(count, glm::dvec3(0.0));
-      for (std::uint32_t i = 0; i < count; ++i) s.parent[i] = i;
-      // Join corners whose faces meet across a smooth edge through v.
-      for (std::uint32_t i = 0; i < count; ++i) {
-        const std::uint32_t f = first[i] / 3, k = first[i] % 3;
-        for (std::uint32_t e : {topology.face_edges[f][k], topology.face_edges[f][(k + 2) % 3]}) {
-          if (!smooth(e)) continue;
-          const TopoEdge& edge = topology.edges[e];
-          const std::uint32_t g = edge.face0 == f ? edge.face1 : edge.face0;
-          const std::uint32_t* at = std::lower_bound(first, first + count, 3 * g);
-          if (at != first + count && *at / 3 == g) s.unite(i, std::uint32_t(at - first));
-        }
-      }
-      for (std::uint32_t i = 0; i < count; ++i) {
-        const std::uint32_t f = first[i] / 3;
-        if (!degenerate(f)) s.sum[s.find(i)] += corner_angle(mesh, f, first[i] % 3) * face_normals[f];
-      }
-      for (std::uint32_t i = 0; i < count; ++i) {
-        const std::uint32_t f = first[i] / 3;
-        if (degenerate(f)) continue;
-        const glm::dvec3 sum = s.sum[s.find(i)];
-        const double len = glm::length(sum);
-        // The angles can all vanish only on numerically flat faces: use the face normal.
-        normals[first[i]] = glm::vec3(len > 0.0 ? sum / len : face_normals[f]);
-      }
+      vertex_normals(first, std::uint32_t(vc.offsets[v + 1] - vc.offsets[v]), s,
+                     [&](std::uint32_t i, const glm::vec3& n) { normals[first[i]] = n; });
     }
   });
 
   // A degenerate face borrows the normal of a non-degenerate neighbour at the same vertex,
   // across one of the two edges at that corner; with none, it keeps +Z.
   for (std::uint32_t f = 0; f < faces; ++f) {
-    if (!degenerate(f)) continue;
+    if (!vertex_normals.degenerate(f)) continue;
     for (std::uint32_t k = 0; k < 3; ++k) {
       const std::uint32_t v = mesh.triangles[f][k];
       bool found = false;
       for (std::uint32_t e : {topology.face_edges[f][k], topology.face_edges[f][(k + 2) % 3]}) {
         if (e == kNoEdge || found) continue;
         for (std::uint32_t g : topology.faces_of(e)) {
-          if (g == f || degenerate(g)) continue;
+          if (g == f || vertex_normals.degenerate(g)) continue;
           normals[3 * f + k] = normals[corner_at(mesh, g, v)];
           found = true;
           break;
@@ -140,6 +153,71 @@ std::vector<glm::vec3> compute_corner_normals(const Mesh& mesh, const Topology& 
     }
   }
   return normals;
+}
+
+std::vector<glm::vec3> compute_corner_normals_of(const Mesh& mesh, const Topology& topology,
+                                                 std::span<const std::uint32_t> faces, double crease_degrees) {
+  LW_CHECK(topology.face_edges.size() == mesh.triangles.size() && topology.face_normals.size() == mesh.triangles.size());
+  LW_CHECK(std::is_sorted(faces.begin(), faces.end()));
+  const VertexNormals vertex_normals{mesh, topology, radians(crease_degrees)};
+  // The corners at the faces' vertices, ascending per vertex as in corners_by_vertex.
+  constexpr std::uint32_t kNone = 0xffffffffu;
+  std::vector<std::uint32_t> slot(mesh.positions.size(), kNone);
+  std::uint32_t used = 0;
+  for (const std::uint32_t f : faces)
+    for (int k = 0; k < 3; ++k)
+      if (std::uint32_t& s = slot[mesh.triangles[f][k]]; s == kNone) s = used++;
+  std::vector<std::uint32_t> offsets(std::size_t(used) + 1, 0);
+  for (const glm::uvec3& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k)
+      if (const std::uint32_t s = slot[t[k]]; s != kNone) ++offsets[s + 1];
+  for (std::size_t s = 0; s < used; ++s) offsets[s + 1] += offsets[s];
+  std::vector<std::uint32_t> corners(offsets[used]);
+  std::vector<std::uint32_t> next(offsets.begin(), offsets.end() - 1);
+  for (std::uint32_t c = 0; c < 3 * mesh.triangles.size(); ++c)
+    if (const std::uint32_t s = slot[mesh.triangles[c / 3][c % 3]]; s != kNone) corners[next[s]++] = c;
+  std::vector<glm::vec3> at_corner(corners.size(), glm::vec3(0.0f, 0.0f, 1.0f));
+  tbb::enumerable_thread_specific<Scratch> scratch;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, used, 256), [&](const auto& range) {
+    Scratch& s = scratch.local();
+    for (std::size_t v = range.begin(); v != range.end(); ++v)
+      vertex_normals(corners.data() + offsets[v], std::uint32_t(offsets[v + 1] - offsets[v]), s,
+                     [&](std::uint32_t i, const glm::vec3& n) { at_corner[offsets[v] + i] = n; });
+  });
+  auto normal_at = [&](std::uint32_t f, std::uint32_t k) -> glm::vec3& {
+    const std::uint32_t s = slot[mesh.triangles[f][k]];
+    const std::uint32_t c = 3 * f + k;  // every corner is in its vertex's list, repeated vertices too
+    const auto it = std::lower_bound(corners.begin() + offsets[s], corners.begin() + offsets[s + 1], c);
+    return at_corner[std::size_t(it - corners.begin())];
+  };
+  std::vector<glm::vec3> out(3 * faces.size());
+  for (std::size_t i = 0; i < faces.size(); ++i)
+    for (std::uint32_t k = 0; k < 3; ++k) out[3 * i + k] = normal_at(faces[i], k);
+  // Degenerate faces borrow as in compute_corner_normals.
+  for (std::size_t i = 0; i < faces.size(); ++i) {
+    const std::uint32_t f = faces[i];
+    if (!vertex_normals.degenerate(f)) continue;
+    for (std::uint32_t k = 0; k < 3; ++k) {
+      const std::uint32_t v = mesh.triangles[f][k];
+      bool found = false;
+      for (std::uint32_t e : {topology.face_edges[f][k], topology.face_edges[f][(k + 2) % 3]}) {
+        if (e == kNoEdge || found) continue;
+        for (std::uint32_t g : topology.faces_of(e)) {
+          if (g == f || vertex_normals.degenerate(g)) continue;
+          const std::uint32_t c = corner_at(mesh, g, v);
+          out[3 * i + k] = normal_at(g, c % 3);
+          found = true;
+          break;
+        }
+      }
+    }
+  }
+  return out;
+}
+
+bool has_complete_normals(const Mesh& mesh) {
+  return mesh.has_normals() && std::none_of(mesh.corner_normals.begin(), mesh.corner_normals.end(),
+                                            [](const glm::vec3& n) { return n == glm::vec3(0.0f); });
 }
 
 std::vector<glm::vec3> complete_corner_normals(const Mesh& mesh, const Topology& topology, double crease_degrees) {

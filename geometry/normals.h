@@ -1,5 +1,8 @@
 #pragma once
 // Shading normals for meshes that come without them (or to replace them).
+#include <span>
+#include <vector>
+
 #include "geometry/mesh.h"
 #include "geometry/topology.h"
 
@@ -11,6 +14,14 @@ namespace lw {
 // (a degenerate triangle gets its neighbours' normal, or +Z if it has none).
 std::vector<glm::vec3> compute_corner_normals(const Mesh& mesh, const Topology& topology,
                                               double crease_degrees = 30.0);
+
+// compute_corner_normals' normals at the corners of `faces` only (ascending): #faces*3, the
+// same values, at the cost of one pass over the triangles plus those faces' vertex fans.
+std::vector<glm::vec3> compute_corner_normals_of(const Mesh& mesh, const Topology& topology,
+                                                 std::span<const std::uint32_t> faces, double crease_degrees = 30.0);
+
+// Whether the mesh has a normal at every corner (none zero, as append_mesh leaves them).
+bool has_complete_normals(const Mesh& mesh);
 
 // The one source of a mesh's normals for lines and shading alike: the mesh's own corner
 // normals where it has them (non-zero), computed ones (as above) elsewhere, so a scene where

@@ -11,6 +11,7 @@
 #include <tbb/parallel_reduce.h>
 
 #include "geometry/error.h"
+#include "geometry/normals.h"
 #include "lines/extract_detail.h"
 
 namespace lw {
@@ -32,8 +33,13 @@ struct EdgeSplit {
   glm::dvec3 position{0.0};
 };
 
-glm::dvec3 corner_normal(std::span<const glm::vec3> normals, std::uint32_t f, int k) {
-  return glm::dvec3(normals[3 * std::size_t(f) + std::size_t(k)]);
+// is_faceted through the accessor.
+bool faceted_face(const Topology& topology, const CornerNormals& normals, std::uint32_t f) {
+  const glm::dvec3& n = topology.face_normals[f];
+  if (n == glm::dvec3(0.0)) return true;
+  for (int k = 0; k < 3; ++k)
+    if (glm::dot(normals(f, k), n) < kSameNormalCos) return false;
+  return true;
 }
 
 int corner_of(const Mesh& mesh, std::uint32_t f, std::uint32_t v) {
@@ -78,25 +84,25 @@ double zero_on_edge(const detail::ViewField& field, const glm::dvec3& p0, const 
 
 // Whether the corner normals of the faces on both sides of e agree at both ends (a smooth
 // edge of the surface, so a point on it may be lifted off the flat edge).
-bool is_smooth_edge(const Mesh& mesh, const Topology& topology, std::span<const glm::vec3> normals,
+bool is_smooth_edge(const Mesh& mesh, const Topology& topology, const CornerNormals& normals,
                     std::uint32_t e) {
   const TopoEdge& edge = topology.edges[e];
   if (edge.is_nonmanifold()) return false;
   if (edge.is_border()) return true;
   for (const std::uint32_t v : {edge.v0, edge.v1}) {
-    const glm::dvec3 a = corner_normal(normals, edge.face0, corner_of(mesh, edge.face0, v));
-    const glm::dvec3 b = corner_normal(normals, edge.face1, corner_of(mesh, edge.face1, v));
+    const glm::dvec3 a = normals(edge.face0, corner_of(mesh, edge.face0, v));
+    const glm::dvec3 b = normals(edge.face1, corner_of(mesh, edge.face1, v));
     if (glm::dot(a, b) < kSameNormalCos) return false;
   }
   return true;
 }
 
-EdgeSplit place_split(const Mesh& mesh, const Topology& topology, std::span<const glm::vec3> normals,
+EdgeSplit place_split(const Mesh& mesh, const Topology& topology, const CornerNormals& normals,
                       const detail::ViewField& field, std::uint32_t e, std::uint32_t f) {
   const TopoEdge& edge = topology.edges[e];
   const glm::dvec3 p0 = mesh.position(edge.v0), p1 = mesh.position(edge.v1);
-  const glm::dvec3 n0 = corner_normal(normals, f, corner_of(mesh, f, edge.v0));
-  const glm::dvec3 n1 = corner_normal(normals, f, corner_of(mesh, f, edge.v1));
+  const glm::dvec3 n0 = normals(f, corner_of(mesh, f, edge.v0));
+  const glm::dvec3 n1 = normals(f, corner_of(mesh, f, edge.v1));
   const bool lifted = is_smooth_edge(mesh, topology, normals, e);
   EdgeSplit s;
   s.edge = e;
@@ -109,9 +115,9 @@ EdgeSplit place_split(const Mesh& mesh, const Topology& topology, std::span<cons
 // Signs of g at the corners of f (g == 0 counts as negative, as a vertex on the curve then
 // belongs to one side and the curve ends exactly on it).
 std::array<bool, 3> positive_corners(const Mesh& mesh, const detail::ViewField& field,
-                                     std::span<const glm::vec3> normals, std::uint32_t f) {
+                                     const CornerNormals& normals, std::uint32_t f) {
   std::array<bool, 3> positive{};
-  for (int k = 0; k < 3; ++k) positive[std::size_t(k)] = field(corner_normal(normals, f, k), mesh.corner(f, k)) > 0.0;
+  for (int k = 0; k < 3; ++k) positive[std::size_t(k)] = field(normals(f, k), mesh.corner(f, k)) > 0.0;
   return positive;
 }
 
@@ -130,11 +136,11 @@ struct SurfacePoint {
   glm::dvec3 normal{0.0};
 };
 
-SurfacePoint phong_triangle(const Mesh& mesh, std::span<const glm::vec3> normals, std::uint32_t f, const glm::dvec3& b) {
+SurfacePoint phong_triangle(const Mesh& mesh, const CornerNormals& normals, std::uint32_t f, const glm::dvec3& b) {
   std::array<glm::dvec3, 3> p, n;
   for (int k = 0; k < 3; ++k) {
     p[std::size_t(k)] = mesh.corner(f, k);
-    n[std::size_t(k)] = corner_normal(normals, f, k);
+    n[std::size_t(k)] = normals(f, k);
   }
   SurfacePoint out;
   out.position = b[0] * p[0] + b[1] * p[1] + b[2] * p[2];
@@ -151,7 +157,7 @@ SurfacePoint phong_triangle(const Mesh& mesh, std::span<const glm::vec3> normals
 // Where the smooth contour crosses the line from the midpoint of its chord (barycentric m)
 // toward the apex corner a, between the opposite edge and the apex (which lie on opposite
 // sides): the curve's own point between its two edge points, so the drawn chord is halved.
-SurfacePoint contour_midpoint(const Mesh& mesh, std::span<const glm::vec3> normals, const detail::ViewField& field,
+SurfacePoint contour_midpoint(const Mesh& mesh, const CornerNormals& normals, const detail::ViewField& field,
                               std::uint32_t f, int a, const glm::dvec3& m) {
   glm::dvec3 apex(0.0);
   apex[a] = 1.0;
@@ -208,12 +214,12 @@ class ViewMeshWriter {
 };
 
 // Writes the faces of input face f, whose edges k carry the new vertices split[k] (or none).
-void write_face(const Mesh& mesh, std::span<const glm::vec3> normals, const detail::ViewField& field,
+void write_face(const Mesh& mesh, const CornerNormals& normals, const detail::ViewField& field,
                 const Projector& projector, std::uint32_t f, const std::array<std::optional<Corner>, 3>& split,
                 ViewMeshWriter& out) {
   // (count 0 is never asked for: unchanged faces stay the input's)
   std::array<Corner, 3> c;
-  for (int k = 0; k < 3; ++k) c[std::size_t(k)] = {mesh.triangles[f][k], normals[3 * std::size_t(f) + std::size_t(k)]};
+  for (int k = 0; k < 3; ++k) c[std::size_t(k)] = {mesh.triangles[f][k], glm::vec3(normals(f, k))};
   const int count = int(split[0].has_value()) + int(split[1].has_value()) + int(split[2].has_value());
   auto at = [](int k) { return std::size_t(k % 3); };
   if (count == 1) {
@@ -290,14 +296,22 @@ bool is_faceted(const Mesh& mesh, const Topology& topology, std::span<const glm:
   const glm::dvec3& n = topology.face_normals[f];
   if (n == glm::dvec3(0.0)) return true;
   for (int k = 0; k < 3; ++k)
-    if (glm::dot(corner_normal(corner_normals, f, k), n) < kSameNormalCos) return false;
+    if (glm::dot(glm::dvec3(corner_normals[3 * std::size_t(f) + std::size_t(k)]), n) < kSameNormalCos) return false;
   return true;
 }
 
 std::optional<ViewMesh> refine_for_view(const Mesh& mesh, const Topology& topology, const Camera& camera,
                                         std::span<const glm::vec3> corner_normals) {
+  LW_CHECK(corner_normals.size() == 3 * mesh.triangle_count());
+  CornerNormals all;
+  all.all = corner_normals;
+  return refine_for_view(mesh, topology, camera, all);
+}
+
+std::optional<ViewMesh> refine_for_view(const Mesh& mesh, const Topology& topology, const Camera& camera,
+                                        const CornerNormals& corner_normals) {
   const std::size_t face_count = mesh.triangle_count();
-  LW_CHECK(corner_normals.size() == 3 * face_count);
+  LW_CHECK(corner_normals.topology == nullptr || corner_normals.topology == &topology);
   LW_CHECK(topology.face_edges.size() == face_count);
   const detail::ViewField field(camera);
   const glm::dvec3 eye = camera_eye(camera), toward_viewer = -camera_forward(camera);
@@ -317,7 +331,7 @@ std::optional<ViewMesh> refine_for_view(const Mesh& mesh, const Topology& topolo
           const glm::dvec3& normal = topology.face_normals[f];
           const double plane = glm::dot(normal, perspective ? eye - mesh.corner(face, 0) : toward_viewer);
           const detail::Facing by_plane = normal == glm::dvec3(0.0) ? 0 : (plane > 0.0 ? 1 : -1);
-          const bool faceted = is_faceted(mesh, topology, corner_normals, face);
+          const bool faceted = faceted_face(topology, corner_normals, face);
           view.input_faceted[f] = faceted;
           if (faceted) {
             view.input_facings[f] = by_plane;
@@ -327,7 +341,7 @@ std::optional<ViewMesh> refine_for_view(const Mesh& mesh, const Topology& topolo
           std::array<double, 3> g;
           double strongest = 0.0;
           for (int k = 0; k < 3; ++k) {
-            g[std::size_t(k)] = field(corner_normal(corner_normals, face, k), mesh.corner(face, k));
+            g[std::size_t(k)] = field(corner_normals(face, k), mesh.corner(face, k));
             if (std::abs(g[std::size_t(k)]) > std::abs(strongest)) strongest = g[std::size_t(k)];
           }
           const detail::Facing by_field = strongest > 0.0 ? 1 : (strongest < 0.0 ? -1 : 0);
@@ -387,7 +401,7 @@ std::optional<ViewMesh> refine_for_view(const Mesh& mesh, const Topology& topolo
       // This face's own normal there: its corner normals interpolated along its edge k.
       const int k1 = (k + 1) % 3;
       const double along = mesh.triangles[f][k] == topology.edges[e].v0 ? s->t : 1.0 - s->t;
-      const glm::dvec3 n = (1.0 - along) * corner_normal(corner_normals, f, k) + along * corner_normal(corner_normals, f, k1);
+      const glm::dvec3 n = (1.0 - along) * corner_normals(f, k) + along * corner_normals(f, k1);
       const double len = glm::length(n);
       split[std::size_t(k)] = Corner{V + std::uint32_t(s - splits.data()),
                                      glm::vec3(len > 0.0 ? n / len : topology.face_normals[f]), along};
@@ -447,7 +461,7 @@ std::optional<ViewMesh> refine_for_view(const Mesh& mesh, const Topology& topolo
   }
   for (const std::uint32_t g : context) {
     add_patch_face(mesh.triangles[g], g, g);
-    std::copy_n(corner_normals.begin() + 3 * std::ptrdiff_t(g), 3, patch.corner_normals.end() - 3);
+    for (int k = 0; k < 3; ++k) *(patch.corner_normals.end() - 3 + k) = glm::vec3(corner_normals(g, k));
   }
   view.patch_topology = build_topology(patch);
   inherit_dihedrals(topology, patch_parents, view.patch_topology);
@@ -499,6 +513,37 @@ std::optional<ViewMesh> refine_for_view(const Mesh& mesh, const Topology& topolo
   view.stats.faces = face_count - changed.size() + view.new_faces;
   view.stats.inconsistent_faces = inconsistent;
   return view;
+}
+
+CornerNormals contour_band_normals(const Mesh& mesh, const Topology& topology, const Camera& camera,
+                                   double crease_degrees, ContourBand& band) {
+  const std::vector<detail::Facing> facing = detail::face_facings(mesh, topology, camera);
+  // Vertices on an edge whose faces do not all face alike (degenerate faces count as unlike).
+  std::vector<std::uint8_t> on_fold(mesh.vertex_count(), 0);
+  for (std::uint32_t e = 0; e < topology.edges.size(); ++e) {
+    const auto faces = topology.faces_of(e);
+    const detail::Facing first = facing[faces[0]];
+    const bool alike = first != 0 && std::all_of(faces.begin(), faces.end(), [&](std::uint32_t g) { return facing[g] == first; });
+    if (alike) continue;
+    on_fold[topology.edges[e].v0] = 1;
+    on_fold[topology.edges[e].v1] = 1;
+  }
+  band.in_band.assign(mesh.triangle_count(), 0);
+  band.faces.clear();
+  for (std::uint32_t f = 0; f < mesh.triangle_count(); ++f) {
+    const glm::uvec3& t = mesh.triangles[f];
+    if (on_fold[t[0]] || on_fold[t[1]] || on_fold[t[2]]) {
+      band.in_band[f] = 1;
+      band.faces.push_back(f);
+    }
+  }
+  band.normals = compute_corner_normals_of(mesh, topology, band.faces, crease_degrees);
+  CornerNormals out;
+  out.band = band.faces;
+  out.band_normals = band.normals;
+  out.in_band = band.in_band;
+  out.topology = &topology;
+  return out;
 }
 
 SurfacePatch ViewMesh::surface_patch() const {

@@ -32,6 +32,7 @@
 //   complete; corner uvs are dropped (lines do not use them)
 //   patch_topology.edges[e].dihedral is the input edge's (0 inside an input face), so creases,
 //   material and object lines are those of the input mesh
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -92,10 +93,45 @@ inline constexpr double kSameNormalCos = 0.9999;
 bool is_faceted(const Mesh& mesh, const Topology& topology, std::span<const glm::vec3> corner_normals,
                 std::uint32_t f);
 
+// The corner normals refine_for_view interpolates: all of them (#F*3), or only those of the
+// band of faces with a corner on a mesh contour (contour_band_normals), every other face
+// standing in with its plane's normal. That changes no answer: a vertex none of whose faces
+// changes facing has an interpolated normal facing as they all do (a positive sum of them),
+// so outside the band n.v has the plane's sign at every corner and no face is crossed.
+struct CornerNormals {
+  std::span<const glm::vec3> all;
+  std::span<const std::uint32_t> band;           // ascending
+  std::span<const glm::vec3> band_normals;       // #band*3
+  std::span<const std::uint8_t> in_band;         // #F
+  const Topology* topology = nullptr;            // face normals outside the band
+
+  glm::dvec3 operator()(std::uint32_t f, int k) const {
+    if (!all.empty()) return glm::dvec3(all[3 * std::size_t(f) + std::size_t(k)]);
+    if (!in_band[f]) return topology->face_normals[f];
+    const auto i = std::size_t(std::lower_bound(band.begin(), band.end(), f) - band.begin());
+    return glm::dvec3(band_normals[3 * i + std::size_t(k)]);
+  }
+};
+
+// What contour_band_normals keeps (the CornerNormals point into it).
+struct ContourBand {
+  std::vector<std::uint32_t> faces;
+  std::vector<std::uint8_t> in_band;
+  std::vector<glm::vec3> normals;
+};
+
+// Normals computed (compute_corner_normals_of, split at crease_degrees) for the band only, for
+// a mesh without normals of its own: one pass over the faces and edges instead of a whole
+// mesh's normals when nothing else needs them.
+CornerNormals contour_band_normals(const Mesh& mesh, const Topology& topology, const Camera& camera,
+                                   double crease_degrees, ContourBand& band);
+
 // The view mesh for this camera, or nothing when the smooth contour crosses no face (the mesh
 // is then its own view mesh). corner_normals: #F*3 unit normals to interpolate.
 std::optional<ViewMesh> refine_for_view(const Mesh& mesh, const Topology& topology, const Camera& camera,
                                         std::span<const glm::vec3> corner_normals);
+std::optional<ViewMesh> refine_for_view(const Mesh& mesh, const Topology& topology, const Camera& camera,
+                                        const CornerNormals& corner_normals);
 
 // The view surface and the rays for it: the input's BVH with the replaced faces passed over and
 // the new faces in a small BVH of their own.

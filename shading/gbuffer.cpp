@@ -16,15 +16,6 @@
 
 namespace lw {
 
-namespace {
-
-bool has_complete_normals(const Mesh& mesh) {
-  return mesh.has_normals() && std::none_of(mesh.corner_normals.begin(), mesh.corner_normals.end(),
-                                            [](const glm::vec3& n) { return n == glm::vec3(0.0f); });
-}
-
-}  // namespace
-
 std::vector<glm::vec3> shading_normals(const Mesh& mesh, double crease_degrees) {
   if (has_complete_normals(mesh)) return mesh.corner_normals;
   return shading_normals(mesh, build_topology(mesh), crease_degrees);

@@ -1,6 +1,7 @@
 // Crease-aware corner normals on meshes with known answers.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "geometry/normals.h"
@@ -165,6 +166,31 @@ TEST(CornerNormals, AngleWeightingIgnoresHowAFlatRegionIsSplit) {
       if (m.triangles[f][k] == 0) {
         EXPECT_LT(angle_degrees(n[3 * f + k], {0, 1, 0}), 1e-3) << "face " << f;
       }
+}
+
+TEST(CornerNormals, OfSomeFacesAreTheSameBitsAsOfAll) {
+  // compute_corner_normals_of serves smooth contours on meshes whose normals nothing else
+  // needs: it must give exactly what the whole-mesh pass gives (the lines then do not depend
+  // on whether a shaded output asked for all the normals). Creases, degenerate faces (the hex
+  // nut's) and a noisy blob; every third face, and a run of faces.
+  Mesh nut = make_hex_nut(1.0, 0.5, 0.6, 4);
+  nut.triangles.push_back({nut.triangles[0][0], nut.triangles[0][0], nut.triangles[0][1]});  // degenerate
+  for (const Mesh& mesh : {nut, make_blob(20000, 3), make_torus(1.0, 0.4, 24, 12)}) {
+    const Topology topology = build_topology(mesh);
+    for (const double crease : {30.0, 180.0}) {
+      const std::vector<glm::vec3> all = compute_corner_normals(mesh, topology, crease);
+      std::vector<std::uint32_t> faces;
+      for (std::uint32_t f = 0; f < mesh.triangle_count(); f += 3) faces.push_back(f);
+      for (std::uint32_t f = 0; f < 40 && f < mesh.triangle_count(); ++f) faces.push_back(f);
+      faces.push_back(std::uint32_t(mesh.triangle_count() - 1));
+      std::sort(faces.begin(), faces.end());
+      faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+      const std::vector<glm::vec3> some = compute_corner_normals_of(mesh, topology, faces, crease);
+      ASSERT_EQ(some.size(), 3 * faces.size());
+      for (std::size_t i = 0; i < faces.size(); ++i)
+        for (int k = 0; k < 3; ++k) ASSERT_EQ(some[3 * i + std::size_t(k)], all[3 * faces[i] + std::size_t(k)]) << "face " << faces[i];
+    }
+  }
 }
 
 }  // namespace

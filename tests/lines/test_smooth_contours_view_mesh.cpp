@@ -286,5 +286,30 @@ TEST(SmoothContours, StableAndOnlyWhenAsked) {
   EXPECT_TRUE(extract_view_features(first.mesh, first.topology, *first.view, cam, no_contours).empty());
 }
 
+TEST(SmoothContours, BandNormalsGiveTheSameViewMesh) {
+  // Without normals of its own, a mesh drawn as lines alone gets normals computed only on the
+  // faces with a corner on a mesh contour (contour_band_normals); elsewhere n.v has the
+  // plane's sign. The view mesh must be the one all normals give, bit for bit.
+  for (const Mesh& mesh : {make_torus(1.0, 0.4, 48, 24), make_hex_nut(1.0, 0.5, 0.6, 4), make_blob(20000, 2)}) {
+    const Topology topology = build_topology(mesh);
+    for (const glm::dvec3 eye : {glm::dvec3(0.5, 2.5, 3.0), glm::dvec3(-3.0, 1.2, 0.7)}) {
+      const Camera cam = camera_looking_from(eye, Projection::perspective);
+      const std::optional<ViewMesh> all = refine_for_view(mesh, topology, cam, compute_corner_normals(mesh, topology));
+      ContourBand band;
+      const std::optional<ViewMesh> near = refine_for_view(mesh, topology, cam, contour_band_normals(mesh, topology, cam, 30.0, band));
+      ASSERT_EQ(all.has_value(), near.has_value());
+      if (!all) continue;
+      if (mesh.triangle_count() > 1000) EXPECT_LT(band.faces.size(), mesh.triangle_count() / 2);  // a band, not all
+      EXPECT_EQ(all->new_positions, near->new_positions);
+      EXPECT_EQ(all->new_triangles, near->new_triangles);
+      EXPECT_EQ(all->patch.corner_normals.size(), near->patch.corner_normals.size());
+      for (std::uint32_t i = 0; i < 3 * all->new_faces; ++i) EXPECT_EQ(all->patch.corner_normals[i], near->patch.corner_normals[i]);
+      EXPECT_EQ(all->input_facings, near->input_facings);
+      EXPECT_EQ(all->stats.crossed_faces, near->stats.crossed_faces);
+      EXPECT_EQ(all->stats.inconsistent_faces, near->stats.inconsistent_faces);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace lw
