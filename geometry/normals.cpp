@@ -13,6 +13,7 @@
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include "geometry/error.h"
 #include "geometry/math.h"
@@ -167,15 +168,27 @@ std::vector<glm::vec3> compute_corner_normals_of(const Mesh& mesh, const Topolog
   for (const std::uint32_t f : faces)
     for (int k = 0; k < 3; ++k)
       if (std::uint32_t& s = slot[mesh.triangles[f][k]]; s == kNone) s = used++;
+  // (slot, corner) for every corner at those vertices, found in parallel, then ordered.
+  using Hit = std::pair<std::uint32_t, std::uint32_t>;
+  std::vector<Hit> hits = tbb::parallel_reduce(
+      tbb::blocked_range<std::uint32_t>(0, std::uint32_t(3 * mesh.triangles.size()), 1 << 15), std::vector<Hit>(),
+      [&](const auto& r, std::vector<Hit> found) {
+        for (std::uint32_t c = r.begin(); c != r.end(); ++c)
+          if (const std::uint32_t s = slot[mesh.triangles[c / 3][c % 3]]; s != kNone) found.emplace_back(s, c);
+        return found;
+      },
+      [](std::vector<Hit> a, const std::vector<Hit>& b) {
+        a.insert(a.end(), b.begin(), b.end());
+        return a;
+      });
+  std::sort(hits.begin(), hits.end());
   std::vector<std::uint32_t> offsets(std::size_t(used) + 1, 0);
-  for (const glm::uvec3& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k)
-      if (const std::uint32_t s = slot[t[k]]; s != kNone) ++offsets[s + 1];
+  std::vector<std::uint32_t> corners(hits.size());
+  for (std::size_t i = 0; i < hits.size(); ++i) {
+    ++offsets[hits[i].first + 1];
+    corners[i] = hits[i].second;
+  }
   for (std::size_t s = 0; s < used; ++s) offsets[s + 1] += offsets[s];
-  std::vector<std::uint32_t> corners(offsets[used]);
-  std::vector<std::uint32_t> next(offsets.begin(), offsets.end() - 1);
-  for (std::uint32_t c = 0; c < 3 * mesh.triangles.size(); ++c)
-    if (const std::uint32_t s = slot[mesh.triangles[c / 3][c % 3]]; s != kNone) corners[next[s]++] = c;
   std::vector<glm::vec3> at_corner(corners.size(), glm::vec3(0.0f, 0.0f, 1.0f));
   tbb::enumerable_thread_specific<Scratch> scratch;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, used, 256), [&](const auto& range) {

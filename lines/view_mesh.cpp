@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 
 #include <tbb/parallel_for.h>
@@ -520,23 +521,26 @@ CornerNormals contour_band_normals(const Mesh& mesh, const Topology& topology, c
   const std::vector<detail::Facing> facing = detail::face_facings(mesh, topology, camera);
   // Vertices on an edge whose faces do not all face alike (degenerate faces count as unlike).
   std::vector<std::uint8_t> on_fold(mesh.vertex_count(), 0);
-  for (std::uint32_t e = 0; e < topology.edges.size(); ++e) {
-    const auto faces = topology.faces_of(e);
-    const detail::Facing first = facing[faces[0]];
-    const bool alike = first != 0 && std::all_of(faces.begin(), faces.end(), [&](std::uint32_t g) { return facing[g] == first; });
-    if (alike) continue;
-    on_fold[topology.edges[e].v0] = 1;
-    on_fold[topology.edges[e].v1] = 1;
-  }
-  band.in_band.assign(mesh.triangle_count(), 0);
-  band.faces.clear();
-  for (std::uint32_t f = 0; f < mesh.triangle_count(); ++f) {
-    const glm::uvec3& t = mesh.triangles[f];
-    if (on_fold[t[0]] || on_fold[t[1]] || on_fold[t[2]]) {
-      band.in_band[f] = 1;
-      band.faces.push_back(f);
+  tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, std::uint32_t(topology.edges.size()), 8192), [&](const auto& r) {
+    for (std::uint32_t e = r.begin(); e != r.end(); ++e) {
+      const auto faces = topology.faces_of(e);
+      const detail::Facing first = facing[faces[0]];
+      if (first != 0 && std::all_of(faces.begin(), faces.end(), [&](std::uint32_t g) { return facing[g] == first; }))
+        continue;
+      std::atomic_ref<std::uint8_t>(on_fold[topology.edges[e].v0]).store(1, std::memory_order_relaxed);
+      std::atomic_ref<std::uint8_t>(on_fold[topology.edges[e].v1]).store(1, std::memory_order_relaxed);
     }
-  }
+  });
+  band.in_band.assign(mesh.triangle_count(), 0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.triangle_count(), 8192), [&](const auto& r) {
+    for (std::size_t f = r.begin(); f != r.end(); ++f) {
+      const glm::uvec3& t = mesh.triangles[f];
+      band.in_band[f] = on_fold[t[0]] | on_fold[t[1]] | on_fold[t[2]];
+    }
+  });
+  band.faces.clear();
+  for (std::uint32_t f = 0; f < mesh.triangle_count(); ++f)
+    if (band.in_band[f]) band.faces.push_back(f);
   band.normals = compute_corner_normals_of(mesh, topology, band.faces, crease_degrees);
   CornerNormals out;
   out.band = band.faces;

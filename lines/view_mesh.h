@@ -12,12 +12,14 @@
 //     then lies on a circle through the two ends with those normals to second order: flat
 //     edges undershoot a curved surface by L^2 k / 8, full Phong overshoots by as much);
 //     seams (edges where the corner normals jump) and non-manifold edges are split flat;
-//   - a face with two split edges becomes a triangle on one side of the new contour edge and
-//     two on the other (the diagonal chosen so their planes face the eye as g says, where
-//     either does), one split edge gives two triangles, three give four.
+//   - a face with two split edges gets a point of the curve inside it too, on its Phong
+//     triangle, where that point lies 0.1 px or more from the chord in the image (then five
+//     faces, the curve two chords; else three faces, the quad split along its shorter
+//     diagonal); one split edge (a faceted or seam face beyond a split edge) gives two faces,
+//     three give four.
 // The view mesh's contour under the field rule (extract.h, ContourMode::smooth: a smooth
-// face faces the eye when its corners' g do) is then the chain of new edges, one per face the
-// smooth contour crosses, with vertices on the smooth surface, so the visibility rays start
+// face faces the eye when its corners' g do) is then the chain of new edges, one or two per face
+// the smooth contour crosses, with vertices on the smooth surface, so the visibility rays start
 // from the surface they are tested against, not from inside the polygons.
 //
 // Only the faces that change are built (the patch): every other face, and the input's BVH and

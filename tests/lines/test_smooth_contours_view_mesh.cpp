@@ -299,7 +299,9 @@ TEST(SmoothContours, BandNormalsGiveTheSameViewMesh) {
       const std::optional<ViewMesh> near = refine_for_view(mesh, topology, cam, contour_band_normals(mesh, topology, cam, 30.0, band));
       ASSERT_EQ(all.has_value(), near.has_value());
       if (!all) continue;
-      if (mesh.triangle_count() > 1000) EXPECT_LT(band.faces.size(), mesh.triangle_count() / 2);  // a band, not all
+      if (mesh.triangle_count() > 1000) {
+        EXPECT_LT(band.faces.size(), mesh.triangle_count() / 2);  // a band, not all
+      }
       EXPECT_EQ(all->new_positions, near->new_positions);
       EXPECT_EQ(all->new_triangles, near->new_triangles);
       EXPECT_EQ(all->patch.corner_normals.size(), near->patch.corner_normals.size());
