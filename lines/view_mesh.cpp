@@ -322,13 +322,23 @@ std::optional<ViewMesh> refine_for_view(const Mesh& mesh, const Topology& topolo
   // agree but whose plane faces the other way are counted (ViewMeshStats::inconsistent_faces).
   ViewMesh view;
   std::vector<std::uint8_t> crossed(face_count, 0);
-  view.input_faceted.assign(face_count, 0);
-  view.input_facings.assign(face_count, 0);
+  // With band normals only the band is tested: elsewhere the plane decides (CornerNormals).
+  const bool band_only = corner_normals.all.empty();
+  if (band_only) {
+    LW_CHECK(corner_normals.plane_facings.size() == face_count);
+    view.input_faceted.assign(face_count, 1);
+    view.input_facings.assign(corner_normals.plane_facings.begin(), corner_normals.plane_facings.end());
+  } else {
+    view.input_faceted.assign(face_count, 0);
+    view.input_facings.assign(face_count, 0);
+  }
+  const std::size_t tested = band_only ? corner_normals.band.size() : face_count;
   std::size_t inconsistent = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, face_count, 4096), std::size_t(0),
+      tbb::blocked_range<std::size_t>(0, tested, 4096), std::size_t(0),
       [&](const auto& r, std::size_t n) {
-        for (std::size_t f = r.begin(); f != r.end(); ++f) {
-          const auto face = std::uint32_t(f);
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+          const std::uint32_t face = band_only ? corner_normals.band[i] : std::uint32_t(i);
+          const std::size_t f = face;
           const glm::dvec3& normal = topology.face_normals[f];
           const double plane = glm::dot(normal, perspective ? eye - mesh.corner(face, 0) : toward_viewer);
           const detail::Facing by_plane = normal == glm::dvec3(0.0) ? 0 : (plane > 0.0 ? 1 : -1);
@@ -356,7 +366,8 @@ std::optional<ViewMesh> refine_for_view(const Mesh& mesh, const Topology& topolo
   // The edges they cross, each placed once, by its first crossed face (deterministic).
   std::vector<std::pair<std::uint32_t, std::uint32_t>> wanted;  // (edge, face)
   std::size_t crossed_count = 0;
-  for (std::uint32_t f = 0; f < face_count; ++f) {
+  for (std::size_t i = 0; i < tested; ++i) {
+    const std::uint32_t f = band_only ? corner_normals.band[i] : std::uint32_t(i);
     if (!crossed[f]) continue;
     ++crossed_count;
     const std::array<bool, 3> s = positive_corners(mesh, field, corner_normals, f);
@@ -518,7 +529,8 @@ std::optional<ViewMesh> refine_for_view(const Mesh& mesh, const Topology& topolo
 
 CornerNormals contour_band_normals(const Mesh& mesh, const Topology& topology, const Camera& camera,
                                    double crease_degrees, ContourBand& band) {
-  const std::vector<detail::Facing> facing = detail::face_facings(mesh, topology, camera);
+  band.plane_facings = detail::face_facings(mesh, topology, camera);
+  const std::vector<detail::Facing>& facing = band.plane_facings;
   // Vertices on an edge whose faces do not all face alike (degenerate faces count as unlike).
   std::vector<std::uint8_t> on_fold(mesh.vertex_count(), 0);
   tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, std::uint32_t(topology.edges.size()), 8192), [&](const auto& r) {
@@ -546,6 +558,7 @@ CornerNormals contour_band_normals(const Mesh& mesh, const Topology& topology, c
   out.band = band.faces;
   out.band_normals = band.normals;
   out.in_band = band.in_band;
+  out.plane_facings = band.plane_facings;
   out.topology = &topology;
   return out;
 }

@@ -105,6 +105,7 @@ struct CornerNormals {
   std::span<const std::uint32_t> band;           // ascending
   std::span<const glm::vec3> band_normals;       // #band*3
   std::span<const std::uint8_t> in_band;         // #F
+  std::span<const std::int8_t> plane_facings;    // #F, extract_detail.h face_facings
   const Topology* topology = nullptr;            // face normals outside the band
 
   glm::dvec3 operator()(std::uint32_t f, int k) const {
@@ -117,6 +118,7 @@ struct CornerNormals {
 
 // What contour_band_normals keeps (the CornerNormals point into it).
 struct ContourBand {
+  std::vector<std::int8_t> plane_facings;
   std::vector<std::uint32_t> faces;
   std::vector<std::uint8_t> in_band;
   std::vector<glm::vec3> normals;
