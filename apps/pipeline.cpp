@@ -1,8 +1,6 @@
 #include "apps/pipeline.h"
 
 #include <algorithm>
-#include <chrono>
-#include <cstdio>
 #include <optional>
 
 #include <tbb/parallel_invoke.h>
@@ -11,6 +9,7 @@
 #include "geometry/atomic_file.h"
 #include "geometry/file_policy.h"
 #include "geometry/error.h"
+#include "geometry/normals.h"
 #include "geometry/ray_scene.h"
 #include "geometry/topology.h"
 #include "lines/bezier.h"
@@ -220,8 +219,12 @@ Mesh load_meshes(const RenderSettings& settings, std::vector<ObjectShade>& objec
   return mesh;
 }
 
-LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScene& scene, const Camera& camera,
-                       const LineSettings& settings) {
+namespace {
+
+// The drawing on mesh, or, with a view mesh, on the view surface it makes of mesh (scene then
+// the layered rays for it); features come back in the surface's ids.
+LineDrawing draw_lines_on(const Mesh& mesh, const Topology& topology, const RayScene& scene, const Camera& camera,
+                          const LineSettings& settings, const ViewMesh* view = nullptr) {
   LineDrawing drawing;
   ExtractOptions all = settings.extract;
   all.types.bits |= occluder_types().bits;
@@ -231,7 +234,8 @@ LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScen
   // keep that order and the search's figures are kept for --timings.
   const bool intersections = all.types.has(LineType::intersection);
   all.types.bits &= ~LineTypeSet{}.add(LineType::intersection).bits;
-  std::vector<FeatureEdge> extracted = extract_feature_lines(mesh, topology, camera, all);
+  std::vector<FeatureEdge> extracted = view ? extract_view_features(mesh, topology, *view, camera, all)
+                                            : extract_feature_lines(mesh, topology, camera, all);
   if (intersections) {
     IntersectionSearch search = search_intersection_lines(mesh, topology, settings.intersections);
     extracted.insert(extracted.end(), search.lines.begin(), search.lines.end());
@@ -243,12 +247,50 @@ LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScen
     if (occluder_types().has(f.type)) occluders.push_back(f);
     if (settings.extract.types.has(f.type)) drawing.features.push_back(f);
   }
-  drawing.visibility = resolve_visibility(mesh, topology, scene, camera, drawing.features, occluders, settings.visibility);
+  const ViewSurface surface = view ? view_surface(mesh, topology, *view) : ViewSurface(mesh, topology);
+  VisibilityOptions visibility = settings.visibility;
+  std::vector<std::uint8_t> smooth;
+  if (view) smooth = smooth_contour_flags(surface, drawing.features);
+  visibility.smooth_features = smooth;
+  drawing.visibility = resolve_visibility(surface, scene, camera, drawing.features, occluders, visibility);
   if (const std::size_t squares = drawing.visibility.stats.squares_saturated_by_budget; squares > 0)
     drawing.warnings.push_back("visibility: the lines lie too densely to test crossings pairwise in " +
                                std::to_string(squares) + " image squares; there their visibility is decided by rays alone");
   drawing.chains = chain_pieces(camera, drawing.features, drawing.visibility.pieces, settings.chain,
                                 &drawing.tidy);
+  // Callers get features of the mesh they gave (the pieces and chains keep their indices).
+  if (view)
+    for (FeatureEdge& f : drawing.features) f = input_feature(surface, *view, f);
+  return drawing;
+}
+
+}  // namespace
+
+LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScene& scene, const Camera& camera,
+                       const LineSettings& settings, std::span<const glm::vec3> corner_normals) {
+  if (settings.extract.contours == ContourMode::mesh) return draw_lines_on(mesh, topology, scene, camera, settings);
+  const double crease = settings.extract.contours == ContourMode::smooth ? 180.0 : settings.extract.crease_degrees;
+  LineSettings on_view = settings;
+  std::optional<ViewMesh> view;
+  std::vector<glm::vec3> own;
+  if (corner_normals.empty() && !mesh.has_normals()) {
+    // Nothing else needs this mesh's normals: compute them near its mesh contours only.
+    ContourBand band;
+    view = refine_for_view(mesh, topology, camera, contour_band_normals(mesh, topology, camera, crease, band));
+    if (!view) own = compute_corner_normals(mesh, topology, crease);
+  } else {
+    // Forced smooth contours ignore creases where normals are computed: not the shared ones.
+    if (corner_normals.empty() || (settings.extract.contours == ContourMode::smooth && !mesh.has_normals()))
+      corner_normals = own = contour_normals(mesh, topology, settings.extract);
+    view = refine_for_view(mesh, topology, camera, corner_normals);
+  }
+  if (!own.empty()) corner_normals = own;
+  on_view.extract.corner_normals = corner_normals;
+  if (!view) return draw_lines_on(mesh, topology, scene, camera, on_view);
+  // The view mesh's own contour is the smooth contour: extraction and visibility run on it.
+  const RayScene view_scene = view_rays(scene, *view);
+  LineDrawing drawing = draw_lines_on(mesh, topology, view_scene, camera, on_view, &*view);
+  drawing.view_mesh = view->stats;
   return drawing;
 }
 
@@ -281,10 +323,12 @@ void check_gl_outputs(const RenderSettings& settings) {
 
 // The exact lines, styled for this canvas: widths suit about 150 dpi by default, so a print
 // resolution scales them to keep their size on paper.
+// corner_normals: the mesh's, shared with shading (draw_lines).
 std::vector<Stroke> draw_strokes(const Mesh& mesh, const Topology& topology, const RayScene& scene,
                                  const Camera& camera, const LineSettings& settings, const Canvas& canvas,
-                                 RenderReport& report) {
-  LineDrawing drawing = draw_lines(mesh, topology, scene, camera, settings);
+                                 std::span<const glm::vec3> corner_normals, RenderReport& report) {
+  LineDrawing drawing = draw_lines(mesh, topology, scene, camera, settings, corner_normals);
+  report.view_mesh = drawing.view_mesh;
   report.feature_edges = drawing.features.size();
   report.chains = drawing.chains.size();
   report.chain_stats = chain_statistics(drawing.chains);
@@ -434,6 +478,19 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   std::optional<RayScene> scene;
   tbb::parallel_invoke([&] { topology.emplace(build_topology(mesh)); }, [&] { scene.emplace(mesh); });
   const Camera camera = make_camera(settings.camera, mesh, canvas.width, canvas.height);
+  // Normals once per mesh (its own, computed where missing): lines and shading share them.
+  // --crease-angle splits them for both (and for the GL path's shading).
+  shade.crease_degrees = settings.lines.extract.crease_degrees;
+  // Lines alone on a mesh without normals compute them only near its contours (draw_lines).
+  std::vector<glm::vec3> computed;
+  std::span<const glm::vec3> normals;
+  const bool smooth_lines = needed.lines && settings.lines.extract.contours != ContourMode::mesh;
+  if (needed.shading || (smooth_lines && mesh.has_normals())) {
+    if (has_complete_normals(mesh))
+      normals = mesh.corner_normals;
+    else
+      normals = computed = complete_corner_normals(mesh, *topology, shade.crease_degrees);
+  }
 
 #ifdef LINEWORK_HAVE_GL
   if (settings.backend == Backend::gl) {
@@ -448,14 +505,13 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   std::vector<Stroke> strokes;
   if (needed.lines) {
     timer.start("lines");
-    strokes = draw_strokes(mesh, *topology, *scene, camera, settings.lines, canvas, report);
+    strokes = draw_strokes(mesh, *topology, *scene, camera, settings.lines, canvas, normals, report);
   }
 
   Image shading;
   if (needed.shading) {
     timer.start("shade");
-    ShadeResult shaded =
-        shade_image_with_stats(mesh, *scene, camera, shade, shading_normals(mesh, *topology, shade.crease_degrees));
+    ShadeResult shaded = shade_image_with_stats(mesh, *scene, camera, shade, normals);
     shading = std::move(shaded.image);
     report.shading = shaded.stats;
   }

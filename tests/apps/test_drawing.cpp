@@ -48,11 +48,13 @@ TEST(Drawing, DemoOutlineIsUnbrokenByDefaultAndExactWithJoinZero) {
   const glm::dvec3 between = 0.5 * (cusp_a + cusp_b);
   constexpr double kNear = 20.0;  // px: the cusps and nothing else (the next outline end is far)
 
+  // Cusp bridges are a drawing aid for mesh contours.
   LineSettings defaults;
+  defaults.extract.contours = ContourMode::mesh;
   const LineDrawing drawn = draw_lines(mesh, topology, scene, camera, defaults);
   EXPECT_EQ(visible_contour_ends_near(drawn, camera, between, kNear), 0);
 
-  LineSettings unbridged;
+  LineSettings unbridged = defaults;
   unbridged.extract.bridge_contour_cusps = false;
   const LineDrawing gap = draw_lines(mesh, topology, scene, camera, unbridged);
   EXPECT_EQ(visible_contour_ends_near(gap, camera, between, kNear), 2);
@@ -60,7 +62,7 @@ TEST(Drawing, DemoOutlineIsUnbrokenByDefaultAndExactWithJoinZero) {
   EXPECT_EQ(visible_contour_ends_near(gap, camera, cusp_b, 0.5), 1);
 
   // Exact chains keep exactly the fold edges: no bridges.
-  LineSettings exact;
+  LineSettings exact = defaults;
   exact.chain.join_distance_px = 0;
   const LineDrawing exact_drawing = draw_lines(mesh, topology, scene, camera, exact);
   const auto contour_count = [](const LineDrawing& d) {
