@@ -71,6 +71,7 @@ LineTypeSet occluder_types() {
   return LineTypeSet{}.add(LineType::contour).add(LineType::border).add(LineType::nonmanifold);
 }
 
+}  // namespace
 
 // Memory grows with width x height (float RGBA buffers: about 35 bytes a pixel in all), time with
 // the samples too; a typo such as --dpi 30000 must be refused, not start a 50 GB allocation.
@@ -89,6 +90,8 @@ void check_image_size(const Canvas& canvas, const RenderSettings& s) {
                      std::to_string(samples) + " samples, over 16 x --max-pixels " + std::to_string(s.max_pixels) +
                      ": use fewer --samples or a smaller image, or raise --max-pixels");
 }
+
+namespace {
 
 PageLayout layout_for(const Canvas& canvas) {
   if (canvas.page) return *canvas.page;
@@ -279,6 +282,8 @@ void check_gl_outputs(const RenderSettings& settings) {
       throw InputError(out.string() + ": --backend gl writes raster images only (.png, .tif, .exr, .jpg)");
 }
 
+}  // namespace
+
 // The exact lines, styled for this canvas: widths suit about 150 dpi by default, so a print
 // resolution scales them to keep their size on paper.
 std::vector<Stroke> draw_strokes(const Mesh& mesh, const Topology& topology, const RayScene& scene,
@@ -296,6 +301,8 @@ std::vector<Stroke> draw_strokes(const Mesh& mesh, const Topology& topology, con
   if (canvas.dpi > 0) style.scale *= canvas.dpi / 150.0;
   return stylize(drawing.chains, style);
 }
+
+namespace {
 
 ImageWriteOptions image_write_options(const RenderSettings& settings, const Canvas& canvas) {
   ImageWriteOptions write;
@@ -319,6 +326,8 @@ void render_with_gl(const RenderSettings& settings, const Mesh& mesh, const Topo
   outputs.commit();
 }
 #endif
+
+}  // namespace
 
 // The outputs, each by its own writer. Raster outputs share one composited image; it takes
 // the shading over (no 64 MB copy at 2048x2048) unless a PDF or SVG still needs the shading
@@ -371,8 +380,6 @@ void write_outputs(const RenderSettings& settings, const Canvas& canvas, Image s
   }
   outputs.commit();
 }
-
-}  // namespace
 
 RenderReport render(const RenderSettings& settings, Progress& progress) {
   RenderReport report;

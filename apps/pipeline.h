@@ -120,6 +120,9 @@ struct Canvas {
   std::optional<PageLayout> page;
 };
 Canvas make_canvas(const RenderSettings& settings);
+// Throws InputError when the canvas, or the canvas times the samples when shading, is over
+// settings.max_pixels: before any allocation.
+void check_image_size(const Canvas& canvas, const RenderSettings& settings);
 
 // The camera the settings describe for this mesh (auto-framed, named view, orbit angles, or
 // exact eye/target/up).
@@ -148,6 +151,16 @@ struct LineDrawing {
 };
 LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScene& scene,
                        const Camera& camera, const LineSettings& settings);
+
+// render's two last steps, for callers that keep the drawing in memory (the Python module):
+// the lines styled for the canvas (widths scaled by its dpi), their figures into `report`; and
+// every one of settings.outputs written from those strokes and the shading (`shaded`: whether
+// `shading` holds one), all or none of them.
+std::vector<Stroke> draw_strokes(const Mesh& mesh, const Topology& topology, const RayScene& scene,
+                                 const Camera& camera, const LineSettings& settings, const Canvas& canvas,
+                                 RenderReport& report);
+void write_outputs(const RenderSettings& settings, const Canvas& canvas, Image shading, bool shaded,
+                   const std::vector<Stroke>& strokes, RenderReport& report);
 
 RenderReport render(const RenderSettings& settings, Progress& progress);
 

@@ -88,7 +88,7 @@ void apply(RenderCommandArgs& a) {
   RenderSettings& s = a.settings;
   for (const auto& m : a.meshes) s.meshes.emplace_back(m);
   for (const auto& o : a.outputs) s.outputs.emplace_back(o);
-  if (s.outputs.empty()) s.outputs.push_back(std::filesystem::path(s.meshes.at(0)).stem().string() + ".png");
+  if (s.outputs.empty() && !s.meshes.empty()) s.outputs.push_back(std::filesystem::path(s.meshes.at(0)).stem().string() + ".png");
   if (!a.size.empty()) {
     const ImageSize size = parse_size("--size", a.size);
     s.width = size.width;
@@ -264,7 +264,9 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
 
 }  // namespace
 
-RenderSettings parse_render_arguments(const std::vector<std::string>& arguments) {
+namespace {
+
+RenderSettings parse_render_command_line(const std::vector<std::string>& arguments, bool mesh_required) {
   CLI::App app;
   auto args = std::make_shared<RenderCommandArgs>();
   add_render_options(app, args);
@@ -276,9 +278,19 @@ RenderSettings parse_render_arguments(const std::vector<std::string>& arguments)
   } catch (const CLI::ParseError& e) {
     throw InputError(e.what());
   }
-  if (args->meshes.empty()) throw InputError("no mesh given");
+  if (mesh_required && args->meshes.empty()) throw InputError("no mesh given");
   apply(*args);
   return args->settings;
+}
+
+}  // namespace
+
+RenderSettings parse_render_arguments(const std::vector<std::string>& arguments) {
+  return parse_render_command_line(arguments, true);
+}
+
+RenderSettings parse_render_options(const std::vector<std::string>& arguments) {
+  return parse_render_command_line(arguments, false);
 }
 
 std::vector<RenderOptionInfo> render_options() {

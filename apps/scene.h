@@ -44,6 +44,9 @@ std::vector<const CLI::Option*> command_options(const CLI::App& command);
 // exactly as the command does, without rendering. Throws InputError (CLI11's parse errors
 // too), whose message names the option: "--size 12by5: expected WIDTHxHEIGHT ...".
 RenderSettings parse_render_arguments(const std::vector<std::string>& arguments);
+// The same for options alone, for a caller that brings its own mesh (the Python module):
+// settings.meshes and settings.outputs stay empty.
+RenderSettings parse_render_options(const std::vector<std::string>& arguments);
 
 // ---- scene files ----
 

@@ -1,6 +1,8 @@
 # lw_geometry: Mesh, import, welding, Topology, Camera, RayScene, Polyline.
 file(GLOB lw_geometry_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(lw_geometry STATIC ${lw_geometry_sources})
-target_include_directories(lw_geometry PUBLIC ${PROJECT_SOURCE_DIR})
+# Installed, the headers keep their folders under include/linework (cmake/package.cmake).
+target_include_directories(lw_geometry PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/linework>)
 target_link_libraries(lw_geometry PUBLIC glm::glm TBB::tbb Threads::Threads
   PRIVATE lw_warnings embree tinyobjloader::tinyobjloader assimp::assimp nlohmann_json::nlohmann_json)
