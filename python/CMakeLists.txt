@@ -3,6 +3,9 @@
 # The static libraries go into the module, a shared object: position-independent code (only
 # these; the tests and the command keep their flags, and their ccache entries).
 set_target_properties(lw_geometry lw_lines lw_shading lw_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
+if(TARGET lw_gl)
+  set_target_properties(lw_gl PROPERTIES POSITION_INDEPENDENT_CODE ON)  # apps/pipeline.cpp calls it
+endif()
 pybind11_add_module(_linework module.cpp)
 target_link_libraries(_linework PRIVATE lw_app lw_warnings)
 target_compile_definitions(_linework PRIVATE LINEWORK_VERSION="${PROJECT_VERSION}")

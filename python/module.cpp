@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -176,7 +177,7 @@ struct Drawing {
     composite_strokes(composited, strokes);
     py::array_t<float> array({py::ssize_t(composited.height), py::ssize_t(composited.width), py::ssize_t(4)});
     std::copy_n(&composited.pixels[0][0], composited.pixels.size() * 4, array.mutable_data());
-    return std::move(array);
+    return py::object(std::move(array));
   }
 };
 

@@ -49,3 +49,17 @@ if(LINEWORK_SANITIZE)
   target_link_libraries(test_bad_input PRIVATE lw_app lw_testing GTest::gtest_main lw_warnings)
   add_dependencies(test_bad_input linework)
 endif()
+
+# The installed C++ package: install into a temporary prefix, build examples/consumer against
+# it, check its SVG of a cube (tests/package/test_consumer.py).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME package.consumer
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/package/test_consumer.py ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(package.consumer PROPERTIES TIMEOUT 600)
+endif()
+if(LINEWORK_PYTHON)
+  add_test(NAME python.linework COMMAND ${Python3_EXECUTABLE} -m unittest -v test_linework
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.linework PROPERTIES TIMEOUT 600 ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+endif()
