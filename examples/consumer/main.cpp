@@ -35,7 +35,9 @@ int main(int argc, char** argv) {
     const int size = 400;
     const lw::Camera camera = lw::make_camera(view, mesh, size, size);
 
-    const lw::LineDrawing drawing = lw::draw_lines(mesh, topology, scene, camera, lw::LineSettings{});
+    lw::LineSettings lines;  // contours, borders, creases and intersections, as the command draws
+    lines.chain.join_distance_px = 0;  // exact chains: every visible edge whole (no tidying for drawing)
+    const lw::LineDrawing drawing = lw::draw_lines(mesh, topology, scene, camera, lines);
     const std::vector<lw::Stroke> strokes = lw::stylize(drawing.chains);
     lw::SvgOptions svg;
     svg.width_px = size;

@@ -86,7 +86,7 @@ def main():
         for label, length in expected.items():
             got = sum(path_length(d) for d in layers.get(label, []))
             print(f"{label}: {len(layers.get(label, []))} paths, {got:.2f} px (expected {length:.2f} px)")
-            if abs(got / length - 1.0) > 0.005:
+            if abs(got / length - 1.0) > 1e-3:  # the SVG rounds to 0.01 px
                 failures.append(f"{label}: {got:.2f} px, expected {length:.2f} px")
 
         python_dirs = list(prefix.glob("lib/python3*/dist-packages"))

@@ -103,14 +103,15 @@ class CubeFromFile(unittest.TestCase):
         d = np.array([3.0, 2.0, 4.0]) / math.sqrt(29.0)
         per_axis = 2.0 * float(np.sum(np.sqrt(1.0 - d * d))) * 100.0  # 100 px a unit: 400 px for 4
         for mesh in (str(self.cube), self.cube):  # a str and a path-like
+            # join=0: exact chains, every visible edge whole (tidying trims ends along other strands).
             drawing = linework.render(mesh, size=(400, 400), eye=(3, 2, 4), target=(0, 0, 0), ortho=4, style="none",
-                                      lines=["contour", "crease"])
+                                      lines=["contour", "crease"], join=0)
             visible = {}
             for s in drawing.strokes:
                 self.assertTrue(s.visible)
                 visible[s.type] = visible.get(s.type, 0.0) + length(s.points, s.closed)
-            self.assertAlmostEqual(visible["contour"] / (2 * per_axis), 1.0, delta=0.005)
-            self.assertAlmostEqual(visible["ridge"] / (3 * per_axis), 1.0, delta=0.005)
+            self.assertAlmostEqual(visible["contour"] / (2 * per_axis), 1.0, delta=1e-6)
+            self.assertAlmostEqual(visible["ridge"] / (3 * per_axis), 1.0, delta=1e-6)
             self.assertEqual(set(visible), {"contour", "ridge"})
 
     def test_svg_text_and_saved_files(self):
