@@ -6,7 +6,8 @@ set_target_properties(lw_geometry lw_lines lw_shading lw_app PROPERTIES POSITION
 if(TARGET lw_gl)
   set_target_properties(lw_gl PROPERTIES POSITION_INDEPENDENT_CODE ON)  # apps/pipeline.cpp calls it
 endif()
-pybind11_add_module(_linework module.cpp)
+# NO_EXTRAS: no LTO (its serial link warns and costs time) and no strip.
+pybind11_add_module(_linework NO_EXTRAS module.cpp)
 target_link_libraries(_linework PRIVATE lw_app lw_warnings)
 target_compile_definitions(_linework PRIVATE LINEWORK_VERSION="${PROJECT_VERSION}")
 set(_lw_python_package ${CMAKE_BINARY_DIR}/python/linework)
