@@ -21,7 +21,7 @@ export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache}
 command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ not found; run scripts/install-deps.sh" >&2; exit 2; }
 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_CXX_FLAGS="-fno-sanitize-recover=undefined" \
-  -DLINEWORK_FUZZ=ON -DLINEWORK_SANITIZE=ON -DLINEWORK_GL=OFF -DLINEWORK_TESTS=OFF >/dev/null
+  -DLINEWORK_FUZZ=ON -DLINEWORK_SANITIZE=ON -DLINEWORK_GL=OFF -DLINEWORK_PYTHON=OFF -DLINEWORK_TESTS=OFF >/dev/null
 cmake --build "$build_dir" --target "${targets[@]}" -j"$(nproc)"
 
 # Leaks are reported as failures too; the limits make an allocation the input does not justify

@@ -17,7 +17,7 @@ start=$(date +%s)
 
 # -O1: instrumented code at -O3 takes much longer to compile and barely runs faster under ASan.
 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1" \
-  -DLINEWORK_SANITIZE=ON -DLINEWORK_GL=OFF -DLINEWORK_TESTS=ON >/dev/null
+  -DLINEWORK_SANITIZE=ON -DLINEWORK_GL=OFF -DLINEWORK_PYTHON=OFF -DLINEWORK_TESTS=ON >/dev/null
 targets=(test_geometry)
 [ "$mode" = quick ] || targets+=(linework test_bad_input)
 cmake --build "$build_dir" --target "${targets[@]}" -j"$(nproc)"
