@@ -168,9 +168,10 @@ LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScen
 // the lines styled for the canvas (widths scaled by its dpi), their figures into `report`; and
 // every one of settings.outputs written from those strokes and the shading (`shaded`: whether
 // `shading` holds one), all or none of them.
+// corner_normals as for draw_lines (empty: the mesh's own, completed where the lines need them).
 std::vector<Stroke> draw_strokes(const Mesh& mesh, const Topology& topology, const RayScene& scene,
                                  const Camera& camera, const LineSettings& settings, const Canvas& canvas,
-                                 RenderReport& report);
+                                 std::span<const glm::vec3> corner_normals, RenderReport& report);
 // `camera` goes into the metadata of SVG and PDF files.
 void write_outputs(const RenderSettings& settings, const Canvas& canvas, const Camera& camera, Image shading,
                    bool shaded, const std::vector<Stroke>& strokes, RenderReport& report);

@@ -215,7 +215,7 @@ Drawing render_drawing(const py::object& mesh_in, const py::kwargs& options) {
   drawing.camera = camera;
   RenderReport report;
   if (settings.lines.enabled)
-    drawing.strokes = draw_strokes(mesh, topology, scene, camera, settings.lines, drawing.canvas, report);
+    drawing.strokes = draw_strokes(mesh, topology, scene, camera, settings.lines, drawing.canvas, {}, report);
   if (settings.shading)
     drawing.shading =
         shade_image_with_stats(mesh, scene, camera, shade, shading_normals(mesh, topology, shade.crease_degrees)).image;

@@ -2,6 +2,7 @@
 import math
 import os
 import pathlib
+import re
 import tempfile
 import unittest
 
@@ -121,7 +122,11 @@ class CubeFromFile(unittest.TestCase):
         self.assertEqual(svg.count("<path"), len(drawing.strokes))
         out = pathlib.Path(self.folder.name) / "cube.svg"
         drawing.save(out)
-        self.assertEqual(out.read_text(), svg)
+        # The same document, but for the ids, which start with the file's name.
+        def without_id_prefix(text):
+            return re.sub(r' id="[^"]*?(layer[0-9]+-|namedview)', r' id="\1', text)
+        self.assertEqual(without_id_prefix(out.read_text()), without_id_prefix(svg))
+        self.assertIn('id="cube-layer1-', out.read_text())
         png = pathlib.Path(self.folder.name) / "cube.png"
         drawing.save(str(png))
         self.assertEqual(png.read_bytes()[:8], b"\x89PNG\r\n\x1a\n")
