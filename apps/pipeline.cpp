@@ -1,8 +1,6 @@
 #include "apps/pipeline.h"
 
 #include <algorithm>
-#include <chrono>
-#include <cstdio>
 #include <optional>
 
 #include <tbb/parallel_invoke.h>
@@ -11,6 +9,7 @@
 #include "geometry/atomic_file.h"
 #include "geometry/file_policy.h"
 #include "geometry/error.h"
+#include "geometry/normals.h"
 #include "geometry/ray_scene.h"
 #include "geometry/topology.h"
 #include "lines/bezier.h"
@@ -72,6 +71,7 @@ LineTypeSet occluder_types() {
   return LineTypeSet{}.add(LineType::contour).add(LineType::border).add(LineType::nonmanifold);
 }
 
+}  // namespace
 
 // Memory grows with width x height (float RGBA buffers: about 35 bytes a pixel in all), time with
 // the samples too; a typo such as --dpi 30000 must be refused, not start a 50 GB allocation.
@@ -90,6 +90,8 @@ void check_image_size(const Canvas& canvas, const RenderSettings& s) {
                      std::to_string(samples) + " samples, over 16 x --max-pixels " + std::to_string(s.max_pixels) +
                      ": use fewer --samples or a smaller image, or raise --max-pixels");
 }
+
+namespace {
 
 // Whether some look hatches in a space that follows the curvature (auto or curvature).
 bool hatches_along_form(const ShadeOptions& shade) {
@@ -231,8 +233,14 @@ Mesh load_meshes(const RenderSettings& settings, std::vector<ObjectShade>& objec
   return mesh;
 }
 
-LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScene& scene, const Camera& camera,
-                       const LineSettings& settings, const Curvature* curvature) {
+namespace {
+
+// The drawing on mesh, or, with a view mesh, on the view surface it makes of mesh (scene then
+// the layered rays for it); features come back in the surface's ids. The curvature lines are
+// always the input mesh's (curvature is per input vertex), across faces like intersection
+// lines: on a face the view mesh replaced, visibility takes its new faces for their own.
+LineDrawing draw_lines_on(const Mesh& mesh, const Topology& topology, const RayScene& scene, const Camera& camera,
+                          const LineSettings& settings, const Curvature* curvature, const ViewMesh* view = nullptr) {
   LineDrawing drawing;
   ExtractOptions all = settings.extract;
   all.types.bits |= occluder_types().bits;
@@ -242,7 +250,10 @@ LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScen
   // keep that order and the search's figures are kept for --timings.
   const bool intersections = all.types.has(LineType::intersection);
   all.types.bits &= ~LineTypeSet{}.add(LineType::intersection).bits;
-  std::vector<FeatureEdge> extracted = extract_feature_lines(mesh, topology, camera, all, curvature);
+  std::optional<Curvature> own_curvature;
+  if (needs_curvature(all.types) && !curvature) curvature = &own_curvature.emplace(compute_curvature(mesh, topology));
+  std::vector<FeatureEdge> extracted = view ? extract_view_features(mesh, topology, *view, camera, all, curvature)
+                                            : extract_feature_lines(mesh, topology, camera, all, curvature);
   if (intersections) {
     IntersectionSearch search = search_intersection_lines(mesh, topology, settings.intersections);
     extracted.insert(extracted.end(), search.lines.begin(), search.lines.end());
@@ -254,12 +265,52 @@ LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScen
     if (occluder_types().has(f.type)) occluders.push_back(f);
     if (settings.extract.types.has(f.type)) drawing.features.push_back(f);
   }
-  drawing.visibility = resolve_visibility(mesh, topology, scene, camera, drawing.features, occluders, settings.visibility);
+  const ViewSurface surface = view ? view_surface(mesh, topology, *view) : ViewSurface(mesh, topology);
+  VisibilityOptions visibility = settings.visibility;
+  std::vector<std::uint8_t> smooth;
+  if (view) smooth = smooth_contour_flags(surface, drawing.features);
+  visibility.smooth_features = smooth;
+  drawing.visibility = resolve_visibility(surface, scene, camera, drawing.features, occluders, visibility);
   if (const std::size_t squares = drawing.visibility.stats.squares_saturated_by_budget; squares > 0)
     drawing.warnings.push_back("visibility: the lines lie too densely to test crossings pairwise in " +
                                std::to_string(squares) + " image squares; there their visibility is decided by rays alone");
   drawing.chains = chain_pieces(camera, drawing.features, drawing.visibility.pieces, settings.chain,
                                 &drawing.tidy);
+  // Callers get features of the mesh they gave (the pieces and chains keep their indices).
+  if (view)
+    for (FeatureEdge& f : drawing.features) f = input_feature(surface, *view, f);
+  return drawing;
+}
+
+}  // namespace
+
+LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScene& scene, const Camera& camera,
+                       const LineSettings& settings, std::span<const glm::vec3> corner_normals,
+                       const Curvature* curvature) {
+  if (settings.extract.contours == ContourMode::mesh)
+    return draw_lines_on(mesh, topology, scene, camera, settings, curvature);
+  const double crease = settings.extract.contours == ContourMode::smooth ? 180.0 : settings.extract.crease_degrees;
+  LineSettings on_view = settings;
+  std::optional<ViewMesh> view;
+  std::vector<glm::vec3> own;
+  if (corner_normals.empty() && !mesh.has_normals()) {
+    // Nothing else needs this mesh's normals: compute them near its mesh contours only.
+    ContourBand band;
+    view = refine_for_view(mesh, topology, camera, contour_band_normals(mesh, topology, camera, crease, band));
+    if (!view) own = compute_corner_normals(mesh, topology, crease);
+  } else {
+    // Forced smooth contours ignore creases where normals are computed: not the shared ones.
+    if (corner_normals.empty() || (settings.extract.contours == ContourMode::smooth && !mesh.has_normals()))
+      corner_normals = own = contour_normals(mesh, topology, settings.extract);
+    view = refine_for_view(mesh, topology, camera, corner_normals);
+  }
+  if (!own.empty()) corner_normals = own;
+  on_view.extract.corner_normals = corner_normals;
+  if (!view) return draw_lines_on(mesh, topology, scene, camera, on_view, curvature);
+  // The view mesh's own contour is the smooth contour: extraction and visibility run on it.
+  const RayScene view_scene = view_rays(scene, *view);
+  LineDrawing drawing = draw_lines_on(mesh, topology, view_scene, camera, on_view, curvature, &*view);
+  drawing.view_mesh = view->stats;
   return drawing;
 }
 
@@ -290,12 +341,17 @@ void check_gl_outputs(const RenderSettings& settings) {
       throw InputError(out.string() + ": --backend gl writes raster images only (.png, .tif, .exr, .jpg)");
 }
 
+}  // namespace
+
 // The exact lines, styled for this canvas: widths suit about 150 dpi by default, so a print
 // resolution scales them to keep their size on paper.
+// corner_normals: the mesh's, shared with shading (draw_lines).
 std::vector<Stroke> draw_strokes(const Mesh& mesh, const Topology& topology, const RayScene& scene,
                                  const Camera& camera, const LineSettings& settings, const Canvas& canvas,
-                                 const Curvature* curvature, RenderReport& report) {
-  LineDrawing drawing = draw_lines(mesh, topology, scene, camera, settings, curvature);
+                                 std::span<const glm::vec3> corner_normals, const Curvature* curvature,
+                                 RenderReport& report) {
+  LineDrawing drawing = draw_lines(mesh, topology, scene, camera, settings, corner_normals, curvature);
+  report.view_mesh = drawing.view_mesh;
   report.feature_edges = drawing.features.size();
   report.chains = drawing.chains.size();
   report.chain_stats = chain_statistics(drawing.chains);
@@ -307,6 +363,8 @@ std::vector<Stroke> draw_strokes(const Mesh& mesh, const Topology& topology, con
   if (canvas.dpi > 0) style.scale *= canvas.dpi / 150.0;
   return stylize(drawing.chains, style);
 }
+
+namespace {
 
 ImageWriteOptions image_write_options(const RenderSettings& settings, const Canvas& canvas) {
   ImageWriteOptions write;
@@ -331,11 +389,39 @@ void render_with_gl(const RenderSettings& settings, const Mesh& mesh, const Topo
 }
 #endif
 
+std::string vec3_text(const glm::dvec3& v) {
+  char text[96];
+  std::snprintf(text, sizeof text, "%.6g,%.6g,%.6g", v.x, v.y, v.z);
+  return text;
+}
+
+// What a vector file says about how it was made: the command and the exact camera, so the
+// drawing can be made again (the camera as --eye/--target/--up/--fov or --ortho options).
+std::string drawing_description(const RenderSettings& settings, const Camera& camera) {
+  const glm::dvec3 eye(camera.world_from_camera[3]), forward(-camera.world_from_camera[2]),
+      up(camera.world_from_camera[1]);
+  std::string camera_text = "--eye " + vec3_text(eye) + " --target " + vec3_text(eye + forward) + " --up " + vec3_text(up);
+  char lens[64];
+  if (camera.projection == Projection::orthographic)
+    std::snprintf(lens, sizeof lens, " --ortho %.6g", camera.ortho_height);
+  else
+    std::snprintf(lens, sizeof lens, " --fov %.6g", camera.fov_y_degrees);
+  camera_text += lens;
+  std::string text = "Drawn by Linework";
+  if (!settings.output.command_line.empty()) text += ": " + settings.output.command_line;
+  return text + ". Camera: " + camera_text;
+}
+
+}  // namespace
+
 // The outputs, each by its own writer. Raster outputs share one composited image; it takes
 // the shading over (no 64 MB copy at 2048x2048) unless a PDF or SVG still needs the shading
 // alone.
-void write_outputs(const RenderSettings& settings, const Canvas& canvas, Image shading, bool shaded,
-                   const std::vector<Stroke>& strokes, RenderReport& report) {
+void write_outputs(const RenderSettings& settings, const Canvas& canvas, const Camera& camera, Image shading,
+                   bool shaded, const std::vector<Stroke>& strokes, RenderReport& report) {
+  const std::string title = settings.meshes.empty() ? std::string("Linework drawing")
+                                                    : settings.meshes.front().stem().string();
+  const std::string description = drawing_description(settings, camera);
   const bool shading_needed_alone = std::any_of(settings.outputs.begin(), settings.outputs.end(), [](const fs::path& out) {
     return *output_kind(out) != OutputKind::raster;
   });
@@ -354,6 +440,16 @@ void write_outputs(const RenderSettings& settings, const Canvas& canvas, Image s
     svg.width_px = canvas.width;
     svg.height_px = canvas.height;
     svg.mm_per_px = canvas.mm_per_px;
+    if (canvas.page) {  // the whole page, the drawing inside its margins, as in the PDF
+      const PageLayout layout = layout_for(canvas);
+      svg.page_width_mm = layout.page.width_mm;
+      svg.page_height_mm = layout.page.height_mm;
+      svg.image_x_mm = layout.image_x_mm;
+      svg.image_y_mm = layout.image_y_mm;
+    }
+    svg.title = title;
+    svg.description = description;
+    svg.id_prefix = out.stem().string();
     if (settings.output.plotter) {
       PlotterOptions plot = settings.output.plotter_options;
       plot.mm_per_px = canvas.mm_per_px;
@@ -370,6 +466,8 @@ void write_outputs(const RenderSettings& settings, const Canvas& canvas, Image s
     PdfOptions pdf;
     pdf.layout = layout_for(canvas);
     pdf.embed_shading = shaded;
+    pdf.title = title;
+    pdf.subject = description;
     write_pdf(out, shaded ? shading : Image(), strokes, pdf);
   };
   OutputTransaction outputs;  // every output complete before any is renamed into place
@@ -382,8 +480,6 @@ void write_outputs(const RenderSettings& settings, const Canvas& canvas, Image s
   }
   outputs.commit();
 }
-
-}  // namespace
 
 RenderReport render(const RenderSettings& settings, Progress& progress) {
   RenderReport report;
@@ -407,6 +503,19 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   std::optional<RayScene> scene;
   tbb::parallel_invoke([&] { topology.emplace(build_topology(mesh)); }, [&] { scene.emplace(mesh); });
   const Camera camera = make_camera(settings.camera, mesh, canvas.width, canvas.height);
+  // Normals once per mesh (its own, computed where missing): lines and shading share them.
+  // --crease-angle splits them for both (and for the GL path's shading).
+  shade.crease_degrees = settings.lines.extract.crease_degrees;
+  // Lines alone on a mesh without normals compute them only near its contours (draw_lines).
+  std::vector<glm::vec3> computed;
+  std::span<const glm::vec3> normals;
+  const bool smooth_lines = needed.lines && settings.lines.extract.contours != ContourMode::mesh;
+  if (needed.shading || (smooth_lines && mesh.has_normals())) {
+    if (has_complete_normals(mesh))
+      normals = mesh.corner_normals;
+    else
+      normals = computed = complete_corner_normals(mesh, *topology, shade.crease_degrees);
+  }
 
 #ifdef LINEWORK_HAVE_GL
   if (settings.backend == Backend::gl) {
@@ -430,8 +539,8 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   std::vector<Stroke> strokes;
   if (needed.lines) {
     timer.start("lines");
-    strokes = draw_strokes(mesh, *topology, *scene, camera, settings.lines, canvas, curvature ? &*curvature : nullptr,
-                           report);
+    strokes = draw_strokes(mesh, *topology, *scene, camera, settings.lines, canvas, normals,
+                           curvature ? &*curvature : nullptr, report);
   }
 
   Image shading;
@@ -439,15 +548,13 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
     timer.start("shade");
     std::optional<HatchDirections> directions;
     if (hatch_along_form) directions.emplace(hatch_directions(mesh, *topology, *curvature));
-    ShadeResult shaded = shade_image_with_stats(mesh, *scene, camera, shade,
-                                                shading_normals(mesh, *topology, shade.crease_degrees),
-                                                directions ? &*directions : nullptr);
+    ShadeResult shaded = shade_image_with_stats(mesh, *scene, camera, shade, normals, directions ? &*directions : nullptr);
     shading = std::move(shaded.image);
     report.shading = shaded.stats;
   }
 
   timer.start("write");
-  write_outputs(settings, canvas, std::move(shading), needed.shading, strokes, report);
+  write_outputs(settings, canvas, camera, std::move(shading), needed.shading, strokes, report);
   timer.stop();
   progress.finish();
   return report;

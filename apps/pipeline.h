@@ -3,12 +3,14 @@
 // shade, composite, write. RenderSettings is what the command line (or a scene file) asks for.
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
 
 #include "geometry/camera.h"
+#include "geometry/curvature.h"
 #include "geometry/import.h"
 #include "geometry/polyline.h"
 #include "lines/chain.h"
@@ -16,6 +18,7 @@
 #include "lines/intersections.h"
 #include "lines/plotter.h"
 #include "lines/stylize.h"
+#include "lines/view_mesh.h"
 #include "lines/visibility.h"
 #include "shading/page.h"
 #include "shading/shade.h"
@@ -37,9 +40,10 @@ struct CameraSettings {
 
 struct LineSettings {
   bool enabled = true;                 // false: shading only (--lines none)
-  // Types, crease angle, mesh or smooth contours; cusp bridges (one-edge gaps where a fold of
-  // a fine mesh vanishes) for drawing, while tidying is on (chain.join_distance_px > 0).
-  ExtractOptions extract{.bridge_contour_cusps = true};
+  // Types, crease angle, contours (automatic: smooth ones where the surface is smooth, see
+  // ContourMode); cusp bridges (one-edge gaps where a fold of a fine mesh vanishes) for
+  // drawing, while tidying is on (chain.join_distance_px > 0).
+  ExtractOptions extract{.contours = ContourMode::automatic, .corner_normals = {}, .faceted_faces = {}, .facings = {}, .bridge_contour_cusps = true};
   VisibilityOptions visibility;        // cleanup, QI range
   // Mesh contours of fine meshes fold into overlapping branches 0.7-2 px apart: tidying within
   // 2 px (less than a default line's width) gives the long strokes people and plotters want.
@@ -60,6 +64,7 @@ struct OutputSettings {
   bool plotter = false;                // plotter-ready SVG (merged, simplified, ordered)
   PlotterOptions plotter_options;
   double pen_width_mm = 0.3;
+  std::string command_line;            // for the metadata of SVG and PDF files; empty: none
 };
 
 // "cpu": exact lines over CPU shading; "gl": the report's geometry-shader technique.
@@ -107,6 +112,7 @@ struct RenderReport {
   std::vector<ChainStats> chain_stats;  // per line type and visibility (--line-stats)
   TidyReport tidy;
   std::optional<IntersectionStats> intersections;
+  std::optional<ViewMeshStats> view_mesh;  // smooth contours: the view mesh (--timings)
   std::vector<std::pair<std::string, double>> stage_seconds;
   std::string plotter_summary;
   std::vector<std::string> warnings;    // one line each, e.g. an intersection search cut short
@@ -120,6 +126,9 @@ struct Canvas {
   std::optional<PageLayout> page;
 };
 Canvas make_canvas(const RenderSettings& settings);
+// Throws InputError when the canvas, or the canvas times the samples when shading, is over
+// settings.max_pixels: before any allocation.
+void check_image_size(const Canvas& canvas, const RenderSettings& settings);
 
 // The camera the settings describe for this mesh (auto-framed, named view, orbit angles, or
 // exact eye/target/up).
@@ -145,10 +154,31 @@ struct LineDrawing {
   // The intersection-line search, when intersection lines were asked for (--timings).
   std::optional<IntersectionStats> intersections;
   std::vector<std::string> warnings;  // one line each, for the command to print
+  // Smooth contours: the view mesh the lines were found on (lines/view_mesh.h), when the
+  // smooth contour crossed any face.
+  std::optional<ViewMeshStats> view_mesh;
 };
-// `curvature` is the mesh's (needed by the curvature line types; computed here if null).
+// Smooth and automatic contours are drawn on the view mesh for this camera (refine_for_view),
+// with its own topology and BVH; corner_normals (#F*3, e.g. the shading's, computed once) are
+// interpolated, or, when empty, the mesh's own completed by contour_normals.
+// `curvature` is the mesh's (compute_curvature), for the curvature line types; computed for
+// this call when they are asked for and it is null.
 LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScene& scene,
-                       const Camera& camera, const LineSettings& settings, const Curvature* curvature = nullptr);
+                       const Camera& camera, const LineSettings& settings,
+                       std::span<const glm::vec3> corner_normals = {}, const Curvature* curvature = nullptr);
+
+// render's two last steps, for callers that keep the drawing in memory (the Python module):
+// the lines styled for the canvas (widths scaled by its dpi), their figures into `report`; and
+// every one of settings.outputs written from those strokes and the shading (`shaded`: whether
+// `shading` holds one), all or none of them.
+// corner_normals as for draw_lines (empty: the mesh's own, completed where the lines need them).
+std::vector<Stroke> draw_strokes(const Mesh& mesh, const Topology& topology, const RayScene& scene,
+                                 const Camera& camera, const LineSettings& settings, const Canvas& canvas,
+                                 std::span<const glm::vec3> corner_normals, const Curvature* curvature,
+                                 RenderReport& report);
+// `camera` goes into the metadata of SVG and PDF files.
+void write_outputs(const RenderSettings& settings, const Canvas& canvas, const Camera& camera, Image shading,
+                   bool shaded, const std::vector<Stroke>& strokes, RenderReport& report);
 
 RenderReport render(const RenderSettings& settings, Progress& progress);
 

@@ -30,7 +30,7 @@ struct RenderCommandArgs {
   std::string size, up, eye, target, style = "toon", projection_view, hatch = "auto";
   std::optional<int> width, height;
   std::optional<double> ortho;
-  std::string lines = "default", contours = "mesh", pens = "one";
+  std::string lines = "default", contours = "auto", pens = "one";
   bool hidden = false, exact_visibility = false, no_hidden_dash = false;
   std::optional<int> qi_max;
   std::string texture, backend = "cpu";
@@ -75,6 +75,11 @@ nlohmann::json timings_json(const RenderReport& report, const RenderSettings& se
                             {"work", x->work},
                             {"work_budget", x->work_budget},
                             {"budget_exhausted", x->budget_exhausted}};
+  if (const std::optional<ViewMeshStats>& v = report.view_mesh)
+    out["view_mesh"] = {{"crossed_faces", v->crossed_faces},
+                        {"split_edges", v->split_edges},
+                        {"faces", v->faces},
+                        {"inconsistent_faces", v->inconsistent_faces}};
   return out;
 }
 
@@ -88,7 +93,7 @@ void apply(RenderCommandArgs& a) {
   RenderSettings& s = a.settings;
   for (const auto& m : a.meshes) s.meshes.emplace_back(m);
   for (const auto& o : a.outputs) s.outputs.emplace_back(o);
-  if (s.outputs.empty()) s.outputs.push_back(std::filesystem::path(s.meshes.at(0)).stem().string() + ".png");
+  if (s.outputs.empty() && !s.meshes.empty()) s.outputs.push_back(std::filesystem::path(s.meshes.at(0)).stem().string() + ".png");
   if (!a.size.empty()) {
     const ImageSize size = parse_size("--size", a.size);
     s.width = size.width;
@@ -124,8 +129,12 @@ void apply(RenderCommandArgs& a) {
   }
   if (a.contours == "smooth")
     s.lines.extract.contours = ContourMode::smooth;
-  else if (a.contours != "mesh")
-    throw InputError("--contours " + a.contours + ": expected mesh or smooth");
+  else if (a.contours == "mesh")
+    s.lines.extract.contours = ContourMode::mesh;
+  else if (a.contours == "auto")
+    s.lines.extract.contours = ContourMode::automatic;
+  else
+    throw InputError("--contours " + a.contours + ": expected auto, mesh or smooth");
   // Hidden lines: --hidden draws every level; --qi-max N draws those behind at most N surfaces.
   if (a.hidden) s.lines.visibility.max_qi = 1000;
   if (a.qi_max) s.lines.visibility.max_qi = *a.qi_max;
@@ -190,8 +199,11 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
                     "edge length (rtsc's threshold; default 0.1, 0 = all)")
       ->check(finite_range(0.0, 1e6));
   lines->add_option("--contours", args->contours,
-                    "mesh: exact mesh-edge contours (default); smooth: the n.v = 0 curve of interpolated "
-                    "normals, for low-poly smooth models");
+                    "auto (default): the smooth surface's contour (n.v = 0 of interpolated normals, on a "
+                    "mesh refined along it) where the surface is smooth (normals given, or dihedral angles "
+                    "below --crease-angle), exact mesh contours on faceted parts bounded by creases; "
+                    "mesh: exact mesh-edge contours everywhere; smooth: smooth contours everywhere "
+                    "(missing normals computed without creases)");
   lines->add_flag("--hidden", args->hidden, "Also draw hidden lines (grey, dashed)");
   lines->add_option("--qi-max", args->qi_max, "Draw lines hidden by at most N surfaces (0 = visible only)")
       ->check(finite_range(0, 1000));
@@ -282,7 +294,9 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
 
 }  // namespace
 
-RenderSettings parse_render_arguments(const std::vector<std::string>& arguments) {
+namespace {
+
+RenderSettings parse_render_command_line(const std::vector<std::string>& arguments, bool mesh_required) {
   CLI::App app;
   auto args = std::make_shared<RenderCommandArgs>();
   add_render_options(app, args);
@@ -294,9 +308,19 @@ RenderSettings parse_render_arguments(const std::vector<std::string>& arguments)
   } catch (const CLI::ParseError& e) {
     throw InputError(e.what());
   }
-  if (args->meshes.empty()) throw InputError("no mesh given");
+  if (mesh_required && args->meshes.empty()) throw InputError("no mesh given");
   apply(*args);
   return args->settings;
+}
+
+}  // namespace
+
+RenderSettings parse_render_arguments(const std::vector<std::string>& arguments) {
+  return parse_render_command_line(arguments, true);
+}
+
+RenderSettings parse_render_options(const std::vector<std::string>& arguments) {
+  return parse_render_command_line(arguments, false);
 }
 
 std::vector<RenderOptionInfo> render_options() {
@@ -310,7 +334,7 @@ std::vector<RenderOptionInfo> render_options() {
   return options;
 }
 
-void add_render_command(CLI::App& app) {
+void add_render_command(CLI::App& app, const std::string& command_line) {
   auto args = std::make_shared<RenderCommandArgs>();
   CLI::App* cmd = add_render_options(app, args);
   auto scene = std::make_shared<SceneCommandArgs>();
@@ -322,7 +346,7 @@ void add_render_command(CLI::App& app) {
                   "textures, material libraries, glTF buffers and outputs elsewhere are refused, after symlinks "
                   "and .. are resolved. For rendering scene files from others");
 
-  cmd->callback([args, scene, cmd, confine]() {
+  cmd->callback([args, scene, cmd, confine, command_line]() {
     if (!confine->empty()) {
       std::vector<std::filesystem::path> folders(confine->begin(), confine->end());
       if (!scene->output_dir.empty()) {
@@ -341,6 +365,7 @@ void add_render_command(CLI::App& app) {
     }
     if (args->meshes.empty()) throw InputError("render: no mesh given (give MESH files, or --scene FILE)");
     apply(*args);
+    args->settings.output.command_line = command_line;
     if (!args->timings_json.empty()) check_timings_json_path(args->timings_json);  // before the work
     Progress progress(!args->settings.quiet && stderr_is_terminal());
     const RenderReport report = render(args->settings, progress);
@@ -361,6 +386,9 @@ void add_render_command(CLI::App& app) {
                      "intersect", x->crossing_pairs, x->work, x->work_budget,
                      double(x->work) / double(std::max<std::size_t>(x->faces, 1)),
                      x->budget_exhausted ? ", budget exhausted: lines may be incomplete" : "");
+      if (const std::optional<ViewMeshStats>& v = report.view_mesh)
+        std::fprintf(stderr, "%-12s %zu faces crossed by the smooth contour, %zu edges split, %zu faces (%zu facing against n.v)\n",
+                     "view mesh", v->crossed_faces, v->split_edges, v->faces, v->inconsistent_faces);
       std::fprintf(stderr, "%-12s %8.1f MB\n", "peak memory", peak_memory_mb());
       std::fprintf(stderr, "%-12s %s\n", "huge pages", heap_uses_huge_pages() ? "on (large run)" : "off");
     }

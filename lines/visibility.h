@@ -70,6 +70,7 @@
 #include "geometry/polyline.h"
 #include "geometry/ray_scene.h"
 #include "geometry/topology.h"
+#include "lines/view_surface.h"
 
 namespace lw {
 
@@ -96,6 +97,13 @@ struct VisibilityOptions {
   // Bound on the occluder grid's quadtrees (lines/occluder_grid.h); 0 = the default, linear in
   // the occluder count. Squares past it are resolved by rays instead of crossing tests.
   std::size_t max_quad_entries = 0;
+  // Per feature (#features, or empty): 1 for a smooth contour edge of a view mesh
+  // (lines/view_mesh.h). Its rays ignore the faces around its two vertices along their whole
+  // length, not only near the origin, and the back-facing shortcut does not apply: the edge is
+  // a chord of the smooth contour, inside the surface by its sag, so the faces next to it can
+  // cover it in the image by up to that much (about a pixel) without hiding it; a real fold
+  // within one ring of faces is a cusp, where visibility changes anyway.
+  std::span<const std::uint8_t> smooth_features;
 };
 
 struct VisibilityStats {
@@ -138,6 +146,11 @@ struct VisibilityResult {
 VisibilityResult resolve_visibility(const Mesh& mesh, const Topology& topology, const RayScene& scene,
                                     const Camera& camera, std::span<const FeatureEdge> features,
                                     std::span<const FeatureEdge> occluders,
+                                    const VisibilityOptions& options = {});
+// The same on a view surface (a mesh with a view mesh's patch, lines/view_surface.h): feature
+// edges and faces in its ids; `scene` must hold its faces in those ids (RayScene::layered).
+VisibilityResult resolve_visibility(const ViewSurface& surface, const RayScene& scene, const Camera& camera,
+                                    std::span<const FeatureEdge> features, std::span<const FeatureEdge> occluders,
                                     const VisibilityOptions& options = {});
 
 // Length of a piece in the image (pixels): its 3D segment projects to a straight 2D segment.

@@ -1,7 +1,7 @@
 # One GoogleTest binary per source folder, run by CTest as a few shards of its TESTs (see
 # linework_test_folder below; `ctest -R test_lines` runs one folder).
 find_package(GTest REQUIRED)
-add_library(lw_testing STATIC support/test_support.cpp support/stroke_fixtures.cpp)
+add_library(lw_testing STATIC support/test_support.cpp support/stroke_fixtures.cpp support/analytic_torus.cpp)
 target_include_directories(lw_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(lw_testing PUBLIC lw_geometry lw_shading GTest::gtest PRIVATE lw_warnings)
 # Absolute paths only in test_support.cpp (see test_support.h), so ccache serves every other test
@@ -48,4 +48,18 @@ if(LINEWORK_SANITIZE)
   add_executable(test_bad_input ${bad_input_sources})
   target_link_libraries(test_bad_input PRIVATE lw_app lw_testing GTest::gtest_main lw_warnings)
   add_dependencies(test_bad_input linework)
+endif()
+
+# The installed C++ package: install into a temporary prefix, build examples/consumer against
+# it, check its SVG of a cube (tests/package/test_consumer.py).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME package.consumer
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/package/test_consumer.py ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(package.consumer PROPERTIES TIMEOUT 600)
+endif()
+if(LINEWORK_PYTHON)
+  add_test(NAME python.linework COMMAND ${Python3_EXECUTABLE} -m unittest -v test_linework
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.linework PROPERTIES TIMEOUT 600 ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
 endif()
