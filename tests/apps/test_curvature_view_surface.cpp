@@ -1,0 +1,91 @@
+// The curvature lines with smooth contours (the default, --contours auto): they are found on
+// the input mesh and drawn on the view surface, where the faces the smooth contour crosses are
+// replaced by new ones. A suggestive contour ends where it meets the contour, so some of its
+// segments lie on replaced faces; their visibility must come out as on the plain mesh.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "apps/pipeline.h"
+#include "geometry/curvature.h"
+#include "geometry/normals.h"
+#include "geometry/primitives.h"
+#include "lines/view_mesh.h"
+
+namespace lw {
+namespace {
+
+double image_length(const LineDrawing& drawing, LineType type, bool visible) {
+  double total = 0.0;
+  for (const Polyline& chain : drawing.chains) {
+    if (chain.type != type || chain.visible() != visible) continue;
+    for (std::size_t i = 1; i < chain.points.size(); ++i)
+      total += glm::distance(glm::dvec2(chain.points[i - 1]), glm::dvec2(chain.points[i]));
+  }
+  return total;
+}
+
+struct Lengths {
+  double visible = 0.0, hidden = 0.0;
+  long on_replaced = 0;  // suggestive segments on faces the view mesh replaced
+};
+
+// Visible and hidden suggestive-contour length of a torus seen from (0.3, elevation, 1), on the
+// mesh (mesh contours) or on the view surface (automatic contours).
+Lengths suggestive_lengths(int segments, double elevation, ContourMode contours) {
+  const Mesh torus = make_torus(1.0, 0.35, 2 * segments, segments);
+  const Topology topology = build_topology(torus);
+  const RayScene scene(torus);
+  const Curvature curvature = compute_curvature(torus, topology);
+  Camera intrinsics;
+  intrinsics.width = 1200;
+  intrinsics.height = 900;
+  intrinsics.fov_y_degrees = 30.0;
+  Camera camera = look_at(6.0 * glm::normalize(glm::dvec3(0.3, elevation, 1.0)), {0, 0, 0}, {0, 1, 0}, intrinsics);
+  fit_clip_planes(camera, mesh_bounds(torus));
+  LineSettings settings;
+  settings.extract.types = LineTypeSet{}.add(LineType::contour).add(LineType::suggestive);
+  settings.extract.suggestive_min_length_px = 0.0;
+  settings.extract.contours = contours;
+  settings.visibility.max_qi = 1000;  // the hidden chains too, to weigh both
+  settings.chain.join_distance_px = 0.0;
+  const LineDrawing drawing = draw_lines(torus, topology, scene, camera, settings, {}, &curvature);
+  Lengths out{image_length(drawing, LineType::suggestive, true), image_length(drawing, LineType::suggestive, false)};
+  if (contours == ContourMode::mesh) return out;
+  EXPECT_TRUE(drawing.view_mesh);
+  const std::optional<ViewMesh> view =
+      refine_for_view(torus, topology, camera, complete_corner_normals(torus, topology, 30.0));
+  EXPECT_TRUE(view);
+  if (!view) return out;
+  out.on_replaced = std::count_if(drawing.features.begin(), drawing.features.end(), [&](const FeatureEdge& f) {
+    return f.type == LineType::suggestive && view->replaced[f.faces[0]] != 0;
+  });
+  return out;
+}
+
+TEST(CurvatureViewSurface, SuggestiveContoursOnReplacedFacesKeepTheirVisibility) {
+  const Lengths mesh = suggestive_lengths(48, 0.35, ContourMode::mesh);
+  const Lengths view = suggestive_lengths(48, 0.35, ContourMode::automatic);
+  EXPECT_GT(view.on_replaced, 0);  // the case is real
+  ASSERT_GT(mesh.visible, 100.0);
+  EXPECT_NEAR(view.visible, mesh.visible, 0.01 * mesh.visible);
+  EXPECT_NEAR(view.hidden, mesh.hidden, 0.01 * mesh.visible);
+}
+
+// Lower, the suggestive contours end at cusps of the contour; there the smooth outline, not the
+// polygons', decides where they pass behind it (a few pixels of a 50 px line), but every
+// segment is still drawn, visible or hidden.
+TEST(CurvatureViewSurface, SuggestiveContoursMeetingTheOutlineAreAllDrawn) {
+  for (const int segments : {48, 96, 192}) {
+    const Lengths mesh = suggestive_lengths(segments, 0.12, ContourMode::mesh);
+    const Lengths view = suggestive_lengths(segments, 0.12, ContourMode::automatic);
+    const double total = mesh.visible + mesh.hidden;
+    ASSERT_GT(total, 30.0) << segments;
+    EXPECT_NEAR(view.visible + view.hidden, total, 0.005 * total) << segments;
+    EXPECT_NEAR(view.visible, mesh.visible, 0.15 * total) << segments;
+  }
+}
+
+}  // namespace
+}  // namespace lw
