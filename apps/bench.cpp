@@ -86,9 +86,18 @@ ProcessRun run_self(const std::vector<std::string>& args) {
 // What one render process reported in its --timings-json file.
 struct ProcessTimings {
   std::vector<std::pair<std::string, double>> stages;
+  std::vector<std::pair<std::string, double>> stages_cpu;  // CPU seconds, all threads
   double visibility_rays = 0, primary_rays = 0;
   std::size_t triangles = 0;
 };
+
+// A stage's seconds (0 when the run had no such stage).
+double stage_of(const std::vector<std::pair<std::string, double>>& stages, const std::string& name) {
+  double seconds = 0.0;
+  for (const auto& [stage, t] : stages)
+    if (stage == name) seconds += t;
+  return seconds;
+}
 
 ProcessTimings read_timings(const fs::path& path) {
   ProcessTimings t;
@@ -97,7 +106,10 @@ ProcessTimings read_timings(const fs::path& path) {
   try {
     j = nlohmann::json::parse(in);
     for (const nlohmann::json& stage : j.at("stages"))
+    {
       t.stages.emplace_back(stage.at("name").get<std::string>(), stage.at("seconds").get<double>());
+      t.stages_cpu.emplace_back(stage.at("name").get<std::string>(), stage.value("cpu_seconds", 0.0));
+    }
     t.triangles = j.at("triangles").get<std::size_t>();
     t.visibility_rays = j.at("rays").at("visibility").get<double>();
     t.primary_rays = j.at("rays").at("primary").get<double>();
@@ -115,8 +127,9 @@ struct CaseResult {
   int samples_per_pixel = 0;
   double primary_rays_per_s = 0, visibility_rays_per_s = 0;
   // The lines stage of the SVG run with the default contours (auto: smooth where the surface
-  // is) and with --contours mesh, so the cost of smooth contours shows.
-  Spread lines_stage_auto, lines_stage_mesh;
+  // is) and with --contours mesh, so the cost of smooth contours shows; and their CPU times,
+  // which a shared machine's load changes much less.
+  Spread lines_stage_auto, lines_stage_mesh, lines_cpu_auto, lines_cpu_mesh;
 };
 
 std::string fmt(const Spread& s, const char* unit = "s") {
@@ -141,20 +154,20 @@ CaseResult bench_mesh(const std::string& name, const fs::path& mesh_path, const 
   std::vector<std::string> auto_timed = lines_cmd, mesh_timed = lines_cmd;
   auto_timed.insert(auto_timed.end(), {"--timings-json", timings_path.string()});
   mesh_timed.insert(mesh_timed.end(), {"--contours", "mesh", "--timings-json", timings_path.string()});
-  auto lines_stage = [&](const std::vector<std::string>& cmd) {
+  std::vector<double> cpu_auto, cpu_mesh;
+  auto lines_stage = [&](const std::vector<std::string>& cmd, std::vector<double>& cpu) {
     if (run_self(cmd).exit_code != 0) throw InputError(mesh_path.string() + ": bench: the render failed");
-    double seconds = 0;
-    for (const auto& [stage, t] : read_timings(timings_path).stages)
-      if (stage == "lines") seconds += t;
-    return seconds;
+    const ProcessTimings timings = read_timings(timings_path);
+    cpu.push_back(stage_of(timings.stages_cpu, "lines"));
+    return stage_of(timings.stages, "lines");
   };
   // Stages and rays come from the toon processes themselves (--timings-json), so they add up to
   // what the whole command costs, huge pages and all.
   std::map<std::string, std::vector<double>> stage_runs;
   double primary = 0, visibility = 0, shade_s = 0, lines_stage_s = 0;
   for (int r = 0; r < args.runs; ++r) {
-    stage_auto.push_back(lines_stage(auto_timed));
-    stage_mesh.push_back(lines_stage(mesh_timed));
+    stage_auto.push_back(lines_stage(auto_timed, cpu_auto));
+    stage_mesh.push_back(lines_stage(mesh_timed, cpu_mesh));
     const ProcessRun a = run_self(lines_cmd);
     const ProcessRun b = run_self(toon_timed);
     if (a.exit_code != 0 || b.exit_code != 0) throw InputError(mesh_path.string() + ": bench: the render failed");
@@ -174,6 +187,8 @@ CaseResult bench_mesh(const std::string& name, const fs::path& mesh_path, const 
   result.lines_svg = spread(lines_s);
   result.lines_stage_auto = spread(stage_auto);
   result.lines_stage_mesh = spread(stage_mesh);
+  result.lines_cpu_auto = spread(cpu_auto);
+  result.lines_cpu_mesh = spread(cpu_mesh);
   result.toon_png = spread(toon_s);
   result.peak_mb = spread(peak);
   for (auto& [stage, runs] : stage_runs) result.stages[stage] = spread(runs);
@@ -196,6 +211,9 @@ void print_result(const CaseResult& r) {
   const double extra = r.lines_stage_mesh.median > 0 ? 100.0 * (r.lines_stage_auto.median / r.lines_stage_mesh.median - 1.0) : 0.0;
   std::printf("%-28s lines stage: contours auto %s, mesh %s (%+.0f%%)\n", "", fmt(r.lines_stage_auto).c_str(),
               fmt(r.lines_stage_mesh).c_str(), extra);
+  const double extra_cpu = r.lines_cpu_mesh.median > 0 ? 100.0 * (r.lines_cpu_auto.median / r.lines_cpu_mesh.median - 1.0) : 0.0;
+  std::printf("%-28s lines stage CPU: contours auto %s, mesh %s (%+.0f%%)\n", "", fmt(r.lines_cpu_auto).c_str(),
+              fmt(r.lines_cpu_mesh).c_str(), extra_cpu);
   std::fflush(stdout);
 }
 
@@ -205,6 +223,7 @@ nlohmann::json to_json(const CaseResult& r) {
   for (const auto& [stage, x] : r.stages) stages[stage] = s(x);
   return {{"name", r.name},           {"triangles", r.triangles},     {"lines_svg_seconds", s(r.lines_svg)},
           {"lines_stage_auto_seconds", s(r.lines_stage_auto)}, {"lines_stage_mesh_seconds", s(r.lines_stage_mesh)},
+          {"lines_stage_auto_cpu_seconds", s(r.lines_cpu_auto)}, {"lines_stage_mesh_cpu_seconds", s(r.lines_cpu_mesh)},
           {"toon_png_seconds", s(r.toon_png)}, {"peak_mb", s(r.peak_mb)}, {"stages_seconds", stages},
           {"samples_per_pixel", r.samples_per_pixel},
           {"primary_rays_per_second", r.primary_rays_per_s}, {"visibility_rays_per_second", r.visibility_rays_per_s}};
@@ -214,6 +233,7 @@ nlohmann::json to_json(const CaseResult& r) {
 // command with and without them, stages from --timings, medians of the runs.
 struct CurvatureResult {
   Spread curvature, lines, lines_suggestive;
+  Spread curvature_cpu, lines_cpu, lines_suggestive_cpu;  // CPU seconds, all threads
 };
 
 CurvatureResult bench_curvature(const fs::path& mesh_path, const BenchArgs& args, const fs::path& dir) {
@@ -223,31 +243,35 @@ CurvatureResult bench_curvature(const fs::path& mesh_path, const BenchArgs& args
                                     "--size", args.image,         "-o",      svg.string(), "--quiet", "--timings-json",
                                     timings_path.string()};
   };
-  std::vector<double> curvature, lines, lines_suggestive;
-  const auto stage = [](const ProcessTimings& t, const std::string& name) {
-    for (const auto& [stage_name, seconds] : t.stages)
-      if (stage_name == name) return seconds;
-    return 0.0;
-  };
+  std::vector<double> curvature, lines, lines_suggestive, curvature_cpu, lines_cpu, lines_suggestive_cpu;
   for (int r = 0; r < args.runs; ++r) {
     if (run_self(command("contour,crease,border")).exit_code != 0)
       throw InputError(mesh_path.string() + ": bench: the render failed");
-    lines.push_back(stage(read_timings(timings_path), "lines"));
+    const ProcessTimings plain = read_timings(timings_path);
+    lines.push_back(stage_of(plain.stages, "lines"));
+    lines_cpu.push_back(stage_of(plain.stages_cpu, "lines"));
     if (run_self(command("contour,crease,border,suggestive")).exit_code != 0)
       throw InputError(mesh_path.string() + ": bench: the render failed");
     const ProcessTimings t = read_timings(timings_path);
-    curvature.push_back(stage(t, "curvature"));
-    lines_suggestive.push_back(stage(t, "lines"));
+    curvature.push_back(stage_of(t.stages, "curvature"));
+    lines_suggestive.push_back(stage_of(t.stages, "lines"));
+    curvature_cpu.push_back(stage_of(t.stages_cpu, "curvature"));
+    lines_suggestive_cpu.push_back(stage_of(t.stages_cpu, "lines"));
   }
   fs::remove(svg);
   fs::remove(timings_path);
-  return {spread(curvature), spread(lines), spread(lines_suggestive)};
+  return {spread(curvature),     spread(lines),     spread(lines_suggestive),
+          spread(curvature_cpu), spread(lines_cpu), spread(lines_suggestive_cpu)};
 }
 
 void print_curvature(const std::string& name, const CurvatureResult& r) {
   const double added = r.lines.median > 0 ? 100.0 * (r.lines_suggestive.median / r.lines.median - 1.0) : 0.0;
   std::printf("%-28s curvature %s  lines %s, with suggestive contours %s (%+.0f%%)\n", name.c_str(),
               fmt(r.curvature).c_str(), fmt(r.lines).c_str(), fmt(r.lines_suggestive).c_str(), added);
+  const double added_cpu =
+      r.lines_cpu.median > 0 ? 100.0 * (r.lines_suggestive_cpu.median / r.lines_cpu.median - 1.0) : 0.0;
+  std::printf("%-28s CPU: curvature %s  lines %s, with suggestive contours %s (%+.0f%%)\n", "",
+              fmt(r.curvature_cpu).c_str(), fmt(r.lines_cpu).c_str(), fmt(r.lines_suggestive_cpu).c_str(), added_cpu);
   std::fflush(stdout);
 }
 
@@ -320,7 +344,9 @@ void add_bench_command(CLI::App& app) {
       print_curvature(ply.filename().string(), c);
       auto s = [](const Spread& x) { return nlohmann::json{{"median", x.median}, {"min", x.min}, {"max", x.max}}; };
       all.push_back({{"kind", "curvature"}, {"name", ply.filename().string()}, {"curvature_seconds", s(c.curvature)},
-                     {"lines_seconds", s(c.lines)}, {"lines_with_suggestive_seconds", s(c.lines_suggestive)}});
+                     {"lines_seconds", s(c.lines)}, {"lines_with_suggestive_seconds", s(c.lines_suggestive)},
+                     {"curvature_cpu_seconds", s(c.curvature_cpu)}, {"lines_cpu_seconds", s(c.lines_cpu)},
+                     {"lines_with_suggestive_cpu_seconds", s(c.lines_suggestive_cpu)}});
     }
     if (!args->pixel_sweep.empty() && !args->sizes.empty()) {
       const std::uint64_t largest = *std::max_element(args->sizes.begin(), args->sizes.end());

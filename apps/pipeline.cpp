@@ -1,6 +1,8 @@
 #include "apps/pipeline.h"
 
 #include <algorithm>
+#include <chrono>
+#include <ctime>
 #include <optional>
 
 #include <tbb/parallel_invoke.h>
@@ -40,10 +42,12 @@ class StageTimer {
     name_ = name;
     progress_.stage(name);
     start_ = std::chrono::steady_clock::now();
+    cpu_start_ = process_cpu_seconds();
   }
   void stop() {
     if (name_.empty()) return;
     report_.stage_seconds.emplace_back(name_, std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
+    report_.stage_cpu_seconds.emplace_back(name_, process_cpu_seconds() - cpu_start_);
     name_.clear();
   }
 
@@ -52,6 +56,13 @@ class StageTimer {
   Progress& progress_;
   std::string name_;
   std::chrono::steady_clock::time_point start_;
+  double cpu_start_ = 0.0;
+
+  static double process_cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+  }
 };
 
 enum class OutputKind { raster, svg, pdf };

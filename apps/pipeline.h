@@ -114,6 +114,9 @@ struct RenderReport {
   std::optional<IntersectionStats> intersections;
   std::optional<ViewMeshStats> view_mesh;  // smooth contours: the view mesh (--timings)
   std::vector<std::pair<std::string, double>> stage_seconds;
+  // The process's CPU time in each stage (all threads), same order: on a shared machine wall
+  // time depends on the load, CPU time much less, so benchmarks can compare stages by it.
+  std::vector<std::pair<std::string, double>> stage_cpu_seconds;
   std::string plotter_summary;
   std::vector<std::string> warnings;    // one line each, e.g. an intersection search cut short
 };

@@ -49,8 +49,10 @@ void check_timings_json_path(const std::filesystem::path& path) {
 nlohmann::json timings_json(const RenderReport& report, const RenderSettings& settings) {
   nlohmann::json stages = nlohmann::json::array();
   double total = 0;
-  for (const auto& [name, seconds] : report.stage_seconds) {
-    stages.push_back({{"name", name}, {"seconds", seconds}});
+  for (std::size_t i = 0; i < report.stage_seconds.size(); ++i) {
+    const auto& [name, seconds] = report.stage_seconds[i];
+    const double cpu = i < report.stage_cpu_seconds.size() ? report.stage_cpu_seconds[i].second : 0.0;
+    stages.push_back({{"name", name}, {"seconds", seconds}, {"cpu_seconds", cpu}});
     total += seconds;
   }
   nlohmann::json out = {
@@ -372,8 +374,10 @@ void add_render_command(CLI::App& app, const std::string& command_line) {
     for (const std::string& warning : report.warnings) std::fprintf(stderr, "linework: warning: %s\n", warning.c_str());
     if (args->timings) {
       double total = 0;
-      for (const auto& [name, seconds] : report.stage_seconds) {
-        std::fprintf(stderr, "%-12s %8.3f s\n", name.c_str(), seconds);
+      for (std::size_t i = 0; i < report.stage_seconds.size(); ++i) {
+        const auto& [name, seconds] = report.stage_seconds[i];
+        const double cpu = i < report.stage_cpu_seconds.size() ? report.stage_cpu_seconds[i].second : 0.0;
+        std::fprintf(stderr, "%-12s %8.3f s  (cpu %.3f s)\n", name.c_str(), seconds, cpu);
         total += seconds;
       }
       std::fprintf(stderr, "%-12s %8.3f s  (%zu triangles, %zu feature edges, %zu chains)\n", "total", total,

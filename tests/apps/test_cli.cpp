@@ -1,5 +1,7 @@
 // The `linework` command as a user meets it: help, defaults, outputs, and clear errors.
 #include <gtest/gtest.h>
+
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include <cstdlib>
@@ -267,6 +269,8 @@ TEST(Cli, BenchReportsEveryStageOfTheWholeCommand) {
       EXPECT_GE(r["curvature_seconds"]["median"].get<double>(), 0.0) << r.dump();
       EXPECT_LE(r["curvature_seconds"]["min"].get<double>(), r["curvature_seconds"]["max"].get<double>());
       EXPECT_TRUE(r.contains("lines_seconds") && r.contains("lines_with_suggestive_seconds")) << r.dump();
+      EXPECT_GT(r["lines_with_suggestive_cpu_seconds"]["median"].get<double>(), 0.0) << r.dump();
+      EXPECT_GE(r["curvature_cpu_seconds"]["median"].get<double>(), 0.0) << r.dump();
       continue;
     }
     if (r.contains("kind")) {
@@ -285,6 +289,8 @@ TEST(Cli, BenchReportsEveryStageOfTheWholeCommand) {
     EXPECT_GT(r["visibility_rays_per_second"].get<double>(), 0.0) << r.dump();
     EXPECT_GT(r["primary_rays_per_second"].get<double>(), 0.0) << r.dump();
     EXPECT_LE(r["lines_svg_seconds"]["min"].get<double>(), r["lines_svg_seconds"]["median"].get<double>());
+    EXPECT_GT(r["lines_stage_auto_cpu_seconds"]["median"].get<double>(), 0.0) << r.dump();
+    EXPECT_GT(r["lines_stage_mesh_cpu_seconds"]["median"].get<double>(), 0.0) << r.dump();
   }
 }
 
@@ -342,6 +348,16 @@ TEST(Cli, TimingsReportTheRaysReallyCast) {
   double stages = 0;
   for (const nlohmann::json& stage : timings["stages"]) stages += stage["seconds"].get<double>();
   EXPECT_NEAR(stages, timings["total_seconds"].get<double>(), 1e-9) << timings.dump();
+  // Each stage's CPU time too (all threads: it may exceed the wall time, never go negative);
+  // shading 3072 samples takes some.
+  for (const nlohmann::json& stage : timings["stages"]) {
+    const double cpu = stage.at("cpu_seconds").get<double>();
+    EXPECT_TRUE(std::isfinite(cpu) && cpu >= 0.0) << timings.dump();
+    if (stage["name"] == "shade") {
+      EXPECT_GT(cpu, 0.0) << timings.dump();
+    }
+  }
+  EXPECT_NE(run.output.find("(cpu "), std::string::npos) << run.output;
 
   // A folder that does not exist is refused before the work, naming the file.
   const auto bad = run_linework({"render", mesh.string(), "-o", (dir / "bad.png").string(), "--quiet",
