@@ -1,6 +1,8 @@
 #include "apps/pipeline.h"
 
 #include <algorithm>
+#include <chrono>
+#include <ctime>
 #include <optional>
 
 #include <tbb/parallel_invoke.h>
@@ -17,6 +19,7 @@
 #include "lines/svg.h"
 #include "shading/composite.h"
 #include "shading/gbuffer.h"
+#include "shading/hatch_field.h"
 #include "shading/image.h"
 #include "shading/page.h"
 #include "shading/pdf.h"
@@ -39,10 +42,12 @@ class StageTimer {
     name_ = name;
     progress_.stage(name);
     start_ = std::chrono::steady_clock::now();
+    cpu_start_ = process_cpu_seconds();
   }
   void stop() {
     if (name_.empty()) return;
     report_.stage_seconds.emplace_back(name_, std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
+    report_.stage_cpu_seconds.emplace_back(name_, process_cpu_seconds() - cpu_start_);
     name_.clear();
   }
 
@@ -51,6 +56,13 @@ class StageTimer {
   Progress& progress_;
   std::string name_;
   std::chrono::steady_clock::time_point start_;
+  double cpu_start_ = 0.0;
+
+  static double process_cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+  }
 };
 
 enum class OutputKind { raster, svg, pdf };
@@ -91,6 +103,16 @@ void check_image_size(const Canvas& canvas, const RenderSettings& s) {
 }
 
 namespace {
+
+// Whether some look hatches in a space that follows the curvature (auto or curvature).
+bool hatches_along_form(const ShadeOptions& shade) {
+  const auto along = [](ShadeStyle style, const HatchParams& hatch) {
+    return style == ShadeStyle::hatch && (hatch.space == HatchSpace::automatic || hatch.space == HatchSpace::curvature);
+  };
+  if (along(shade.style, shade.hatch)) return true;
+  return std::any_of(shade.objects.begin(), shade.objects.end(),
+                     [&](const ObjectShade& o) { return along(o.style, o.hatch); });
+}
 
 PageLayout layout_for(const Canvas& canvas) {
   if (canvas.page) return *canvas.page;
@@ -225,9 +247,11 @@ Mesh load_meshes(const RenderSettings& settings, std::vector<ObjectShade>& objec
 namespace {
 
 // The drawing on mesh, or, with a view mesh, on the view surface it makes of mesh (scene then
-// the layered rays for it); features come back in the surface's ids.
+// the layered rays for it); features come back in the surface's ids. The curvature lines are
+// always the input mesh's (curvature is per input vertex), across faces like intersection
+// lines: on a face the view mesh replaced, visibility takes its new faces for their own.
 LineDrawing draw_lines_on(const Mesh& mesh, const Topology& topology, const RayScene& scene, const Camera& camera,
-                          const LineSettings& settings, const ViewMesh* view = nullptr) {
+                          const LineSettings& settings, const Curvature* curvature, const ViewMesh* view = nullptr) {
   LineDrawing drawing;
   ExtractOptions all = settings.extract;
   all.types.bits |= occluder_types().bits;
@@ -237,8 +261,10 @@ LineDrawing draw_lines_on(const Mesh& mesh, const Topology& topology, const RayS
   // keep that order and the search's figures are kept for --timings.
   const bool intersections = all.types.has(LineType::intersection);
   all.types.bits &= ~LineTypeSet{}.add(LineType::intersection).bits;
-  std::vector<FeatureEdge> extracted = view ? extract_view_features(mesh, topology, *view, camera, all)
-                                            : extract_feature_lines(mesh, topology, camera, all);
+  std::optional<Curvature> own_curvature;
+  if (needs_curvature(all.types) && !curvature) curvature = &own_curvature.emplace(compute_curvature(mesh, topology));
+  std::vector<FeatureEdge> extracted = view ? extract_view_features(mesh, topology, *view, camera, all, curvature)
+                                            : extract_feature_lines(mesh, topology, camera, all, curvature);
   if (intersections) {
     IntersectionSearch search = search_intersection_lines(mesh, topology, settings.intersections);
     extracted.insert(extracted.end(), search.lines.begin(), search.lines.end());
@@ -270,8 +296,10 @@ LineDrawing draw_lines_on(const Mesh& mesh, const Topology& topology, const RayS
 }  // namespace
 
 LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScene& scene, const Camera& camera,
-                       const LineSettings& settings, std::span<const glm::vec3> corner_normals) {
-  if (settings.extract.contours == ContourMode::mesh) return draw_lines_on(mesh, topology, scene, camera, settings);
+                       const LineSettings& settings, std::span<const glm::vec3> corner_normals,
+                       const Curvature* curvature) {
+  if (settings.extract.contours == ContourMode::mesh)
+    return draw_lines_on(mesh, topology, scene, camera, settings, curvature);
   const double crease = settings.extract.contours == ContourMode::smooth ? 180.0 : settings.extract.crease_degrees;
   LineSettings on_view = settings;
   std::optional<ViewMesh> view;
@@ -289,10 +317,10 @@ LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScen
   }
   if (!own.empty()) corner_normals = own;
   on_view.extract.corner_normals = corner_normals;
-  if (!view) return draw_lines_on(mesh, topology, scene, camera, on_view);
+  if (!view) return draw_lines_on(mesh, topology, scene, camera, on_view, curvature);
   // The view mesh's own contour is the smooth contour: extraction and visibility run on it.
   const RayScene view_scene = view_rays(scene, *view);
-  LineDrawing drawing = draw_lines_on(mesh, topology, view_scene, camera, on_view, &*view);
+  LineDrawing drawing = draw_lines_on(mesh, topology, view_scene, camera, on_view, curvature, &*view);
   drawing.view_mesh = view->stats;
   return drawing;
 }
@@ -331,8 +359,9 @@ void check_gl_outputs(const RenderSettings& settings) {
 // corner_normals: the mesh's, shared with shading (draw_lines).
 std::vector<Stroke> draw_strokes(const Mesh& mesh, const Topology& topology, const RayScene& scene,
                                  const Camera& camera, const LineSettings& settings, const Canvas& canvas,
-                                 std::span<const glm::vec3> corner_normals, RenderReport& report) {
-  LineDrawing drawing = draw_lines(mesh, topology, scene, camera, settings, corner_normals);
+                                 std::span<const glm::vec3> corner_normals, const Curvature* curvature,
+                                 RenderReport& report) {
+  LineDrawing drawing = draw_lines(mesh, topology, scene, camera, settings, corner_normals, curvature);
   report.view_mesh = drawing.view_mesh;
   report.feature_edges = drawing.features.size();
   report.chains = drawing.chains.size();
@@ -509,16 +538,28 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   }
 #endif
 
+  // Curvature is a property of the mesh: computed once, for the curvature lines and for
+  // hatching along the form alike.
+  const bool hatch_along_form = needed.shading && hatches_along_form(shade);
+  std::optional<Curvature> curvature;
+  if ((needed.lines && needs_curvature(settings.lines.extract.types)) || hatch_along_form) {
+    timer.start("curvature");
+    curvature.emplace(compute_curvature(mesh, *topology));
+  }
+
   std::vector<Stroke> strokes;
   if (needed.lines) {
     timer.start("lines");
-    strokes = draw_strokes(mesh, *topology, *scene, camera, settings.lines, canvas, normals, report);
+    strokes = draw_strokes(mesh, *topology, *scene, camera, settings.lines, canvas, normals,
+                           curvature ? &*curvature : nullptr, report);
   }
 
   Image shading;
   if (needed.shading) {
     timer.start("shade");
-    ShadeResult shaded = shade_image_with_stats(mesh, *scene, camera, shade, normals);
+    std::optional<HatchDirections> directions;
+    if (hatch_along_form) directions.emplace(hatch_directions(mesh, *topology, *curvature));
+    ShadeResult shaded = shade_image_with_stats(mesh, *scene, camera, shade, normals, directions ? &*directions : nullptr);
     shading = std::move(shaded.image);
     report.shading = shaded.stats;
   }

@@ -10,6 +10,7 @@
 #include <glm/glm.hpp>
 
 #include "geometry/camera.h"
+#include "geometry/curvature.h"
 #include "geometry/import.h"
 #include "geometry/polyline.h"
 #include "lines/chain.h"
@@ -113,6 +114,9 @@ struct RenderReport {
   std::optional<IntersectionStats> intersections;
   std::optional<ViewMeshStats> view_mesh;  // smooth contours: the view mesh (--timings)
   std::vector<std::pair<std::string, double>> stage_seconds;
+  // The process's CPU time in each stage (all threads), same order: on a shared machine wall
+  // time depends on the load, CPU time much less, so benchmarks can compare stages by it.
+  std::vector<std::pair<std::string, double>> stage_cpu_seconds;
   std::string plotter_summary;
   std::vector<std::string> warnings;    // one line each, e.g. an intersection search cut short
 };
@@ -160,9 +164,11 @@ struct LineDrawing {
 // Smooth and automatic contours are drawn on the view mesh for this camera (refine_for_view),
 // with its own topology and BVH; corner_normals (#F*3, e.g. the shading's, computed once) are
 // interpolated, or, when empty, the mesh's own completed by contour_normals.
+// `curvature` is the mesh's (compute_curvature), for the curvature line types; computed for
+// this call when they are asked for and it is null.
 LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScene& scene,
                        const Camera& camera, const LineSettings& settings,
-                       std::span<const glm::vec3> corner_normals = {});
+                       std::span<const glm::vec3> corner_normals = {}, const Curvature* curvature = nullptr);
 
 // render's two last steps, for callers that keep the drawing in memory (the Python module):
 // the lines styled for the canvas (widths scaled by its dpi), their figures into `report`; and
@@ -171,7 +177,8 @@ LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScen
 // corner_normals as for draw_lines (empty: the mesh's own, completed where the lines need them).
 std::vector<Stroke> draw_strokes(const Mesh& mesh, const Topology& topology, const RayScene& scene,
                                  const Camera& camera, const LineSettings& settings, const Canvas& canvas,
-                                 std::span<const glm::vec3> corner_normals, RenderReport& report);
+                                 std::span<const glm::vec3> corner_normals, const Curvature* curvature,
+                                 RenderReport& report);
 // `camera` goes into the metadata of SVG and PDF files.
 void write_outputs(const RenderSettings& settings, const Canvas& canvas, const Camera& camera, Image shading,
                    bool shaded, const std::vector<Stroke>& strokes, RenderReport& report);

@@ -585,7 +585,8 @@ RayScene view_rays(const RayScene& input, const ViewMesh& view) {
 }
 
 std::vector<FeatureEdge> extract_view_features(const Mesh& mesh, const Topology& topology, const ViewMesh& view,
-                                               const Camera& camera, ExtractOptions options) {
+                                               const Camera& camera, ExtractOptions options,
+                                               const Curvature* curvature) {
   // An input edge next to a replaced face is the patch's (split, or with a new face on it).
   const auto untouched = [&](std::uint32_t e) {
     const auto faces = topology.faces_of(e);
@@ -594,8 +595,11 @@ std::vector<FeatureEdge> extract_view_features(const Mesh& mesh, const Topology&
   options.faceted_faces = view.input_faceted;
   options.facings = view.input_facings;
   std::vector<FeatureEdge> out;
-  for (const FeatureEdge& f : extract_feature_lines(mesh, topology, camera, options))
+  for (const FeatureEdge& f : extract_feature_lines(mesh, topology, camera, options, curvature))
     if (f.edge == kNoEdge || untouched(f.edge)) out.push_back(f);
+  // Curvature is per input vertex: the patch has none of its own.
+  for (const LineType t : {LineType::suggestive, LineType::curvature_ridge, LineType::curvature_valley})
+    options.types.bits &= ~LineTypeSet{}.add(t).bits;
   options.corner_normals = view.patch.corner_normals;
   options.faceted_faces = view.patch_faceted;
   options.facings = {};
