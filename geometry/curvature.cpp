@@ -316,6 +316,25 @@ dvec3 tangent_seed(const Mesh& mesh, const VertexCorners& vc, std::size_t v, con
   return glm::normalize(glm::cross(axis, n));
 }
 
+// The eigen-decomposition of the symmetric form [[ku, kuv], [kuv, kv]]: k1,2 = mean +- radius
+// along the axis turned by a = atan2(2 kuv, ku - kv) / 2, its cosine and sine found by the
+// half-angle formulas instead (atan2, sin and cos were a fifth of the curvature's time at a
+// million faces). cos a >= 0, as atan2's half angle in (-pi/2, pi/2] gives.
+struct PrincipalFrame {
+  double mean, radius, cos_a, sin_a;
+};
+PrincipalFrame diagonalise(double ku, double kuv, double kv) {
+  const double half_diff = 0.5 * (ku - kv);
+  const double radius = std::sqrt(half_diff * half_diff + kuv * kuv);
+  PrincipalFrame out{0.5 * (ku + kv), radius, 1.0, 0.0};
+  if (!(radius > 0.0) || !std::isfinite(radius)) return out;  // umbilic (or not finite): any frame
+  const double cos_2a = std::clamp(half_diff / radius, -1.0, 1.0);
+  out.cos_a = std::sqrt(0.5 * (1.0 + cos_2a));
+  out.sin_a = std::copysign(std::sqrt(0.5 * (1.0 - cos_2a)), kuv);
+  if (kuv == 0.0 && cos_2a < 0.0) out.sin_a = 1.0;  // atan2(+-0, negative) / 2 = +-pi/2: +pi/2
+  return out;
+}
+
 double median_edge_length(const Mesh& mesh, const Topology& topology) {
   const std::size_t stride = std::max<std::size_t>(1, topology.edges.size() / 4096);
   std::vector<double> lengths;
@@ -374,9 +393,9 @@ Curvature compute_curvature(const Mesh& mesh, const Topology& topology) {
     }
     if (!(area > 0.0)) return;
     const double ku = sum[0] / area, kuv = sum[1] / area, kv = sum[2] / area;
-    const double mean = 0.5 * (ku + kv), radius = std::hypot(0.5 * (ku - kv), kuv);
-    const double angle = 0.5 * std::atan2(2.0 * kuv, ku - kv);
-    const double cos_a = std::cos(angle), sin_a = std::sin(angle);
+    const PrincipalFrame principal = diagonalise(ku, kuv, kv);
+    const double mean = principal.mean, radius = principal.radius;
+    const double cos_a = principal.cos_a, sin_a = principal.sin_a;
     const dvec3 d1 = cos_a * u + sin_a * w;
     if (!std::isfinite(mean + radius) || !finite(d1)) return;
     c.k1[v] = float(mean + radius);
