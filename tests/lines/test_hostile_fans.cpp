@@ -5,7 +5,6 @@
 // the known answers.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <numbers>
 
@@ -118,18 +117,13 @@ Camera facing_camera(const Plane& plane, const glm::dvec2& centre) {
   return c;
 }
 
-// Quadratic work on these meshes took minutes; linear takes a second or two (Release, two busy
-// cores). The bound only has to tell the two apart, on a loaded machine too.
-constexpr double kNotQuadraticSeconds = 20.0;
-
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
+// Quadratic work on these meshes took minutes; linear takes a second or two. The tests bound
+// the work by its counters (pair tests per feature, the search's work units), not by the
+// clock, which a loaded machine or a sanitizer stretches.
 
 struct Drawn {
   VisibilityResult result;
   std::vector<FeatureEdge> features;
-  double seconds = 0;
   std::size_t contours = 0;
 };
 
@@ -140,9 +134,7 @@ Drawn resolve_front_view(const Mesh& mesh, const Camera& camera) {
   Drawn d;
   d.features = f.all;
   d.contours = f.contours.size();
-  const auto start = std::chrono::steady_clock::now();
   d.result = resolve_visibility(mesh, topology, scene, camera, d.features, f.occluders);
-  d.seconds = seconds_since(start);
   return d;
 }
 
@@ -159,7 +151,8 @@ void expect_whole_border_visible(const Mesh& mesh, const Camera& camera, double 
   const Drawn d = resolve_front_view(mesh, camera);
   const double px_per_unit = camera.height / camera.ortho_height;
   EXPECT_NEAR(visible_border_px(camera, d) / (ring_world_length * px_per_unit), 1.0, 1e-6);
-  EXPECT_LT(d.seconds, kNotQuadraticSeconds);
+  // Near-linear work, where all pairs would be 100k tests per feature.
+  EXPECT_LT(double(d.result.stats.crossing_tests) / double(d.result.stats.features), 1000.0);
 }
 
 TEST(HostileFans, DiskFannedFromACornerShowsItsWholeBorder) {
@@ -182,7 +175,6 @@ TEST(HostileFans, ContoursRadiatingFromOneCornerStayNearLinear) {
   EXPECT_GT(s.crowded_cells, 0u);
   // Near-linear: a few hundred pair tests per feature, where all pairs would be 200k.
   EXPECT_LT(double(s.crossing_tests) / double(s.features), 1000.0);
-  EXPECT_LT(d.seconds, kNotQuadraticSeconds);
   const double px_per_unit = camera.height / camera.ortho_height;
   EXPECT_NEAR(visible_border_px(camera, d) / (ring_length(mesh, 0, kCorners) * px_per_unit), 1.0, 1e-6);
 }
@@ -213,7 +205,6 @@ TEST(HostileFans, DenseSpikesStayWithinTheQuadtreeBudget) {
   EXPECT_LT(double(s.crossing_tests) / double(s.features), 1000.0);  // all pairs would be 100k
   const double px_per_unit = camera.height / camera.ortho_height;
   EXPECT_NEAR(visible_border_px(camera, d) / (ring_length(mesh, 1, kCorners) * px_per_unit), 1.0, 1e-6);
-  EXPECT_LT(d.seconds, kNotQuadraticSeconds);
 }
 
 // Squares left to rays give the answer the crossing tests give: a smaller star, partly behind
@@ -262,9 +253,7 @@ IntersectionSearch search(const Mesh& mesh, const IntersectionOptions& options =
 // Slivers sharing a corner whose fan winds once are skipped a whole subtree at a time.
 TEST(HostileFans, FansOfSliversNeedNoPairTests) {
   for (const Mesh& mesh : {disk_fanned_from_corner(kTilted), star_fanned_from_centre(kTilted)}) {
-    const auto start = std::chrono::steady_clock::now();
     const IntersectionSearch s = search(mesh);
-    EXPECT_LT(seconds_since(start), kNotQuadraticSeconds);
     EXPECT_TRUE(s.lines.empty());
     EXPECT_FALSE(s.stats.budget_exhausted);
     EXPECT_LT(s.stats.work, 10 * mesh.triangle_count());
@@ -288,9 +277,7 @@ Mesh crossing_slivers(int n) {
 
 TEST(HostileFans, OverlappingSliversStopAtTheBudgetAndSaySo) {
   const Mesh mesh = crossing_slivers(2000);
-  const auto start = std::chrono::steady_clock::now();
   const IntersectionSearch s = search(mesh);
-  EXPECT_LT(seconds_since(start), kNotQuadraticSeconds);
   EXPECT_TRUE(s.stats.budget_exhausted);
   EXPECT_TRUE(s.lines.empty());
   EXPECT_EQ(s.stats.work_budget, IntersectionOptions{}.min_work);
