@@ -116,6 +116,23 @@ struct VertexNormals {
   }
 };
 
+
+constexpr std::uint32_t kNoCorner = 0xffffffffu;
+
+// A degenerate face has no normal of its own: corner k of face f borrows the normal of the
+// first non-degenerate neighbour at the same vertex across one of the two edges at that
+// corner, whose corner (3g + j) this returns; with none (kNoCorner) it keeps +Z.
+std::uint32_t lending_corner(const Mesh& mesh, const Topology& topology, const VertexNormals& vertex_normals,
+                             std::uint32_t f, std::uint32_t k) {
+  const std::uint32_t v = mesh.triangles[f][k];
+  for (const std::uint32_t e : {topology.face_edges[f][k], topology.face_edges[f][(k + 2) % 3]}) {
+    if (e == kNoEdge) continue;
+    for (const std::uint32_t g : topology.faces_of(e))
+      if (g != f && !vertex_normals.degenerate(g)) return corner_at(mesh, g, v);
+  }
+  return kNoCorner;
+}
+
 }  // namespace
 
 std::vector<glm::vec3> compute_corner_normals(const Mesh& mesh, const Topology& topology, double crease_degrees) {
@@ -135,23 +152,11 @@ std::vector<glm::vec3> compute_corner_normals(const Mesh& mesh, const Topology& 
     }
   });
 
-  // A degenerate face borrows the normal of a non-degenerate neighbour at the same vertex,
-  // across one of the two edges at that corner; with none, it keeps +Z.
   for (std::uint32_t f = 0; f < faces; ++f) {
     if (!vertex_normals.degenerate(f)) continue;
-    for (std::uint32_t k = 0; k < 3; ++k) {
-      const std::uint32_t v = mesh.triangles[f][k];
-      bool found = false;
-      for (std::uint32_t e : {topology.face_edges[f][k], topology.face_edges[f][(k + 2) % 3]}) {
-        if (e == kNoEdge || found) continue;
-        for (std::uint32_t g : topology.faces_of(e)) {
-          if (g == f || vertex_normals.degenerate(g)) continue;
-          normals[3 * f + k] = normals[corner_at(mesh, g, v)];
-          found = true;
-          break;
-        }
-      }
-    }
+    for (std::uint32_t k = 0; k < 3; ++k)
+      if (const std::uint32_t c = lending_corner(mesh, topology, vertex_normals, f, k); c != kNoCorner)
+        normals[3 * f + k] = normals[c];
   }
   return normals;
 }
@@ -206,24 +211,12 @@ std::vector<glm::vec3> compute_corner_normals_of(const Mesh& mesh, const Topolog
   std::vector<glm::vec3> out(3 * faces.size());
   for (std::size_t i = 0; i < faces.size(); ++i)
     for (std::uint32_t k = 0; k < 3; ++k) out[3 * i + k] = normal_at(faces[i], k);
-  // Degenerate faces borrow as in compute_corner_normals.
   for (std::size_t i = 0; i < faces.size(); ++i) {
     const std::uint32_t f = faces[i];
     if (!vertex_normals.degenerate(f)) continue;
-    for (std::uint32_t k = 0; k < 3; ++k) {
-      const std::uint32_t v = mesh.triangles[f][k];
-      bool found = false;
-      for (std::uint32_t e : {topology.face_edges[f][k], topology.face_edges[f][(k + 2) % 3]}) {
-        if (e == kNoEdge || found) continue;
-        for (std::uint32_t g : topology.faces_of(e)) {
-          if (g == f || vertex_normals.degenerate(g)) continue;
-          const std::uint32_t c = corner_at(mesh, g, v);
-          out[3 * i + k] = normal_at(g, c % 3);
-          found = true;
-          break;
-        }
-      }
-    }
+    for (std::uint32_t k = 0; k < 3; ++k)
+      if (const std::uint32_t c = lending_corner(mesh, topology, vertex_normals, f, k); c != kNoCorner)
+        out[3 * i + k] = normal_at(c / 3, c % 3);
   }
   return out;
 }
