@@ -38,6 +38,8 @@ struct BenchArgs {
   std::string work_dir;
   std::string json;
   std::vector<int> pixel_sweep;  // square image sides for the time-against-pixels sweep
+  std::vector<std::string> pages;  // print rows: toon + lines at --print-dpi, PNG and PDF
+  double print_dpi = 600;
 };
 
 struct Spread {
@@ -237,6 +239,72 @@ nlohmann::json sweep_pixels(const fs::path& mesh_path, const BenchArgs& args, co
   return rows;
 }
 
+// Growth against the 1M-triangle case (or the smallest of at least 1M): time and peak memory
+// per triangle, as a percentage of linear (100% = linear; 120% = 20% worse than linear).
+nlohmann::json report_growth(const std::vector<CaseResult>& results) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const char* format : {".obj", ".ply"}) {
+    const CaseResult* base = nullptr;
+    for (const CaseResult& r : results)
+      if (r.name.ends_with(format) && r.triangles >= 1'000'000 && (!base || r.triangles < base->triangles)) base = &r;
+    if (!base) continue;
+    for (const CaseResult& r : results) {
+      if (!r.name.ends_with(format) || r.triangles <= base->triangles) continue;
+      const double n = double(r.triangles) / double(base->triangles);
+      const auto percent = [&](double now, double then) { return then > 0 ? 100.0 * now / then / n : 0.0; };
+      const double lines = percent(r.lines_svg.median, base->lines_svg.median);
+      const double toon = percent(r.toon_png.median, base->toon_png.median);
+      const double peak = percent(r.peak_mb.max, base->peak_mb.max);
+      std::printf("%-28s growth against %s (x%.1f triangles): lines->SVG x%.2f (%.0f%% of linear), toon x%.2f "
+                  "(%.0f%%), peak x%.2f (%.0f%%)\n",
+                  r.name.c_str(), base->name.c_str(), n, r.lines_svg.median / base->lines_svg.median, lines,
+                  r.toon_png.median / base->toon_png.median, toon, r.peak_mb.max / base->peak_mb.max, peak);
+      std::map<std::string, double> stages;
+      for (const auto& [stage, x] : r.stages)
+        if (const auto it = base->stages.find(stage); it != base->stages.end() && it->second.median > 0)
+          stages[stage] = percent(x.median, it->second.median);
+      std::printf("%-28s stage growth (%% of linear):", "");
+      for (const auto& [stage, pct] : stages) std::printf(" %s %.0f%%", stage.c_str(), pct);
+      std::printf("\n");
+      rows.push_back({{"kind", "growth"}, {"name", r.name}, {"against", base->name}, {"triangle_ratio", n},
+                      {"lines_svg_percent_of_linear", lines}, {"toon_png_percent_of_linear", toon},
+                      {"peak_percent_of_linear", peak}, {"stages_percent_of_linear", stages}});
+    }
+  }
+  std::fflush(stdout);
+  return rows;
+}
+
+// Print sizes: toon + lines on a page at print_dpi, to PNG and PDF in one run; wall time and
+// peak memory (the rasters and PDF are made in bands, so memory should not follow the page).
+nlohmann::json bench_pages(const fs::path& mesh_path, const BenchArgs& args, const fs::path& dir) {
+  nlohmann::json rows = nlohmann::json::array();
+  const fs::path png = dir / "bench-page.png", pdf = dir / "bench-page.pdf";
+  for (const std::string& page : args.pages) {
+    char dpi[32];
+    std::snprintf(dpi, sizeof dpi, "%g", args.print_dpi);
+    const std::vector<std::string> cmd = {"render", mesh_path.string(), "--style", "toon", "--view", "front",
+                                          "--page", page, "--dpi", dpi, "--max-pixels", "10000000000",
+                                          "-o", png.string(), "-o", pdf.string(), "--quiet"};
+    std::vector<double> seconds, peak;
+    for (int r = 0; r < args.runs; ++r) {
+      const ProcessRun run = run_self(cmd);
+      if (run.exit_code != 0) throw InputError(mesh_path.string() + ": bench: the page render failed");
+      seconds.push_back(run.seconds);
+      peak.push_back(run.peak_mb);
+    }
+    const Spread t = spread(seconds), m = spread(peak);
+    std::printf("%-28s page %s at %s dpi, toon + lines -> PNG + PDF %s  peak %.0f MB\n",
+                mesh_path.filename().string().c_str(), page.c_str(), dpi, fmt(t).c_str(), m.max);
+    std::fflush(stdout);
+    rows.push_back({{"kind", "page"}, {"name", mesh_path.filename().string()}, {"page", page}, {"dpi", args.print_dpi},
+                    {"seconds", {{"median", t.median}, {"min", t.min}, {"max", t.max}}}, {"peak_mb", m.max}});
+  }
+  fs::remove(png);
+  fs::remove(pdf);
+  return rows;
+}
+
 }  // namespace
 
 void add_bench_command(CLI::App& app) {
@@ -254,6 +322,11 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--pixel-sweep", args->pixel_sweep,
                   "Also time the toon render of the largest generated blob at these square image sides, "
                   "e.g. 512 1024 2048 4096 (time against pixels)");
+  cmd->add_option("--pages", args->pages,
+                  "Also time toon + lines to PNG and PDF on these pages (e.g. A3 A1) at --print-dpi, on the "
+                  "largest generated blob: wall time and peak memory");
+  cmd->add_option("--print-dpi", args->print_dpi, "Resolution of the --pages rows (default 600)")
+      ->check(CLI::Range(10.0, 2400.0));
   cmd->callback([args]() {
     const bool temporary = args->work_dir.empty();
     const fs::path dir = temporary ? fs::temp_directory_path() / ("linework-bench-" + std::to_string(::getpid()))
@@ -262,6 +335,7 @@ void add_bench_command(CLI::App& app) {
     std::printf("linework bench: %s, %d runs per case, %ld cores\n", args->image.c_str(), args->runs,
                 ::sysconf(_SC_NPROCESSORS_ONLN));
     nlohmann::json all = nlohmann::json::array();
+    std::vector<CaseResult> generated;
     for (std::uint64_t n : args->sizes) {
       const fs::path obj = dir / ("blob-" + std::to_string(n) + ".obj");
       const fs::path ply = dir / ("blob-" + std::to_string(n) + ".ply");
@@ -274,7 +348,14 @@ void add_bench_command(CLI::App& app) {
         const CaseResult r = bench_mesh(path.filename().string(), path, *args, dir);
         print_result(r);
         all.push_back(to_json(r));
+        generated.push_back(r);
       }
+    }
+    for (const nlohmann::json& row : report_growth(generated)) all.push_back(row);
+    if (!args->pages.empty() && !args->sizes.empty()) {
+      const std::uint64_t largest = *std::max_element(args->sizes.begin(), args->sizes.end());
+      for (const nlohmann::json& row : bench_pages(dir / ("blob-" + std::to_string(largest) + ".obj"), *args, dir))
+        all.push_back(row);
     }
     if (!args->pixel_sweep.empty() && !args->sizes.empty()) {
       const std::uint64_t largest = *std::max_element(args->sizes.begin(), args->sizes.end());

@@ -1,6 +1,9 @@
 #include "apps/pipeline.h"
 
 #include <algorithm>
+#include <chrono>
+#include <functional>
+#include <memory>
 #include <optional>
 
 #include <tbb/parallel_invoke.h>
@@ -72,17 +75,18 @@ LineTypeSet occluder_types() {
 
 }  // namespace
 
-// Memory grows with width x height (float RGBA buffers: about 35 bytes a pixel in all), time with
-// the samples too; a typo such as --dpi 30000 must be refused, not start a 50 GB allocation.
+// Rasters and PDF are made in bands, so memory no longer grows with width x height; disk and
+// time still do, and a typo such as --dpi 30000 must be refused, not start a day-long render
+// of a 20 GB file.
 void check_image_size(const Canvas& canvas, const RenderSettings& s) {
   const std::uint64_t pixels = std::uint64_t(canvas.width) * std::uint64_t(canvas.height);
   const std::string size = std::to_string(canvas.width) + "x" + std::to_string(canvas.height);
   char gigabytes[32];
-  std::snprintf(gigabytes, sizeof gigabytes, "%.1f", double(pixels) * 35.0 / double(1u << 30));
+  std::snprintf(gigabytes, sizeof gigabytes, "%.1f", double(pixels) * 4.0 / double(1u << 30));
   if (pixels > s.max_pixels)
     throw InputError("image size " + size + " is " + std::to_string(pixels) + " pixels, over --max-pixels " +
-                     std::to_string(s.max_pixels) + " (it would need about " + gigabytes +
-                     " GB): use a smaller --size, --dpi or --page, or raise --max-pixels");
+                     std::to_string(s.max_pixels) + " (" + gigabytes +
+                     " GB of 8-bit RGBA before compression): use a smaller --size, --dpi or --page, or raise --max-pixels");
   const std::uint64_t samples = pixels * std::uint64_t(std::max(1, s.shade.samples));
   if (s.shading && samples > 16 * s.max_pixels)
     throw InputError("image size " + size + " with --samples " + std::to_string(s.shade.samples) + " is " +
@@ -394,6 +398,36 @@ std::string drawing_description(const RenderSettings& settings, const Camera& ca
   return text + ". Camera: " + camera_text;
 }
 
+// One SVG output: the strokes (plotter-ready when asked), over the shading when given.
+void write_svg_output(const RenderSettings& settings, const Canvas& canvas, const Camera& camera, const fs::path& out,
+                      const std::vector<Stroke>& strokes, const Image* underlay, RenderReport& report) {
+  SvgOptions svg;
+  svg.width_px = canvas.width;
+  svg.height_px = canvas.height;
+  svg.mm_per_px = canvas.mm_per_px;
+  if (canvas.page) {  // the whole page, the drawing inside its margins, as in the PDF
+    const PageLayout layout = layout_for(canvas);
+    svg.page_width_mm = layout.page.width_mm;
+    svg.page_height_mm = layout.page.height_mm;
+    svg.image_x_mm = layout.image_x_mm;
+    svg.image_y_mm = layout.image_y_mm;
+  }
+  svg.title = settings.meshes.empty() ? std::string("Linework drawing") : settings.meshes.front().stem().string();
+  svg.description = drawing_description(settings, camera);
+  svg.id_prefix = out.stem().string();
+  if (settings.output.plotter) {
+    PlotterOptions plot = settings.output.plotter_options;
+    plot.mm_per_px = canvas.mm_per_px;
+    PlotterReport plot_report;
+    const PlotPlan plan = plan_plot(strokes, plot, &plot_report);
+    report.plotter_summary = describe(plot_report);
+    write_plotter_svg(out, plan, svg, settings.output.pen_width_mm);
+    return;
+  }
+  if (underlay != nullptr) svg.underlay_png = encode_png(*underlay);
+  write_svg(out, strokes, svg);
+}
+
 }  // namespace
 
 // The outputs, each by its own writer. Raster outputs share one composited image; it takes
@@ -418,31 +452,8 @@ void write_outputs(const RenderSettings& settings, const Canvas& canvas, const C
     write_image(*composited, out, image_write_options(settings, canvas));
   };
   const auto write_svg_file = [&](const fs::path& out) {
-    SvgOptions svg;
-    svg.width_px = canvas.width;
-    svg.height_px = canvas.height;
-    svg.mm_per_px = canvas.mm_per_px;
-    if (canvas.page) {  // the whole page, the drawing inside its margins, as in the PDF
-      const PageLayout layout = layout_for(canvas);
-      svg.page_width_mm = layout.page.width_mm;
-      svg.page_height_mm = layout.page.height_mm;
-      svg.image_x_mm = layout.image_x_mm;
-      svg.image_y_mm = layout.image_y_mm;
-    }
-    svg.title = title;
-    svg.description = description;
-    svg.id_prefix = out.stem().string();
-    if (settings.output.plotter) {
-      PlotterOptions plot = settings.output.plotter_options;
-      plot.mm_per_px = canvas.mm_per_px;
-      PlotterReport plot_report;
-      const PlotPlan plan = plan_plot(strokes, plot, &plot_report);
-      report.plotter_summary = describe(plot_report);
-      write_plotter_svg(out, plan, svg, settings.output.pen_width_mm);
-      return;
-    }
-    if (settings.output.svg_shading && shaded) svg.underlay_png = encode_png(shading);
-    write_svg(out, strokes, svg);
+    write_svg_output(settings, canvas, camera, out, strokes, settings.output.svg_shading && shaded ? &shading : nullptr,
+                     report);
   };
   const auto write_pdf_file = [&](const fs::path& out) {
     PdfOptions pdf;
@@ -461,6 +472,106 @@ void write_outputs(const RenderSettings& settings, const Canvas& canvas, const C
     }
   }
   outputs.commit();
+}
+
+int band_rows_for(const RenderSettings& settings, const ShadeOptions& shade, int width, int height) {
+  // About 4 million pixels: 64 MB of float shading and a few smaller buffers per band, enough
+  // rows that both cores have tiles to shade and PNG bands (64 rows) to compress.
+  constexpr std::int64_t kBandPixels = std::int64_t(1) << 22;
+  int rows = settings.output.band_rows > 0 ? settings.output.band_rows
+                                           : int(std::max<std::int64_t>(1, kBandPixels / std::max(width, 1)));
+  // The pixel pass works on whole blocks: a band starts at a multiple of the block.
+  const int block = settings.shading ? std::max(effective_pixel_block(shade), 1) : 1;
+  rows = (rows + block - 1) / block * block;
+  return std::clamp(rows, 1, std::max(height, 1));
+}
+
+namespace {
+
+// Calls body() once each of `targets` from `i` on has a temporary (write_atomically, nested),
+// its path in temporaries[k]: files written side by side, all renamed (or all removed) at the end.
+void with_temporaries(const std::vector<fs::path>& targets, std::size_t i, std::vector<fs::path>& temporaries,
+                      const std::function<void()>& body) {
+  if (i == targets.size()) {
+    body();
+    return;
+  }
+  write_atomically(targets[i], [&](const fs::path& tmp) {
+    temporaries[i] = tmp;
+    with_temporaries(targets, i + 1, temporaries, body);
+  });
+}
+
+}  // namespace
+
+void write_outputs_in_bands(const RenderSettings& settings, const Canvas& canvas, const Camera& camera,
+                            const RowShader* shader, const ShadeOptions& shade, const std::vector<Stroke>& strokes,
+                            RenderReport& report) {
+  const int width = canvas.width, height = canvas.height;
+  const int rows = band_rows_for(settings, shade, width, height);
+  const int block = effective_pixel_block(shade);
+  const bool pixelated = shader != nullptr && (block > 1 || shade.pixelate.palette_colors > 0);
+  double shade_seconds = 0;
+  const auto timed_shade = [&](int y0, int y1) {
+    const auto start = std::chrono::steady_clock::now();
+    Image band = shader->shade(y0, y1, report.shading);
+    shade_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return band;
+  };
+  const auto start = std::chrono::steady_clock::now();
+  // The pixel pass needs every block before its palette: the blocks are made first (a 64th of
+  // the pixels at the default 8 px block), then each band is filled from them.
+  std::vector<glm::vec4> blocks;
+  if (pixelated) {
+    for (int y0 = 0; y0 < height; y0 += rows) append_pixel_blocks(timed_shade(y0, std::min(height, y0 + rows)),
+                                                                  std::max(block, 1), shade.pixelate.mode, blocks);
+    quantize_pixel_blocks(blocks, shade.pixelate.palette_colors);
+  }
+  const auto shading_rows = [&](int y0, int y1) {
+    if (shader == nullptr) return Image(width, y1 - y0, glm::vec4(1.0f));
+    if (pixelated) return expand_pixel_blocks(blocks, width, std::max(block, 1), y0, y1);
+    return timed_shade(y0, y1);
+  };
+
+  std::vector<fs::path> banded, svgs;
+  for (const fs::path& out : settings.outputs) (*output_kind(out) == OutputKind::svg ? svgs : banded).push_back(out);
+  const std::string title = settings.meshes.empty() ? std::string("Linework drawing")
+                                                    : settings.meshes.front().stem().string();
+  const StrokeRows stroke_extent = stroke_rows(strokes);
+  OutputTransaction outputs;  // every output complete before any is renamed into place
+  std::vector<fs::path> temporaries(banded.size());
+  with_temporaries(banded, 0, temporaries, [&] {
+    std::vector<std::unique_ptr<ImageRowWriter>> rasters;
+    std::vector<std::unique_ptr<PdfBandWriter>> pdfs;
+    for (std::size_t i = 0; i < banded.size(); ++i) {
+      if (*output_kind(banded[i]) == OutputKind::pdf) {
+        PdfOptions pdf;
+        pdf.layout = layout_for(canvas);
+        pdf.embed_shading = shader != nullptr;
+        pdf.title = title;
+        pdf.subject = drawing_description(settings, camera);
+        pdfs.push_back(std::make_unique<PdfBandWriter>(temporaries[i], pdf));
+      } else {
+        rasters.push_back(std::make_unique<ImageRowWriter>(temporaries[i], width, height,
+                                                           image_write_options(settings, canvas)));
+      }
+    }
+    for (int y0 = 0; y0 < height; y0 += rows) {
+      const int y1 = std::min(height, y0 + rows);
+      Image band = shading_rows(y0, y1);
+      for (auto& pdf : pdfs) pdf->add_shading_rows(band, y0);  // the shading alone, lines above it
+      if (rasters.empty()) continue;
+      composite_strokes_rows(band, y0, strokes, stroke_extent);
+      for (auto& raster : rasters) raster->write(band);
+    }
+    for (auto& raster : rasters) raster->finish();
+    for (auto& pdf : pdfs) pdf->finish(strokes);
+  });
+  for (const fs::path& out : svgs) write_svg_output(settings, canvas, camera, out, strokes, nullptr, report);
+  outputs.commit();
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.stage_seconds.emplace_back("shade", shade_seconds);
+  report.stage_seconds.emplace_back("write", total - shade_seconds);
 }
 
 RenderReport render(const RenderSettings& settings, Progress& progress) {
@@ -513,6 +624,19 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   if (needed.lines) {
     timer.start("lines");
     strokes = draw_strokes(mesh, *topology, *scene, camera, settings.lines, canvas, normals, report);
+  }
+
+  // Print sizes do not fit in memory whole: shade, composite and write in bands of rows.
+  // (An SVG underlay is one embedded PNG of the whole shading: --svg-shading renders whole.)
+  const bool banded = settings.output.band_rows >= 0 && !(settings.output.svg_shading && needed.shading);
+  if (banded) {
+    timer.stop();  // the banded writer times shade and write itself
+    progress.stage("shade+write");
+    std::optional<RowShader> shader;
+    if (needed.shading) shader.emplace(mesh, *scene, camera, shade, normals);
+    write_outputs_in_bands(settings, canvas, camera, shader ? &*shader : nullptr, shade, strokes, report);
+    progress.finish();
+    return report;
   }
 
   Image shading;

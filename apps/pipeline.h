@@ -64,6 +64,10 @@ struct OutputSettings {
   PlotterOptions plotter_options;
   double pen_width_mm = 0.3;
   std::string command_line;            // for the metadata of SVG and PDF files; empty: none
+  // Rasters and PDF are shaded, composited and written this many rows at a time (--band-rows),
+  // so memory does not grow with the image. 0: chosen, about 4 million pixels a band
+  // (band_rows_for); -1: the whole image at once (as write_outputs; --svg-shading does so too).
+  int band_rows = 0;
 };
 
 // "cpu": exact lines over CPU shading; "gl": the report's geometry-shader technique.
@@ -97,9 +101,10 @@ struct RenderSettings {
   OutputSettings output;
   Backend backend = Backend::cpu;
   bool quiet = false;
-  // Refused above this: width x height (memory: about 35 bytes a pixel), and width x height x
-  // samples above 16 times it (time).
-  std::uint64_t max_pixels = 150'000'000;
+  // Refused above this: width x height (disk and time: rasters and PDF are made in bands, so
+  // memory stays a few bands whatever the size), and width x height x samples above 16 times
+  // it (time).
+  std::uint64_t max_pixels = 600'000'000;  // A0 at 600 dpi is 558 million
 };
 
 // What a render did, for --timings and --line-stats; the command decides what to print.
@@ -175,6 +180,18 @@ std::vector<Stroke> draw_strokes(const Mesh& mesh, const Topology& topology, con
 // `camera` goes into the metadata of SVG and PDF files.
 void write_outputs(const RenderSettings& settings, const Canvas& canvas, const Camera& camera, Image shading,
                    bool shaded, const std::vector<Stroke>& strokes, RenderReport& report);
+
+// Rows per band for this canvas and settings: band_rows when given, else about 4 million
+// pixels' worth (at least one row); a multiple of the pixel pass's block.
+int band_rows_for(const RenderSettings& settings, const ShadeOptions& shade, int width, int height);
+
+// write_outputs, band by band: each band of rows is shaded (by `shader`, null: white paper, or
+// by expanding the pixel pass's blocks), added to every PDF, composited with the strokes that
+// reach it and appended to every raster, then dropped. The files are those write_outputs makes
+// (PNG byte for byte; see composite_strokes_rows for the one-level tolerance on stroke edges).
+void write_outputs_in_bands(const RenderSettings& settings, const Canvas& canvas, const Camera& camera,
+                            const RowShader* shader, const ShadeOptions& shade, const std::vector<Stroke>& strokes,
+                            RenderReport& report);
 
 RenderReport render(const RenderSettings& settings, Progress& progress);
 

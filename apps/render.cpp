@@ -248,9 +248,14 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
   output->add_option("--margin", s.output.margin_mm, "Page margin in mm (with --page)")->check(finite_range(0.0, 1000.0));
   output->add_option("--bits", s.output.bits, "Bits per channel for PNG/TIFF: 8 or 16")->check(CLI::IsMember({8, 16}));
   output->add_option("--max-pixels", s.max_pixels,
-                     "Refuse images over this many pixels, width x height (default 150000000, about 5 GB), "
-                     "or over 16 times it in width x height x samples")
+                     "Refuse images over this many pixels, width x height (default 600000000: A0 at 600 dpi "
+                     "fits), or over 16 times it in width x height x samples. A guard for disk and time, not "
+                     "memory: rasters and PDF are made in bands of rows, so memory stays a few bands")
       ->check(finite_range(1, 1e12));
+  output->add_option("--band-rows", s.output.band_rows,
+                     "Rows per band of the banded raster and PDF output (default 0: about 4 million pixels a "
+                     "band; -1: the whole image at once)")
+      ->check(finite_range(-1, kMaxImageSide));
   output->add_flag("--svg-shading", s.output.svg_shading, "Embed the shading under the SVG line art");
   output->add_flag("--plotter", s.output.plotter,
                    "Plotter-ready SVG: chains merged, duplicates removed, simplified, ordered to cut pen-up travel");

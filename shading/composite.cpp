@@ -48,14 +48,15 @@ SurfacePtr checked_surface(cairo_surface_t* s, const char* what) {
   return out;
 }
 
-// Coverage of the given strokes in an A8 surface of the image's size.
+// Coverage of the given strokes in an A8 surface of the image's size (of rows y0.. of it).
 SurfacePtr coverage_surface(int width, int height, const std::vector<Stroke>& strokes,
-                            const std::vector<std::size_t>& indices) {
+                            const std::vector<std::size_t>& indices, int y0 = 0) {
   SurfacePtr surface =
       checked_surface(cairo_image_surface_create(CAIRO_FORMAT_A8, width, height), "stroke layer");
   ContextPtr cr(cairo_create(surface.get()));
   cairo_set_source_rgba(cr.get(), 1, 1, 1, 1);
   cairo_set_antialias(cr.get(), CAIRO_ANTIALIAS_GOOD);
+  if (y0 != 0) cairo_translate(cr.get(), 0.0, -double(y0));
   for (std::size_t i : indices) cairo_drawing::draw_stroke(cr.get(), strokes[i]);
   cairo_surface_flush(surface.get());
   return surface;
@@ -84,25 +85,57 @@ void check_width_profiles(const std::vector<Stroke>& strokes) {
 
 }  // namespace
 
-void composite_strokes(Image& shading, const std::vector<Stroke>& strokes) {
+StrokeRows stroke_rows(const std::vector<Stroke>& strokes) {
+  StrokeRows rows;
+  rows.top.resize(strokes.size());
+  rows.bottom.resize(strokes.size());
+  for (std::size_t i = 0; i < strokes.size(); ++i) {
+    const Stroke& s = strokes[i];
+    double lo = 1e300, hi = -1e300;
+    for (const glm::dvec3& p : s.line.points) {
+      lo = std::min(lo, p.y);
+      hi = std::max(hi, p.y);
+    }
+    // A Bezier lies inside its controls' hull.
+    for (const glm::dvec2& p : s.curve) {
+      lo = std::min(lo, p.y);
+      hi = std::max(hi, p.y);
+    }
+    double half = 0.5 * s.style.width_px;
+    for (double w : s.widths_px) half = std::max(half, 0.5 * w);
+    rows.top[i] = lo - half - 2.0;
+    rows.bottom[i] = hi + half + 2.0;
+  }
+  return rows;
+}
+
+void composite_strokes_rows(Image& band, int y0, const std::vector<Stroke>& strokes, const StrokeRows& rows) {
   check_width_profiles(strokes);
-  if (shading.width <= 0 || shading.height <= 0) return;
-  for (const std::vector<std::size_t>& group : colour_groups(strokes)) {
+  if (band.width <= 0 || band.height <= 0) return;
+  LW_CHECK(rows.top.size() == strokes.size());
+  const double top = double(y0), bottom = double(y0 + band.height);
+  for (std::vector<std::size_t> group : colour_groups(strokes)) {
     const glm::vec4 colour = strokes[group.front()].style.color;  // linear, straight alpha
     const glm::vec4 premultiplied(glm::vec3(colour) * colour.a, colour.a);
-    SurfacePtr layer = coverage_surface(shading.width, shading.height, strokes, group);
+    std::erase_if(group, [&](std::size_t i) { return !(rows.bottom[i] >= top && rows.top[i] <= bottom); });
+    if (group.empty()) continue;
+    SurfacePtr layer = coverage_surface(band.width, band.height, strokes, group, y0);
     const unsigned char* data = cairo_image_surface_get_data(layer.get());
     const int stride = cairo_image_surface_get_stride(layer.get());
-    tbb::parallel_for(0, shading.height, [&](int y) {
+    tbb::parallel_for(0, band.height, [&](int y) {
       const unsigned char* row = data + std::ptrdiff_t(y) * stride;
-      for (int x = 0; x < shading.width; ++x) {
+      for (int x = 0; x < band.width; ++x) {
         if (row[x] == 0) continue;
         const float coverage = float(row[x]) * (1.0f / 255.0f);
-        glm::vec4& dst = shading.at(x, y);
+        glm::vec4& dst = band.at(x, y);
         dst = premultiplied * coverage + dst * (1.0f - colour.a * coverage);
       }
     });
   }
+}
+
+void composite_strokes(Image& shading, const std::vector<Stroke>& strokes) {
+  composite_strokes_rows(shading, 0, strokes, stroke_rows(strokes));
 }
 
 std::vector<float> stroke_coverage(int width, int height, const std::vector<Stroke>& strokes) {

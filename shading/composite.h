@@ -17,6 +17,19 @@ namespace lw {
 // pixels: (0,0) is the top-left corner of the top-left pixel.
 void composite_strokes(Image& shading, const std::vector<Stroke>& strokes);
 
+// The rows each stroke can touch (its points or curve controls, its widest half width and a
+// pixel for anti-aliasing), for drawing an image band by band: a band skips the strokes that
+// cannot reach it, which leaves its pixels exactly as they were.
+struct StrokeRows {
+  std::vector<double> top, bottom;  // per stroke: image y of its upper and lower reach
+};
+StrokeRows stroke_rows(const std::vector<Stroke>& strokes);
+// composite_strokes on a band of an image: `band` holds image rows [y0, y0 + band.height).
+// Every pixel comes out as in composite_strokes on the whole image (cairo draws the strokes
+// translated by -y0, a whole number of pixels, clipped to the band), up to cairo's rounding of
+// the shifted coordinates to its 1/256 pixel grid: at most one level of coverage on an edge.
+void composite_strokes_rows(Image& band, int y0, const std::vector<Stroke>& strokes, const StrokeRows& rows);
+
 // The union coverage (0..1, row-major from the top) the strokes leave on a width x height
 // raster, ignoring colour: what composite_strokes blends, for masks and tests.
 std::vector<float> stroke_coverage(int width, int height, const std::vector<Stroke>& strokes);

@@ -3,6 +3,7 @@
 // 8-bit files get the sRGB transfer curve on write; EXR keeps the linear floats.
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -39,6 +40,27 @@ struct ImageWriteOptions {
 // PNG is written natively; the other formats load the OpenImageIO plugin on first use.
 void write_image(const Image& image, const std::filesystem::path& path,
                  const ImageWriteOptions& options = {});
+
+// A raster file written a band of rows at a time, top to bottom, so a print-size image never
+// has to be held whole: PNG by PngRowWriter (png_io.h), TIFF, EXR and JPEG through the
+// OpenImageIO plugin's scanline output. The file is the one write_image makes of the whole
+// image. Writes `path` directly (the format by its extension): callers wrap it in
+// write_atomically. Throws InputError on failure.
+class ImageRowWriter {
+ public:
+  ImageRowWriter(const std::filesystem::path& path, int width, int height, const ImageWriteOptions& options);
+  ~ImageRowWriter();
+  ImageRowWriter(const ImageRowWriter&) = delete;
+  ImageRowWriter& operator=(const ImageRowWriter&) = delete;
+  // The next rows.height rows (rows.width must be the image's).
+  void write(const Image& rows);
+  // After the last row: completes the file.
+  void finish();
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 // Reads PNG (natively) or any image OpenImageIO knows (through its plugin, loaded on first
 // use) into linear premultiplied RGBA; integer files are taken as sRGB. Throws InputError

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <tbb/blocked_range.h>
@@ -90,6 +91,9 @@ struct OiioPlugin {
   decltype(&lw_oiio_write) write = nullptr;
   decltype(&lw_oiio_read) read = nullptr;
   decltype(&lw_oiio_free) free = nullptr;
+  decltype(&lw_oiio_open_writer) open_writer = nullptr;
+  decltype(&lw_oiio_write_rows) write_rows = nullptr;
+  decltype(&lw_oiio_close_writer) close_writer = nullptr;
   std::string error;  // why it could not be loaded, when `write` is null
 };
 
@@ -133,7 +137,11 @@ OiioPlugin load_plugin() {
     plugin.write = reinterpret_cast<decltype(&lw_oiio_write)>(dlsym(handle, "lw_oiio_write"));
     plugin.read = reinterpret_cast<decltype(&lw_oiio_read)>(dlsym(handle, "lw_oiio_read"));
     plugin.free = reinterpret_cast<decltype(&lw_oiio_free)>(dlsym(handle, "lw_oiio_free"));
-    if (!plugin.write || !plugin.read || !plugin.free) {
+    plugin.open_writer = reinterpret_cast<decltype(&lw_oiio_open_writer)>(dlsym(handle, "lw_oiio_open_writer"));
+    plugin.write_rows = reinterpret_cast<decltype(&lw_oiio_write_rows)>(dlsym(handle, "lw_oiio_write_rows"));
+    plugin.close_writer = reinterpret_cast<decltype(&lw_oiio_close_writer)>(dlsym(handle, "lw_oiio_close_writer"));
+    if (!plugin.write || !plugin.read || !plugin.free || !plugin.open_writer || !plugin.write_rows ||
+        !plugin.close_writer) {
       plugin = {};
       plugin.error = candidate.string() + " is not Linework's OpenImageIO plugin";
     }
@@ -194,65 +202,116 @@ PluginImage read_with_plugin(const fs::path& path, int max_side = 0) {
 
 }  // namespace
 
-void write_image(const Image& image, const fs::path& path, const ImageWriteOptions& options) {
+struct ImageRowWriter::State {
+  fs::path path;
+  int width = 0, height = 0, rows_written = 0;
+  bool exr = false, keep_alpha = true;
+  int bits = 8;
+  std::optional<PngRowWriter> png;
+  const OiioPlugin* plugin = nullptr;
+  LwOiioWriter* oiio = nullptr;  // closed by finish or the destructor
+  std::string date_time;
+};
+
+ImageRowWriter::ImageRowWriter(const fs::path& path, int width, int height, const ImageWriteOptions& options)
+    : state_(std::make_unique<State>()) {
   const std::string ext = lower_extension(path);
   const bool png = ext == ".png";
   const bool exr = ext == ".exr";
   const bool jpeg = ext == ".jpg" || ext == ".jpeg";
   if (!png && ext != ".tif" && ext != ".tiff" && !exr && !jpeg)
     throw InputError(path.string() + ": unknown image format '" + ext + "' (use .png, .tif, .exr or .jpg)");
-  if (image.width <= 0 || image.height <= 0) throw InputError(path.string() + ": cannot write an empty image");
-  const bool keep_alpha = options.alpha && !jpeg;
-  const int bits = (options.bits == 16 && !jpeg) ? 16 : 8;
-  const int channels = exr ? 4 : (keep_alpha ? 4 : 3);
-
+  if (width <= 0 || height <= 0) throw InputError(path.string() + ": cannot write an empty image");
+  State& s = *state_;
+  s.path = path;
+  s.width = width;
+  s.height = height;
+  s.exr = exr;
+  s.keep_alpha = options.alpha && !jpeg;
+  s.bits = (options.bits == 16 && !jpeg) ? 16 : 8;
+  const int channels = exr ? 4 : (s.keep_alpha ? 4 : 3);
   if (png) {
-    RawImage raw;
-    raw.width = image.width;
-    raw.height = image.height;
-    raw.channels = channels;
-    raw.bits = bits;
-    if (bits == 16) {
-      raw.bytes16 = quantize<std::uint16_t>(image, keep_alpha, 65535.0f);
-    } else {
-      raw.bytes8 = quantize8(image, keep_alpha);
-    }
     PngWriteOptions png_options;
     png_options.dpi = options.dpi;
-    write_atomically(path, [&](const fs::path& tmp) { write_png(raw, tmp, png_options); });
+    s.png.emplace(path, width, height, channels, s.bits, png_options);
     return;
   }
-
-  const OiioPlugin& plugin = oiio_plugin(path, "writing " + ext.substr(1));
-  std::vector<std::uint8_t> bytes8;
-  std::vector<std::uint16_t> bytes16;
+  s.plugin = &oiio_plugin(path, "writing " + ext.substr(1));
   LwOiioWriteRequest request{};
-  request.width = image.width;
-  request.height = image.height;
+  const std::string path_name = path.string();
+  request.path = path_name.c_str();
+  request.width = width;
+  request.height = height;
   request.channels = channels;
   request.dpi = options.dpi;
   request.colour_space = exr ? "Linear" : "sRGB";
-  const std::string date_time = source_date("%Y:%m:%d %H:%M:%S");
-  request.date_time = date_time.c_str();
+  s.date_time = source_date("%Y:%m:%d %H:%M:%S");
+  request.date_time = s.date_time.c_str();
   if (exr) {
     request.sample_type = lw_oiio_float;  // linear, premultiplied
-    request.pixels = image.pixels.data();
     request.file_half = 1;
     request.compression = "zip";
-  } else if (bits == 16) {
-    bytes16 = quantize<std::uint16_t>(image, keep_alpha, 65535.0f);
-    request.sample_type = lw_oiio_u16;
-    request.pixels = bytes16.data();
   } else {
-    bytes8 = quantize8(image, keep_alpha);
-    request.sample_type = lw_oiio_u8;
-    request.pixels = bytes8.data();
+    request.sample_type = s.bits == 16 ? lw_oiio_u16 : lw_oiio_u8;
   }
-  write_atomically(path, [&](const fs::path& tmp) {
-    const std::string tmp_name = tmp.string();
-    request.path = tmp_name.c_str();
+  char error[kErrorSize] = {};
+  s.oiio = s.plugin->open_writer(&request, error, sizeof error);
+  if (!s.oiio) throw InputError(path.string() + ": cannot write: " + error);
+}
+
+ImageRowWriter::~ImageRowWriter() {
+  if (state_ && state_->oiio) state_->plugin->close_writer(state_->oiio, nullptr, 0);
+}
+
+void ImageRowWriter::write(const Image& rows) {
+  State& s = *state_;
+  LW_CHECK(rows.width == s.width && s.rows_written + rows.height <= s.height);
+  if (rows.height == 0) return;
+  std::vector<std::uint8_t> bytes8;
+  std::vector<std::uint16_t> bytes16;
+  const void* pixels = rows.pixels.data();
+  if (s.bits == 16 && !s.exr) {
+    bytes16 = quantize<std::uint16_t>(rows, s.keep_alpha, 65535.0f);
+    pixels = bytes16.data();
+  } else if (!s.exr) {
+    bytes8 = quantize8(rows, s.keep_alpha);
+    pixels = bytes8.data();
+  }
+  if (s.png) {
+    if (s.bits == 16)
+      s.png->write_rows(bytes16.data(), rows.height);
+    else
+      s.png->write_rows(bytes8.data(), rows.height);
+  } else {
     char error[kErrorSize] = {};
-    if (!plugin.write(&request, error, sizeof error)) throw InputError(path.string() + ": cannot write: " + error);
+    if (!s.plugin->write_rows(s.oiio, s.rows_written, s.rows_written + rows.height, pixels, error, sizeof error))
+      throw InputError(s.path.string() + ": cannot write: " + error);
+  }
+  s.rows_written += rows.height;
+}
+
+void ImageRowWriter::finish() {
+  State& s = *state_;
+  LW_CHECK(s.rows_written == s.height);
+  if (s.png) {
+    s.png->finish();
+    return;
+  }
+  LwOiioWriter* writer = s.oiio;
+  s.oiio = nullptr;
+  char error[kErrorSize] = {};
+  if (!s.plugin->close_writer(writer, error, sizeof error)) throw InputError(s.path.string() + ": cannot write: " + error);
+}
+
+void write_image(const Image& image, const fs::path& path, const ImageWriteOptions& options) {
+  const std::string ext = lower_extension(path);
+  if (ext != ".png" && ext != ".tif" && ext != ".tiff" && ext != ".exr" && ext != ".jpg" && ext != ".jpeg")
+    throw InputError(path.string() + ": unknown image format '" + ext + "' (use .png, .tif, .exr or .jpg)");
+  if (image.width <= 0 || image.height <= 0) throw InputError(path.string() + ": cannot write an empty image");
+  write_atomically(path, [&](const fs::path& tmp) {
+    ImageRowWriter writer(tmp, image.width, image.height, options);
+    writer.write(image);
+    writer.finish();
   });
 }
 

@@ -1,5 +1,6 @@
 #include "shading/pdf.h"
 
+#include <algorithm>
 #include <memory>
 
 #include <cairo-pdf.h>
@@ -20,25 +21,26 @@ void throw_if_failed(cairo_status_t status, const std::filesystem::path& path) {
     throw InputError(path.string() + ": cannot write PDF: " + cairo_status_to_string(status));
 }
 
-void draw_page(cairo_t* cr, const Image& shading, const std::vector<Stroke>& strokes,
-               const PdfOptions& options) {
-  const PageLayout& layout = options.layout;
-  // From here on user space is image pixels, as for the raster.
+// From here on user space is image pixels, as for the raster.
+void set_image_space(cairo_t* cr, const PageLayout& layout) {
   cairo_scale(cr, kPointsPerMm, kPointsPerMm);
   cairo_translate(cr, layout.image_x_mm, layout.image_y_mm);
   cairo_scale(cr, layout.mm_per_px, layout.mm_per_px);
+}
 
-  if (options.embed_shading && shading.width > 0 && shading.height > 0) {
-    cairo_surface_t* image = cairo_drawing::srgb_surface(shading);
-    cairo_save(cr);
-    cairo_rectangle(cr, 0, 0, shading.width, shading.height);
-    cairo_clip(cr);
-    cairo_set_source_surface(cr, image, 0, 0);
-    cairo_paint(cr);
-    cairo_restore(cr);
-    cairo_surface_destroy(image);
-  }
+// Image rows [y0, y0 + rows.height) painted where they belong, clipped to themselves.
+void paint_rows(cairo_t* cr, const Image& rows, int y0) {
+  cairo_surface_t* image = cairo_drawing::srgb_surface(rows);
+  cairo_save(cr);
+  cairo_rectangle(cr, 0, y0, rows.width, rows.height);
+  cairo_clip(cr);
+  cairo_set_source_surface(cr, image, 0, y0);
+  cairo_paint(cr);
+  cairo_restore(cr);
+  cairo_surface_destroy(image);
+}
 
+void draw_strokes(cairo_t* cr, const std::vector<Stroke>& strokes) {
   // Vector colours cannot stay linear in a PDF: viewers treat DeviceRGB as sRGB.
   for (std::size_t i = 0; i < strokes.size(); ++i) {
     const glm::vec4 c = strokes[i].style.color;
@@ -49,33 +51,64 @@ void draw_page(cairo_t* cr, const Image& shading, const std::vector<Stroke>& str
 
 }  // namespace
 
-void write_pdf(const std::filesystem::path& path, const Image& shading,
-               const std::vector<Stroke>& strokes, const PdfOptions& options) {
-  for (const Stroke& s : strokes) LW_CHECK(s.widths_px.empty() || s.widths_px.size() == s.line.points.size());
+PdfBandWriter::PdfBandWriter(const std::filesystem::path& path, const PdfOptions& options)
+    : path_(path), options_(options) {
   const PageLayout& layout = options.layout;
   if (!(layout.page.width_mm > 0 && layout.page.height_mm > 0 && layout.mm_per_px > 0))
     throw InputError(path.string() + ": PDF page size and mm per pixel must be positive");
+  surface_ = cairo_pdf_surface_create(path.c_str(), layout.page.width_mm * kPointsPerMm,
+                                      layout.page.height_mm * kPointsPerMm);
+  throw_if_failed(cairo_surface_status(surface_), path);
+  cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_CREATOR, "linework");
+  if (!options.title.empty()) cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_TITLE, options.title.c_str());
+  if (!options.subject.empty())
+    cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_SUBJECT, options.subject.c_str());
+  // cairo dates every PDF with the current time unless told; an empty date is left out.
+  const std::string date = source_date("%Y-%m-%dT%H:%M:%SZ");
+  cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_CREATE_DATE, date.c_str());
+  cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_MOD_DATE, date.c_str());
+  cr_ = cairo_create(surface_);
+  set_image_space(cr_, layout);
+}
+
+PdfBandWriter::~PdfBandWriter() {
+  if (cr_) cairo_destroy(cr_);
+  if (surface_) cairo_surface_destroy(surface_);
+}
+
+void PdfBandWriter::add_shading_rows(const Image& band, int y0) {
+  if (!options_.embed_shading || band.width <= 0 || band.height <= 0) return;
+  if (last_row_.width == band.width) {
+    Image rows(band.width, band.height + 1);
+    std::copy(last_row_.pixels.begin(), last_row_.pixels.end(), rows.pixels.begin());
+    std::copy(band.pixels.begin(), band.pixels.end(), rows.pixels.begin() + band.width);
+    paint_rows(cr_, rows, y0 - 1);
+  } else {
+    paint_rows(cr_, band, y0);
+  }
+  last_row_ = Image(band.width, 1);
+  std::copy(band.pixels.end() - band.width, band.pixels.end(), last_row_.pixels.begin());
+}
+
+void PdfBandWriter::finish(const std::vector<Stroke>& strokes) {
+  for (const Stroke& s : strokes) LW_CHECK(s.widths_px.empty() || s.widths_px.size() == s.line.points.size());
+  draw_strokes(cr_, strokes);
+  cairo_show_page(cr_);
+  const cairo_status_t drawn = cairo_status(cr_);
+  cairo_destroy(cr_);
+  cr_ = nullptr;
+  throw_if_failed(drawn, path_);
+  cairo_surface_finish(surface_);  // writes the file
+  throw_if_failed(cairo_surface_status(surface_), path_);
+}
+
+void write_pdf(const std::filesystem::path& path, const Image& shading,
+               const std::vector<Stroke>& strokes, const PdfOptions& options) {
+  for (const Stroke& s : strokes) LW_CHECK(s.widths_px.empty() || s.widths_px.size() == s.line.points.size());
   write_atomically(path, [&](const std::filesystem::path& tmp) {
-    cairo_surface_t* surface = cairo_pdf_surface_create(
-        tmp.c_str(), layout.page.width_mm * kPointsPerMm, layout.page.height_mm * kPointsPerMm);
-    std::unique_ptr<cairo_surface_t, void (*)(cairo_surface_t*)> guard(surface, cairo_surface_destroy);
-    throw_if_failed(cairo_surface_status(surface), path);
-    cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATOR, "linework");
-    if (!options.title.empty()) cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_TITLE, options.title.c_str());
-    if (!options.subject.empty())
-      cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_SUBJECT, options.subject.c_str());
-    // cairo dates every PDF with the current time unless told; an empty date is left out.
-    const std::string date = source_date("%Y-%m-%dT%H:%M:%SZ");
-    cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATE_DATE, date.c_str());
-    cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_MOD_DATE, date.c_str());
-    cairo_t* cr = cairo_create(surface);
-    draw_page(cr, shading, strokes, options);
-    cairo_show_page(cr);
-    const cairo_status_t drawn = cairo_status(cr);
-    cairo_destroy(cr);
-    throw_if_failed(drawn, path);
-    cairo_surface_finish(surface);  // writes the file
-    throw_if_failed(cairo_surface_status(surface), path);
+    PdfBandWriter writer(tmp, options);
+    writer.add_shading_rows(shading, 0);
+    writer.finish(strokes);
   });
 }
 

@@ -25,4 +25,28 @@ struct PdfOptions {
 void write_pdf(const std::filesystem::path& path, const Image& shading,
                const std::vector<Stroke>& strokes, const PdfOptions& options);
 
+// The same page made as the image is, a band of rows at a time: each band of shading becomes
+// its own image on the page (with one row of the band above under its top edge, so viewers
+// that anti-alias image edges show no seam), then finish() draws the strokes above them all.
+// The file is not held as float pixels, but cairo keeps every band's 8-bit copy (4 bytes a
+// pixel) until the page is complete. Writes `path` directly: callers wrap it in
+// write_atomically. Throws InputError when writing fails.
+class PdfBandWriter {
+ public:
+  PdfBandWriter(const std::filesystem::path& path, const PdfOptions& options);
+  ~PdfBandWriter();
+  PdfBandWriter(const PdfBandWriter&) = delete;
+  PdfBandWriter& operator=(const PdfBandWriter&) = delete;
+  // Rows [y0, y0 + band.height) of the shading, top to bottom.
+  void add_shading_rows(const Image& band, int y0);
+  void finish(const std::vector<Stroke>& strokes);
+
+ private:
+  std::filesystem::path path_;
+  PdfOptions options_;
+  cairo_surface_t* surface_ = nullptr;
+  cairo_t* cr_ = nullptr;
+  Image last_row_;  // the previous band's last row, under the next band's top edge
+};
+
 }  // namespace lw

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cerrno>
 #include <cmath>
 #include <csetjmp>
 #include <cstdio>
@@ -113,55 +114,15 @@ void deflate_band(const std::uint8_t* raw, std::size_t size, const std::uint8_t*
   band.raw_size = size;
 }
 
-// Big-endian sample bytes of one row, as PNG stores them.
-void row_bytes(const RawImage& image, int y, std::uint8_t* out) {
-  const std::size_t samples = std::size_t(image.width) * std::size_t(image.channels);
-  if (image.bits == 8) {
-    std::memcpy(out, image.bytes8.data() + std::size_t(y) * samples, samples);
-    return;
-  }
-  const std::uint16_t* in = image.bytes16.data() + std::size_t(y) * samples;
-  for (std::size_t i = 0; i < samples; ++i) {
-    out[2 * i] = std::uint8_t(in[i] >> 8);
-    out[2 * i + 1] = std::uint8_t(in[i]);
-  }
-}
-
-std::vector<std::uint8_t> encode_png(const RawImage& image, const PngWriteOptions& options) {
-  const std::size_t bpp = std::size_t(image.channels) * std::size_t(image.bits / 8);
-  const std::size_t row_size = std::size_t(image.width) * bpp;
-  const std::size_t stride = row_size + 1;
-  const int band_count = (image.height + kRowsPerBand - 1) / kRowsPerBand;
-
-  // Filtering needs each row and the one above: do it per band, then deflate per band.
-  std::vector<std::uint8_t> filtered(stride * std::size_t(image.height));
-  std::vector<Band> bands{std::size_t(band_count)};
-  tbb::parallel_for(0, band_count, [&](int b) {
-    std::vector<std::uint8_t> current(row_size), above(row_size), scratch;
-    const int y0 = b * kRowsPerBand, y1 = std::min(image.height, y0 + kRowsPerBand);
-    if (y0 > 0) row_bytes(image, y0 - 1, above.data());
-    for (int y = y0; y < y1; ++y) {
-      row_bytes(image, y, current.data());
-      filter_row(current.data(), y > 0 ? above.data() : nullptr, row_size, bpp,
-                 filtered.data() + std::size_t(y) * stride, scratch);
-      std::swap(current, above);
-    }
-  });
-  tbb::parallel_for(0, band_count, [&](int b) {
-    const std::size_t begin = std::size_t(b) * kRowsPerBand * stride;
-    const std::size_t end = std::min(filtered.size(), begin + kRowsPerBand * stride);
-    const std::size_t dictionary = std::min(begin, kWindow);
-    deflate_band(filtered.data() + begin, end - begin, filtered.data() + begin - dictionary, dictionary,
-                 b + 1 == band_count, options.compression, bands[std::size_t(b)]);
-  });
-
+// The chunks before the image data.
+std::vector<std::uint8_t> png_header(int width, int height, int channels, int bits, const PngWriteOptions& options) {
   std::vector<std::uint8_t> out(kSignature.begin(), kSignature.end());
   std::vector<std::uint8_t> header;
-  put_u32(header, std::uint32_t(image.width));
-  put_u32(header, std::uint32_t(image.height));
-  header.push_back(std::uint8_t(image.bits));
-  header.push_back(image.channels == 4 ? 6 : 2);  // colour type: RGBA or RGB
-  header.insert(header.end(), {0, 0, 0});         // deflate, adaptive filtering, no interlace
+  put_u32(header, std::uint32_t(width));
+  put_u32(header, std::uint32_t(height));
+  header.push_back(std::uint8_t(bits));
+  header.push_back(channels == 4 ? 6 : 2);  // colour type: RGBA or RGB
+  header.insert(header.end(), {0, 0, 0});   // deflate, adaptive filtering, no interlace
   put_chunk(out, "IHDR", header.data(), header.size());
   if (options.srgb) {
     const std::uint8_t intent = 0;  // perceptual
@@ -180,18 +141,126 @@ std::vector<std::uint8_t> encode_png(const RawImage& image, const PngWriteOption
   }
   const std::string software = std::string("Software") + '\0' + "Linework";
   put_chunk(out, "tEXt", reinterpret_cast<const std::uint8_t*>(software.data()), software.size());
-
-  // The zlib stream: header, the bands' deflate data, the Adler-32 of everything.
-  uLong adler = 1;
-  for (const Band& band : bands) adler = adler32_combine(adler, band.adler, z_off_t(band.raw_size));
-  std::vector<std::uint8_t> first = {0x78, 0x9c};
-  first.insert(first.end(), bands.front().deflated.begin(), bands.front().deflated.end());
-  bands.front().deflated = std::move(first);
-  put_u32(bands.back().deflated, std::uint32_t(adler));
-  for (const Band& band : bands) put_chunk(out, "IDAT", band.deflated.data(), band.deflated.size());
-  put_chunk(out, "IEND", nullptr, 0);
   return out;
 }
+
+}  // namespace
+
+PngRowWriter::PngRowWriter(const fs::path& path, int width, int height, int channels, int bits,
+                           const PngWriteOptions& options)
+    : path_(path), width_(width), height_(height), channels_(channels), bits_(bits), compression_(options.compression),
+      row_size_(std::size_t(width) * std::size_t(channels) * std::size_t(bits / 8)) {
+  LW_CHECK(channels == 3 || channels == 4);
+  LW_CHECK(bits == 8 || bits == 16);
+  LW_CHECK(width > 0 && height > 0);
+  file_ = std::fopen(path.c_str(), "wb");
+  if (!file_) throw InputError(path.string() + ": cannot write the file: " + std::strerror(errno));
+  put(png_header(width, height, channels, bits, options));
+}
+
+PngRowWriter::~PngRowWriter() {
+  if (file_) std::fclose(file_);
+}
+
+void PngRowWriter::put(const std::vector<std::uint8_t>& bytes) {
+  if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size())
+    throw InputError(path_.string() + ": cannot write the file (disk full or not writable?)");
+}
+
+void PngRowWriter::write_rows(const std::uint8_t* bytes8, int rows) {
+  LW_CHECK(bits_ == 8);
+  append_rows(bytes8, rows);
+}
+
+void PngRowWriter::write_rows(const std::uint16_t* bytes16, int rows) {
+  LW_CHECK(bits_ == 16);
+  const std::size_t samples = std::size_t(rows) * row_size_ / 2;
+  std::vector<std::uint8_t> big_endian(2 * samples);
+  for (std::size_t i = 0; i < samples; ++i) {
+    big_endian[2 * i] = std::uint8_t(bytes16[i] >> 8);
+    big_endian[2 * i + 1] = std::uint8_t(bytes16[i]);
+  }
+  append_rows(big_endian.data(), rows);
+}
+
+void PngRowWriter::append_rows(const std::uint8_t* data, int rows) {
+  LW_CHECK(rows >= 0 && rows_in_ + rows <= height_);
+  rows_in_ += rows;
+  const bool last = rows_in_ == height_;
+  if (!raw_.empty()) {  // top up the pending partial band first
+    const int pending = int(raw_.size() / row_size_);
+    const int take = std::min(rows, kRowsPerBand - pending);
+    raw_.insert(raw_.end(), data, data + std::size_t(take) * row_size_);
+    data += std::size_t(take) * row_size_;
+    rows -= take;
+    if (pending + take < kRowsPerBand && !last) return;
+    compress(raw_.data(), pending + take);
+    raw_.clear();
+  }
+  // Whole bands straight from the caller's rows (no copy); a partial band waits for more.
+  const int whole = last ? rows : rows / kRowsPerBand * kRowsPerBand;
+  if (whole > 0) compress(data, whole);
+  raw_.assign(data + std::size_t(whole) * row_size_, data + std::size_t(rows) * row_size_);
+}
+
+// Filters and deflates `rows` rows (whole bands, or the image's last rows), one task per band,
+// and writes their IDAT chunks in order.
+void PngRowWriter::compress(const std::uint8_t* data, int rows) {
+  const int band_count = (rows + kRowsPerBand - 1) / kRowsPerBand;
+  const std::size_t bpp = std::size_t(channels_) * std::size_t(bits_ / 8);
+  const std::size_t stride = row_size_ + 1;
+  // The window before these rows, then their filtered bytes: one buffer, so a band's
+  // dictionary is simply the 32 KiB before it.
+  const std::size_t window = window_.size();
+  std::vector<std::uint8_t> filtered(window + stride * std::size_t(rows));
+  std::copy(window_.begin(), window_.end(), filtered.begin());
+  tbb::parallel_for(0, band_count, [&](int b) {
+    std::vector<std::uint8_t> scratch;
+    const int y0 = b * kRowsPerBand, y1 = std::min(rows, y0 + kRowsPerBand);
+    for (int y = y0; y < y1; ++y) {
+      const std::uint8_t* above = y > 0 ? data + std::size_t(y - 1) * row_size_
+                                        : (previous_.empty() ? nullptr : previous_.data());
+      filter_row(data + std::size_t(y) * row_size_, above, row_size_, bpp,
+                 filtered.data() + window + std::size_t(y) * stride, scratch);
+    }
+  });
+  std::vector<Band> bands{std::size_t(band_count)};
+  const bool finishes = rows_compressed_ + rows == height_;
+  tbb::parallel_for(0, band_count, [&](int b) {
+    const std::size_t begin = window + std::size_t(b) * kRowsPerBand * stride;
+    const std::size_t end = std::min(filtered.size(), begin + kRowsPerBand * stride);
+    const std::size_t dictionary = std::min(begin, kWindow);
+    deflate_band(filtered.data() + begin, end - begin, filtered.data() + begin - dictionary, dictionary,
+                 finishes && b + 1 == band_count, compression_, bands[std::size_t(b)]);
+  });
+  // The zlib stream: header before the first band, the Adler-32 of everything after the last.
+  for (const Band& band : bands) adler_ = adler32_combine(adler_, band.adler, z_off_t(band.raw_size));
+  if (rows_compressed_ == 0) bands.front().deflated.insert(bands.front().deflated.begin(), {0x78, 0x9c});
+  if (finishes) put_u32(bands.back().deflated, std::uint32_t(adler_));
+  for (const Band& band : bands) {
+    std::vector<std::uint8_t> chunk;
+    put_chunk(chunk, "IDAT", band.deflated.data(), band.deflated.size());
+    put(chunk);
+  }
+  const std::size_t keep = std::min(filtered.size(), kWindow);
+  window_.assign(filtered.end() - std::ptrdiff_t(keep), filtered.end());
+  previous_.assign(data + std::size_t(rows - 1) * row_size_, data + std::size_t(rows) * row_size_);
+  rows_compressed_ += rows;
+}
+
+void PngRowWriter::finish() {
+  LW_CHECK(rows_in_ == height_ && rows_compressed_ == height_);
+  std::vector<std::uint8_t> end;
+  put_chunk(end, "IEND", nullptr, 0);
+  put(end);
+  std::FILE* file = file_;
+  file_ = nullptr;
+  const bool flushed = std::fflush(file) == 0;
+  if (std::fclose(file) != 0 || !flushed)
+    throw InputError(path_.string() + ": cannot write the file (disk full or not writable?)");
+}
+
+namespace {
 
 // ---------------------------------------------------------------------------------------------
 // Reading. libpng reports errors by longjmp: the functions that call it hold no C++ objects
@@ -338,11 +407,12 @@ void write_png(const RawImage& image, const fs::path& path, const PngWriteOption
   LW_CHECK(image.channels == 3 || image.channels == 4);
   LW_CHECK(image.bits == 8 || image.bits == 16);
   LW_CHECK(image.width > 0 && image.height > 0);
-  const std::vector<std::uint8_t> bytes = encode_png(image, options);
-  std::ofstream out(path, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-  out.close();
-  if (!out) throw InputError(path.string() + ": cannot write the file (disk full or not writable?)");
+  PngRowWriter writer(path, image.width, image.height, image.channels, image.bits, options);
+  if (image.bits == 8)
+    writer.write_rows(image.bytes8.data(), image.height);
+  else
+    writer.write_rows(image.bytes16.data(), image.height);
+  writer.finish();
 }
 
 bool has_png_signature(const fs::path& path) {

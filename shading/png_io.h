@@ -4,6 +4,7 @@
 // bands of rows on all cores (pigz-style: independent deflate streams joined with sync flushes),
 // so a 2048x2048 drawing does not wait on one core's zlib.
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <vector>
 
@@ -46,6 +47,41 @@ struct ReducedImage {
   std::vector<float> samples;
 };
 ReducedImage read_png_reduced(const std::filesystem::path& path, int max_side, std::int64_t max_pixels);
+
+// A PNG written a few rows at a time, for images too large to hold: the same encoder as
+// write_png (independent deflate bands of a fixed 64 rows, each primed with the 32 KiB before
+// it), so the file is byte for byte what write_png makes of the whole image, however the rows
+// are handed in. Memory: the rows not yet compressed (under 64 plus the last call's) and 32 KiB.
+class PngRowWriter {
+ public:
+  // Opens `path` (not atomically: callers wrap it) and writes the header chunks.
+  PngRowWriter(const std::filesystem::path& path, int width, int height, int channels, int bits,
+               const PngWriteOptions& options = {});
+  ~PngRowWriter();
+  PngRowWriter(const PngRowWriter&) = delete;
+  PngRowWriter& operator=(const PngRowWriter&) = delete;
+  // The next `rows` rows, interleaved samples as RawImage holds them (bytes8 or bytes16).
+  void write_rows(const std::uint8_t* bytes8, int rows);
+  void write_rows(const std::uint16_t* bytes16, int rows);
+  // After the last row: the end of the stream and IEND. Throws InputError on a write failure.
+  void finish();
+
+ private:
+  void append_rows(const std::uint8_t* big_endian, int rows);  // rows of the file's bytes
+  void compress(const std::uint8_t* rows_data, int rows);
+  void put(const std::vector<std::uint8_t>& bytes);
+
+  std::filesystem::path path_;
+  std::FILE* file_ = nullptr;
+  int width_, height_, channels_, bits_, compression_;
+  std::size_t row_size_;
+  int rows_in_ = 0;          // rows handed in so far
+  int rows_compressed_ = 0;  // rows whose IDAT is written
+  std::vector<std::uint8_t> raw_;       // pending rows, big-endian file bytes
+  std::vector<std::uint8_t> previous_;  // the last row handed in (the filter's "above")
+  std::vector<std::uint8_t> window_;    // the last 32 KiB of the filtered stream so far
+  unsigned long adler_ = 1;
+};
 
 // True when the file starts with the PNG signature.
 bool has_png_signature(const std::filesystem::path& path);

@@ -14,6 +14,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <vector>
@@ -174,6 +175,28 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
 ShadeResult shade_image_with_stats(const Mesh& mesh, const RayScene& scene, const Camera& camera,
                                    const ShadeOptions& options, std::span<const glm::vec3> corner_normals);
 
+// Shading prepared once for an image (textures, looks, the sample pattern) and run a band of
+// rows at a time, for images too large to hold whole. Rows y0..y1 come out exactly as those
+// rows of shade_image_with_stats without its screen-space pixel pass (which needs whole
+// blocks: see pixel_blocks): a pixel reads only its own samples and its neighbours' first
+// samples, and a band traces the first samples one row beyond its edges as a tile does.
+// `mesh`, `scene` and `corner_normals` must outlive it.
+class RowShader {
+ public:
+  RowShader(const Mesh& mesh, const RayScene& scene, const Camera& camera, const ShadeOptions& options,
+            std::span<const glm::vec3> corner_normals);
+  ~RowShader();
+  RowShader(RowShader&&) noexcept;
+  int width() const;
+  int height() const;
+  // Rows [y0, y1) as a width x (y1 - y0) image; adds what it cast to `stats`.
+  Image shade(int y0, int y1, ShadeStats& stats) const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
 // ---- pure per-pixel functions (tests and GL shaders match these) ----
 
 // max(0, n.l) * visibility.
@@ -227,5 +250,14 @@ glm::vec3 palette_color(std::uint32_t object_id);
 // if palette_colors > 0, every block is replaced by the nearest of palette_colors colours
 // chosen from the blocks by median cut (deterministic).
 void pixelate_image(Image& image, int block, PixelateMode mode, int palette_colors);
+
+// pixelate_image in three steps, for images made band by band (the result is the same):
+// the block colours of `band` (rows of the image starting at a multiple of `block`; only the
+// image's last band may end inside a block), appended row of blocks by row of blocks;
+void append_pixel_blocks(const Image& band, int block, PixelateMode mode, std::vector<glm::vec4>& blocks);
+// the palette over every block of the image, when palette_colors > 0;
+void quantize_pixel_blocks(std::vector<glm::vec4>& blocks, int palette_colors);
+// and rows [y0, y1) of the image (width pixels wide) filled from its blocks.
+Image expand_pixel_blocks(const std::vector<glm::vec4>& blocks, int width, int block, int y0, int y1);
 
 }  // namespace lw

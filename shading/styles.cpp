@@ -5,6 +5,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <memory>
 #include <numeric>
 #include <optional>
 #include <span>
@@ -266,43 +267,61 @@ glm::vec3 nearest(const std::vector<glm::vec3>& palette, const glm::vec3& c) {
 
 }  // namespace
 
-void pixelate_image(Image& image, int block, PixelateMode mode, int palette_colors) {
-  if (block <= 1 && palette_colors <= 0) return;
+void append_pixel_blocks(const Image& band, int block, PixelateMode mode, std::vector<glm::vec4>& blocks) {
   block = std::max(block, 1);
-  const int bw = (image.width + block - 1) / block, bh = (image.height + block - 1) / block;
-  std::vector<glm::vec4> blocks(std::size_t(bw) * std::size_t(bh));
+  const int bw = (band.width + block - 1) / block, bh = (band.height + block - 1) / block;
+  const std::size_t first = blocks.size();
+  blocks.resize(first + std::size_t(bw) * std::size_t(bh));
   tbb::parallel_for(tbb::blocked_range<int>(0, bh), [&](const tbb::blocked_range<int>& rows) {
     for (int by = rows.begin(); by < rows.end(); ++by)
       for (int bx = 0; bx < bw; ++bx) {
         const int x0 = bx * block, y0 = by * block;
-        glm::vec4 c = image.at(x0, y0);  // eq. (8): the block's top-left sample
+        glm::vec4 c = band.at(x0, y0);  // eq. (8): the block's top-left sample
         if (mode == PixelateMode::average) {
-          const int x1 = std::min(x0 + block, image.width), y1 = std::min(y0 + block, image.height);
+          const int x1 = std::min(x0 + block, band.width), y1 = std::min(y0 + block, band.height);
           glm::vec4 sum(0.0f);
           for (int y = y0; y < y1; ++y)
-            for (int x = x0; x < x1; ++x) sum += image.at(x, y);
+            for (int x = x0; x < x1; ++x) sum += band.at(x, y);
           c = sum / float((x1 - x0) * (y1 - y0));
         }
-        blocks[std::size_t(by) * std::size_t(bw) + std::size_t(bx)] = c;
+        blocks[first + std::size_t(by) * std::size_t(bw) + std::size_t(bx)] = c;
       }
   });
-  if (palette_colors > 0) {
-    // Quantize straight (not premultiplied) colour of the covered blocks; alpha is kept.
-    std::vector<glm::vec3> colors;
-    colors.reserve(blocks.size());
-    for (const glm::vec4& b : blocks)
-      if (b.a > 0.0f) colors.push_back(glm::vec3(b) / b.a);
-    const std::vector<glm::vec3> palette = median_cut(std::move(colors), palette_colors);
-    tbb::parallel_for(std::size_t(0), blocks.size(), [&](std::size_t i) {
-      glm::vec4& b = blocks[i];
-      if (b.a > 0.0f) b = glm::vec4(nearest(palette, glm::vec3(b) / b.a) * b.a, b.a);
-    });
-  }
-  tbb::parallel_for(tbb::blocked_range<int>(0, image.height), [&](const tbb::blocked_range<int>& rows) {
-    for (int y = rows.begin(); y < rows.end(); ++y)
-      for (int x = 0; x < image.width; ++x)
-        image.at(x, y) = blocks[std::size_t(y / block) * std::size_t(bw) + std::size_t(x / block)];
+}
+
+void quantize_pixel_blocks(std::vector<glm::vec4>& blocks, int palette_colors) {
+  if (palette_colors <= 0) return;
+  // Quantize straight (not premultiplied) colour of the covered blocks; alpha is kept.
+  std::vector<glm::vec3> colors;
+  colors.reserve(blocks.size());
+  for (const glm::vec4& b : blocks)
+    if (b.a > 0.0f) colors.push_back(glm::vec3(b) / b.a);
+  const std::vector<glm::vec3> palette = median_cut(std::move(colors), palette_colors);
+  tbb::parallel_for(std::size_t(0), blocks.size(), [&](std::size_t i) {
+    glm::vec4& b = blocks[i];
+    if (b.a > 0.0f) b = glm::vec4(nearest(palette, glm::vec3(b) / b.a) * b.a, b.a);
   });
+}
+
+Image expand_pixel_blocks(const std::vector<glm::vec4>& blocks, int width, int block, int y0, int y1) {
+  block = std::max(block, 1);
+  const std::size_t bw = std::size_t((width + block - 1) / block);
+  Image rows(width, y1 - y0);
+  tbb::parallel_for(tbb::blocked_range<int>(y0, y1), [&](const tbb::blocked_range<int>& range) {
+    for (int y = range.begin(); y < range.end(); ++y)
+      for (int x = 0; x < width; ++x)
+        rows.at(x, y - y0) = blocks[std::size_t(y / block) * bw + std::size_t(x / block)];
+  });
+  return rows;
+}
+
+void pixelate_image(Image& image, int block, PixelateMode mode, int palette_colors) {
+  if (block <= 1 && palette_colors <= 0) return;
+  block = std::max(block, 1);
+  std::vector<glm::vec4> blocks;
+  append_pixel_blocks(image, block, mode, blocks);
+  quantize_pixel_blocks(blocks, palette_colors);
+  image = expand_pixel_blocks(blocks, image.width, block, 0, image.height);
 }
 
 // ---- shade_image ----
@@ -536,15 +555,29 @@ Image shade_image(const Mesh& mesh, const RayScene& scene, const Camera& camera,
   return shade_image_with_stats(mesh, scene, camera, options, normals).image;
 }
 
-ShadeResult shade_image_with_stats(const Mesh& mesh, const RayScene& scene, const Camera& camera,
-                                   const ShadeOptions& options, std::span<const glm::vec3> normals) {
-  validate(options, camera);
+// Everything shading reads, resolved once per image (textures, looks, the sample pattern).
+// Lives behind a pointer: the looks point into `options`.
+struct RowShader::State {
+  ShadeOptions options;
+  SampleContext samples;
+  StyleContext c;
+  SamplePattern pattern;
+  bool hatch = false;
+  glm::vec4 background{1.0f};
+};
+
+RowShader::RowShader(const Mesh& mesh, const RayScene& scene, const Camera& camera, const ShadeOptions& shade_options,
+                     std::span<const glm::vec3> normals)
+    : state_(std::make_unique<State>()) {
+  validate(shade_options, camera);
   if (normals.size() != mesh.triangle_count() * 3)
     throw InputError("shading normals: expected " + std::to_string(mesh.triangle_count() * 3) +
                      " corner normals, got " + std::to_string(normals.size()));
-  const SampleContext samples = make_sample_context(mesh, scene, camera, normals);
-
-  StyleContext c;
+  State& state = *state_;
+  state.options = shade_options;
+  const ShadeOptions& options = state.options;
+  state.samples = make_sample_context(mesh, scene, camera, normals);
+  StyleContext& c = state.c;
   c.mesh = &mesh;
   c.scene = &scene;
   c.options = &options;
@@ -574,21 +607,42 @@ ShadeResult shade_image_with_stats(const Mesh& mesh, const RayScene& scene, cons
   c.bounds_radius = std::max(bounds.radius(), 1e-30);
   c.shadow_offset = 1e-5 * std::max(scene.scene_radius(), 1e-30);
   if (hatch) c.tam = &default_tonal_art_map();
-  const int n = options.samples;
-  const SamplePattern pattern = make_sample_pattern(n, options.seed);
+  state.pattern = make_sample_pattern(options.samples, options.seed);
+  state.hatch = hatch;
+  state.background = options.transparent ? glm::vec4(0.0f) : glm::vec4(options.background, 1.0f);
+}
 
-  const glm::vec4 background = options.transparent ? glm::vec4(0.0f) : glm::vec4(options.background, 1.0f);
-  Image image(camera.width, camera.height);
+RowShader::~RowShader() = default;
+RowShader::RowShader(RowShader&&) noexcept = default;
+
+int RowShader::width() const { return state_->samples.camera.width; }
+int RowShader::height() const { return state_->samples.camera.height; }
+
+Image RowShader::shade(int row_begin, int row_end, ShadeStats& stats) const {
+  const State& state = *state_;
+  const ShadeOptions& options = state.options;
+  const SampleContext& samples = state.samples;
+  const Camera& camera = samples.camera;
+  const Mesh& mesh = *samples.mesh;
+  const StyleContext& c = state.c;
+  const SamplePattern& pattern = state.pattern;
+  const bool hatch = state.hatch;
+  const int n = options.samples;
+  LW_CHECK(0 <= row_begin && row_begin <= row_end && row_end <= camera.height);
+
+  const glm::vec4 background = state.background;
+  Image image(camera.width, row_end - row_begin);
   // Tiles of 32: the first samples of a one-pixel border are traced twice (by both tiles),
   // 13% extra at 32 against 27% at 16.
   constexpr int kTile = 32;
   const float flat_tolerance = options.shade_once_where_flat ? options.flat_tolerance : -1.0f;
   // Added once per tile, from the tile's own counts.
   std::atomic<std::size_t> rays_traced{0}, hits_reused{0};
-  tbb::parallel_for(tbb::blocked_range2d<int>(0, camera.height, kTile, 0, camera.width, kTile),
+  tbb::parallel_for(tbb::blocked_range2d<int>(row_begin, row_end, kTile, 0, camera.width, kTile),
                     [&](const tbb::blocked_range2d<int>& r) {
     // First samples of the tile and a one-pixel border, with their colours (one allocation per
-    // tile).
+    // tile). The border reaches across the rows asked for, to the image's edges only, so a pixel
+    // comes out the same whichever band it is shaded in.
     const int bx0 = std::max(r.cols().begin() - 1, 0), bx1 = std::min(r.cols().end() + 1, camera.width);
     const int by0 = std::max(r.rows().begin() - 1, 0), by1 = std::min(r.rows().end() + 1, camera.height);
     const int bw = bx1 - bx0;
@@ -638,7 +692,7 @@ ShadeResult shade_image_with_stats(const Mesh& mesh, const RayScene& scene, cons
                                                             first_at(x, y + 1)};
         const bool lend = s0 != nullptr && can_reuse_first_hit(*s0, around);
         if (s0 != nullptr && is_open_background(x, y, first_at)) {
-          image.at(x, y) = background;
+          image.at(x, y - row_begin) = background;
           continue;
         }
         const glm::vec4 colour0 = s0 != nullptr ? *colour_at(x, y) : glm::vec4(0.0f);
@@ -650,7 +704,7 @@ ShadeResult shade_image_with_stats(const Mesh& mesh, const RayScene& scene, cons
         if (flat) {
           // Every neighbour's first sample has this colour and sees the same surface nearby:
           // the pixel's other samples would too, short of sub-pixel detail.
-          image.at(x, y) = colour0;
+          image.at(x, y - row_begin) = colour0;
           continue;
         }
         for (int k = 0; k < n; ++k) {
@@ -674,18 +728,25 @@ ShadeResult shade_image_with_stats(const Mesh& mesh, const RayScene& scene, cons
           }
           sum += s.hit ? glm::vec4(shade_sample(c, s, p), 1.0f) : background;
         }
-        image.at(x, y) = sum / float(n);
+        image.at(x, y - row_begin) = sum / float(n);
       }
     rays_traced.fetch_add(traced, std::memory_order_relaxed);
     hits_reused.fetch_add(reused, std::memory_order_relaxed);
   });
+  stats.primary_rays += rays_traced.load();
+  stats.reused_hits += hits_reused.load();
+  stats.samples += std::size_t(camera.width) * std::size_t(row_end - row_begin) * std::size_t(n);
+  return image;
+}
+
+ShadeResult shade_image_with_stats(const Mesh& mesh, const RayScene& scene, const Camera& camera,
+                                   const ShadeOptions& options, std::span<const glm::vec3> normals) {
+  const RowShader shader(mesh, scene, camera, options, normals);
+  ShadeStats stats;
+  Image image = shader.shade(0, camera.height, stats);
   const int block = effective_pixel_block(options);
   if (block > 1 || options.pixelate.palette_colors > 0)
     pixelate_image(image, std::max(block, 1), options.pixelate.mode, options.pixelate.palette_colors);
-  ShadeStats stats;
-  stats.primary_rays = rays_traced.load();
-  stats.reused_hits = hits_reused.load();
-  stats.samples = std::size_t(camera.width) * std::size_t(camera.height) * std::size_t(n);
   return {std::move(image), stats};
 }
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -45,54 +46,110 @@ int write_whole_file(const char* path, const std::vector<unsigned char>& bytes, 
 
 }  // namespace
 
-extern "C" __attribute__((visibility("default"))) int lw_oiio_write(const LwOiioWriteRequest* request, char* error,
-                                                                    std::size_t error_size) {
+struct LwOiioWriter {
+  std::unique_ptr<OIIO::ImageOutput> out;
+  OIIO::TypeDesc type;
+  std::string path;
+  // JPEG is encoded into memory, then written on close: libjpeg's own file output calls
+  // exit(1) when the disk is full. (Only JPEG: OpenImageIO 2.4's TIFF writer through a memory
+  // proxy leaves out required tags, and TIFF and EXR report write errors themselves.)
+  std::vector<unsigned char> encoded;
+  std::unique_ptr<OIIO::Filesystem::IOVecOutput> memory;
+  OIIO::Filesystem::IOProxy* proxy = nullptr;
+};
+
+namespace {
+
+OIIO::ImageSpec write_spec(const LwOiioWriteRequest* request, const OIIO::ImageOutput& out) {
+  const OIIO::TypeDesc stored = request->file_half ? OIIO::TypeDesc::HALF : type_of(request->sample_type);
+  OIIO::ImageSpec spec(request->width, request->height, request->channels, stored);
+  if (request->channels == 4) spec.alpha_channel = 3;
+  if (request->dpi > 0) {
+    spec.attribute("XResolution", float(request->dpi));
+    spec.attribute("YResolution", float(request->dpi));
+    // OpenImageIO's JPEG writer knows the unit only as "in" (JFIF units 1); "inch" leaves the
+    // density without a unit. Its TIFF writer takes "inch".
+    spec.attribute("ResolutionUnit", std::string(out.format_name()) == "jpeg" ? "in" : "inch");
+  }
+  spec.attribute("oiio:ColorSpace", request->colour_space);
+  spec.attribute("Software", "Linework");
+  // OpenImageIO writes the current time unless the spec holds a date.
+  spec.attribute("DateTime", request->date_time ? request->date_time : "");
+  if (request->compression) spec.attribute("compression", request->compression);
+  return spec;
+}
+
+}  // namespace
+
+extern "C" __attribute__((visibility("default"))) LwOiioWriter* lw_oiio_open_writer(const LwOiioWriteRequest* request,
+                                                                                    char* error, std::size_t error_size) {
   try {
-    auto out = OIIO::ImageOutput::create(request->path);
-    if (!out) {
+    auto writer = std::make_unique<LwOiioWriter>();
+    writer->out = OIIO::ImageOutput::create(request->path);
+    if (!writer->out) {
       set_error(error, error_size, OIIO::geterror());
+      return nullptr;
+    }
+    writer->type = type_of(request->sample_type);
+    writer->path = request->path;
+    OIIO::ImageSpec spec = write_spec(request, *writer->out);
+    if (std::string(writer->out->format_name()) == "jpeg" && writer->out->supports("ioproxy")) {
+      writer->memory = std::make_unique<OIIO::Filesystem::IOVecOutput>(writer->encoded);
+      writer->proxy = writer->memory.get();
+      spec.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &writer->proxy);
+    }
+    if (!writer->out->open(request->path, spec)) {
+      set_error(error, error_size, writer->out->geterror());
+      return nullptr;
+    }
+    return writer.release();
+  } catch (const std::exception& e) {
+    set_error(error, error_size, e.what());
+    return nullptr;
+  }
+}
+
+extern "C" __attribute__((visibility("default"))) int lw_oiio_write_rows(LwOiioWriter* writer, int y0, int y1,
+                                                                         const void* pixels, char* error,
+                                                                         std::size_t error_size) {
+  try {
+    if (!writer->out->write_scanlines(y0, y1, 0, writer->type, pixels)) {
+      set_error(error, error_size, writer->out->geterror());
       return 0;
     }
-    const OIIO::TypeDesc stored = request->file_half ? OIIO::TypeDesc::HALF : type_of(request->sample_type);
-    OIIO::ImageSpec spec(request->width, request->height, request->channels, stored);
-    if (request->channels == 4) spec.alpha_channel = 3;
-    if (request->dpi > 0) {
-      spec.attribute("XResolution", float(request->dpi));
-      spec.attribute("YResolution", float(request->dpi));
-      // OpenImageIO's JPEG writer knows the unit only as "in" (JFIF units 1); "inch" leaves the
-      // density without a unit. Its TIFF writer takes "inch".
-      spec.attribute("ResolutionUnit", std::string(out->format_name()) == "jpeg" ? "in" : "inch");
-    }
-    spec.attribute("oiio:ColorSpace", request->colour_space);
-    spec.attribute("Software", "Linework");
-    // OpenImageIO writes the current time unless the spec holds a date.
-    spec.attribute("DateTime", request->date_time ? request->date_time : "");
-    if (request->compression) spec.attribute("compression", request->compression);
-    // JPEG is encoded into memory, then written here: libjpeg's own file output calls exit(1)
-    // when the disk is full. (Only JPEG: OpenImageIO 2.4's TIFF writer through a memory proxy
-    // leaves out required tags, and TIFF and EXR report write errors themselves.)
-    if (std::string(out->format_name()) != "jpeg" || !out->supports("ioproxy")) {
-      if (!out->open(request->path, spec) || !out->write_image(type_of(request->sample_type), request->pixels) ||
-          !out->close()) {
-        set_error(error, error_size, out->geterror());
-        return 0;
-      }
-      return 1;
-    }
-    std::vector<unsigned char> encoded;
-    OIIO::Filesystem::IOVecOutput memory(encoded);
-    OIIO::Filesystem::IOProxy* proxy = &memory;
-    spec.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
-    if (!out->open(request->path, spec) || !out->write_image(type_of(request->sample_type), request->pixels) ||
-        !out->close()) {
-      set_error(error, error_size, out->geterror());
-      return 0;
-    }
-    return write_whole_file(request->path, encoded, error, error_size);
+    return 1;
   } catch (const std::exception& e) {
     set_error(error, error_size, e.what());
     return 0;
   }
+}
+
+extern "C" __attribute__((visibility("default"))) int lw_oiio_close_writer(LwOiioWriter* writer, char* error,
+                                                                           std::size_t error_size) {
+  const std::unique_ptr<LwOiioWriter> owned(writer);
+  try {
+    if (!owned->out->close()) {
+      set_error(error, error_size, owned->out->geterror());
+      return 0;
+    }
+    if (owned->memory) return write_whole_file(owned->path.c_str(), owned->encoded, error, error_size);
+    return 1;
+  } catch (const std::exception& e) {
+    set_error(error, error_size, e.what());
+    return 0;
+  }
+}
+
+// The whole image at once: the row writer with one band.
+extern "C" __attribute__((visibility("default"))) int lw_oiio_write(const LwOiioWriteRequest* request, char* error,
+                                                                    std::size_t error_size) {
+  LwOiioWriter* writer = lw_oiio_open_writer(request, error, error_size);
+  if (!writer) return 0;
+  if (!lw_oiio_write_rows(writer, 0, request->height, request->pixels, error, error_size)) {
+    lw_oiio_close_writer(writer, nullptr, 0);
+    return 0;
+  }
+  return lw_oiio_close_writer(writer, error, error_size);
 }
 
 extern "C" __attribute__((visibility("default"))) int lw_oiio_read(const char* path, std::int64_t max_pixels,

@@ -38,4 +38,12 @@ int lw_oiio_write(const LwOiioWriteRequest* request, char* error, std::size_t er
 int lw_oiio_read(const char* path, std::int64_t max_pixels, int max_side, int max_channels, LwOiioImage* image,
                  char* error, std::size_t error_size);
 void lw_oiio_free(float* pixels);
+
+// The same file written a band of rows at a time, top to bottom (TIFF strips, EXR scanlines,
+// JPEG encoded into memory and written on close): the request's `pixels` is not read. open
+// returns null with a message on failure; close frees the writer whether or not it succeeds.
+struct LwOiioWriter;
+LwOiioWriter* lw_oiio_open_writer(const LwOiioWriteRequest* request, char* error, std::size_t error_size);
+int lw_oiio_write_rows(LwOiioWriter* writer, int y0, int y1, const void* pixels, char* error, std::size_t error_size);
+int lw_oiio_close_writer(LwOiioWriter* writer, char* error, std::size_t error_size);
 }

@@ -1,0 +1,148 @@
+// Rasters and PDF are shaded, composited and written in bands of rows (--band-rows): every
+// format must come out as the whole-image path makes it (--band-rows -1), for every style, and
+// a page whose whole image would not fit in memory must still render.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <regex>
+#include <string>
+
+#include "geometry/export.h"
+#include "geometry/primitives.h"
+#include "shading/image.h"
+#include "test_bad_input_run.h"
+#include "test_support.h"
+
+namespace lw {
+namespace {
+
+namespace fs = std::filesystem;
+using lw::testing::run_linework;
+using lw::testing::scratch_dir;
+
+fs::path write_scene(const fs::path& dir) {
+  const fs::path mesh = dir / "scene.obj";
+  Mesh scene = make_hex_nut(1.0, 0.5, 0.6, 6);
+  append_mesh(scene, make_uv_sphere({2.5, 0.5, 0}, 0.8, 24, 48));
+  write_obj(mesh, scene);
+  return mesh;
+}
+
+struct Difference {
+  int largest = 0;            // 8-bit levels
+  std::size_t differing = 0;  // samples that differ at all
+  std::size_t samples = 0;
+};
+
+Difference compare_samples(const StoredImage& a, const StoredImage& b) {
+  Difference d;
+  EXPECT_EQ(a.width, b.width);
+  EXPECT_EQ(a.height, b.height);
+  EXPECT_EQ(a.channels, b.channels);
+  if (a.samples.size() != b.samples.size()) return {255, a.samples.size(), a.samples.size()};
+  d.samples = a.samples.size();
+  for (std::size_t i = 0; i < a.samples.size(); ++i) {
+    const int delta = std::abs(int(a.samples[i]) - int(b.samples[i]));
+    d.largest = std::max(d.largest, delta);
+    d.differing += delta > 0;
+  }
+  return d;
+}
+
+// Not flat: the image has shading and lines in it (a blank render would agree trivially).
+void expect_drawn(const StoredImage& image) {
+  std::size_t dark = 0, mid = 0;
+  for (std::size_t i = 0; i < image.samples.size(); i += std::size_t(image.channels)) {
+    dark += image.samples[i] < 40;
+    mid += image.samples[i] >= 40 && image.samples[i] < 220;
+  }
+  EXPECT_GT(dark, 200u);
+  EXPECT_GT(mid, 1000u);
+}
+
+class BandedOutputs : public ::testing::TestWithParam<const char*> {};
+
+// Bands of 7 rows (the pixel style rounds them up to its 8-pixel blocks) against the whole
+// image, for each raster format and the PDF. Strokes drawn shifted by a band's first row may
+// round differently on cairo's 1/256 pixel grid: one level on a few edge samples at most.
+TEST_P(BandedOutputs, AgreeWithTheWholeImage) {
+  const fs::path dir = scratch_dir();
+  const fs::path mesh = write_scene(dir);
+  const std::string style = GetParam();
+  for (const char* bands : {"7", "-1"}) {
+    const std::string stem = (dir / (std::string("b") + bands)).string();
+    const auto result = run_linework({"render", mesh.string(), "--style", style, "--size", "160x120", "--band-rows",
+                                      bands, "--quiet", "-o", stem + ".png", "-o", stem + ".tif", "-o", stem + ".exr",
+                                      "-o", stem + ".jpg", "-o", stem + ".pdf"});
+    ASSERT_EQ(result.exit_code, 0) << result.output;
+  }
+  const std::string banded = (dir / "b7").string(), whole = (dir / "b-1").string();
+  for (const char* ext : {".png", ".tif"}) {
+    const StoredImage a = read_image_samples8(banded + ext), b = read_image_samples8(whole + ext);
+    expect_drawn(b);
+    const Difference d = compare_samples(a, b);
+    EXPECT_LE(d.largest, 1) << ext;
+    EXPECT_LE(d.differing, d.samples / 200) << ext;
+  }
+  {
+    // JPEG: the same pixels in, the same bytes out, up to the strokes' rounding above.
+    const Difference d = compare_samples(read_image_samples8(banded + ".jpg"), read_image_samples8(whole + ".jpg"));
+    EXPECT_LE(d.largest, 3);
+  }
+  {
+    const Image a = read_image(banded + ".exr"), b = read_image(whole + ".exr");
+    ASSERT_EQ(a.pixels.size(), b.pixels.size());
+    float largest = 0.0f;
+    for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+      const glm::vec4 d = glm::abs(a.pixels[i] - b.pixels[i]);
+      largest = std::max({largest, d.r, d.g, d.b, d.a});
+    }
+    EXPECT_LE(largest, 1.0f / 255.0f + 1e-3f);  // half floats of values within one coverage level
+  }
+  // The banded PDF holds one image per band (120 rows in bands of 7 or 8), drawn as one.
+  const std::string pdf = lw::testing::read_file(banded + ".pdf");
+  std::size_t images = 0;
+  for (std::sregex_iterator it(pdf.begin(), pdf.end(), std::regex(R"(/Subtype\s*/Image)")), end; it != end; ++it) ++images;
+  EXPECT_GE(images, 15u);
+  for (const std::string& stem : {banded, whole}) {
+    const std::string command = "pdftoppm -r 96 -png -singlefile '" + stem + ".pdf' '" + stem + "-pdf'";
+    ASSERT_EQ(std::system(command.c_str()), 0) << "pdftoppm (poppler-utils) is needed";
+  }
+  const StoredImage a = read_image_samples8(banded + "-pdf.png"), b = read_image_samples8(whole + "-pdf.png");
+  expect_drawn(b);
+  const Difference d = compare_samples(a, b);
+  EXPECT_LE(d.largest, 2) << "the banded PDF looks like the whole one";
+}
+
+INSTANTIATE_TEST_SUITE_P(Styles, BandedOutputs, ::testing::Values("toon", "gooch", "hatch", "pixel", "flat", "diffuse"),
+                         [](const auto& info) { return std::string(info.param); });
+
+// A page of 8000 x 8000 pixels: its float image alone is 1 GB, more than the address space
+// left to the process here, so only the banded path can make it.
+TEST(BandedOutputs, PageLargerThanMemoryRenders) {
+  const fs::path dir = scratch_dir();
+  const fs::path mesh = write_scene(dir);
+  const fs::path out = dir / "big.png";
+  const std::vector<std::string> args{"render", mesh.string(), "--style", "flat", "--samples", "1", "--size",
+                                      "8000x8000", "--quiet", "-o", out.string()};
+  lw::testing::RunLimits limits = lw::testing::memory_limited();
+  limits.memory_bytes = std::uint64_t(1) << 30;
+  const lw::testing::RunResult banded = lw::testing::run_linework_limited(args, limits);
+  ASSERT_EQ(banded.exit_code, 0) << banded.describe();
+  const StoredImage image = read_image_samples8(out);
+  EXPECT_EQ(image.width, 8000);
+  EXPECT_EQ(image.height, 8000);
+  std::size_t dark = 0;
+  for (std::size_t i = 0; i < image.samples.size(); i += std::size_t(image.channels)) dark += image.samples[i] < 40;
+  EXPECT_GT(dark, 20000u);  // the lines are drawn
+  // The whole-image path cannot: the limit is real.
+  std::vector<std::string> whole = args;
+  whole.insert(whole.end(), {"--band-rows", "-1"});
+  const lw::testing::RunResult refused = lw::testing::run_linework_limited(whole, limits);
+  EXPECT_NE(refused.exit_code, 0) << refused.describe();
+}
+
+}  // namespace
+}  // namespace lw

@@ -1,0 +1,201 @@
+// Print sizes are made in bands of rows (apps/pipeline.cpp write_outputs_in_bands): each piece
+// must give exactly what the whole-image path gives, so that banding is invisible.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "geometry/polyline.h"
+#include "geometry/ray_scene.h"
+#include "shading/composite.h"
+#include "shading/gbuffer.h"
+#include "shading/image.h"
+#include "shading/png_io.h"
+#include "shading/shade.h"
+#include "test_support.h"
+#include "tests/shading/test_shade_scenes.h"
+
+namespace lw {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Rows [y0, y0 + band.height) of `whole` against `band`: the largest difference of any channel.
+float largest_difference(const Image& whole, const Image& band, int y0) {
+  float worst = 0.0f;
+  for (int y = 0; y < band.height; ++y)
+    for (int x = 0; x < band.width; ++x) {
+      const glm::vec4 d = glm::abs(whole.at(x, y0 + y) - band.at(x, y));
+      worst = std::max({worst, d.r, d.g, d.b, d.a});
+    }
+  return worst;
+}
+
+struct StyleCase {
+  const char* name;
+  ShadeStyle style;
+  bool shadows = false;
+};
+
+class BandedShading : public ::testing::TestWithParam<StyleCase> {};
+
+// Bands of awkward heights (1 row, 7 rows, the rest) must reproduce the whole image bit for bit:
+// a pixel reads only its own samples and its neighbours' first samples, traced across the band's
+// edge as across a tile's.
+TEST_P(BandedShading, BandsAreTheWholeImagesRows) {
+  const Mesh mesh = shade_test::sphere_and_box();
+  const RayScene scene(mesh);
+  const Camera camera = shade_test::reference_camera(96);
+  ShadeOptions options;
+  options.style = GetParam().style;
+  options.shadows = GetParam().shadows;
+  options.samples = 4;
+  const Image whole = shade_image(mesh, scene, camera, options, mesh.corner_normals);
+  const RowShader shader(mesh, scene, camera, options, mesh.corner_normals);
+  ShadeStats stats;
+  int y0 = 0;
+  for (int rows : {1, 7, 13, 40, 96}) {
+    const int y1 = std::min(camera.height, y0 + rows);
+    if (y0 >= y1) break;
+    const Image band = shader.shade(y0, y1, stats);
+    ASSERT_EQ(band.width, camera.width);
+    ASSERT_EQ(band.height, y1 - y0);
+    EXPECT_EQ(largest_difference(whole, band, y0), 0.0f) << "rows " << y0 << ".." << y1;
+    y0 = y1;
+  }
+  EXPECT_EQ(y0, camera.height);
+  EXPECT_EQ(stats.samples, std::size_t(camera.width) * std::size_t(camera.height) * 4u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Styles, BandedShading,
+                         ::testing::Values(StyleCase{"toon", ShadeStyle::toon}, StyleCase{"toon_shadows", ShadeStyle::toon, true},
+                                           StyleCase{"gooch", ShadeStyle::gooch}, StyleCase{"hatch", ShadeStyle::hatch},
+                                           StyleCase{"pixel", ShadeStyle::pixel}, StyleCase{"flat", ShadeStyle::flat},
+                                           StyleCase{"diffuse", ShadeStyle::diffuse}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+// The pixel pass in its three steps over bands (a multiple of the block high) equals
+// pixelate_image on the whole image, palette included (which needs every block first).
+TEST(BandedPixelPass, BlocksOfBandsGiveTheWholeImagesPass) {
+  const Mesh mesh = shade_test::sphere_and_box();
+  const RayScene scene(mesh);
+  const Camera camera = shade_test::reference_camera(100);  // 100 = 12 blocks of 8 and 4 rows
+  ShadeOptions options;
+  options.style = ShadeStyle::toon;
+  options.samples = 1;
+  const Image shaded = shade_image(mesh, scene, camera, options, mesh.corner_normals);
+  for (PixelateMode mode : {PixelateMode::top_left, PixelateMode::average})
+    for (int palette : {0, 5}) {
+      Image whole = shaded;
+      pixelate_image(whole, 8, mode, palette);
+      std::vector<glm::vec4> blocks;
+      for (int y0 = 0; y0 < shaded.height; y0 += 24) {
+        const int y1 = std::min(shaded.height, y0 + 24);
+        Image band(shaded.width, y1 - y0);
+        std::copy(shaded.pixels.begin() + std::ptrdiff_t(y0) * shaded.width,
+                  shaded.pixels.begin() + std::ptrdiff_t(y1) * shaded.width, band.pixels.begin());
+        append_pixel_blocks(band, 8, mode, blocks);
+      }
+      EXPECT_EQ(blocks.size(), 13u * 13u);
+      quantize_pixel_blocks(blocks, palette);
+      for (int y0 = 0; y0 < shaded.height; y0 += 17) {  // any rows can be filled in
+        const int y1 = std::min(shaded.height, y0 + 17);
+        const Image rows = expand_pixel_blocks(blocks, shaded.width, 8, y0, y1);
+        EXPECT_EQ(largest_difference(whole, rows, y0), 0.0f) << "palette " << palette << " rows " << y0;
+      }
+    }
+}
+
+std::vector<Stroke> crossing_strokes() {
+  std::vector<Stroke> strokes;
+  Stroke diagonal;
+  diagonal.line.points = {{3.3, 2.7, 0.0}, {90.1, 61.9, 0.0}, {20.5, 70.2, 0.0}};
+  diagonal.style.width_px = 3.0;
+  strokes.push_back(diagonal);
+  Stroke dashed = diagonal;
+  dashed.line.points = {{5.0, 40.25, 0.0}, {95.0, 41.75, 0.0}};
+  dashed.style.dash_px = {6.0, 3.0};
+  dashed.style.color = {0.8f, 0.1f, 0.1f, 0.7f};
+  strokes.push_back(dashed);
+  Stroke tapered;
+  tapered.line.points = {{50.0, 5.0, 0.0}, {52.0, 35.0, 0.0}, {60.0, 75.0, 0.0}};
+  tapered.widths_px = {0.5, 6.0, 1.0};
+  strokes.push_back(tapered);
+  Stroke curve;
+  curve.line.points = {{10.0, 10.0, 0.0}, {80.0, 20.0, 0.0}};
+  curve.curve = {{10.0, 10.0}, {30.0, 60.0}, {60.0, -20.0}, {80.0, 20.0}};
+  curve.style.width_px = 2.0;
+  strokes.push_back(curve);
+  return strokes;
+}
+
+// Strokes composited band by band (translated by the band's first row, the others skipped)
+// cover each pixel as on the whole image, within one 8-bit level of coverage.
+TEST(BandedStrokes, BandsCoverAsTheWholeImage) {
+  const std::vector<Stroke> strokes = crossing_strokes();
+  Image whole(100, 80, glm::vec4(0.9f, 0.8f, 0.7f, 1.0f));
+  composite_strokes(whole, strokes);
+  const StrokeRows rows = stroke_rows(strokes);
+  float worst = 0.0f;
+  std::size_t inked = 0;
+  for (int y0 = 0; y0 < whole.height; y0 += 9) {
+    const int y1 = std::min(whole.height, y0 + 9);
+    Image band(whole.width, y1 - y0, glm::vec4(0.9f, 0.8f, 0.7f, 1.0f));
+    composite_strokes_rows(band, y0, strokes, rows);
+    worst = std::max(worst, largest_difference(whole, band, y0));
+    for (const glm::vec4& p : band.pixels) inked += p.r < 0.85f;
+  }
+  EXPECT_GT(inked, 400u);  // the strokes are there
+  EXPECT_LE(worst, 1.0f / 255.0f + 1e-6f);
+}
+
+// PngRowWriter makes the bytes write_png makes of the whole image, however the rows come.
+TEST(PngRowWriter, RowsInAnyGroupsGiveTheWholeImagesFile) {
+  const fs::path dir = testing::scratch_dir();
+  for (int bits : {8, 16}) {
+    RawImage image;
+    image.width = 37;
+    image.height = 203;  // three 64-row bands and a short one
+    image.channels = 4;
+    image.bits = bits;
+    const std::size_t samples = std::size_t(image.width) * std::size_t(image.height) * 4u;
+    std::uint32_t state = 12345;
+    const auto next = [&] { return state = state * 1664525u + 1013904223u; };
+    for (std::size_t i = 0; i < samples; ++i) {
+      // Smooth gradients and some noise, so the filters and the dictionary both matter.
+      const std::uint32_t v = std::uint32_t((i / 4) % 37 * 3 + (i / 4 / 37) + (next() >> 29));
+      if (bits == 8)
+        image.bytes8.push_back(std::uint8_t(v));
+      else
+        image.bytes16.push_back(std::uint16_t(v * 257u));
+    }
+    PngWriteOptions options;
+    options.dpi = 300;
+    write_png(image, dir / "whole.png", options);
+    {
+      PngRowWriter writer(dir / "rows.png", image.width, image.height, 4, bits, options);
+      int y = 0;
+      for (int rows : {1, 70, 5, 64, 63}) {
+        const std::size_t offset = std::size_t(y) * std::size_t(image.width) * 4u;
+        if (bits == 8)
+          writer.write_rows(image.bytes8.data() + offset, rows);
+        else
+          writer.write_rows(image.bytes16.data() + offset, rows);
+        y += rows;
+      }
+      ASSERT_EQ(y, image.height);
+      writer.finish();
+    }
+    const std::string whole = testing::read_file(dir / "whole.png"), rows = testing::read_file(dir / "rows.png");
+    EXPECT_GT(whole.size(), 1000u);
+    EXPECT_TRUE(whole == rows) << bits << " bits: " << whole.size() << " bytes against " << rows.size();
+    const RawImage back = read_png(dir / "rows.png", 1 << 20);
+    EXPECT_EQ(back.bytes8, image.bytes8);
+    EXPECT_EQ(back.bytes16, image.bytes16);
+  }
+}
+
+}  // namespace
+}  // namespace lw
