@@ -594,7 +594,8 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   timer.start("topology+bvh");
   std::optional<Topology> topology;
   std::optional<RayScene> scene;
-  tbb::parallel_invoke([&] { topology.emplace(build_topology(mesh)); }, [&] { scene.emplace(mesh); });
+  const BvhQuality quality = settings.bvh_quality ? *settings.bvh_quality : BvhQuality::medium;
+  tbb::parallel_invoke([&] { topology.emplace(build_topology(mesh)); }, [&] { scene.emplace(mesh, quality); });
   const Camera camera = make_camera(settings.camera, mesh, canvas.width, canvas.height);
   // Normals once per mesh (its own, computed where missing): lines and shading share them.
   // --crease-angle splits them for both (and for the GL path's shading).

@@ -11,6 +11,7 @@
 
 #include "geometry/camera.h"
 #include "geometry/import.h"
+#include "geometry/ray_scene.h"
 #include "geometry/polyline.h"
 #include "lines/chain.h"
 #include "lines/extract.h"
@@ -101,6 +102,8 @@ struct RenderSettings {
   OutputSettings output;
   Backend backend = Backend::cpu;
   bool quiet = false;
+  // The BVH's build quality: chosen for the job when unset (see render), or --bvh-quality.
+  std::optional<BvhQuality> bvh_quality;
   // Refused above this: width x height (disk and time: rasters and PDF are made in bands, so
   // memory stays a few bands whatever the size), and width x height x samples above 16 times
   // it (time).

@@ -33,7 +33,7 @@ struct RenderCommandArgs {
   std::string lines = "default", contours = "auto", pens = "one";
   bool hidden = false, exact_visibility = false, no_hidden_dash = false;
   std::optional<int> qi_max;
-  std::string texture, backend = "cpu";
+  std::string texture, backend = "cpu", bvh_quality;
   bool timings = false, line_stats = false;
   std::string timings_json;  // --timings-json FILE
   std::optional<int> threads;  // --threads: cores the whole run may use
@@ -141,6 +141,9 @@ void apply(RenderCommandArgs& a) {
   s.output.plotter_options.pens = parse_pen_layers(a.pens);
   if (!a.texture.empty()) s.texture = a.texture;
   s.backend = a.backend == "gl" ? Backend::gl : Backend::cpu;
+  if (a.bvh_quality == "low") s.bvh_quality = BvhQuality::low;
+  if (a.bvh_quality == "medium") s.bvh_quality = BvhQuality::medium;
+  if (a.bvh_quality == "high") s.bvh_quality = BvhQuality::high;
   if (!s.shading && !s.lines.enabled) throw InputError("--style none with --lines none draws nothing");
 }
 
@@ -262,6 +265,10 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
   output->add_option("--pens", args->pens, "Plotter pen layers: one, type, type-visibility or colour");
   output->add_option("--pen-width", s.output.pen_width_mm, "Plotter pen width in mm (default 0.3)")
       ->check(finite_range(0.01, 10.0));
+  cmd->add_option("--bvh-quality", args->bvh_quality,
+                  "Embree BVH build quality: low, medium or high (default: chosen for the job; the images are "
+                  "the same, only the time changes)")
+      ->check(one_of({"low", "medium", "high"}));
   cmd->add_option("--backend", args->backend,
                   "cpu: exact lines over CPU shading (default); gl: the report's OpenGL geometry-shader "
                   "outlines, headless (raster outputs only)")

@@ -136,7 +136,7 @@ struct RayScene::Impl {
   }
 };
 
-RayScene::RayScene(const Mesh& mesh) : impl_(std::make_unique<Impl>()) {
+RayScene::RayScene(const Mesh& mesh, BvhQuality quality) : impl_(std::make_unique<Impl>()) {
   // Huge pages for the BVH: fewer page faults and TLB misses (Embree falls back when the
   // system has none).
   impl_->device = rtcNewDevice("hugepages=1");
@@ -150,7 +150,12 @@ RayScene::RayScene(const Mesh& mesh) : impl_(std::make_unique<Impl>()) {
   impl_->scene = rtcNewScene(impl_->device);
   // Robust: watertight traversal, so primary rays do not slip through shared edges.
   rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
+  const RTCBuildQuality build = quality == BvhQuality::low    ? RTC_BUILD_QUALITY_LOW
+                                : quality == BvhQuality::high ? RTC_BUILD_QUALITY_HIGH
+                                                              : RTC_BUILD_QUALITY_MEDIUM;
+  rtcSetSceneBuildQuality(impl_->scene, build);
   RTCGeometry geometry = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  rtcSetGeometryBuildQuality(geometry, build);
   auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
       geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), std::max<std::size_t>(mesh.positions.size(), 1)));
   for (std::size_t i = 0; i < mesh.positions.size(); ++i) {

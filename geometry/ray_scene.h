@@ -26,9 +26,13 @@ struct HitCheck {
   const void* context = nullptr;
 };
 
+// How much work Embree puts into the BVH: low (Morton build, fastest to build, slower rays) for a
+// handful of visibility rays, high (SAH with spatial splits) when millions of shading rays use it.
+enum class BvhQuality { low, medium, high };
+
 class RayScene {
  public:
-  explicit RayScene(const Mesh& mesh);
+  explicit RayScene(const Mesh& mesh, BvhQuality quality = BvhQuality::medium);
   ~RayScene();
   RayScene(RayScene&&) noexcept;
   RayScene& operator=(RayScene&&) noexcept;

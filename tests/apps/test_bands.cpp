@@ -101,43 +101,77 @@ TEST_P(BandedOutputs, AgreeWithTheWholeImage) {
     }
     EXPECT_LE(largest, 1.0f / 255.0f + 1e-3f);  // half floats of values within one coverage level
   }
-  // The banded PDF holds one image per band (120 rows in bands of 7 or 8), drawn as one.
-  const std::string pdf = lw::testing::read_file(banded + ".pdf");
-  std::size_t images = 0;
-  for (std::sregex_iterator it(pdf.begin(), pdf.end(), std::regex(R"(/Subtype\s*/Image)")), end; it != end; ++it) ++images;
-  EXPECT_GE(images, 15u);
+  // The banded PDF holds one image per band (each but the first starting a row early, under the
+  // band above), and together they are the whole PDF's one image, sample for sample.
+  for (const std::string& stem : {banded, whole}) {
+    fs::create_directories(stem + "-images");
+    const std::string command = "pdfimages -png '" + stem + ".pdf' '" + stem + "-images/i'";
+    ASSERT_EQ(std::system(command.c_str()), 0) << "pdfimages (poppler-utils) is needed";
+  }
+  // cairo stores an image without colour as grey (and a plain one at 1 bit): compare as RGB.
+  const auto rgb = [](const StoredImage& image, int x, int y, int c) {
+    const std::size_t i = (std::size_t(y) * std::size_t(image.width) + std::size_t(x)) * std::size_t(image.channels);
+    return int(image.samples[i + std::size_t(image.channels >= 3 ? c : 0)]);
+  };
+  const StoredImage one = read_image_samples8(whole + "-images/i-000.png");
+  ASSERT_EQ(one.width, 160);
+  ASSERT_EQ(one.height, 120);
+  int y0 = 0, bands = 0;
+  for (;; ++bands) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/i-%03d.png", bands);
+    if (!fs::exists(banded + "-images" + name)) break;
+    const StoredImage band = read_image_samples8(banded + "-images" + name);
+    ASSERT_EQ(band.width, 160);
+    ASSERT_LE(y0 + band.height, 120);
+    int largest = 0;
+    for (int y = 0; y < band.height; ++y)
+      for (int x = 0; x < band.width; ++x)
+        for (int c = 0; c < 3; ++c) largest = std::max(largest, std::abs(rgb(band, x, y, c) - rgb(one, x, y0 + y, c)));
+    EXPECT_EQ(largest, 0) << "band " << bands << " at row " << y0;
+    y0 += band.height - 1;
+  }
+  EXPECT_GE(bands, 15);  // 120 rows in bands of 7 (8 for the pixel style's blocks)
+  EXPECT_EQ(y0 + 1, 120);
+  // Drawn by a viewer they look alike: poppler places each image on its own, so edge pixels
+  // move a little (it does not reproduce even the whole image 1:1), but not on average.
   for (const std::string& stem : {banded, whole}) {
     const std::string command = "pdftoppm -r 96 -png -singlefile '" + stem + ".pdf' '" + stem + "-pdf'";
     ASSERT_EQ(std::system(command.c_str()), 0) << "pdftoppm (poppler-utils) is needed";
   }
   const StoredImage a = read_image_samples8(banded + "-pdf.png"), b = read_image_samples8(whole + "-pdf.png");
   expect_drawn(b);
-  const Difference d = compare_samples(a, b);
-  EXPECT_LE(d.largest, 2) << "the banded PDF looks like the whole one";
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  double total = 0;
+  for (std::size_t i = 0; i < a.samples.size(); ++i) total += std::abs(int(a.samples[i]) - int(b.samples[i]));
+  EXPECT_LE(total / double(a.samples.size()), 1.5) << "mean difference of the PDFs drawn by pdftoppm";
 }
 
 INSTANTIATE_TEST_SUITE_P(Styles, BandedOutputs, ::testing::Values("toon", "gooch", "hatch", "pixel", "flat", "diffuse"),
-                         [](const auto& info) { return std::string(info.param); });
+                         [](const ::testing::TestParamInfo<const char*>& p) { return std::string(p.param); });
 
-// A page of 8000 x 8000 pixels: its float image alone is 1 GB, more than the address space
-// left to the process here, so only the banded path can make it.
+// An image of 4000 x 4000 pixels: its float image alone is 256 MB, which with the process's own
+// address space (libraries, thread stacks, malloc arenas: a small render runs in 256 MB) does
+// not fit in 384 MB, so only the banded path can make it (it peaks near 120 MB resident).
 TEST(BandedOutputs, PageLargerThanMemoryRenders) {
   const fs::path dir = scratch_dir();
   const fs::path mesh = write_scene(dir);
   const fs::path out = dir / "big.png";
   const std::vector<std::string> args{"render", mesh.string(), "--style", "flat", "--samples", "1", "--size",
-                                      "8000x8000", "--quiet", "-o", out.string()};
+                                      "4000x4000", "--quiet", "-o", out.string()};
   lw::testing::RunLimits limits = lw::testing::memory_limited();
-  limits.memory_bytes = std::uint64_t(1) << 30;
+  limits.memory_bytes = std::uint64_t(384) << 20;
   const lw::testing::RunResult banded = lw::testing::run_linework_limited(args, limits);
   ASSERT_EQ(banded.exit_code, 0) << banded.describe();
   const StoredImage image = read_image_samples8(out);
-  EXPECT_EQ(image.width, 8000);
-  EXPECT_EQ(image.height, 8000);
+  EXPECT_EQ(image.width, 4000);
+  EXPECT_EQ(image.height, 4000);
   std::size_t dark = 0;
   for (std::size_t i = 0; i < image.samples.size(); i += std::size_t(image.channels)) dark += image.samples[i] < 40;
-  EXPECT_GT(dark, 20000u);  // the lines are drawn
-  // The whole-image path cannot: the limit is real.
+  EXPECT_GT(dark, 10000u);  // the lines are drawn
+  // The whole-image path cannot: the limit is real. (Under AddressSanitizer the limit is on
+  // single allocations only, which the whole image's 256 MB passes.)
+  if (lw::testing::kAddressSanitizer) return;
   std::vector<std::string> whole = args;
   whole.insert(whole.end(), {"--band-rows", "-1"});
   const lw::testing::RunResult refused = lw::testing::run_linework_limited(whole, limits);

@@ -52,9 +52,18 @@ TEST_P(BandedShading, BandsAreTheWholeImagesRows) {
   options.style = GetParam().style;
   options.shadows = GetParam().shadows;
   options.samples = 4;
-  const Image whole = shade_image(mesh, scene, camera, options, mesh.corner_normals);
   const RowShader shader(mesh, scene, camera, options, mesh.corner_normals);
   ShadeStats stats;
+  Image whole = shade_image(mesh, scene, camera, options, mesh.corner_normals);
+  if (options.style == ShadeStyle::pixel) {
+    // The pixel pass (whole blocks, BandedPixelPass below) comes after the rows: without it,
+    // the rows are the image shade_image pixelates.
+    Image rows = shader.shade(0, camera.height, stats);
+    pixelate_image(rows, kDefaultPixelBlock, options.pixelate.mode, options.pixelate.palette_colors);
+    EXPECT_EQ(largest_difference(whole, rows, 0), 0.0f);
+    whole = shader.shade(0, camera.height, stats);
+    stats = {};
+  }
   int y0 = 0;
   for (int rows : {1, 7, 13, 40, 96}) {
     const int y1 = std::min(camera.height, y0 + rows);
@@ -74,7 +83,7 @@ INSTANTIATE_TEST_SUITE_P(Styles, BandedShading,
                                            StyleCase{"gooch", ShadeStyle::gooch}, StyleCase{"hatch", ShadeStyle::hatch},
                                            StyleCase{"pixel", ShadeStyle::pixel}, StyleCase{"flat", ShadeStyle::flat},
                                            StyleCase{"diffuse", ShadeStyle::diffuse}),
-                         [](const auto& info) { return std::string(info.param.name); });
+                         [](const ::testing::TestParamInfo<StyleCase>& p) { return std::string(p.param.name); });
 
 // The pixel pass in its three steps over bands (a multiple of the block high) equals
 // pixelate_image on the whole image, palette included (which needs every block first).
