@@ -102,7 +102,7 @@ struct RenderSettings {
   OutputSettings output;
   Backend backend = Backend::cpu;
   bool quiet = false;
-  // The BVH's build quality: chosen for the job when unset (see render), or --bvh-quality.
+  // The BVH's build quality (--bvh-quality); unset: low for lines alone, medium when shading.
   std::optional<BvhQuality> bvh_quality;
   // Refused above this: width x height (disk and time: rasters and PDF are made in bands, so
   // memory stays a few bands whatever the size), and width x height x samples above 16 times
