@@ -556,7 +556,9 @@ void write_outputs_in_bands(const RenderSettings& settings, const Canvas& canvas
                                                            image_write_options(settings, canvas)));
       }
     }
-    for (int y0 = 0; y0 < height; y0 += rows) {
+    // Lines-only PDFs and SVGs need no rows at all.
+    const bool rows_needed = !rasters.empty() || (!pdfs.empty() && shader != nullptr);
+    for (int y0 = 0; rows_needed && y0 < height; y0 += rows) {
       const int y1 = std::min(height, y0 + rows);
       Image band = shading_rows(y0, y1);
       for (auto& pdf : pdfs) pdf->add_shading_rows(band, y0);  // the shading alone, lines above it

@@ -115,5 +115,33 @@ TEST(RayScene, PacketsMatchSingleRays) {
   }
 }
 
+// The build quality changes how the BVH is built, never what a ray meets: the lines and the
+// shading keep their exact answers whichever the pipeline chooses.
+TEST(RayScene, EveryBuildQualityGivesTheSameHits) {
+  Mesh two = make_icosphere({0, 0, 0}, 1.0, 4);
+  append_mesh(two, make_icosphere({0.8, 0.3, -2.0}, 0.7, 3));
+  const RayScene low(two, BvhQuality::low), medium(two, BvhQuality::medium), high(two, BvhQuality::high);
+  int hits = 0;
+  for (int j = 0; j < 41; ++j)
+    for (int i = 0; i < 41; ++i) {
+      Ray ray;
+      ray.origin = {0.1, -0.05, 6.0};
+      ray.direction = glm::normalize(glm::dvec3(-1.6 + 0.08 * i, -1.6 + 0.08 * j, 0.0) - ray.origin);
+      ray.tmin = 0.0;
+      const std::optional<RayHit> a = medium.intersect(ray);
+      for (const RayScene* other : {&low, &high}) {
+        const std::optional<RayHit> b = other->intersect(ray);
+        ASSERT_EQ(bool(a), bool(b)) << i << " " << j;
+        if (!a) continue;
+        EXPECT_EQ(a->triangle, b->triangle);
+        EXPECT_EQ(a->t, b->t);
+        EXPECT_EQ(medium.occluded(ray), other->occluded(ray));
+      }
+      hits += bool(a);
+    }
+  EXPECT_GT(hits, 500);
+  EXPECT_LT(hits, 41 * 41);
+}
+
 }  // namespace
 }  // namespace lw
