@@ -33,7 +33,7 @@ struct RenderCommandArgs {
   std::string lines = "default", contours = "auto", pens = "one";
   bool hidden = false, exact_visibility = false, no_hidden_dash = false;
   std::optional<int> qi_max;
-  std::string texture, backend = "cpu";
+  std::string texture, backend = "cpu", bvh_quality;
   bool timings = false, line_stats = false;
   std::string timings_json;  // --timings-json FILE
   std::optional<int> threads;  // --threads: cores the whole run may use
@@ -144,6 +144,9 @@ void apply(RenderCommandArgs& a) {
   s.output.plotter_options.pens = parse_pen_layers(a.pens);
   if (!a.texture.empty()) s.texture = a.texture;
   s.backend = a.backend == "gl" ? Backend::gl : Backend::cpu;
+  if (a.bvh_quality == "low") s.bvh_quality = BvhQuality::low;
+  if (a.bvh_quality == "medium") s.bvh_quality = BvhQuality::medium;
+  if (a.bvh_quality == "high") s.bvh_quality = BvhQuality::high;
   if (!s.shading && !s.lines.enabled) throw InputError("--style none with --lines none draws nothing");
 }
 
@@ -260,7 +263,7 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
 
   auto* output = cmd->add_option_group("Output");
   output->add_option("--page", s.output.page,
-                     "Print size: A3, A4, A5, letter, legal or WxHmm / WxHin; sets the pixel size with --dpi");
+                     "Print size: A0 to A6, letter, legal, tabloid or WxHmm / WxHin; sets the pixel size with --dpi");
   output->add_option("--orientation", s.output.orientation, "portrait or landscape (with --page)")
       ->check(one_of({"portrait", "landscape"}));
   output->add_option("--dpi", s.output.dpi, "Print resolution (default 300 with --page); written into PNG/TIFF")
@@ -268,15 +271,24 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
   output->add_option("--margin", s.output.margin_mm, "Page margin in mm (with --page)")->check(finite_range(0.0, 1000.0));
   output->add_option("--bits", s.output.bits, "Bits per channel for PNG/TIFF: 8 or 16")->check(CLI::IsMember({8, 16}));
   output->add_option("--max-pixels", s.max_pixels,
-                     "Refuse images over this many pixels, width x height (default 150000000, about 5 GB), "
-                     "or over 16 times it in width x height x samples")
+                     "Refuse images over this many pixels, width x height (default 600000000: A0 at 600 dpi "
+                     "fits), or over 16 times it in width x height x samples. A guard for disk and time, not "
+                     "memory: rasters and PDF are made in bands of rows, so memory stays a few bands")
       ->check(finite_range(1, 1e12));
+  output->add_option("--band-rows", s.output.band_rows,
+                     "Rows per band of the banded raster and PDF output (default 0: about 4 million pixels a "
+                     "band; -1: the whole image at once)")
+      ->check(finite_range(-1, kMaxImageSide));
   output->add_flag("--svg-shading", s.output.svg_shading, "Embed the shading under the SVG line art");
   output->add_flag("--plotter", s.output.plotter,
                    "Plotter-ready SVG: chains merged, duplicates removed, simplified, ordered to cut pen-up travel");
   output->add_option("--pens", args->pens, "Plotter pen layers: one, type, type-visibility or colour");
   output->add_option("--pen-width", s.output.pen_width_mm, "Plotter pen width in mm (default 0.3)")
       ->check(finite_range(0.01, 10.0));
+  cmd->add_option("--bvh-quality", args->bvh_quality,
+                  "Embree BVH build quality: low, medium or high (default: chosen for the job; the images are "
+                  "the same, only the time changes)")
+      ->check(one_of({"low", "medium", "high"}));
   cmd->add_option("--backend", args->backend,
                   "cpu: exact lines over CPU shading (default); gl: the report's OpenGL geometry-shader "
                   "outlines, headless (raster outputs only)")
