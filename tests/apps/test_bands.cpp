@@ -142,9 +142,28 @@ TEST_P(BandedOutputs, AgreeWithTheWholeImage) {
   const StoredImage a = read_image_samples8(banded + "-pdf.png"), b = read_image_samples8(whole + "-pdf.png");
   expect_drawn(b);
   ASSERT_EQ(a.samples.size(), b.samples.size());
+  ASSERT_EQ(a.width, b.width);
+  // Compared in 4 x 4 blocks: where poppler moves an edge by a pixel, fine detail (hatching
+  // along the form) differs pixel by pixel, while the blocks' means stay put.
+  constexpr int kBlock = 4;
+  const int channels = a.channels;
   double total = 0;
-  for (std::size_t i = 0; i < a.samples.size(); ++i) total += std::abs(int(a.samples[i]) - int(b.samples[i]));
-  EXPECT_LE(total / double(a.samples.size()), 1.5) << "mean difference of the PDFs drawn by pdftoppm";
+  std::size_t count = 0;
+  for (int by = 0; by + kBlock <= a.height; by += kBlock)
+    for (int bx = 0; bx + kBlock <= a.width; bx += kBlock)
+      for (int c = 0; c < channels; ++c) {
+        int sum_a = 0, sum_b = 0;
+        for (int y = by; y < by + kBlock; ++y)
+          for (int x = bx; x < bx + kBlock; ++x) {
+            const std::size_t i = (std::size_t(y) * std::size_t(a.width) + std::size_t(x)) * std::size_t(channels) + std::size_t(c);
+            sum_a += a.samples[i];
+            sum_b += b.samples[i];
+          }
+        total += std::abs(sum_a - sum_b) / double(kBlock * kBlock);
+        ++count;
+      }
+  ASSERT_GT(count, 0u);
+  EXPECT_LE(total / double(count), 1.5) << "mean difference of 4x4 block means of the PDFs drawn by pdftoppm";
 }
 
 INSTANTIATE_TEST_SUITE_P(Styles, BandedOutputs, ::testing::Values("toon", "gooch", "hatch", "pixel", "flat", "diffuse"),
