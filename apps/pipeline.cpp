@@ -1,7 +1,14 @@
 #include "apps/pipeline.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <optional>
+#include <string_view>
+
+#include <unistd.h>
 
 #include <tbb/parallel_invoke.h>
 
@@ -10,6 +17,7 @@
 #include "geometry/file_policy.h"
 #include "geometry/error.h"
 #include "geometry/normals.h"
+#include "geometry/suggest.h"
 #include "geometry/ray_scene.h"
 #include "geometry/topology.h"
 #include "lines/bezier.h"
@@ -55,8 +63,9 @@ class StageTimer {
 
 enum class OutputKind { raster, svg, pdf };
 
-std::optional<OutputKind> output_kind(const fs::path& path) {
-  const std::string ext = lower_extension(path);
+// By extension; "-" (standard output) by its format, "svg", "png" or "pdf".
+std::optional<OutputKind> output_kind(const fs::path& path, const std::string& stdout_format = "svg") {
+  const std::string ext = is_stdout_path(path) ? "." + stdout_format : lower_extension(path);
   if (ext == ".png" || ext == ".tif" || ext == ".tiff" || ext == ".exr" || ext == ".jpg" || ext == ".jpeg")
     return OutputKind::raster;
   if (ext == ".svg") return OutputKind::svg;
@@ -125,9 +134,19 @@ Canvas make_canvas(const RenderSettings& s) {
   return canvas;
 }
 
-void check_outputs(const std::vector<fs::path>& outputs) {
+void check_outputs(const std::vector<fs::path>& outputs, const std::string& stdout_format) {
   if (outputs.empty()) throw InputError("no output given (use -o FILE.png, .tif, .exr, .svg or .pdf)");
+  if (std::count_if(outputs.begin(), outputs.end(), is_stdout_path) > 1)
+    throw InputError("-o -: standard output can take one output only");
   for (const fs::path& out : outputs) {
+    if (is_stdout_path(out)) {
+      if (stdout_format != "svg" && stdout_format != "png" && stdout_format != "pdf")
+        throw InputError("--format " + stdout_format + ": expected svg, png or pdf (the format of -o -)");
+      // A terminal would show binary bytes as garbage and may take them as escape sequences.
+      if (stdout_format != "svg" && ::isatty(STDOUT_FILENO))
+        throw InputError("-o -: standard output is a terminal; pipe or redirect the " + stdout_format + " elsewhere");
+      continue;
+    }
     if (!output_kind(out))
       throw InputError(out.string() + ": unknown output format '" + lower_extension(out) +
                        "' (use .png, .tif, .exr, .jpg, .svg or .pdf)");
@@ -135,14 +154,57 @@ void check_outputs(const std::vector<fs::path>& outputs) {
   }
 }
 
+namespace {
+
+// settings.file_camera by name (a node's or a glTF camera's own), else the first, else none.
+const FileCamera* chosen_file_camera(const CameraSettings& s, const Mesh& mesh) {
+  if (s.file_camera.empty()) return mesh.cameras.empty() ? nullptr : &mesh.cameras.front();
+  for (const FileCamera& c : mesh.cameras)
+    if (c.name == s.file_camera || c.camera_name == s.file_camera) return &c;
+  std::vector<std::string_view> names;
+  std::string list;
+  for (const FileCamera& c : mesh.cameras) {
+    names.push_back(c.name);
+    list += (list.empty() ? "" : ", ") + c.name;
+  }
+  throw InputError("--camera " + s.file_camera + ": " +
+                   (mesh.cameras.empty() ? std::string("the mesh files have no cameras (glTF cameras are read)")
+                                         : "no camera of that name (there are: " + list + ")" +
+                                               did_you_mean(s.file_camera, names)));
+}
+
+}  // namespace
+
+double fov_y_from_focal_length(double focal_mm, double sensor_mm, int width, int height) {
+  // Sensor fit auto: the sensor spans the larger side; the other side gets its share.
+  const double half_larger = 0.5 * sensor_mm / focal_mm;
+  const double half_y = width >= height ? half_larger * double(height) / double(width) : half_larger;
+  return 2.0 * std::atan(half_y) * 180.0 / 3.14159265358979323846;
+}
+
 Camera make_camera(const CameraSettings& s, const Mesh& mesh, int width, int height) {
   Camera intrinsics;
   intrinsics.projection = s.projection;
-  intrinsics.fov_y_degrees = s.fov_y_degrees;
+  intrinsics.fov_y_degrees =
+      s.focal_length_mm ? fov_y_from_focal_length(*s.focal_length_mm, s.sensor_mm, width, height) : s.fov_y_degrees;
   intrinsics.width = width;
   intrinsics.height = height;
   if (s.ortho_height > 0) intrinsics.ortho_height = s.ortho_height;
   const Bounds3 bounds = mesh_bounds(mesh);
+  const FileCamera* file = chosen_file_camera(s, mesh);
+  if (file && !s.lens_given()) {  // the file's lens: its vertical extent is kept at any image aspect
+    intrinsics.projection = file->orthographic ? Projection::orthographic : Projection::perspective;
+    if (file->orthographic) intrinsics.ortho_height = file->ortho_height;
+    else intrinsics.fov_y_degrees = file->yfov_degrees;
+  }
+  if (file && !s.pose_given()) {
+    Camera camera = intrinsics;
+    camera.world_from_camera = file->world_from_camera;
+    if (camera.projection == Projection::orthographic && camera.ortho_height <= 0)  // --ortho 0: fit
+      camera.ortho_height = fit_about_pivot(mesh.positions, camera, camera_eye(camera) + camera_forward(camera), s.margin).ortho_height;
+    fit_clip_planes(camera, bounds);
+    return camera;
+  }
   if (s.eye) {
     const glm::dvec3 target = s.target ? *s.target : bounds.center();
     Camera camera = look_at(*s.eye, target, s.up, intrinsics);
@@ -199,11 +261,16 @@ Mesh load_meshes(const RenderSettings& settings) {
 
 Mesh load_meshes(const RenderSettings& settings, std::vector<ObjectShade>& object_shades) {
   if (settings.meshes.empty()) throw InputError("no mesh given");
+  if (std::count_if(settings.meshes.begin(), settings.meshes.end(), is_stdin_path) > 1)
+    throw InputError("-: standard input can bring one mesh only");
   LW_CHECK(settings.placements.empty() || settings.placements.size() == settings.meshes.size());
   Mesh mesh;
   std::vector<std::string> matched;
   for (std::size_t i = 0; i < settings.meshes.size(); ++i)
-    place_mesh(mesh, load_mesh(settings.meshes[i], settings.import), i == 0,
+    place_mesh(mesh,
+               is_stdin_path(settings.meshes[i]) ? load_mesh_from_stdin(settings.input_format, settings.import)
+                                                 : load_mesh(settings.meshes[i], settings.import),
+               i == 0,
                settings.placements.empty() ? MeshPlacement{} : settings.placements[i], object_shades, matched);
   for (const MeshPlacement& placement : settings.placements)
     for (const ObjectLook& look : placement.looks)
@@ -309,7 +376,8 @@ StagesNeeded stages_needed(const RenderSettings& settings) {
   StagesNeeded needed;
   needed.lines = settings.lines.enabled;
   for (const fs::path& out : settings.outputs)
-    if (settings.shading && (*output_kind(out) != OutputKind::svg || settings.output.svg_shading)) needed.shading = true;
+    if (settings.shading && (*output_kind(out, settings.output.stdout_format) != OutputKind::svg || settings.output.svg_shading))
+      needed.shading = true;
   return needed;
 }
 
@@ -320,7 +388,7 @@ void check_gl_outputs(const RenderSettings& settings) {
   throw InputError("--backend gl: this linework was built without the OpenGL path (LINEWORK_GL=OFF)");
 #endif
   for (const fs::path& out : settings.outputs)
-    if (*output_kind(out) != OutputKind::raster)
+    if (*output_kind(out, settings.output.stdout_format) != OutputKind::raster)
       throw InputError(out.string() + ": --backend gl writes raster images only (.png, .tif, .exr, .jpg)");
 }
 
@@ -348,6 +416,18 @@ std::vector<Stroke> draw_strokes(const Mesh& mesh, const Topology& topology, con
 
 namespace {
 
+// All of bytes to standard output, after every file is in place: a reader of the pipe gets a
+// whole file or nothing (and a failed run writes nothing there).
+void write_stdout(const std::string& bytes) {
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ::ssize_t n = ::write(STDOUT_FILENO, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw InputError(std::string("-o -: cannot write to standard output (") + std::strerror(errno) + ")");
+    done += std::size_t(n);
+  }
+}
+
 ImageWriteOptions image_write_options(const RenderSettings& settings, const Canvas& canvas) {
   ImageWriteOptions write;
   write.dpi = canvas.dpi;
@@ -366,8 +446,13 @@ void render_with_gl(const RenderSettings& settings, const Mesh& mesh, const Topo
   gl.outlines = settings.lines.enabled;
   const Image image = render_gl(mesh, topology, camera, gl);
   OutputTransaction outputs;  // every output complete before any is renamed into place
-  for (const fs::path& out : settings.outputs) write_image(image, out, image_write_options(settings, canvas));
+  std::string to_stdout;
+  for (const fs::path& out : settings.outputs) {
+    if (is_stdout_path(out)) to_stdout = encode_png_file(image, image_write_options(settings, canvas));
+    else write_image(image, out, image_write_options(settings, canvas));
+  }
   outputs.commit();
+  if (!to_stdout.empty()) write_stdout(to_stdout);
 }
 #endif
 
@@ -404,9 +489,11 @@ void write_outputs(const RenderSettings& settings, const Canvas& canvas, const C
   const std::string title = settings.meshes.empty() ? std::string("Linework drawing")
                                                     : settings.meshes.front().stem().string();
   const std::string description = drawing_description(settings, camera);
-  const bool shading_needed_alone = std::any_of(settings.outputs.begin(), settings.outputs.end(), [](const fs::path& out) {
-    return *output_kind(out) != OutputKind::raster;
+  const std::string& stdout_format = settings.output.stdout_format;
+  const bool shading_needed_alone = std::any_of(settings.outputs.begin(), settings.outputs.end(), [&](const fs::path& out) {
+    return *output_kind(out, stdout_format) != OutputKind::raster;
   });
+  std::string to_stdout;  // the bytes of "-", written last
   std::optional<Image> composited;
   const auto write_raster_file = [&](const fs::path& out) {
     if (!composited) {
@@ -415,7 +502,8 @@ void write_outputs(const RenderSettings& settings, const Canvas& canvas, const C
       else composited.emplace(std::move(shading));
       composite_strokes(*composited, strokes);
     }
-    write_image(*composited, out, image_write_options(settings, canvas));
+    if (is_stdout_path(out)) to_stdout = encode_png_file(*composited, image_write_options(settings, canvas));
+    else write_image(*composited, out, image_write_options(settings, canvas));
   };
   const auto write_svg_file = [&](const fs::path& out) {
     SvgOptions svg;
@@ -431,18 +519,20 @@ void write_outputs(const RenderSettings& settings, const Canvas& canvas, const C
     }
     svg.title = title;
     svg.description = description;
-    svg.id_prefix = out.stem().string();
+    svg.id_prefix = is_stdout_path(out) ? title : out.stem().string();
     if (settings.output.plotter) {
       PlotterOptions plot = settings.output.plotter_options;
       plot.mm_per_px = canvas.mm_per_px;
       PlotterReport plot_report;
       const PlotPlan plan = plan_plot(strokes, plot, &plot_report);
       report.plotter_summary = describe(plot_report);
-      write_plotter_svg(out, plan, svg, settings.output.pen_width_mm);
+      if (is_stdout_path(out)) to_stdout = plotter_svg_document(plan, svg, settings.output.pen_width_mm);
+      else write_plotter_svg(out, plan, svg, settings.output.pen_width_mm);
       return;
     }
     if (settings.output.svg_shading && shaded) svg.underlay_png = encode_png(shading);
-    write_svg(out, strokes, svg);
+    if (is_stdout_path(out)) to_stdout = svg_document(strokes, svg);
+    else write_svg(out, strokes, svg);
   };
   const auto write_pdf_file = [&](const fs::path& out) {
     PdfOptions pdf;
@@ -450,24 +540,26 @@ void write_outputs(const RenderSettings& settings, const Canvas& canvas, const C
     pdf.embed_shading = shaded;
     pdf.title = title;
     pdf.subject = description;
-    write_pdf(out, shaded ? shading : Image(), strokes, pdf);
+    if (is_stdout_path(out)) to_stdout = pdf_document(shaded ? shading : Image(), strokes, pdf);
+    else write_pdf(out, shaded ? shading : Image(), strokes, pdf);
   };
   OutputTransaction outputs;  // every output complete before any is renamed into place
   for (const fs::path& out : settings.outputs) {
-    switch (*output_kind(out)) {
+    switch (*output_kind(out, stdout_format)) {
       case OutputKind::raster: write_raster_file(out); break;
       case OutputKind::svg: write_svg_file(out); break;
       case OutputKind::pdf: write_pdf_file(out); break;
     }
   }
   outputs.commit();
+  if (!to_stdout.empty()) write_stdout(to_stdout);
 }
 
 RenderReport render(const RenderSettings& settings, Progress& progress) {
   RenderReport report;
   StageTimer timer(report, progress);
   // Every check that can fail does so before the long work, so a typo costs nothing.
-  check_outputs(settings.outputs);
+  check_outputs(settings.outputs, settings.output.stdout_format);
   check_gl_outputs(settings);
   const Canvas canvas = make_canvas(settings);
   check_image_size(canvas, settings);

@@ -35,6 +35,17 @@ struct CameraSettings {
   std::optional<glm::dvec3> eye, target;
   glm::dvec3 up{0.0, 1.0, 0.0};
   double margin = 0.05;       // auto-framing margin per side, fraction of the image
+  // Blender-like lens (--focal-length, --sensor): the sensor spans the larger image side
+  // (Blender's sensor fit "auto"); replaces fov_y_degrees.
+  std::optional<double> focal_length_mm;
+  double sensor_mm = 36.0;
+  // A camera of the mesh file (glTF): by name (--camera), else the first the file has. What the
+  // settings say explicitly overrides it: a pose (view, azimuth, elevation, eye, up vector)
+  // replaces its pose, a lens (fov, ortho, focal length) its lens.
+  std::string file_camera;
+  bool view_given = false, up_given = false, fov_given = false;
+  bool pose_given() const { return view_given || up_given || eye || azimuth_degrees || elevation_degrees; }
+  bool lens_given() const { return fov_given || projection == Projection::orthographic || focal_length_mm.has_value(); }
 };
 
 struct LineSettings {
@@ -64,7 +75,12 @@ struct OutputSettings {
   PlotterOptions plotter_options;
   double pen_width_mm = 0.3;
   std::string command_line;            // for the metadata of SVG and PDF files; empty: none
+  std::string stdout_format = "svg";   // the output "-" (standard output): svg, png or pdf
 };
+
+// "-" as an output: standard output (OutputSettings::stdout_format), written once every file
+// output is complete and renamed into place.
+inline bool is_stdout_path(const std::filesystem::path& path) { return path == "-"; }
 
 // "cpu": exact lines over CPU shading; "gl": the report's geometry-shader technique.
 enum class Backend { cpu, gl };
@@ -88,6 +104,7 @@ struct RenderSettings {
   std::vector<MeshPlacement> placements;  // empty, or one per mesh (same order)
   std::vector<std::filesystem::path> outputs;
   ImportOptions import;
+  std::string input_format;            // a mesh "-" (standard input): obj, ply, ...; empty: sniffed
   std::filesystem::path texture;       // overrides the materials' diffuse texture
   int width = 1600, height = 1200;
   CameraSettings camera;
@@ -130,8 +147,15 @@ Canvas make_canvas(const RenderSettings& settings);
 void check_image_size(const Canvas& canvas, const RenderSettings& settings);
 
 // The camera the settings describe for this mesh (auto-framed, named view, orbit angles, or
-// exact eye/target/up).
+// exact eye/target/up), or the mesh file's own camera (settings.file_camera; the first of
+// mesh.cameras by default) where the settings give no pose or lens of their own. Throws
+// InputError when a named file camera is not there.
 Camera make_camera(const CameraSettings& settings, const Mesh& mesh, int width, int height);
+
+// The vertical field of view in degrees of a lens of focal_mm on a sensor of sensor_mm that
+// spans the image's larger side (Blender's sensor fit "auto"): 50 mm on 36 mm at 1920x1080
+// is 39.6 deg across, 22.9 deg up.
+double fov_y_from_focal_length(double focal_mm, double sensor_mm, int width, int height);
 
 // Loads every mesh of the settings into one, ids renumbered per file.
 Mesh load_meshes(const RenderSettings& settings);
@@ -141,8 +165,8 @@ Mesh load_meshes(const RenderSettings& settings);
 Mesh load_meshes(const RenderSettings& settings, std::vector<ObjectShade>& object_shades);
 
 // Throws InputError for an output whose format is unknown or whose folder does not exist,
-// before any work is done.
-void check_outputs(const std::vector<std::filesystem::path>& outputs);
+// before any work is done; "-" (standard output) takes stdout_format, at most once.
+void check_outputs(const std::vector<std::filesystem::path>& outputs, const std::string& stdout_format = "svg");
 
 // The visible (and, if asked, hidden) feature lines as image-space chains.
 struct LineDrawing {

@@ -8,6 +8,7 @@
 #include <tbb/global_control.h>
 
 #include "apps/commands.h"
+#include "geometry/import.h"
 #include "apps/huge_pages.h"
 #include "apps/numbers.h"
 #include "apps/parse.h"
@@ -37,6 +38,8 @@ struct RenderCommandArgs {
   bool timings = false, line_stats = false;
   std::string timings_json;  // --timings-json FILE
   std::optional<int> threads;  // --threads: cores the whole run may use
+  std::optional<std::string> view, format;
+  std::optional<double> fov;
 };
 
 void check_timings_json_path(const std::filesystem::path& path) {
@@ -93,7 +96,16 @@ void apply(RenderCommandArgs& a) {
   RenderSettings& s = a.settings;
   for (const auto& m : a.meshes) s.meshes.emplace_back(m);
   for (const auto& o : a.outputs) s.outputs.emplace_back(o);
-  if (s.outputs.empty() && !s.meshes.empty()) s.outputs.push_back(std::filesystem::path(s.meshes.at(0)).stem().string() + ".png");
+  if (s.outputs.empty() && !s.meshes.empty()) {
+    if (is_stdin_path(s.meshes.at(0)))
+      throw InputError("the mesh comes from standard input: name the output (-o FILE, or -o - for standard output)");
+    s.outputs.push_back(std::filesystem::path(s.meshes.at(0)).stem().string() + ".png");
+  }
+  if (a.format) {
+    if (std::none_of(s.outputs.begin(), s.outputs.end(), is_stdout_path))
+      throw InputError("--format " + *a.format + ": only for -o - (files take their format from the extension)");
+    s.output.stdout_format = *a.format;
+  }
   if (!a.size.empty()) {
     const ImageSize size = parse_size("--size", a.size);
     s.width = size.width;
@@ -106,10 +118,12 @@ void apply(RenderCommandArgs& a) {
   if (a.height) s.height = *a.height;
   // --up is the file's up axis (y or z) or, as three numbers, the camera's up vector.
   if (!a.up.empty()) {
-    if (a.up.find(',') == std::string::npos)
+    if (a.up.find(',') == std::string::npos) {
       s.import.up = parse_up_axis(a.up);
-    else
+    } else {
       s.camera.up = parse_vec3("--up", a.up);
+      s.camera.up_given = true;
+    }
     if (s.camera.up == glm::dvec3(0.0)) throw InputError("--up " + a.up + ": the up vector is zero");
   }
   if (!a.eye.empty()) s.camera.eye = parse_vec3("--eye", a.eye);
@@ -119,6 +133,16 @@ void apply(RenderCommandArgs& a) {
     s.camera.projection = Projection::orthographic;
     s.camera.ortho_height = *a.ortho;
   }
+  if (a.view) {
+    s.camera.view = *a.view;
+    s.camera.view_given = true;
+  }
+  if (a.fov) {
+    s.camera.fov_y_degrees = *a.fov;
+    s.camera.fov_given = true;
+  }
+  if (s.camera.focal_length_mm && (a.fov || a.ortho))
+    throw InputError("--focal-length sets the field of view: not with --fov or --ortho");
   s.shading = a.style != "none";
   if (s.shading) s.shade.style = parse_shade_style(a.style.c_str(), true);
   if (a.lines == "none") {
@@ -154,9 +178,19 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
   RenderSettings& s = args->settings;
   CLI::App* cmd = app.add_subcommand("render", "Draw a mesh: exact lines over shading, to PNG, TIFF, EXR, JPEG, SVG or PDF.");
   cmd->add_option("mesh", args->meshes,
-                  "Mesh file(s): " + supported_mesh_formats() + "; several are drawn together (or use --scene)")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("-o,--output", args->outputs, "Output file(s), format by extension (default: MESH-NAME.png)");
+                  "Mesh file(s): " + supported_mesh_formats() +
+                      "; several are drawn together (or use --scene); - reads one from standard input")
+      ->check(CLI::Validator([](std::string& name) { return name == "-" ? std::string() : CLI::ExistingFile(name); },
+                             "FILE or -"));
+  cmd->add_option("--input-format", s.input_format,
+                  "Format of the mesh - from standard input: obj, ply, stl, off, gltf or glb (default: told by its "
+                  "first bytes; a glTF must embed its buffers)")
+      ->check(one_of({"obj", "ply", "stl", "off", "gltf", "glb"}));
+  cmd->add_option("-o,--output", args->outputs,
+                  "Output file(s), format by extension (default: MESH-NAME.png); - writes to standard output "
+                  "(SVG unless --format), after every file is in place; messages always go to stderr");
+  cmd->add_option("--format", args->format, "Format of -o -: svg (default), png or pdf")
+      ->check(one_of({"svg", "png", "pdf"}));
   auto* size = cmd->add_option("--size", args->size, "Image size WIDTHxHEIGHT in pixels (default 1600x1200)");
   cmd->add_option("--width", args->width, "Image width in pixels (height follows the aspect unless given)")
       ->check(finite_range(1, kMaxImageSide))
@@ -212,15 +246,28 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
                     "Width of the farthest lines relative to the nearest (e.g. 0.4; default 1 = off)")
       ->check(finite_range(0.01, 10.0));
 
-  auto* camera = cmd->add_option_group("Camera", "Default: the iso view, auto-framed with a 5% margin");
-  camera->add_option("--view", s.camera.view, "Named view: front, back, left, right, top, bottom, iso")
+  auto* camera = cmd->add_option_group(
+      "Camera",
+      "Default: the mesh file's camera (glTF: the first one, or --camera NAME) if it has one, else the iso view "
+      "auto-framed with a 5% margin. Options given here override the file's camera: --view, --azimuth, "
+      "--elevation, --eye/--target and --up X,Y,Z replace its position, --fov, --ortho and --focal-length its lens");
+  camera->add_option("--camera", s.camera.file_camera,
+                     "Use the mesh file's camera of this name (a glTF node's or camera's name; default: its first)");
+  camera->add_option("--view", args->view, "Named view: front, back, left, right, top, bottom, iso")
       ->check(one_of({"front", "back", "left", "right", "top", "bottom", "iso"}));
   camera->add_option("--azimuth", s.camera.azimuth_degrees, "Orbit angle about +Y in degrees (0 = front, 90 = right)")
       ->check(finite_range(-1e6, 1e6));
   camera->add_option("--elevation", s.camera.elevation_degrees, "Orbit elevation in degrees (90 = top)")
       ->check(finite_range(-90.0, 90.0));
-  camera->add_option("--fov", s.camera.fov_y_degrees, "Vertical field of view in degrees (default 30)")
+  camera->add_option("--fov", args->fov, "Vertical field of view in degrees (default 30)")
       ->check(finite_range(0.1, 179.0));
+  camera->add_option("--focal-length", s.camera.focal_length_mm,
+                     "Lens focal length in mm, as in Blender: the field of view follows with --sensor")
+      ->check(finite_range(0.01, 1e6));
+  camera->add_option("--sensor", s.camera.sensor_mm,
+                     "Sensor width in mm for --focal-length (default 36); it spans the image's larger side, as "
+                     "Blender's sensor fit auto")
+      ->check(finite_range(0.01, 1e6));
   camera->add_option("--ortho", args->ortho,
                      "Orthographic projection; the value is the view height in mesh units (0 = fit)")
       ->check(finite_range(0.0, kMaxCoordinate));
@@ -342,6 +389,8 @@ void add_render_command(CLI::App& app, const std::string& command_line) {
     if (args->threads) threads.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(*args->threads));
     if (!scene->scene.empty()) {
       if (!args->timings_json.empty()) throw InputError("--timings-json: for one render, not with --scene");
+      if (std::any_of(args->outputs.begin(), args->outputs.end(), [](const std::string& o) { return o == "-"; }))
+        throw InputError("-o -: for one render, not with --scene (its jobs would share standard output)");
       run_scene_command(*cmd, *scene);
       return;
     }

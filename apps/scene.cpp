@@ -204,8 +204,8 @@ SceneMesh read_mesh(const SceneReader& r, const Node& node, const fs::path& base
   return mesh;
 }
 
-const std::vector<std::string> kCameraKeys = {"name", "view", "azimuth", "elevation", "fov", "ortho",
-                                              "eye", "target", "up", "frame-margin"};
+const std::vector<std::string> kCameraKeys = {"name", "view", "azimuth", "elevation", "fov", "ortho", "eye",
+                                              "target", "up", "frame-margin", "camera", "focal-length", "sensor"};
 
 SceneCamera read_camera(const SceneReader& r, const Node& node, std::string name) {
   r.expect_object(node);

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <vector>
 
+#include <glm/gtc/quaternion.hpp>
 #include <nlohmann/json.hpp>
 
 #include "geometry/file_policy.h"
@@ -98,9 +99,72 @@ std::string decode_uri(const std::string& uri) {
   return out;
 }
 
+// A node's own transform: "matrix" (column-major), else translation * rotation * scale.
+glm::dmat4 local_transform(const Json& node) {
+  const auto numbers = [&](const char* key, std::size_t count, std::vector<double> fallback) {
+    const auto it = node.find(key);
+    if (it == node.end() || !it->is_array() || it->size() != count) return fallback;
+    std::vector<double> out;
+    for (const Json& v : *it) out.push_back(v.is_number() ? v.get<double>() : 0.0);
+    return out;
+  };
+  glm::dmat4 m(1.0);
+  if (node.contains("matrix")) {
+    const std::vector<double> a = numbers("matrix", 16, {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1});
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) m[c][r] = a[std::size_t(4 * c + r)];
+    return m;
+  }
+  const std::vector<double> t = numbers("translation", 3, {0, 0, 0});
+  const std::vector<double> q = numbers("rotation", 4, {0, 0, 0, 1});  // x, y, z, w
+  const std::vector<double> s = numbers("scale", 3, {1, 1, 1});
+  const glm::dquat rotation = glm::normalize(glm::dquat(q[3], q[0], q[1], q[2]));
+  m = glm::mat4_cast(rotation);
+  for (int c = 0; c < 3; ++c) m[c] *= s[std::size_t(c)];
+  m[3] = glm::dvec4(t[0], t[1], t[2], 1.0);
+  return m;
+}
+
+double number_or(const Json& object, const char* key, double fallback) {
+  const auto it = object.find(key);
+  return it != object.end() && it->is_number() ? it->get<double>() : fallback;
+}
+
+// The lens of glTF camera `index` on a node; false (with a warning) when it is not one glTF
+// allows: yfov in (0, pi), ymag and xmag non-zero.
+bool read_lens(const std::filesystem::path& path, const Json& camera, std::size_t index, FileCamera& out) {
+  const std::string type = camera.contains("type") && camera["type"].is_string() ? camera["type"].get<std::string>() : "";
+  const std::string where = "glTF camera " + std::to_string(index) + ": ";
+  if (type == "perspective" && camera.contains("perspective") && camera["perspective"].is_object()) {
+    const Json& p = camera["perspective"];
+    const double yfov = number_or(p, "yfov", 0.0), aspect = number_or(p, "aspectRatio", 0.0);
+    if (!(yfov > 0.0 && yfov < 3.14159) || !std::isfinite(aspect) || aspect < 0.0) {
+      warn(path, where + "yfov must lie between 0 and pi (and aspectRatio be positive); camera left out");
+      return false;
+    }
+    out.yfov_degrees = yfov * 180.0 / 3.14159265358979323846;
+    out.aspect = aspect;
+    return true;
+  }
+  if (type == "orthographic" && camera.contains("orthographic") && camera["orthographic"].is_object()) {
+    const Json& o = camera["orthographic"];
+    const double xmag = std::abs(number_or(o, "xmag", 0.0)), ymag = std::abs(number_or(o, "ymag", 0.0));
+    if (!(ymag > 0.0 && xmag > 0.0) || !std::isfinite(xmag) || !std::isfinite(ymag)) {
+      warn(path, where + "xmag and ymag must be non-zero numbers; camera left out");
+      return false;
+    }
+    out.orthographic = true;
+    out.ortho_height = 2.0 * ymag;  // ymag is half the view's height
+    out.aspect = xmag / ymag;
+    return true;
+  }
+  warn(path, where + "type must be perspective or orthographic, with its object; camera left out");
+  return false;
+}
+
 }  // namespace
 
-void check_gltf_document(const std::filesystem::path& path, const ImportOptions& options) {
+std::vector<FileCamera> check_gltf_document(const std::filesystem::path& path, const ImportOptions& options) {
   const std::string text = read_json_text(path);
   bool too_deep = false;
   const Json doc = Json::parse(
@@ -111,7 +175,7 @@ void check_gltf_document(const std::filesystem::path& path, const ImportOptions&
       },
       /*allow_exceptions=*/false);
   if (too_deep) fail(path, "glTF: JSON nested deeper than " + std::to_string(kMaxJsonNesting) + " levels");
-  if (doc.is_discarded() || !doc.is_object()) return;  // not JSON: assimp says what is wrong
+  if (doc.is_discarded() || !doc.is_object()) return {};  // not JSON: assimp says what is wrong
 
   for (const Json& buffer : array_at(doc, "buffers")) {
     if (!buffer.is_object() || !buffer.contains("uri") || !buffer["uri"].is_string()) continue;
@@ -154,6 +218,15 @@ void check_gltf_document(const std::filesystem::path& path, const ImportOptions&
   }
   // Kahn's order: a node is finished once all its parents are; nodes never finished lie on a cycle.
   std::vector<std::size_t> waiting = parents, ready, depth(n, 0);
+  // Each node's world transform along the first path that reaches it (instanced cameras are
+  // taken once).
+  std::vector<glm::dmat4> world(n, glm::dmat4(1.0));
+  std::vector<std::uint8_t> placed(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (paths[i] > 0 && nodes[i].is_object()) {
+      world[i] = local_transform(nodes[i]);
+      placed[i] = 1;
+    }
   for (std::size_t i = 0; i < n; ++i)
     if (waiting[i] == 0) ready.push_back(i);
   std::size_t finished = 0;
@@ -169,6 +242,10 @@ void check_gltf_document(const std::filesystem::path& path, const ImportOptions&
       if (const long long m = index_in(nodes[i]["mesh"], meshes.size()); m >= 0 && meshes[std::size_t(m)].is_object())
         triangles = saturating_add(triangles, saturating_mul(paths[i], mesh_triangles(doc, meshes[std::size_t(m)])));
     for (const std::size_t c : children[i]) {
+      if (placed[i] && !placed[c] && nodes[c].is_object()) {
+        world[c] = world[i] * local_transform(nodes[c]);
+        placed[c] = 1;
+      }
       paths[c] = saturating_add(paths[c], paths[i]);
       depth[c] = std::max(depth[c], depth[i] + 1);
       if (--waiting[c] == 0) ready.push_back(c);
@@ -181,6 +258,24 @@ void check_gltf_document(const std::filesystem::path& path, const ImportOptions&
                                                                            : std::to_string(instances)) +
                    ", more than the limit of " + std::to_string(kMaxNodeInstances));
   check_triangle_limit(path, triangles, options, "instanced triangles");
+
+  std::vector<FileCamera> cameras;
+  const Json& lenses = array_at(doc, "cameras");
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!placed[i] || !nodes[i].contains("camera")) continue;
+    const long long c = index_in(nodes[i]["camera"], lenses.size());
+    if (c < 0 || !lenses[std::size_t(c)].is_object()) continue;
+    const Json& lens = lenses[std::size_t(c)];
+    FileCamera camera;
+    if (!read_lens(path, lens, std::size_t(c), camera)) continue;
+    camera.world_from_camera = rigid_part(world[i]);
+    if (lens.contains("name") && lens["name"].is_string()) camera.camera_name = lens["name"].get<std::string>();
+    camera.name = nodes[i].contains("name") && nodes[i]["name"].is_string() ? nodes[i]["name"].get<std::string>()
+                                                                            : camera.camera_name;
+    if (camera.name.empty()) camera.name = "camera" + std::to_string(cameras.size());
+    cameras.push_back(std::move(camera));
+  }
+  return cameras;
 }
 
 }  // namespace lw::import_detail

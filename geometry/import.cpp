@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
+#include <memory>
 #include <new>
 #include <set>
 #include <utility>
@@ -57,6 +59,14 @@ FileBytes& FileBytes::operator=(FileBytes&& o) noexcept {
 }
 
 FileBytes::~FileBytes() { unmap_guarded(mapping_); }
+
+FileBytes file_bytes_in_memory(std::unique_ptr<char[]> bytes, std::size_t size) {
+  FileBytes out;
+  out.storage_ = std::move(bytes);
+  out.data_ = size > 0 ? out.storage_.get() : "";
+  out.size = size;
+  return out;
+}
 
 FileBytes read_file_bytes(const std::filesystem::path& path) {
   FileBytes bytes;
@@ -273,6 +283,14 @@ void apply_axis_and_scale(Mesh& mesh, const ImportOptions& options) {
   const bool rotate = options.up == UpAxis::z;
   const auto scale = float(options.scale);
   if (!rotate && options.scale == 1.0) return;
+  // The cameras go with the geometry: (x, y, z) -> (x, z, -y), then the scale.
+  const glm::dmat4 turn = rotate ? glm::dmat4(1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1) : glm::dmat4(1.0);
+  for (FileCamera& c : mesh.cameras) {
+    glm::dmat4 m = turn * c.world_from_camera;
+    m[3] = glm::dvec4(glm::dvec3(m[3]) * options.scale, 1.0);
+    c.world_from_camera = m;
+    c.ortho_height *= options.scale;
+  }
   tbb::parallel_for(std::size_t(0), mesh.positions.size(), [&](std::size_t i) {
     glm::vec3& p = mesh.positions[i];
     if (rotate) p = {p.x, p.z, -p.y};
@@ -348,18 +366,11 @@ void drop_unreadable_textures(const std::filesystem::path& path, Mesh& mesh) {
 
 std::string supported_mesh_formats() { return "obj, ply, stl, off, gltf, glb"; }
 
-Mesh load_mesh(const std::filesystem::path& path, const ImportOptions& options) {
-  if (!(options.scale > 0.0) || !std::isfinite(options.scale))
-    fail(path, "scale must be a positive finite number, got " + std::to_string(options.scale));
-  if (const std::string problem = input_file_problem(path); !problem.empty()) fail(path, problem);
-  std::error_code ec;
-  const std::string ext = lower_extension(path);
-  if (ext != ".obj" && ext != ".ply" && ext != ".stl" && ext != ".off" && ext != ".gltf" && ext != ".glb")
-    fail(path, "unknown mesh format '" + ext + "' (supported: " + supported_mesh_formats() + ")");
-  if (std::filesystem::file_size(path, ec) == 0 && !ec) fail(path, "empty file");
+namespace {
 
-  Mesh mesh = read_by_extension(path, ext, options);
-  mesh.source = path;
+// What every format shares once its reader is done: defaults, checks, axis and scale, normals,
+// welding. `path` names the mesh in messages.
+Mesh finish_mesh(Mesh mesh, const std::filesystem::path& path, const ImportOptions& options) {
   drop_unreadable_textures(path, mesh);
   if (mesh.triangles.empty()) fail(path, "no triangles");
   check_triangle_limit(path, mesh.triangles.size(), options);
@@ -369,6 +380,166 @@ Mesh load_mesh(const std::filesystem::path& path, const ImportOptions& options) 
   repair_corner_normals(mesh);
   weld_by_position(mesh);
   return mesh;
+}
+
+void check_scale(const std::filesystem::path& path, const ImportOptions& options) {
+  if (!(options.scale > 0.0) || !std::isfinite(options.scale))
+    fail(path, "scale must be a positive finite number, got " + std::to_string(options.scale));
+}
+
+bool known_extension(const std::string& ext) {
+  return ext == ".obj" || ext == ".ply" || ext == ".stl" || ext == ".off" || ext == ".gltf" || ext == ".glb";
+}
+
+// Reads all of fd, refusing more than `limit` bytes.
+std::string read_all(int fd, std::uint64_t limit, const std::filesystem::path& name) {
+  std::string bytes;
+  char buffer[1 << 16];
+  for (;;) {
+    const ::ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) fail(name, std::string("cannot read standard input (") + std::strerror(errno) + ")");
+    if (n == 0) break;
+    if (bytes.size() + std::size_t(n) > limit)
+      fail(name, "more than " + std::to_string(limit) + " bytes on standard input, over what --max-triangles allows "
+                 "(256 bytes per triangle and 1 MiB)");
+    bytes.append(buffer, std::size_t(n));
+  }
+  return bytes;
+}
+
+// A private folder holding one file, removed with it: glTF goes through assimp, which reads
+// files only.
+class SpoolFile {
+ public:
+  SpoolFile(const std::string& bytes, const std::string& ext, const std::filesystem::path& name) {
+    const char* tmp = std::getenv("TMPDIR");
+    std::string pattern = std::string(tmp && *tmp ? tmp : "/tmp") + "/linework-stdin-XXXXXX";
+    if (::mkdtemp(pattern.data()) == nullptr)
+      fail(name, "cannot make a temporary folder for standard input in " + pattern.substr(0, pattern.size() - 21) +
+                     " (" + std::strerror(errno) + ")");
+    folder_ = pattern;
+    path_ = folder_ / ("stdin" + ext);
+    FILE* f = std::fopen(path_.c_str(), "wb");
+    const bool ok = f && std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+    if (f && std::fclose(f) != 0) remove_all();
+    if (!ok || !std::filesystem::exists(path_)) {
+      remove_all();
+      fail(name, "cannot spool standard input into " + folder_.string());
+    }
+  }
+  ~SpoolFile() { remove_all(); }
+  SpoolFile(const SpoolFile&) = delete;
+  SpoolFile& operator=(const SpoolFile&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  void remove_all() {
+    std::error_code ec;
+    if (!folder_.empty()) std::filesystem::remove_all(folder_, ec);
+  }
+  std::filesystem::path folder_, path_;
+};
+
+std::string replace_all(std::string text, const std::string& from, const std::string& to) {
+  for (std::size_t at = text.find(from); !from.empty() && at != std::string::npos; at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
+  return text;
+}
+
+bool starts_with_word(std::string_view text, std::string_view word) {
+  return text.substr(0, word.size()) == word && (text.size() == word.size() || is_space(text[word.size()]));
+}
+
+}  // namespace
+
+std::string sniff_mesh_format(std::string_view head, std::uint64_t size) {
+  if (head.size() >= 12 && head.substr(0, 4) == "glTF") return "glb";
+  // Binary STL: an 80-byte header, a count, 50 bytes a triangle, whatever the header says
+  // (many begin with "solid" as ASCII files do).
+  if (size >= 84 && head.size() >= 84) {
+    std::uint32_t count = 0;
+    std::memcpy(&count, head.data() + 80, 4);
+    if (84 + 50 * std::uint64_t(count) == size) return "stl";
+  }
+  std::size_t i = 0;
+  while (i < head.size() && is_space(head[i])) ++i;
+  const std::string_view text = head.substr(i);
+  if (text.empty()) return "";
+  if (text[0] == '{') return "gltf";
+  if (starts_with_word(text, "ply")) return "ply";
+  if (starts_with_word(text, "solid")) return "stl";
+  const std::string_view first = text.substr(0, std::min(text.find_first_of(" \t\r\n"), text.size()));
+  if (first.size() >= 3 && first.size() <= 8 && first.substr(first.size() - 3) == "OFF") return "off";
+  // OBJ: the first statement that is not a comment is one of its keywords.
+  std::size_t at = i;
+  while (at < head.size()) {
+    const std::size_t end = std::min(head.find('\n', at), head.size());
+    std::string_view line = head.substr(at, end - at);
+    while (!line.empty() && is_blank(line.front())) line.remove_prefix(1);
+    at = end + 1;
+    if (line.empty() || line.front() == '#') continue;
+    for (const std::string_view keyword : {"v", "vn", "vt", "f", "o", "g", "s", "mtllib", "usemtl", "l", "p"})
+      if (starts_with_word(line, keyword)) return "obj";
+    return "";
+  }
+  return "";
+}
+
+std::uint64_t stdin_byte_limit(const ImportOptions& options) {
+  const std::uint64_t per_triangle = 256, base = 1u << 20;
+  if (options.max_triangles > (std::numeric_limits<std::uint64_t>::max() - base) / per_triangle)
+    return std::numeric_limits<std::uint64_t>::max();
+  return base + per_triangle * options.max_triangles;
+}
+
+Mesh load_mesh_from_stdin(const std::string& format, const ImportOptions& options, int fd) {
+  const std::filesystem::path name = "<stdin>";
+  check_scale(name, options);
+  if (!format.empty() && !known_extension("." + format))
+    fail(name, "unknown --input-format '" + format + "' (supported: " + supported_mesh_formats() + ")");
+  std::string bytes = read_all(fd, stdin_byte_limit(options), name);
+  if (bytes.empty()) fail(name, "empty input (nothing came on standard input)");
+  const std::string sniffed = format.empty() ? sniff_mesh_format(std::string_view(bytes).substr(0, 4096), bytes.size()) : format;
+  if (sniffed.empty())
+    fail(name, "cannot tell the mesh format from its first bytes (not " + supported_mesh_formats() +
+                   "?); give --input-format");
+  const std::string ext = "." + sniffed;
+  Mesh mesh;
+  if (ext == ".gltf" || ext == ".glb") {
+    const SpoolFile spool(bytes, ext, name);
+    try {
+      mesh = read_gltf(spool.path(), options);
+    } catch (const InputError& e) {
+      throw InputError(replace_all(e.what(), spool.path().string(), name.string()));
+    }
+  } else {
+    const std::size_t size = bytes.size();
+    std::unique_ptr<char[]> storage(new char[size]);
+    std::memcpy(storage.get(), bytes.data(), size);
+    std::string().swap(bytes);
+    const FileBytes file = file_bytes_in_memory(std::move(storage), size);
+    if (ext == ".obj") mesh = read_obj(name, file, options);
+    else if (ext == ".ply") mesh = read_ply(name, file, options);
+    else if (ext == ".stl") mesh = read_stl(name, file, options);
+    else mesh = read_off(name, file, options);
+  }
+  mesh.source = "stdin" + ext;
+  return finish_mesh(std::move(mesh), name, options);
+}
+
+Mesh load_mesh(const std::filesystem::path& path, const ImportOptions& options) {
+  check_scale(path, options);
+  if (const std::string problem = input_file_problem(path); !problem.empty()) fail(path, problem);
+  std::error_code ec;
+  const std::string ext = lower_extension(path);
+  if (!known_extension(ext))
+    fail(path, "unknown mesh format '" + ext + "' (supported: " + supported_mesh_formats() + ")");
+  if (std::filesystem::file_size(path, ec) == 0 && !ec) fail(path, "empty file");
+
+  Mesh mesh = read_by_extension(path, ext, options);
+  mesh.source = path;
+  return finish_mesh(std::move(mesh), path, options);
 }
 
 namespace {

@@ -48,12 +48,17 @@ class FileBytes {
 
  private:
   friend FileBytes read_file_bytes(const std::filesystem::path& path);
+// Bytes already in memory (standard input), for the same readers.
+FileBytes file_bytes_in_memory(std::unique_ptr<char[]> bytes, std::size_t size);
+  friend FileBytes file_bytes_in_memory(std::unique_ptr<char[]> bytes, std::size_t size);
   const char* data_ = "";
   GuardedMapping mapping_;  // unmapped on destruction
   std::unique_ptr<char[]> storage_;
 };
 
 FileBytes read_file_bytes(const std::filesystem::path& path);
+// Bytes already in memory (standard input), for the same readers.
+FileBytes file_bytes_in_memory(std::unique_ptr<char[]> bytes, std::size_t size);
 
 // Throws InputError("<path>: <message>").
 [[noreturn]] void fail(const std::filesystem::path& path, const std::string& message);
@@ -172,6 +177,8 @@ Mesh read_gltf(const std::filesystem::path& path, const ImportOptions& options);
 // survives, has a cycle, or instances more nodes or triangles than the limits (26 nodes each
 // listing the next twice are 2^26 instances); and one whose buffers name a file that is not a
 // regular file (geometry/file_policy.h). gltf_check.cpp.
-void check_gltf_document(const std::filesystem::path& path, const ImportOptions& options);
+// Returns the cameras of the default scene (cameras on nodes, with the node transforms), in node
+// order; cameras whose lens is not a valid glTF lens are left out with a warning.
+std::vector<FileCamera> check_gltf_document(const std::filesystem::path& path, const ImportOptions& options);
 
 }  // namespace lw::import_detail

@@ -69,7 +69,7 @@ Material convert_material(const aiMaterial& m, const std::filesystem::path& fold
 }  // namespace
 
 Mesh read_gltf(const std::filesystem::path& path, const ImportOptions& options) {
-  check_gltf_document(path, options);
+  std::vector<FileCamera> cameras = check_gltf_document(path, options);
   Assimp::Importer importer;
   const aiScene* scene = nullptr;
   try {
@@ -142,6 +142,7 @@ Mesh read_gltf(const std::filesystem::path& path, const ImportOptions& options) 
   }
   for (const glm::vec3& p : mesh.positions)
     if (!all_finite(p)) fail(path, "non-finite vertex coordinate");
+  mesh.cameras = std::move(cameras);
   for (const glm::vec3& n : mesh.corner_normals)
     if (!all_finite(n)) fail(path, "non-finite normal");
   return mesh;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 #include <tbb/parallel_sort.h>
 
@@ -75,6 +76,19 @@ void append_mesh(Mesh& a, const Mesh& b) {
   for (std::uint32_t id : b.material_ids) a.material_ids.push_back(id + material_offset);
   a.object_names.insert(a.object_names.end(), b.object_names.begin(), b.object_names.end());
   a.materials.insert(a.materials.end(), b.materials.begin(), b.materials.end());
+  a.cameras.insert(a.cameras.end(), b.cameras.begin(), b.cameras.end());
+}
+
+glm::dmat4 rigid_part(const glm::dmat4& m) {
+  const glm::dvec3 back = glm::normalize(glm::dvec3(m[2]));  // +Z: the camera looks down -Z
+  const glm::dvec3 right = glm::normalize(glm::cross(glm::dvec3(m[1]), back));
+  const glm::dvec3 up = glm::cross(back, right);
+  glm::dmat4 r(1.0);
+  r[0] = glm::dvec4(right, 0.0);
+  r[1] = glm::dvec4(up, 0.0);
+  r[2] = glm::dvec4(back, 0.0);
+  r[3] = m[3];
+  return r;
 }
 
 void transform_mesh(Mesh& mesh, const glm::dmat4& world_from_object) {
@@ -86,8 +100,13 @@ void transform_mesh(Mesh& mesh, const glm::dmat4& world_from_object) {
     const double len = glm::length(m);
     n = len > 0.0 ? glm::vec3(m / len) : n;
   }
+  const double determinant = glm::determinant(glm::dmat3(world_from_object));
+  for (FileCamera& c : mesh.cameras) {
+    c.world_from_camera = rigid_part(world_from_object * c.world_from_camera);
+    c.ortho_height *= std::cbrt(std::abs(determinant));
+  }
   // A mirroring transform flips the winding; swap two corners so fronts stay fronts.
-  if (glm::determinant(glm::dmat3(world_from_object)) < 0.0) {
+  if (determinant < 0.0) {
     for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
       std::swap(mesh.triangles[f][1], mesh.triangles[f][2]);
       if (!mesh.corner_normals.empty()) std::swap(mesh.corner_normals[3 * f + 1], mesh.corner_normals[3 * f + 2]);

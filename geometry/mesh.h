@@ -35,6 +35,19 @@ struct Bounds3 {
   double radius() const { return 0.5 * glm::length(hi - lo); }
 };
 
+// A camera a file defines (glTF), in the mesh's coordinates. Camera space is Camera's (and
+// glTF's): +X right, +Y up, looking down -Z. world_from_camera is rigid (the node's scale is
+// dropped, as glTF asks), so lens sizes stay in world units.
+struct FileCamera {
+  std::string name;           // the node's name, else the camera's, else "camera<N>"
+  std::string camera_name;    // the glTF camera's own name (may be empty)
+  glm::dmat4 world_from_camera{1.0};
+  bool orthographic = false;
+  double yfov_degrees = 0;    // perspective: full vertical field of view
+  double ortho_height = 0;    // orthographic: world units across the image height (2 ymag)
+  double aspect = 0;          // width / height the file made it for (aspectRatio, xmag/ymag); 0: none
+};
+
 struct Mesh {
   std::vector<glm::vec3> positions;
   std::vector<glm::uvec3> triangles;
@@ -45,6 +58,7 @@ struct Mesh {
   std::vector<Material> materials;      // at least one
   std::vector<std::string> object_names;  // at least one
   std::filesystem::path source;
+  std::vector<FileCamera> cameras;      // the file's cameras in file order (glTF); often none
 
   std::size_t vertex_count() const { return positions.size(); }
   std::size_t triangle_count() const { return triangles.size(); }
@@ -66,10 +80,15 @@ double face_area(const Mesh& mesh, std::uint32_t f);
 // shading are unchanged (the first copy stands for them all).
 std::vector<std::uint8_t> duplicate_triangles(const Mesh& mesh);
 
-// Appends b to a (ids renumbered after a's), for scenes with several meshes.
+// The rotation and translation of m (columns orthonormalized from its -Z and +Y axes; a
+// mirror is undone): a camera's pose from a node transform that may scale.
+glm::dmat4 rigid_part(const glm::dmat4& m);
+
+// Appends b to a (ids renumbered after a's, cameras after a's), for scenes with several meshes.
 void append_mesh(Mesh& a, const Mesh& b);
 
-// Applies world_from_object to positions and normals.
+// Applies world_from_object to positions and normals, and to the cameras (their orientation
+// kept rigid, an orthographic height scaled by the transform's mean scale).
 void transform_mesh(Mesh& mesh, const glm::dmat4& world_from_object);
 
 }  // namespace lw

@@ -3,6 +3,7 @@
 // 8-bit files get the sRGB transfer curve on write; EXR keeps the linear floats.
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -39,6 +40,9 @@ struct ImageWriteOptions {
 // PNG is written natively; the other formats load the OpenImageIO plugin on first use.
 void write_image(const Image& image, const std::filesystem::path& path,
                  const ImageWriteOptions& options = {});
+
+// The PNG file write_image would write for a .png path, in memory (for standard output).
+std::string encode_png_file(const Image& image, const ImageWriteOptions& options = {});
 
 // Reads PNG (natively) or any image OpenImageIO knows (through its plugin, loaded on first
 // use) into linear premultiplied RGBA; integer files are taken as sRGB. Throws InputError

@@ -194,6 +194,32 @@ PluginImage read_with_plugin(const fs::path& path, int max_side = 0) {
 
 }  // namespace
 
+namespace {
+
+// PNG samples of the image as write_image stores them: sRGB 8 or 16 bit, alpha kept or dropped.
+RawImage png_samples(const Image& image, const ImageWriteOptions& options) {
+  RawImage raw;
+  raw.width = image.width;
+  raw.height = image.height;
+  raw.channels = options.alpha ? 4 : 3;
+  raw.bits = options.bits == 16 ? 16 : 8;
+  if (raw.bits == 16)
+    raw.bytes16 = quantize<std::uint16_t>(image, options.alpha, 65535.0f);
+  else
+    raw.bytes8 = quantize8(image, options.alpha);
+  return raw;
+}
+
+}  // namespace
+
+std::string encode_png_file(const Image& image, const ImageWriteOptions& options) {
+  if (image.width <= 0 || image.height <= 0) throw InputError("cannot write an empty image");
+  PngWriteOptions png_options;
+  png_options.dpi = options.dpi;
+  const std::vector<std::uint8_t> bytes = png_bytes(png_samples(image, options), png_options);
+  return std::string(bytes.begin(), bytes.end());
+}
+
 void write_image(const Image& image, const fs::path& path, const ImageWriteOptions& options) {
   const std::string ext = lower_extension(path);
   const bool png = ext == ".png";
@@ -207,16 +233,7 @@ void write_image(const Image& image, const fs::path& path, const ImageWriteOptio
   const int channels = exr ? 4 : (keep_alpha ? 4 : 3);
 
   if (png) {
-    RawImage raw;
-    raw.width = image.width;
-    raw.height = image.height;
-    raw.channels = channels;
-    raw.bits = bits;
-    if (bits == 16) {
-      raw.bytes16 = quantize<std::uint16_t>(image, keep_alpha, 65535.0f);
-    } else {
-      raw.bytes8 = quantize8(image, keep_alpha);
-    }
+    const RawImage raw = png_samples(image, options);
     PngWriteOptions png_options;
     png_options.dpi = options.dpi;
     write_atomically(path, [&](const fs::path& tmp) { write_png(raw, tmp, png_options); });

@@ -49,34 +49,66 @@ void draw_page(cairo_t* cr, const Image& shading, const std::vector<Stroke>& str
 
 }  // namespace
 
-void write_pdf(const std::filesystem::path& path, const Image& shading,
-               const std::vector<Stroke>& strokes, const PdfOptions& options) {
+namespace {
+
+// Draws the document onto a fresh PDF surface (its file or stream set by the caller) and
+// finishes it; `name` for messages.
+void draw_document(cairo_surface_t* surface, const std::filesystem::path& name, const Image& shading,
+                   const std::vector<Stroke>& strokes, const PdfOptions& options) {
+  std::unique_ptr<cairo_surface_t, void (*)(cairo_surface_t*)> guard(surface, cairo_surface_destroy);
+  throw_if_failed(cairo_surface_status(surface), name);
+  cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATOR, "linework");
+  if (!options.title.empty()) cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_TITLE, options.title.c_str());
+  if (!options.subject.empty())
+    cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_SUBJECT, options.subject.c_str());
+  // cairo dates every PDF with the current time unless told; an empty date is left out.
+  const std::string date = source_date("%Y-%m-%dT%H:%M:%SZ");
+  cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATE_DATE, date.c_str());
+  cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_MOD_DATE, date.c_str());
+  cairo_t* cr = cairo_create(surface);
+  draw_page(cr, shading, strokes, options);
+  cairo_show_page(cr);
+  const cairo_status_t drawn = cairo_status(cr);
+  cairo_destroy(cr);
+  throw_if_failed(drawn, name);
+  cairo_surface_finish(surface);  // writes the file
+  throw_if_failed(cairo_surface_status(surface), name);
+}
+
+void check_document(const std::filesystem::path& name, const std::vector<Stroke>& strokes, const PdfOptions& options) {
   for (const Stroke& s : strokes) LW_CHECK(s.widths_px.empty() || s.widths_px.size() == s.line.points.size());
   const PageLayout& layout = options.layout;
   if (!(layout.page.width_mm > 0 && layout.page.height_mm > 0 && layout.mm_per_px > 0))
-    throw InputError(path.string() + ": PDF page size and mm per pixel must be positive");
+    throw InputError(name.string() + ": PDF page size and mm per pixel must be positive");
+}
+
+cairo_status_t append_bytes(void* closure, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
+}
+
+}  // namespace
+
+void write_pdf(const std::filesystem::path& path, const Image& shading,
+               const std::vector<Stroke>& strokes, const PdfOptions& options) {
+  check_document(path, strokes, options);
+  const PageLayout& layout = options.layout;
   write_atomically(path, [&](const std::filesystem::path& tmp) {
-    cairo_surface_t* surface = cairo_pdf_surface_create(
-        tmp.c_str(), layout.page.width_mm * kPointsPerMm, layout.page.height_mm * kPointsPerMm);
-    std::unique_ptr<cairo_surface_t, void (*)(cairo_surface_t*)> guard(surface, cairo_surface_destroy);
-    throw_if_failed(cairo_surface_status(surface), path);
-    cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATOR, "linework");
-    if (!options.title.empty()) cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_TITLE, options.title.c_str());
-    if (!options.subject.empty())
-      cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_SUBJECT, options.subject.c_str());
-    // cairo dates every PDF with the current time unless told; an empty date is left out.
-    const std::string date = source_date("%Y-%m-%dT%H:%M:%SZ");
-    cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATE_DATE, date.c_str());
-    cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_MOD_DATE, date.c_str());
-    cairo_t* cr = cairo_create(surface);
-    draw_page(cr, shading, strokes, options);
-    cairo_show_page(cr);
-    const cairo_status_t drawn = cairo_status(cr);
-    cairo_destroy(cr);
-    throw_if_failed(drawn, path);
-    cairo_surface_finish(surface);  // writes the file
-    throw_if_failed(cairo_surface_status(surface), path);
+    draw_document(cairo_pdf_surface_create(tmp.c_str(), layout.page.width_mm * kPointsPerMm,
+                                           layout.page.height_mm * kPointsPerMm),
+                  path, shading, strokes, options);
   });
+}
+
+std::string pdf_document(const Image& shading, const std::vector<Stroke>& strokes, const PdfOptions& options) {
+  const std::filesystem::path name = "PDF";
+  check_document(name, strokes, options);
+  const PageLayout& layout = options.layout;
+  std::string bytes;
+  draw_document(cairo_pdf_surface_create_for_stream(append_bytes, &bytes, layout.page.width_mm * kPointsPerMm,
+                                                    layout.page.height_mm * kPointsPerMm),
+                name, shading, strokes, options);
+  return bytes;
 }
 
 }  // namespace lw

@@ -25,4 +25,7 @@ struct PdfOptions {
 void write_pdf(const std::filesystem::path& path, const Image& shading,
                const std::vector<Stroke>& strokes, const PdfOptions& options);
 
+// The same document in memory (for standard output).
+std::string pdf_document(const Image& shading, const std::vector<Stroke>& strokes, const PdfOptions& options);
+
 }  // namespace lw

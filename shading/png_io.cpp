@@ -127,7 +127,7 @@ void row_bytes(const RawImage& image, int y, std::uint8_t* out) {
   }
 }
 
-std::vector<std::uint8_t> encode_png(const RawImage& image, const PngWriteOptions& options) {
+std::vector<std::uint8_t> encode_png_bytes(const RawImage& image, const PngWriteOptions& options) {
   const std::size_t bpp = std::size_t(image.channels) * std::size_t(image.bits / 8);
   const std::size_t row_size = std::size_t(image.width) * bpp;
   const std::size_t stride = row_size + 1;
@@ -334,11 +334,18 @@ ReducedImage read_png_reduced(const fs::path& path, int max_side, std::int64_t m
   return {reducer.out_width(), reducer.out_height(), h.channels, h.dpi, reducer.take()};
 }
 
+std::vector<std::uint8_t> png_bytes(const RawImage& image, const PngWriteOptions& options) {
+  LW_CHECK(image.channels == 3 || image.channels == 4);
+  LW_CHECK(image.bits == 8 || image.bits == 16);
+  LW_CHECK(image.width > 0 && image.height > 0);
+  return encode_png_bytes(image, options);
+}
+
 void write_png(const RawImage& image, const fs::path& path, const PngWriteOptions& options) {
   LW_CHECK(image.channels == 3 || image.channels == 4);
   LW_CHECK(image.bits == 8 || image.bits == 16);
   LW_CHECK(image.width > 0 && image.height > 0);
-  const std::vector<std::uint8_t> bytes = encode_png(image, options);
+  const std::vector<std::uint8_t> bytes = encode_png_bytes(image, options);
   std::ofstream out(path, std::ios::binary);
   out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
   out.close();

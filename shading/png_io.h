@@ -31,6 +31,9 @@ struct PngWriteOptions {
 // wrap it). Byte-identical output for any thread count. Throws InputError naming the file.
 void write_png(const RawImage& image, const std::filesystem::path& path, const PngWriteOptions& options = {});
 
+// The PNG file write_png writes, in memory.
+std::vector<std::uint8_t> png_bytes(const RawImage& image, const PngWriteOptions& options = {});
+
 // Reads a PNG into its stored samples, palette and low bit depths expanded to 8 bits, grey
 // kept as 1 or 2 channels, tRNS turned into an alpha channel. Refuses more than max_pixels.
 // Throws InputError naming the file.
