@@ -90,13 +90,36 @@ Rgba8 read_rgba8(const fs::path& path) {
   return px;
 }
 
+namespace {
+
+CommandResult run_shell(const std::string& command);
+
+}  // namespace
+
 CommandResult run_linework(const std::vector<std::string>& args) {
   std::string command = shell_quote(linework_binary().string());
   for (const auto& a : args) {
     command += ' ';
     command += shell_quote(a);
   }
-  command += " 2>&1";
+  return run_shell(command + " 2>&1");
+}
+
+CommandResult run_linework_piped(const std::vector<std::string>& args, const fs::path& input, const fs::path& output) {
+  std::string command = shell_quote(linework_binary().string());
+  for (const auto& a : args) {
+    command += ' ';
+    command += shell_quote(a);
+  }
+  // stderr to the pipe read here, stdout to the file.
+  command += " < " + shell_quote(input.empty() ? std::string("/dev/null") : input.string()) + " 2>&1 > " +
+             shell_quote(output.string());
+  return run_shell(command);
+}
+
+namespace {
+
+CommandResult run_shell(const std::string& command) {
   CommandResult result;
   FILE* pipe = ::popen(command.c_str(), "r");
   if (!pipe) return result;
@@ -107,6 +130,8 @@ CommandResult run_linework(const std::vector<std::string>& args) {
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
 }
+
+}  // namespace
 
 std::string compare_png_files(const fs::path& actual, const fs::path& expected, const ImageCompareOptions& options) {
   const Rgba8 a = read_rgba8(actual), e = read_rgba8(expected);

@@ -44,6 +44,10 @@ struct CommandResult {
 };
 // Runs the built `linework` binary with the given arguments (each quoted for the shell).
 CommandResult run_linework(const std::vector<std::string>& args);
+// The same with standard input read from `input` (empty: /dev/null) and standard output
+// written to `output`; the result's output is then stderr alone.
+CommandResult run_linework_piped(const std::vector<std::string>& args, const std::filesystem::path& input,
+                                 const std::filesystem::path& output);
 
 // Compares two RGBA images given as 8-bit sRGB rows (as read from PNG): passes when the mean
 // absolute difference is at most mean_tolerance (0..255) and at most max_bad_fraction of
