@@ -11,3 +11,23 @@ endif()
 add_executable(linework main.cpp)
 target_link_libraries(linework PRIVATE lw_app lw_warnings)
 install(TARGETS linework RUNTIME DESTINATION bin)
+
+# Bash completion: commands and option values listed, options read from --help when completing.
+install(FILES completion/linework.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
+  RENAME linework)
+# Man pages from --help (help2man, a Debian package), when it is there: linework(1) for the
+# commands, linework-render(1) for every render option.
+find_program(HELP2MAN_PROGRAM help2man)
+if(HELP2MAN_PROGRAM)
+  set(_lw_man_pages ${CMAKE_CURRENT_BINARY_DIR}/linework.1 ${CMAKE_CURRENT_BINARY_DIR}/linework-render.1)
+  add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/linework.1
+    COMMAND ${HELP2MAN_PROGRAM} --no-info --name "exact line drawings and NPR shading from triangle meshes"
+      --output ${CMAKE_CURRENT_BINARY_DIR}/linework.1 $<TARGET_FILE:linework>
+    DEPENDS linework VERBATIM)
+  add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/linework-render.1
+    COMMAND ${HELP2MAN_PROGRAM} --no-info --name "draw a mesh: exact lines over shading, to PNG, TIFF, EXR, JPEG, SVG or PDF"
+      "--help-option=render --help" --output ${CMAKE_CURRENT_BINARY_DIR}/linework-render.1 $<TARGET_FILE:linework>
+    DEPENDS linework VERBATIM)
+  add_custom_target(linework_man ALL DEPENDS ${_lw_man_pages})
+  install(FILES ${_lw_man_pages} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+endif()

@@ -177,6 +177,7 @@ void run_compare(CompareArgs& a) {
   const Mesh mesh = load_meshes(s);
   const Topology topology = build_topology(mesh);
   const RayScene scene(mesh);
+  s.camera.view_given = true;  // its own views only: the technique is compared on named views
   const Camera camera = make_camera(s.camera, mesh, s.width, s.height);
 
   CompareResult r;

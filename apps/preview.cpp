@@ -291,6 +291,7 @@ void run_preview(PreviewArgs& a) {
   s.overlay = a.overlay;
   s.title_name = std::filesystem::path(a.meshes.at(0)).filename().string();
   {
+    rs.camera.view_given = true;  // the orbit starts at its named view, not at a file's camera
     const Camera framed = make_camera(rs.camera, mesh, size.width, size.height);
     ViewAngles angles = named_view(rs.camera.view);
     if (rs.camera.azimuth_degrees) angles.azimuth_degrees = *rs.camera.azimuth_degrees;

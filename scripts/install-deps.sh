@@ -15,6 +15,7 @@ packages=(
   libopengl-dev  # opengl.pc, which shading/gl/CMakeLists.txt asks pkg-config for (not in a bare Debian)
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libgbm1 libepoxy-dev libglfw3-dev xvfb xauth
   librsvg2-bin poppler-utils
+  help2man python3-jsonschema  # man pages from --help at build time; the scene schema's test
   pybind11-dev python3-dev python3-numpy  # the Python module (python/) and its tests
   clang libclang-rt-14-dev libcgal-demo assimp-testmodels  # fuzzing (libFuzzer); real meshes for the corpus test
 )

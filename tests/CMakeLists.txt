@@ -58,6 +58,19 @@ if(Python3_Interpreter_FOUND)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/package/test_consumer.py ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(package.consumer PROPERTIES TIMEOUT 600)
 endif()
+# The man pages, the bash completion and the scene schema agree with the command
+# (tests/package/test_cli_files.py).
+if(Python3_Interpreter_FOUND)
+  if(HELP2MAN_PROGRAM)
+    set(_lw_man 1)
+  else()
+    set(_lw_man 0)
+  endif()
+  add_test(NAME package.cli_files
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/package/test_cli_files.py ${CMAKE_BINARY_DIR}
+      ${PROJECT_SOURCE_DIR} $<TARGET_FILE:linework> ${_lw_man})
+  set_tests_properties(package.cli_files PROPERTIES TIMEOUT 120)
+endif()
 if(LINEWORK_PYTHON)
   add_test(NAME python.linework COMMAND ${Python3_EXECUTABLE} -m unittest -v test_linework
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
