@@ -1,20 +1,24 @@
-# The `linework` command: one file per subcommand, plus the pipeline function.
+# The `linework` command: one file per subcommand, plus the pipeline function. The OpenGL
+# commands (gl/: preview, compare, --backend gl) go into linework-gl, a program of its own, so
+# that `linework` links no GL, EGL, GLFW or X11 library and runs on a headless node without them.
 file(GLOB lw_app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER lw_app_sources EXCLUDE REGEX ".*/main\\.cpp$")
 add_library(lw_app STATIC ${lw_app_sources})
 target_link_libraries(lw_app PUBLIC lw_lines lw_shading CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb
   PRIVATE lw_warnings)
-if(LINEWORK_GL)
-  target_link_libraries(lw_app PUBLIC lw_gl)
-  target_compile_definitions(lw_app PUBLIC LINEWORK_HAVE_GL=1)
-endif()
 add_executable(linework main.cpp)
 target_link_libraries(linework PRIVATE lw_app lw_warnings)
-install(TARGETS linework RUNTIME DESTINATION bin)
-
+install(TARGETS linework RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+if(LINEWORK_GL)
+  add_executable(linework-gl gl/gl_main.cpp gl/preview.cpp gl/compare.cpp)
+  target_compile_definitions(linework-gl PRIVATE LINEWORK_HAVE_GL=1)
+  target_link_libraries(linework-gl PRIVATE lw_app lw_gl lw_warnings)
+  # `linework` runs it from its own folder.
+  install(TARGETS linework-gl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT gl)
+endif()
 # Bash completion: commands and option values listed, options read from --help when completing.
 install(FILES completion/linework.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
-  RENAME linework)
+  RENAME linework COMPONENT runtime)
 # Man pages from --help (help2man, a Debian package), when it is there: linework(1) for the
 # commands, linework-render(1) for every render option.
 find_program(HELP2MAN_PROGRAM help2man)
@@ -29,5 +33,5 @@ if(HELP2MAN_PROGRAM)
       "--help-option=render --help" --output ${CMAKE_CURRENT_BINARY_DIR}/linework-render.1 $<TARGET_FILE:linework>
     DEPENDS linework VERBATIM)
   add_custom_target(linework_man ALL DEPENDS ${_lw_man_pages})
-  install(FILES ${_lw_man_pages} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+  install(FILES ${_lw_man_pages} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT runtime)
 endif()

@@ -1,15 +1,16 @@
 #include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
+#include <system_error>
 #include <new>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include <unistd.h>
+
 #include "apps/commands.h"
-#ifdef LINEWORK_HAVE_GL
-#include "apps/gl_commands.h"
-#endif
 #include "geometry/error.h"
 #include "geometry/suggest.h"
 
@@ -38,11 +39,10 @@ void check_names(CLI::App& app, int argc, char** argv) {
   try {
     sub = app.get_subcommand(std::string(command));
   } catch (const CLI::OptionNotFound&) {
-    throw InputError("unknown command '" + std::string(command) + "' (commands: render, generate, montage, bench"
-#ifdef LINEWORK_HAVE_GL
-                     ", preview, compare"
-#endif
-                     ")" + did_you_mean(command, commands));
+    std::string list;
+    for (const std::string_view name : commands) list += (list.empty() ? "" : ", ") + std::string(name);
+    throw InputError("unknown command '" + std::string(command) + "' (commands: " + list + ")" +
+                     did_you_mean(command, commands));
   }
   std::vector<std::string> names{"--help"};
   collect_long_options(*sub, names);
@@ -76,7 +76,44 @@ std::string command_line(int argc, char** argv) {
   return line;
 }
 
+void (*g_add_gl_commands)(CLI::App&) = nullptr;
+
+// Without the GL path the commands are still listed (--help, did-you-mean); main() hands them to
+// linework-gl before they are parsed here.
+void add_gl_command_stubs(CLI::App& app) {
+  app.add_subcommand("preview", "Open a window with the report's geometry-shader outlines (runs linework-gl)")
+      ->prefix_command();
+  app.add_subcommand("compare", "Measure the GL outlines against the exact lines (runs linework-gl)")->prefix_command();
+}
+
 }  // namespace
+
+void set_gl_commands(void (*add)(CLI::App&)) { g_add_gl_commands = add; }
+
+bool needs_gl_program(int argc, char** argv) {
+  if (argc < 2) return false;
+  const std::string_view command = argv[1];
+  if (command == "preview" || command == "compare") return true;
+  if (command != "render") return false;
+  for (int i = 2; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    if (arg == "--") break;
+    if (arg == "--backend=gl" || (arg == "--backend" && i + 1 < argc && std::string_view(argv[i + 1]) == "gl")) return true;
+  }
+  return false;
+}
+
+int exec_gl_program(char** argv) {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::filesystem::path program = self.parent_path() / "linework-gl";
+  if (!ec) ::execv(program.c_str(), argv);
+  std::fprintf(stderr,
+               "linework: %s: the OpenGL path is a program of its own, linework-gl, and there is none at %s "
+               "(install the linework-gl package, or build with LINEWORK_GL=ON)\n",
+               argv[1], program.c_str());
+  return 2;
+}
 
 int run_linework(int argc, char** argv) {
   CLI::App app{"linework: exact line drawings and non-photorealistic shading from triangle meshes.\n"
@@ -89,10 +126,10 @@ int run_linework(int argc, char** argv) {
   add_generate_command(app);
   add_montage_command(app);
   add_bench_command(app);
-#ifdef LINEWORK_HAVE_GL
-  add_preview_command(app);
-  add_compare_command(app);
-#endif
+  if (g_add_gl_commands)
+    g_add_gl_commands(app);
+  else
+    add_gl_command_stubs(app);
   try {
     check_names(app, argc, argv);
     app.parse(argc, argv);

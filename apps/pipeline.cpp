@@ -28,13 +28,14 @@
 #include "shading/image.h"
 #include "shading/page.h"
 #include "shading/pdf.h"
-#ifdef LINEWORK_HAVE_GL
-#include "geometry/math.h"
-#include "shading/gl/render_gl.h"
-#endif
 
 namespace lw {
 namespace fs = std::filesystem;
+
+GlBackend& gl_backend() {
+  static GlBackend backend;
+  return backend;
+}
 
 namespace {
 
@@ -384,9 +385,9 @@ StagesNeeded stages_needed(const RenderSettings& settings) {
 // --backend gl draws into an image only: refuse vector outputs before any work is done.
 void check_gl_outputs(const RenderSettings& settings) {
   if (settings.backend != Backend::gl) return;
-#ifndef LINEWORK_HAVE_GL
-  throw InputError("--backend gl: this linework was built without the OpenGL path (LINEWORK_GL=OFF)");
-#endif
+  if (gl_backend().render == nullptr)
+    throw InputError("--backend gl: the OpenGL path is in linework-gl, not in this program (give --backend gl on "
+                     "linework's command line, or run linework-gl; LINEWORK_GL=OFF builds have none)");
   for (const fs::path& out : settings.outputs)
     if (*output_kind(out, settings.output.stdout_format) != OutputKind::raster)
       throw InputError(out.string() + ": --backend gl writes raster images only (.png, .tif, .exr, .jpg)");
@@ -436,15 +437,11 @@ ImageWriteOptions image_write_options(const RenderSettings& settings, const Canv
   return write;
 }
 
-#ifdef LINEWORK_HAVE_GL
 // The report's technique: geometry-shader quads on contour edges, over GL shading (with the
-// scene's per-object looks, as the CPU path).
+// scene's per-object looks, as the CPU path), by linework-gl's backend.
 void render_with_gl(const RenderSettings& settings, const Mesh& mesh, const Topology& topology, const Camera& camera,
                     const ShadeOptions& shade, const Canvas& canvas) {
-  GlOptions gl;
-  gl.shade = shade;
-  gl.outlines = settings.lines.enabled;
-  const Image image = render_gl(mesh, topology, camera, gl);
+  const Image image = gl_backend().render(mesh, topology, camera, shade, settings.lines.enabled);
   OutputTransaction outputs;  // every output complete before any is renamed into place
   std::string to_stdout;
   for (const fs::path& out : settings.outputs) {
@@ -454,7 +451,6 @@ void render_with_gl(const RenderSettings& settings, const Mesh& mesh, const Topo
   outputs.commit();
   if (!to_stdout.empty()) write_stdout(to_stdout);
 }
-#endif
 
 std::string vec3_text(const glm::dvec3& v) {
   char text[96];
@@ -591,7 +587,6 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
       normals = computed = complete_corner_normals(mesh, *topology, shade.crease_degrees);
   }
 
-#ifdef LINEWORK_HAVE_GL
   if (settings.backend == Backend::gl) {
     timer.start("gl");
     render_with_gl(settings, mesh, *topology, camera, shade, canvas);
@@ -599,7 +594,6 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
     progress.finish();
     return report;
   }
-#endif
 
   std::vector<Stroke> strokes;
   if (needed.lines) {

@@ -12,6 +12,8 @@
 #include "geometry/camera.h"
 #include "geometry/import.h"
 #include "geometry/polyline.h"
+#include "geometry/topology.h"
+#include "shading/image.h"
 #include "lines/chain.h"
 #include "lines/extract.h"
 #include "lines/intersections.h"
@@ -201,5 +203,14 @@ void write_outputs(const RenderSettings& settings, const Canvas& canvas, const C
                    bool shaded, const std::vector<Stroke>& strokes, RenderReport& report);
 
 RenderReport render(const RenderSettings& settings, Progress& progress);
+
+// The OpenGL path (--backend gl) lives in linework-gl, so that `linework` itself needs no GL,
+// EGL, GLFW or X11 library: linework-gl sets it (apps/gl_main.cpp) before running the command.
+// Unset, --backend gl is refused.
+struct GlBackend {
+  Image (*render)(const Mesh& mesh, const Topology& topology, const Camera& camera, const ShadeOptions& shade,
+                  bool outlines) = nullptr;
+};
+GlBackend& gl_backend();
 
 }  // namespace lw

@@ -19,21 +19,21 @@ endif()
 # lw_warnings is linked PRIVATE; a static library's private links still travel with it (as
 # LINK_ONLY, so its flags do not reach a consumer), which needs it in the export set.
 install(TARGETS ${_lw_libraries} lw_package lw_warnings EXPORT lineworkTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT devel
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/linework)
-install(EXPORT lineworkTargets NAMESPACE linework:: DESTINATION ${LINEWORK_CMAKE_DIR})
+install(EXPORT lineworkTargets NAMESPACE linework:: DESTINATION ${LINEWORK_CMAKE_DIR} COMPONENT devel)
 
 # Headers: every public one. The two that name CGAL or the import internals stay behind, as
 # they stay inside the .cpp files in the tree.
 foreach(folder geometry lines shading apps)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${folder}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/linework/${folder}
-    FILES_MATCHING PATTERN "*.h"
+    COMPONENT devel FILES_MATCHING PATTERN "*.h"
     PATTERN "*_detail.h" EXCLUDE PATTERN "triangulate_polygon.h" EXCLUDE
     PATTERN "gl" EXCLUDE PATTERN "oiio" EXCLUDE)
 endforeach()
 if(LINEWORK_GL)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/shading/gl/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/linework/shading/gl
-    FILES_MATCHING PATTERN "*.h")
+    COMPONENT devel FILES_MATCHING PATTERN "*.h")
 endif()
 
 configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/lineworkConfig.cmake.in
@@ -42,4 +42,31 @@ configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/lineworkConfig.cmake.in
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/lineworkConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/lineworkConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/lineworkConfigVersion.cmake
-  DESTINATION ${LINEWORK_CMAKE_DIR})
+  DESTINATION ${LINEWORK_CMAKE_DIR} COMPONENT devel)
+
+# Debian packages (`cpack -G DEB` in the build folder, or scripts/package-deb.sh): linework (the
+# command, the OIIO plugin, man pages, bash completion) and linework-gl (the OpenGL preview,
+# compare and --backend gl, with their GL, EGL, GLFW and X11 libraries), each depending on the
+# runtime libraries it links, as dpkg-shlibdeps finds them. The C++ package and the Python module
+# stay with `cmake --install` (components devel and python).
+set(CPACK_PACKAGE_NAME linework)
+set(CPACK_PACKAGE_VENDOR "Linework")
+set(CPACK_PACKAGE_CONTACT "Linework maintainers <linework@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Exact line drawings and non-photorealistic shading from triangle meshes")
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_RESOURCE_FILE_LICENSE ${PROJECT_SOURCE_DIR}/LICENSE)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_COMPONENTS_ALL runtime)
+if(LINEWORK_GL)
+  list(APPEND CPACK_COMPONENTS_ALL gl)
+endif()
+set(CPACK_DEB_COMPONENT_INSTALL ON)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
+set(CPACK_DEBIAN_COMPRESSION_TYPE gzip)  # xz takes minutes on the 40 MB of a static build
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME linework)
+set(CPACK_DEBIAN_GL_PACKAGE_NAME linework-gl)
+set(CPACK_DEBIAN_GL_PACKAGE_DEPENDS "linework (= ${PROJECT_VERSION})")
+set(CPACK_COMPONENT_GL_DESCRIPTION "OpenGL preview window, GL outlines and their comparison (linework preview, compare, --backend gl)")
+include(CPack)

@@ -3,9 +3,6 @@
 # The static libraries go into the module, a shared object: position-independent code (only
 # these; the tests and the command keep their flags, and their ccache entries).
 set_target_properties(lw_geometry lw_lines lw_shading lw_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
-if(TARGET lw_gl)
-  set_target_properties(lw_gl PROPERTIES POSITION_INDEPENDENT_CODE ON)  # apps/pipeline.cpp calls it
-endif()
 # NO_EXTRAS: no LTO (its serial link warns and costs time) and no strip.
 pybind11_add_module(_linework NO_EXTRAS module.cpp)
 target_link_libraries(_linework PRIVATE lw_app lw_warnings)
@@ -17,5 +14,5 @@ configure_file(linework/__init__.py ${_lw_python_package}/__init__.py COPYONLY)
 # Debian's interpreter looks in PREFIX/lib/python3.X/dist-packages for /usr and /usr/local.
 set(LINEWORK_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
   CACHE STRING "Where `cmake --install` puts the linework Python package, relative to the prefix")
-install(TARGETS _linework LIBRARY DESTINATION ${LINEWORK_PYTHON_INSTALL_DIR}/linework)
-install(FILES linework/__init__.py DESTINATION ${LINEWORK_PYTHON_INSTALL_DIR}/linework)
+install(TARGETS _linework LIBRARY DESTINATION ${LINEWORK_PYTHON_INSTALL_DIR}/linework COMPONENT python)
+install(FILES linework/__init__.py DESTINATION ${LINEWORK_PYTHON_INSTALL_DIR}/linework COMPONENT python)

@@ -20,6 +20,9 @@ function(linework_test_folder folder)
   # Tests that run the command need it built; the library tests do not wait for it.
   if(folder STREQUAL "apps")
     add_dependencies(${target} linework)
+    if(TARGET linework-gl)
+      add_dependencies(${target} linework-gl)  # `linework preview` and `compare` run it
+    endif()
   endif()
   # CTest runs each binary in a few gtest shards, both cores busy, rather than one process per
   # TEST (whose fixtures, such as the generated corpus, would be rebuilt each time). A failing
@@ -48,6 +51,9 @@ if(LINEWORK_SANITIZE)
   add_executable(test_bad_input ${bad_input_sources})
   target_link_libraries(test_bad_input PRIVATE lw_app lw_testing GTest::gtest_main lw_warnings)
   add_dependencies(test_bad_input linework)
+  if(TARGET linework-gl)
+    add_dependencies(test_bad_input linework-gl)
+  endif()
 endif()
 
 # The installed C++ package: install into a temporary prefix, build examples/consumer against

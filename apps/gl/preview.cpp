@@ -15,7 +15,7 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
-#include "apps/gl_commands.h"
+#include "apps/gl/gl_commands.h"
 #include "apps/numbers.h"
 #include "apps/parse.h"
 #include "apps/pipeline.h"

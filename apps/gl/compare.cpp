@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "apps/gl_commands.h"
+#include "apps/gl/gl_commands.h"
 #include "apps/numbers.h"
 #include "apps/parse.h"
 #include "apps/pipeline.h"

@@ -1,7 +1,8 @@
 #pragma once
 // The GL path's subcommands (built with LINEWORK_GL): `linework preview` (a GLFW window with
 // the report's geometry-shader outlines) and `linework compare` (the GL outlines measured
-// against the exact lines). apps/cli.cpp adds them when LINEWORK_HAVE_GL is defined.
+// against the exact lines). linework-gl (apps/gl/gl_main.cpp) adds them; `linework` hands
+// these commands to it.
 #include <vector>
 
 #include <CLI/CLI.hpp>
