@@ -63,6 +63,7 @@ endif()
 set(CPACK_DEB_COMPONENT_INSTALL ON)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_STRIP_FILES ON)  # a third of the size, and no debug symbols in a package
 set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
 set(CPACK_DEBIAN_COMPRESSION_TYPE gzip)  # xz takes minutes on the 40 MB of a static build
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME linework)

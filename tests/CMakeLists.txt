@@ -76,6 +76,14 @@ if(Python3_Interpreter_FOUND)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/package/test_cli_files.py ${CMAKE_BINARY_DIR}
       ${PROJECT_SOURCE_DIR} $<TARGET_FILE:linework> ${_lw_man})
   set_tests_properties(package.cli_files PROPERTIES TIMEOUT 120)
+  # The .deb packages: runtime dependencies only, none of the GL path's in linework's
+  # (tests/package/test_deb.py); needs dpkg-shlibdeps (dpkg-dev, in build-essential).
+  find_program(DPKG_SHLIBDEPS_PROGRAM dpkg-shlibdeps)
+  if(DPKG_SHLIBDEPS_PROGRAM AND LINEWORK_GL)
+    add_test(NAME package.deb
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/package/test_deb.py ${CMAKE_BINARY_DIR} $<TARGET_FILE:linework>)
+    set_tests_properties(package.deb PROPERTIES TIMEOUT 300)
+  endif()
 endif()
 if(LINEWORK_PYTHON)
   add_test(NAME python.linework COMMAND ${Python3_EXECUTABLE} -m unittest -v test_linework
