@@ -85,6 +85,19 @@ if(Python3_Interpreter_FOUND)
     set_tests_properties(package.deb PROPERTIES TIMEOUT 300)
   endif()
 endif()
+# The Blender add-on: its camera conversion in plain Python, and the add-on itself in headless
+# Blender when Debian's blender is installed (tests/blender/test_addon.py).
+if(Python3_Interpreter_FOUND)
+  add_test(NAME blender.camera
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/blender/test_addon.py ${PROJECT_SOURCE_DIR} $<TARGET_FILE:linework>)
+  find_program(BLENDER_PROGRAM blender)
+  if(BLENDER_PROGRAM)
+    add_test(NAME blender.addon
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/blender/test_addon.py ${PROJECT_SOURCE_DIR}
+        $<TARGET_FILE:linework> ${BLENDER_PROGRAM})
+    set_tests_properties(blender.addon PROPERTIES TIMEOUT 300)
+  endif()
+endif()
 if(LINEWORK_PYTHON)
   add_test(NAME python.linework COMMAND ${Python3_EXECUTABLE} -m unittest -v test_linework
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
