@@ -31,6 +31,9 @@ if(HELP2MAN_PROGRAM)
   add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/linework-render.1
     COMMAND ${HELP2MAN_PROGRAM} --no-info --name "draw a mesh: exact lines over shading, to PNG, TIFF, EXR, JPEG, SVG or PDF"
       "--help-option=render --help" --output ${CMAKE_CURRENT_BINARY_DIR}/linework-render.1 $<TARGET_FILE:linework>
+    # help2man names the page after the program (--version): this one is the render command's.
+    COMMAND sed -i -e "s/^\\.TH LINEWORK /.TH LINEWORK-RENDER /" -e "s/^linework \\\\- /linework-render \\\\- /"
+      ${CMAKE_CURRENT_BINARY_DIR}/linework-render.1
     DEPENDS linework VERBATIM)
   add_custom_target(linework_man ALL DEPENDS ${_lw_man_pages})
   install(FILES ${_lw_man_pages} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT runtime)

@@ -37,11 +37,12 @@ namespace fs = std::filesystem;
 namespace lw {
 namespace {
 
-// Options of the command that make no sense for a call: outputs are Drawing.save's, and
+// Options of the command that make no sense for a call: outputs are Drawing.save's (and with
+// them standard output's --format), a mesh is a path or arrays (not standard input), and
 // progress, timings and thread limits are the command's business.
 bool is_command_only(const std::string& name) {
   static const char* const names[] = {"output", "quiet", "timings", "timings-json", "line-stats", "threads",
-                                      "backend"};
+                                      "backend", "format", "input-format"};
   return std::find(std::begin(names), std::end(names), name) != std::end(names);
 }
 

@@ -16,6 +16,7 @@ packages=(
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libgbm1 libepoxy-dev libglfw3-dev xvfb xauth
   librsvg2-bin poppler-utils
   help2man python3-jsonschema  # man pages from --help at build time; the scene schema's test
+  blender  # the add-on's headless test (blender/linework_addon.py): 55 MB to fetch, 3 s to start
   pybind11-dev python3-dev python3-numpy  # the Python module (python/) and its tests
   clang libclang-rt-14-dev libcgal-demo assimp-testmodels  # fuzzing (libFuzzer); real meshes for the corpus test
 )
