@@ -7,7 +7,7 @@ Without Blender: its camera conversion gives Blender's field of view for every s
 Y-up pose the glTF exporter uses, and the same drawing as Linework's own --focal-length. With
 Blender (Debian's `blender`, headless): the add-on draws the factory scene's cube from its camera,
 loads the PNG and the SVG back, and the drawing's extent is where Blender itself projects the
-cube's corners, within a pixel.
+cube's corners, within 0.05 px (the SVG rounds to 0.01 px; measured: 0.005).
 """
 import importlib.util
 import json
@@ -89,7 +89,7 @@ class CameraConversion(unittest.TestCase):
             lens = camera[:6] + ["--focal-length", "35"]
             subprocess.run(addon.linework_command(LINEWORK, mesh, lens, 320, 200, "none", "", False,
                                                   os.path.join(folder, "b.svg")), check=True)
-            a, b = (svg_points(open(os.path.join(folder, n)).read()) for n in ("a.svg", "b.svg"))
+            a, b = (svg_points(pathlib.Path(folder, n).read_text()) for n in ("a.svg", "b.svg"))
             self.assertTrue(a)
             self.assertEqual(len(a), len(b))
             for p, q in zip(a, b):
@@ -100,23 +100,25 @@ class CameraConversion(unittest.TestCase):
 class InBlender(unittest.TestCase):
     def test_the_addon_draws_what_blenders_camera_sees(self):
         with tempfile.TemporaryDirectory() as folder:
-            env = dict(os.environ, LINEWORK=LINEWORK)
+            # Debian's Blender runs the system Python 3.11 and its numpy (the glTF exporter needs it);
+            # an interpreter of pyenv or a venv first on PATH would be taken for it.
+            env = dict(os.environ, LINEWORK=LINEWORK, PATH="/usr/bin:/bin:" + os.environ.get("PATH", ""))
             run = subprocess.run([BLENDER, "-b", "--factory-startup", "-noaudio", "--python-exit-code", "1", "--python",
                                   str(SOURCE / "tests" / "blender" / "blender_script.py"), "--",
                                   str(SOURCE / "blender" / "linework_addon.py"), folder],
                                  capture_output=True, text=True, env=env, timeout=120)
             self.assertEqual(run.returncode, 0, run.stdout[-3000:] + run.stderr[-3000:])
-            result = json.load(open(os.path.join(folder, "blender.json")))
+            result = json.loads(pathlib.Path(folder, "blender.json").read_text())
             self.assertEqual(result["runs"]["PNG"]["status"], ["FINISHED"])
             self.assertEqual(result["runs"]["PNG"]["image_size"], [320, 240])
             self.assertEqual(result["runs"]["SVG"]["status"], ["FINISHED"])
             self.assertTrue(result["runs"]["SVG"]["curves"], "the SVG came back as curves")
-            points = svg_points(open(os.path.join(folder, "drawing.svg")).read())
+            points = svg_points(pathlib.Path(folder, "drawing.svg").read_text())
             corners = result["corners"]
             # The cube's outline spans its projected corners: the drawing's extent is theirs.
             for axis in (0, 1):
-                self.assertAlmostEqual(min(p[axis] for p in points), min(c[axis] for c in corners), delta=1.0)
-                self.assertAlmostEqual(max(p[axis] for p in points), max(c[axis] for c in corners), delta=1.0)
+                self.assertAlmostEqual(min(p[axis] for p in points), min(c[axis] for c in corners), delta=0.05)
+                self.assertAlmostEqual(max(p[axis] for p in points), max(c[axis] for c in corners), delta=0.05)
 
 
 if BLENDER is None:  # CTest runs this file twice: without Blender, and with it when it is installed

@@ -75,7 +75,7 @@ class ManPages(unittest.TestCase):
         self.assertIn(".TH LINEWORK", top)
         for command in ("render", "generate", "montage"):
             self.assertIn(command, top)
-        man_options = long_options(render.replace("\\-", "-"))
+        man_options = long_options(re.sub(r"\\f[BIRP]", " ", render).replace("\\-", "-"))
         missing = long_options(help_text("render")) - man_options
         self.assertFalse(missing, f"render options missing from linework-render.1: {sorted(missing)}")
 
@@ -103,9 +103,9 @@ class Completion(unittest.TestCase):
         # Every value the script lists for a render option is named in that option's help.
         text = " ".join(help_text("render").split())
         for option, values in re.findall(r"\n\s+(--[a-z-]+)\) echo \"([^\"]*)\"", COMPLETION.read_text()):
-            at = text.find(option + " ")
-            self.assertGreaterEqual(at, 0, option)
-            described = text[at:at + 700]
+            row = re.search(rf"{re.escape(option)} (TEXT|INT|UINT|FLOAT)", text)  # its own row, not a mention
+            self.assertIsNotNone(row, option)
+            described = text[row.start():row.start() + 700]
             for value in values.split():
                 self.assertRegex(described, rf"(?<![\w-]){re.escape(value)}(?![\w])", f"{option} {value}")
 
