@@ -44,10 +44,11 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/lineworkConfigVersi
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/lineworkConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/lineworkConfigVersion.cmake
   DESTINATION ${LINEWORK_CMAKE_DIR} COMPONENT devel)
 
-# Debian packages (`cpack -G DEB` in the build folder, or scripts/package-deb.sh): linework (the
-# command, the OIIO plugin, man pages, bash completion) and linework-gl (the OpenGL preview,
-# compare and --backend gl, with their GL, EGL, GLFW and X11 libraries), each depending on the
-# runtime libraries it links, as dpkg-shlibdeps finds them. The C++ package and the Python module
+# Debian packages (`cpack -G DEB` in the build folder): linework (the command, man pages, bash
+# completion), linework-oiio (the TIFF/EXR/JPEG plugin: OpenImageIO brings ffmpeg, OpenCV and
+# OpenVDB, which PNG, SVG and PDF need none of) and linework-gl (the OpenGL preview, compare and
+# --backend gl, with their GL, EGL and GLFW libraries), each depending on the runtime libraries
+# it links, as dpkg-shlibdeps finds them. The C++ package and the Python module
 # stay with `cmake --install` (components devel and python).
 set(CPACK_PACKAGE_NAME linework)
 set(CPACK_PACKAGE_VENDOR "Linework")
@@ -56,7 +57,7 @@ set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Exact line drawings and non-photorealisti
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
 set(CPACK_RESOURCE_FILE_LICENSE ${PROJECT_SOURCE_DIR}/LICENSE)
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
-set(CPACK_COMPONENTS_ALL runtime)
+set(CPACK_COMPONENTS_ALL runtime oiio)
 if(LINEWORK_GL)
   list(APPEND CPACK_COMPONENTS_ALL gl)
 endif()
@@ -67,6 +68,10 @@ set(CPACK_STRIP_FILES ON)  # a third of the size, and no debug symbols in a pack
 set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
 set(CPACK_DEBIAN_COMPRESSION_TYPE gzip)  # xz takes minutes on the 40 MB of a static build
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME linework)
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_RECOMMENDS linework-oiio)
+set(CPACK_DEBIAN_OIIO_PACKAGE_NAME linework-oiio)
+set(CPACK_DEBIAN_OIIO_PACKAGE_DEPENDS "linework (= ${PROJECT_VERSION})")
+set(CPACK_COMPONENT_OIIO_DESCRIPTION "TIFF, EXR and JPEG output for linework, through OpenImageIO")
 set(CPACK_DEBIAN_GL_PACKAGE_NAME linework-gl)
 set(CPACK_DEBIAN_GL_PACKAGE_DEPENDS "linework (= ${PROJECT_VERSION})")
 set(CPACK_COMPONENT_GL_DESCRIPTION "OpenGL preview window, GL outlines and their comparison (linework preview, compare, --backend gl)")

@@ -9,7 +9,7 @@ target_link_libraries(lw_oiio PRIVATE lw_warnings OpenImageIO::OpenImageIO)
 target_include_directories(lw_oiio PRIVATE ${PROJECT_SOURCE_DIR})
 set_target_properties(lw_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/apps
   CXX_VISIBILITY_PRESET hidden)
-install(TARGETS lw_oiio LIBRARY DESTINATION lib/linework COMPONENT runtime)  # where image_io.cpp looks in an install
+install(TARGETS lw_oiio LIBRARY DESTINATION lib/linework COMPONENT oiio)  # where image_io.cpp looks in an install
 
 file(GLOB lw_shading_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(lw_shading STATIC ${lw_shading_sources})

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The Debian packages: `cpack -G DEB` in the build folder makes linework and linework-gl.
+"""The Debian packages: `cpack -G DEB` in the build folder makes linework, linework-oiio, linework-gl.
 
 usage: test_deb.py BUILD_DIR LINEWORK_BINARY
 
@@ -49,15 +49,21 @@ class DebPackages(unittest.TestCase):
             self.assertIsNone(GL_LIBRARIES.search(name), f"a GL/X11 library: {name}")
         for runtime in ("libcairo2", "libtbb12", "libassimp5", "libembree3-3"):
             self.assertTrue(any(n == runtime for n in names), f"{runtime} in {names}")
+        self.assertFalse(any(n.startswith("libopenimageio") for n in names), "OpenImageIO is linework-oiio's")
 
     def test_linework_holds_the_command_and_its_files(self):
         files = run("dpkg-deb", "--contents", str(self.debs["linework"]))
-        for path in ("./usr/bin/linework", "./usr/lib/linework/liblw_oiio.so",
-                     "./usr/share/bash-completion/completions/linework"):
+        for path in ("./usr/bin/linework", "./usr/share/bash-completion/completions/linework"):
             self.assertRegex(files, rf"{re.escape(path)}\n", path)
         self.assertRegex(files, r"\./usr/share/man/man1/linework-render\.1")
         self.assertNotIn("linework-gl", files)
         self.assertNotIn("/include/", files)
+
+    def test_linework_oiio_carries_the_plugin(self):
+        self.assertIn("./usr/lib/linework/liblw_oiio.so", run("dpkg-deb", "--contents", str(self.debs["linework-oiio"])))
+        deps = depends(self.debs["linework-oiio"])
+        self.assertTrue(any(d.startswith("libopenimageio") for d in deps), deps)
+        self.assertIn("linework-oiio", run("dpkg-deb", "--field", str(self.debs["linework"]), "Recommends"))
 
     def test_linework_gl_carries_the_gl_libraries(self):
         self.assertIn("linework-gl", self.debs, self.debs)
