@@ -13,8 +13,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int run(const std::string& command, std::string& output) {
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
+// Runs `program args` through the shell, stdout and stderr into output.
+int run(const fs::path& program, const std::string& args, std::string& output) {
+  std::string command = "'";
+  command.append(program.string()).append("' ").append(args).append(" 2>&1");
+  FILE* pipe = ::popen(command.c_str(), "r");
   if (!pipe) return -1;
   char buffer[4096];
   std::size_t n;
@@ -33,7 +36,7 @@ TEST(GlProgram, LineworkAloneRendersAndRefusesTheGlCommands) {
   for (const std::string& args : {"preview " + mesh, "compare " + mesh, "render " + mesh + " --backend gl -o " + (dir / "gl.png").string(),
                                   "render " + mesh + " --backend=gl -o " + (dir / "gl.png").string()}) {
     std::string output;
-    EXPECT_EQ(run("'" + alone.string() + "' " + args, output), 2) << args << ": " << output;
+    EXPECT_EQ(run(alone, args, output), 2) << args << ": " << output;
     EXPECT_NE(output.find("the OpenGL path is a program of its own, linework-gl, and there is none at " +
                           (alone.parent_path() / "linework-gl").string()),
               std::string::npos)
@@ -41,11 +44,10 @@ TEST(GlProgram, LineworkAloneRendersAndRefusesTheGlCommands) {
   }
   EXPECT_FALSE(fs::exists(dir / "gl.png"));
   std::string output;
-  EXPECT_EQ(run("'" + alone.string() + "' render " + mesh + " --size 64x48 --samples 1 --quiet -o " + (dir / "box.png").string() +
-                    " -o " + (dir / "box.svg").string(),
-                output),
-            0)
-      << output;
+  std::string args = "render ";
+  args.append(mesh).append(" --size 64x48 --samples 1 --quiet -o ").append((dir / "box.png").string());
+  args.append(" -o ").append((dir / "box.svg").string());
+  EXPECT_EQ(run(alone, args, output), 0) << output;
   EXPECT_TRUE(fs::exists(dir / "box.png"));
   EXPECT_TRUE(fs::exists(dir / "box.svg"));
   // Beside linework-gl (the build folder), the same command line is handed over and works.

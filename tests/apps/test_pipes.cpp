@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 
 #include "geometry/export.h"
@@ -92,7 +93,7 @@ TEST(Pipes, PngAndPdfOnStdoutAreTheFiles) {
   const auto png = run_linework_piped(args({"render", obj.string(), "-o", "-", "--format", "png"}), {}, piped_png);
   ASSERT_EQ(png.exit_code, 0) << png.output;
   EXPECT_EQ(read_file(piped_png), read_file(file_png)) << "PNG on stdout is byte-identical to the file";
-  // The PDF's metadata names the command, so only its frame is compared: a whole PDF document.
+  // The PDF's metadata names the command: the pages are compared as poppler draws them.
   const fs::path piped_pdf = dir / "piped.pdf";
   const auto pdf = run_linework_piped(args({"render", obj.string(), "-o", "-", "--format", "pdf"}), {}, piped_pdf);
   ASSERT_EQ(pdf.exit_code, 0) << pdf.output;
@@ -101,8 +102,11 @@ TEST(Pipes, PngAndPdfOnStdoutAreTheFiles) {
   EXPECT_EQ(bytes.substr(bytes.size() - 6), "%%EOF\n");
   const fs::path file_pdf = dir / "file.pdf";
   ASSERT_EQ(run_linework(args({"render", obj.string(), "-o", file_pdf.string(), "--quiet"})).exit_code, 0);
-  const double ratio = double(bytes.size()) / double(read_file(file_pdf).size());
-  EXPECT_NEAR(ratio, 1.0, 0.02) << "the same page, give or take the command in its metadata";
+  for (const char* name : {"file", "piped"}) {
+    const std::string pdf_path = (dir / (std::string(name) + ".pdf")).string(), png_stem = (dir / (std::string(name) + "-page")).string();
+    ASSERT_EQ(std::system(("pdftoppm -png -r 150 -singlefile '" + pdf_path + "' '" + png_stem + "'").c_str()), 0);
+  }
+  EXPECT_EQ(lw::testing::compare_png_files(dir / "piped-page.png", dir / "file-page.png"), "");
 }
 
 TEST(Pipes, EveryFormatFromStdinIsSniffed) {
