@@ -230,6 +230,10 @@ bool in_slice(std::size_t index, int job, int jobs) { return index % std::size_t
 std::vector<CameraSettings> turntable_cameras(const CameraSettings& camera, const Mesh& mesh, int width, int height,
                                               int frames) {
   LW_CHECK(frames >= 1 && width > 0 && height > 0);
+  // The orbit is framed with the settings' own lens (a focal length as its field of view), and
+  // every frame keeps it, not a file camera's.
+  const double fov = camera.focal_length_mm ? fov_y_from_focal_length(*camera.focal_length_mm, camera.sensor_mm, width, height)
+                                            : camera.fov_y_degrees;
   glm::dvec3 pivot = mesh_bounds(mesh).center();
   double azimuth = 0, elevation = 0, distance = 0;
   glm::dvec3 up;
@@ -254,7 +258,7 @@ std::vector<CameraSettings> turntable_cameras(const CameraSettings& camera, cons
     const double a = azimuth + 360.0 * f / frames;
     const glm::dvec3 toward_eye = orbit_direction({a, elevation});
     Camera oriented;
-    oriented.fov_y_degrees = camera.fov_y_degrees;
+    oriented.fov_y_degrees = fov;
     oriented.width = width;
     oriented.height = height;
     oriented = look_at(pivot + toward_eye, pivot, camera.eye ? up : orbit_up({a, elevation}), oriented);
@@ -274,6 +278,9 @@ std::vector<CameraSettings> turntable_cameras(const CameraSettings& camera, cons
     c.up = camera.eye ? up : orbit_up({a, elevation});
     c.azimuth_degrees.reset();
     c.elevation_degrees.reset();
+    c.fov_y_degrees = fov;
+    c.fov_given = true;
+    c.focal_length_mm.reset();
     if (ortho && camera.ortho_height <= 0) c.ortho_height = ortho_height;
     cameras.push_back(c);
   }
