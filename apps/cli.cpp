@@ -1,5 +1,7 @@
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <system_error>
@@ -108,10 +110,11 @@ int exec_gl_program(char** argv) {
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
   const std::filesystem::path program = self.parent_path() / "linework-gl";
   if (!ec) ::execv(program.c_str(), argv);
+  const int error = ec ? ec.value() : errno;
   std::fprintf(stderr,
                "linework: %s: the OpenGL path is a program of its own, linework-gl, and there is none at %s "
-               "(install the linework-gl package, or build with LINEWORK_GL=ON)\n",
-               argv[1], program.c_str());
+               "(%s; install the linework-gl package, or build with LINEWORK_GL=ON)\n",
+               argv[1], program.c_str(), std::strerror(error));
   return 2;
 }
 

@@ -8,7 +8,6 @@
 #include <tbb/global_control.h>
 
 #include "apps/commands.h"
-#include "geometry/import.h"
 #include "apps/huge_pages.h"
 #include "apps/numbers.h"
 #include "apps/parse.h"
@@ -19,6 +18,7 @@
 #include "geometry/atomic_file.h"
 #include "geometry/error.h"
 #include "geometry/file_policy.h"
+#include "geometry/import.h"
 #include "lines/line_types.h"
 
 namespace lw {
