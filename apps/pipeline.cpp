@@ -557,7 +557,7 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   // Every check that can fail does so before the long work, so a typo costs nothing.
   check_outputs(settings.outputs, settings.output.stdout_format);
   check_gl_outputs(settings);
-  const Canvas canvas = make_canvas(settings);
+  Canvas canvas = make_canvas(settings);
   check_image_size(canvas, settings);
   const StagesNeeded needed = stages_needed(settings);
 
@@ -566,6 +566,12 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   const Mesh mesh = load_meshes(settings, shade.objects);
   report.triangles = mesh.triangle_count();
   report.vertices = mesh.vertex_count();
+  // A file camera made for an aspect (glTF aspectRatio, xmag/ymag) gets it, unless a size was asked for.
+  if (const FileCamera* file = chosen_file_camera(settings.camera, mesh);
+      file && file->aspect > 0 && !settings.size_given && !canvas.page && !settings.camera.pose_given()) {
+    canvas.height = std::clamp(int(std::lround(canvas.width / file->aspect)), 1, kMaxImageSide);
+    check_image_size(canvas, settings);
+  }
 
   // Topology and the BVH are independent: build them side by side.
   timer.start("topology+bvh");

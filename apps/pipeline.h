@@ -109,6 +109,9 @@ struct RenderSettings {
   std::string input_format;            // a mesh "-" (standard input): obj, ply, ...; empty: sniffed
   std::filesystem::path texture;       // overrides the materials' diffuse texture
   int width = 1600, height = 1200;
+  // false: width x height are the defaults, and a file camera made for another aspect (glTF
+  // aspectRatio, xmag/ymag) sets the height from the width (render()).
+  bool size_given = false;
   CameraSettings camera;
   bool shading = true;                 // false: --style none, lines on white paper
   ShadeOptions shade;

@@ -106,6 +106,7 @@ void apply(RenderCommandArgs& a) {
       throw InputError("--format " + *a.format + ": only for -o - (files take their format from the extension)");
     s.output.stdout_format = *a.format;
   }
+  s.size_given = !a.size.empty() || a.width || a.height;
   if (!a.size.empty()) {
     const ImageSize size = parse_size("--size", a.size);
     s.width = size.width;

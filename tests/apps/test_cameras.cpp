@@ -206,6 +206,27 @@ TEST(FileCameras, CommandLineOptionsOverrideTheFileCamera) {
             render_svg(dir / "d.svg", {gltf.string(), "--view", "front", "--fov", "35"}));
 }
 
+// glTF's aspectRatio is the viewport's: without --size the image takes it (the width kept).
+TEST(FileCameras, TheImageTakesTheCamerasAspectUnlessASizeIsGiven) {
+  const fs::path dir = scratch_dir();
+  const fs::path gltf = dir / "scene.gltf";
+  write_gltf(gltf, shapes(),
+             {{"Wide", "", {{"type", "perspective"}, {"perspective", {{"yfov", 0.6}, {"aspectRatio", 16.0 / 9.0}}}},
+               {{"translation", {kEye.x, kEye.y, kEye.z}}, {"rotation", quaternion(look_rotation(kEye, kTarget, kUp))}}}});
+  const auto size_of = [&](const std::vector<std::string>& extra) {
+    std::vector<std::string> a = {"render", gltf.string(), "--style", "none", "--quiet", "-o", (dir / "out.png").string()};
+    a.insert(a.end(), extra.begin(), extra.end());
+    const auto run = run_linework(a);
+    EXPECT_EQ(run.exit_code, 0) << run.output;
+    const lw::testing::Rgba8 image = lw::testing::read_rgba8(dir / "out.png");
+    return std::to_string(image.width) + "x" + std::to_string(image.height);
+  };
+  EXPECT_EQ(size_of({}), "1600x900");
+  EXPECT_EQ(size_of({"--width", "800"}), "800x600") << "a size given keeps its own aspect";
+  EXPECT_EQ(size_of({"--size", "320x240"}), "320x240");
+  EXPECT_EQ(size_of({"--view", "front"}), "1600x1200") << "the file's camera is not used";
+}
+
 TEST(FileCameras, UpAxisZTurnsTheCameraWithTheMesh) {
   const fs::path dir = scratch_dir();
   const fs::path gltf = dir / "scene.gltf";
