@@ -206,6 +206,24 @@ TEST(FileCameras, CommandLineOptionsOverrideTheFileCamera) {
             render_svg(dir / "d.svg", {gltf.string(), "--view", "front", "--fov", "35"}));
 }
 
+// A lens glTF does not allow, or a node that scales to nothing, leaves the camera out with a
+// warning naming it; the mesh is still drawn (by the default view).
+TEST(FileCameras, BrokenCamerasAreLeftOut) {
+  const fs::path dir = scratch_dir();
+  const fs::path gltf = dir / "scene.gltf";
+  write_gltf(gltf, shapes(),
+             {{"Flat", "", {{"type", "perspective"}, {"perspective", {{"yfov", 0.6}}}},
+               {{"translation", {1.0, 2.0, 3.0}}}, {{"scale", {0.0, 0.0, 0.0}}}},
+              {"Wide", "", {{"type", "perspective"}, {"perspective", {{"yfov", 4.0}}}}, {{"translation", {0.0, 0.0, 9.0}}}},
+              {"Thin", "", {{"type", "orthographic"}, {"orthographic", {{"xmag", 0.0}, {"ymag", 1.0}}}}, Json::object()}});
+  const auto run = run_linework({"render", gltf.string(), "--size", "120x90", "--style", "none", "-o", (dir / "a.svg").string()});
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("node transform is degenerate; camera left out"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("glTF camera 1: yfov must lie between 0 and pi"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("glTF camera 2: xmag and ymag must be non-zero"), std::string::npos) << run.output;
+  EXPECT_EQ(svg_drawing(read_file(dir / "a.svg")), render_svg(dir / "b.svg", {gltf.string(), "--view", "iso"}));
+}
+
 // glTF's aspectRatio is the viewport's: without --size the image takes it (the width kept).
 TEST(FileCameras, TheImageTakesTheCamerasAspectUnlessASizeIsGiven) {
   const fs::path dir = scratch_dir();
