@@ -216,7 +216,7 @@ TEST(FileCameras, BrokenCamerasAreLeftOut) {
                {{"translation", {1.0, 2.0, 3.0}}}, {{"scale", {0.0, 0.0, 0.0}}}},
               {"Wide", "", {{"type", "perspective"}, {"perspective", {{"yfov", 4.0}}}}, {{"translation", {0.0, 0.0, 9.0}}}},
               {"Thin", "", {{"type", "orthographic"}, {"orthographic", {{"xmag", 0.0}, {"ymag", 1.0}}}}, Json::object()}});
-  const auto run = run_linework({"render", gltf.string(), "--size", "120x90", "--style", "none", "-o", (dir / "a.svg").string()});
+  const auto run = run_linework({"render", gltf.string(), "--size", "240x180", "--style", "none", "--quiet", "-o", (dir / "a.svg").string()});
   EXPECT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("node transform is degenerate; camera left out"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("glTF camera 1: yfov must lie between 0 and pi"), std::string::npos) << run.output;
