@@ -269,6 +269,13 @@ std::vector<FileCamera> check_gltf_document(const std::filesystem::path& path, c
     FileCamera camera;
     if (!read_lens(path, lens, std::size_t(c), camera)) continue;
     camera.world_from_camera = rigid_part(world[i]);
+    bool finite = true;
+    for (int column = 0; column < 4; ++column)
+      for (int row = 0; row < 3; ++row) finite = finite && std::isfinite(camera.world_from_camera[column][row]);
+    if (!finite) {  // a zero scale or a NaN on the node path: no orientation to take
+      warn(path, "glTF camera on node " + std::to_string(i) + ": its node transform is degenerate; camera left out");
+      continue;
+    }
     if (lens.contains("name") && lens["name"].is_string()) camera.camera_name = lens["name"].get<std::string>();
     camera.name = nodes[i].contains("name") && nodes[i]["name"].is_string() ? nodes[i]["name"].get<std::string>()
                                                                             : camera.camera_name;
