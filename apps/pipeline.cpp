@@ -1,11 +1,18 @@
 #include "apps/pipeline.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <functional>
 #include <memory>
 #include <optional>
+#include <string_view>
+
+#include <unistd.h>
 
 #include <tbb/parallel_invoke.h>
 
@@ -14,6 +21,7 @@
 #include "geometry/file_policy.h"
 #include "geometry/error.h"
 #include "geometry/normals.h"
+#include "geometry/suggest.h"
 #include "geometry/ray_scene.h"
 #include "geometry/topology.h"
 #include "lines/bezier.h"
@@ -25,13 +33,14 @@
 #include "shading/image.h"
 #include "shading/page.h"
 #include "shading/pdf.h"
-#ifdef LINEWORK_HAVE_GL
-#include "geometry/math.h"
-#include "shading/gl/render_gl.h"
-#endif
 
 namespace lw {
 namespace fs = std::filesystem;
+
+GlBackend& gl_backend() {
+  static GlBackend backend;
+  return backend;
+}
 
 namespace {
 
@@ -70,8 +79,9 @@ class StageTimer {
 
 enum class OutputKind { raster, svg, pdf };
 
-std::optional<OutputKind> output_kind(const fs::path& path) {
-  const std::string ext = lower_extension(path);
+// By extension; "-" (standard output) by its format, "svg", "png" or "pdf".
+std::optional<OutputKind> output_kind(const fs::path& path, const std::string& stdout_format = "svg") {
+  const std::string ext = is_stdout_path(path) ? "." + stdout_format : lower_extension(path);
   if (ext == ".png" || ext == ".tif" || ext == ".tiff" || ext == ".exr" || ext == ".jpg" || ext == ".jpeg")
     return OutputKind::raster;
   if (ext == ".svg") return OutputKind::svg;
@@ -151,9 +161,19 @@ Canvas make_canvas(const RenderSettings& s) {
   return canvas;
 }
 
-void check_outputs(const std::vector<fs::path>& outputs) {
+void check_outputs(const std::vector<fs::path>& outputs, const std::string& stdout_format) {
   if (outputs.empty()) throw InputError("no output given (use -o FILE.png, .tif, .exr, .svg or .pdf)");
+  if (std::count_if(outputs.begin(), outputs.end(), is_stdout_path) > 1)
+    throw InputError("-o -: standard output can take one output only");
   for (const fs::path& out : outputs) {
+    if (is_stdout_path(out)) {
+      if (stdout_format != "svg" && stdout_format != "png" && stdout_format != "pdf")
+        throw InputError("--format " + stdout_format + ": expected svg, png or pdf (the format of -o -)");
+      // A terminal would show binary bytes as garbage and may take them as escape sequences.
+      if (stdout_format != "svg" && ::isatty(STDOUT_FILENO))
+        throw InputError("-o -: standard output is a terminal; pipe or redirect the " + stdout_format + " elsewhere");
+      continue;
+    }
     if (!output_kind(out))
       throw InputError(out.string() + ": unknown output format '" + lower_extension(out) +
                        "' (use .png, .tif, .exr, .jpg, .svg or .pdf)");
@@ -161,14 +181,57 @@ void check_outputs(const std::vector<fs::path>& outputs) {
   }
 }
 
+namespace {
+
+// settings.file_camera by name (a node's or a glTF camera's own), else the first, else none.
+const FileCamera* chosen_file_camera(const CameraSettings& s, const Mesh& mesh) {
+  if (s.file_camera.empty()) return mesh.cameras.empty() ? nullptr : &mesh.cameras.front();
+  for (const FileCamera& c : mesh.cameras)
+    if (c.name == s.file_camera || c.camera_name == s.file_camera) return &c;
+  std::vector<std::string_view> names;
+  std::string list;
+  for (const FileCamera& c : mesh.cameras) {
+    names.push_back(c.name);
+    list += (list.empty() ? "" : ", ") + c.name;
+  }
+  throw InputError("--camera " + s.file_camera + ": " +
+                   (mesh.cameras.empty() ? std::string("the mesh files have no cameras (glTF cameras are read)")
+                                         : "no camera of that name (there are: " + list + ")" +
+                                               did_you_mean(s.file_camera, names)));
+}
+
+}  // namespace
+
+double fov_y_from_focal_length(double focal_mm, double sensor_mm, int width, int height) {
+  // Sensor fit auto: the sensor spans the larger side; the other side gets its share.
+  const double half_larger = 0.5 * sensor_mm / focal_mm;
+  const double half_y = width >= height ? half_larger * double(height) / double(width) : half_larger;
+  return 2.0 * std::atan(half_y) * 180.0 / 3.14159265358979323846;
+}
+
 Camera make_camera(const CameraSettings& s, const Mesh& mesh, int width, int height) {
   Camera intrinsics;
   intrinsics.projection = s.projection;
-  intrinsics.fov_y_degrees = s.fov_y_degrees;
+  intrinsics.fov_y_degrees =
+      s.focal_length_mm ? fov_y_from_focal_length(*s.focal_length_mm, s.sensor_mm, width, height) : s.fov_y_degrees;
   intrinsics.width = width;
   intrinsics.height = height;
   if (s.ortho_height > 0) intrinsics.ortho_height = s.ortho_height;
   const Bounds3 bounds = mesh_bounds(mesh);
+  const FileCamera* file = chosen_file_camera(s, mesh);
+  if (file && !s.lens_given()) {  // the file's lens: its vertical extent is kept at any image aspect
+    intrinsics.projection = file->orthographic ? Projection::orthographic : Projection::perspective;
+    if (file->orthographic) intrinsics.ortho_height = file->ortho_height;
+    else intrinsics.fov_y_degrees = file->yfov_degrees;
+  }
+  if (file && !s.pose_given()) {
+    Camera camera = intrinsics;
+    camera.world_from_camera = file->world_from_camera;
+    if (camera.projection == Projection::orthographic && camera.ortho_height <= 0)  // --ortho 0: fit
+      camera.ortho_height = fit_about_pivot(mesh.positions, camera, camera_eye(camera) + camera_forward(camera), s.margin).ortho_height;
+    fit_clip_planes(camera, bounds);
+    return camera;
+  }
   if (s.eye) {
     const glm::dvec3 target = s.target ? *s.target : bounds.center();
     Camera camera = look_at(*s.eye, target, s.up, intrinsics);
@@ -225,11 +288,16 @@ Mesh load_meshes(const RenderSettings& settings) {
 
 Mesh load_meshes(const RenderSettings& settings, std::vector<ObjectShade>& object_shades) {
   if (settings.meshes.empty()) throw InputError("no mesh given");
+  if (std::count_if(settings.meshes.begin(), settings.meshes.end(), is_stdin_path) > 1)
+    throw InputError("-: standard input can bring one mesh only");
   LW_CHECK(settings.placements.empty() || settings.placements.size() == settings.meshes.size());
   Mesh mesh;
   std::vector<std::string> matched;
   for (std::size_t i = 0; i < settings.meshes.size(); ++i)
-    place_mesh(mesh, load_mesh(settings.meshes[i], settings.import), i == 0,
+    place_mesh(mesh,
+               is_stdin_path(settings.meshes[i]) ? load_mesh_from_stdin(settings.input_format, settings.import)
+                                                 : load_mesh(settings.meshes[i], settings.import),
+               i == 0,
                settings.placements.empty() ? MeshPlacement{} : settings.placements[i], object_shades, matched);
   for (const MeshPlacement& placement : settings.placements)
     for (const ObjectLook& look : placement.looks)
@@ -341,18 +409,19 @@ StagesNeeded stages_needed(const RenderSettings& settings) {
   StagesNeeded needed;
   needed.lines = settings.lines.enabled;
   for (const fs::path& out : settings.outputs)
-    if (settings.shading && (*output_kind(out) != OutputKind::svg || settings.output.svg_shading)) needed.shading = true;
+    if (settings.shading && (*output_kind(out, settings.output.stdout_format) != OutputKind::svg || settings.output.svg_shading))
+      needed.shading = true;
   return needed;
 }
 
 // --backend gl draws into an image only: refuse vector outputs before any work is done.
 void check_gl_outputs(const RenderSettings& settings) {
   if (settings.backend != Backend::gl) return;
-#ifndef LINEWORK_HAVE_GL
-  throw InputError("--backend gl: this linework was built without the OpenGL path (LINEWORK_GL=OFF)");
-#endif
+  if (gl_backend().render == nullptr)
+    throw InputError("--backend gl: the OpenGL path is in linework-gl, not in this program (give --backend gl on "
+                     "linework's command line, or run linework-gl; LINEWORK_GL=OFF builds have none)");
   for (const fs::path& out : settings.outputs)
-    if (*output_kind(out) != OutputKind::raster)
+    if (*output_kind(out, settings.output.stdout_format) != OutputKind::raster)
       throw InputError(out.string() + ": --backend gl writes raster images only (.png, .tif, .exr, .jpg)");
 }
 
@@ -381,6 +450,18 @@ std::vector<Stroke> draw_strokes(const Mesh& mesh, const Topology& topology, con
 
 namespace {
 
+// All of bytes to standard output, after every file is in place: a reader of the pipe gets a
+// whole file or nothing (and a failed run writes nothing there).
+void write_stdout(const std::string& bytes) {
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ::ssize_t n = ::write(STDOUT_FILENO, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw InputError(std::string("-o -: cannot write to standard output (") + std::strerror(errno) + ")");
+    done += std::size_t(n);
+  }
+}
+
 ImageWriteOptions image_write_options(const RenderSettings& settings, const Canvas& canvas) {
   ImageWriteOptions write;
   write.dpi = canvas.dpi;
@@ -389,20 +470,20 @@ ImageWriteOptions image_write_options(const RenderSettings& settings, const Canv
   return write;
 }
 
-#ifdef LINEWORK_HAVE_GL
 // The report's technique: geometry-shader quads on contour edges, over GL shading (with the
-// scene's per-object looks, as the CPU path).
+// scene's per-object looks, as the CPU path), by linework-gl's backend.
 void render_with_gl(const RenderSettings& settings, const Mesh& mesh, const Topology& topology, const Camera& camera,
                     const ShadeOptions& shade, const Canvas& canvas) {
-  GlOptions gl;
-  gl.shade = shade;
-  gl.outlines = settings.lines.enabled;
-  const Image image = render_gl(mesh, topology, camera, gl);
+  const Image image = gl_backend().render(mesh, topology, camera, shade, settings.lines.enabled);
   OutputTransaction outputs;  // every output complete before any is renamed into place
-  for (const fs::path& out : settings.outputs) write_image(image, out, image_write_options(settings, canvas));
+  std::string to_stdout;
+  for (const fs::path& out : settings.outputs) {
+    if (is_stdout_path(out)) to_stdout = encode_png_file(image, image_write_options(settings, canvas));
+    else write_image(image, out, image_write_options(settings, canvas));
+  }
   outputs.commit();
+  if (!to_stdout.empty()) write_stdout(to_stdout);
 }
-#endif
 
 std::string vec3_text(const glm::dvec3& v) {
   char text[96];
@@ -428,8 +509,12 @@ std::string drawing_description(const RenderSettings& settings, const Camera& ca
 }
 
 // One SVG output: the strokes (plotter-ready when asked), over the shading when given.
+// `to_stdout`: where the document goes when `out` is "-" (standard output, written last).
 void write_svg_output(const RenderSettings& settings, const Canvas& canvas, const Camera& camera, const fs::path& out,
-                      const std::vector<Stroke>& strokes, const Image* underlay, RenderReport& report) {
+                      const std::vector<Stroke>& strokes, const Image* underlay, RenderReport& report,
+                      std::string* to_stdout) {
+  const bool piped = is_stdout_path(out);
+  LW_CHECK(!piped || to_stdout != nullptr);
   SvgOptions svg;
   svg.width_px = canvas.width;
   svg.height_px = canvas.height;
@@ -443,18 +528,24 @@ void write_svg_output(const RenderSettings& settings, const Canvas& canvas, cons
   }
   svg.title = settings.meshes.empty() ? std::string("Linework drawing") : settings.meshes.front().stem().string();
   svg.description = drawing_description(settings, camera);
-  svg.id_prefix = out.stem().string();
+  svg.id_prefix = piped ? svg.title : out.stem().string();
   if (settings.output.plotter) {
     PlotterOptions plot = settings.output.plotter_options;
     plot.mm_per_px = canvas.mm_per_px;
     PlotterReport plot_report;
     const PlotPlan plan = plan_plot(strokes, plot, &plot_report);
     report.plotter_summary = describe(plot_report);
-    write_plotter_svg(out, plan, svg, settings.output.pen_width_mm);
+    if (piped)
+      *to_stdout = plotter_svg_document(plan, svg, settings.output.pen_width_mm);
+    else
+      write_plotter_svg(out, plan, svg, settings.output.pen_width_mm);
     return;
   }
   if (underlay != nullptr) svg.underlay_png = encode_png(*underlay);
-  write_svg(out, strokes, svg);
+  if (piped)
+    *to_stdout = svg_document(strokes, svg);
+  else
+    write_svg(out, strokes, svg);
 }
 
 }  // namespace
@@ -467,9 +558,11 @@ void write_outputs(const RenderSettings& settings, const Canvas& canvas, const C
   const std::string title = settings.meshes.empty() ? std::string("Linework drawing")
                                                     : settings.meshes.front().stem().string();
   const std::string description = drawing_description(settings, camera);
-  const bool shading_needed_alone = std::any_of(settings.outputs.begin(), settings.outputs.end(), [](const fs::path& out) {
-    return *output_kind(out) != OutputKind::raster;
+  const std::string& stdout_format = settings.output.stdout_format;
+  const bool shading_needed_alone = std::any_of(settings.outputs.begin(), settings.outputs.end(), [&](const fs::path& out) {
+    return *output_kind(out, stdout_format) != OutputKind::raster;
   });
+  std::string to_stdout;  // the bytes of "-", written last
   std::optional<Image> composited;
   const auto write_raster_file = [&](const fs::path& out) {
     if (!composited) {
@@ -478,11 +571,12 @@ void write_outputs(const RenderSettings& settings, const Canvas& canvas, const C
       else composited.emplace(std::move(shading));
       composite_strokes(*composited, strokes);
     }
-    write_image(*composited, out, image_write_options(settings, canvas));
+    if (is_stdout_path(out)) to_stdout = encode_png_file(*composited, image_write_options(settings, canvas));
+    else write_image(*composited, out, image_write_options(settings, canvas));
   };
   const auto write_svg_file = [&](const fs::path& out) {
     write_svg_output(settings, canvas, camera, out, strokes, settings.output.svg_shading && shaded ? &shading : nullptr,
-                     report);
+                     report, &to_stdout);
   };
   const auto write_pdf_file = [&](const fs::path& out) {
     PdfOptions pdf;
@@ -490,17 +584,19 @@ void write_outputs(const RenderSettings& settings, const Canvas& canvas, const C
     pdf.embed_shading = shaded;
     pdf.title = title;
     pdf.subject = description;
-    write_pdf(out, shaded ? shading : Image(), strokes, pdf);
+    if (is_stdout_path(out)) to_stdout = pdf_document(shaded ? shading : Image(), strokes, pdf);
+    else write_pdf(out, shaded ? shading : Image(), strokes, pdf);
   };
   OutputTransaction outputs;  // every output complete before any is renamed into place
   for (const fs::path& out : settings.outputs) {
-    switch (*output_kind(out)) {
+    switch (*output_kind(out, stdout_format)) {
       case OutputKind::raster: write_raster_file(out); break;
       case OutputKind::svg: write_svg_file(out); break;
       case OutputKind::pdf: write_pdf_file(out); break;
     }
   }
   outputs.commit();
+  if (!to_stdout.empty()) write_stdout(to_stdout);
 }
 
 int band_rows_for(const RenderSettings& settings, const ShadeOptions& shade, int width, int height) {
@@ -601,7 +697,7 @@ void write_outputs_in_bands(const RenderSettings& settings, const Canvas& canvas
     for (auto& raster : rasters) raster->finish();
     for (auto& pdf : pdfs) pdf->finish(strokes);
   });
-  for (const fs::path& out : svgs) write_svg_output(settings, canvas, camera, out, strokes, nullptr, report);
+  for (const fs::path& out : svgs) write_svg_output(settings, canvas, camera, out, strokes, nullptr, report, nullptr);
   outputs.commit();
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   report.stage_seconds.emplace_back("shade", shade_seconds);
@@ -615,9 +711,9 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   RenderReport report;
   StageTimer timer(report, progress);
   // Every check that can fail does so before the long work, so a typo costs nothing.
-  check_outputs(settings.outputs);
+  check_outputs(settings.outputs, settings.output.stdout_format);
   check_gl_outputs(settings);
-  const Canvas canvas = make_canvas(settings);
+  Canvas canvas = make_canvas(settings);
   check_image_size(canvas, settings);
   const StagesNeeded needed = stages_needed(settings);
 
@@ -626,6 +722,12 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   const Mesh mesh = load_meshes(settings, shade.objects);
   report.triangles = mesh.triangle_count();
   report.vertices = mesh.vertex_count();
+  // A file camera made for an aspect (glTF aspectRatio, xmag/ymag) gets it, unless a size was asked for.
+  if (const FileCamera* file = chosen_file_camera(settings.camera, mesh);
+      file && file->aspect > 0 && !settings.size_given && !canvas.page && !settings.camera.pose_given()) {
+    canvas.height = std::clamp(int(std::lround(canvas.width / file->aspect)), 1, kMaxImageSide);
+    check_image_size(canvas, settings);
+  }
 
   // Topology and the BVH are independent: build them side by side.
   timer.start("topology+bvh");
@@ -654,7 +756,6 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
       normals = computed = complete_corner_normals(mesh, *topology, shade.crease_degrees);
   }
 
-#ifdef LINEWORK_HAVE_GL
   if (settings.backend == Backend::gl) {
     timer.start("gl");
     render_with_gl(settings, mesh, *topology, camera, shade, canvas);
@@ -662,7 +763,6 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
     progress.finish();
     return report;
   }
-#endif
 
   // Curvature is a property of the mesh: computed once, for the curvature lines and for
   // hatching along the form alike.
@@ -682,7 +782,9 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
 
   // Print sizes do not fit in memory whole: shade, composite and write in bands of rows.
   // (An SVG underlay is one embedded PNG of the whole shading: --svg-shading renders whole.)
-  const bool banded = settings.output.band_rows >= 0 && !(settings.output.svg_shading && needed.shading);
+  // Standard output is one file made in memory: the whole image.
+  const bool piped = std::any_of(settings.outputs.begin(), settings.outputs.end(), is_stdout_path);
+  const bool banded = settings.output.band_rows >= 0 && !(settings.output.svg_shading && needed.shading) && !piped;
   if (banded) {
     timer.stop();  // the banded writer times shade and write itself
     progress.stage("shade+write");

@@ -14,6 +14,8 @@
 #include "geometry/import.h"
 #include "geometry/ray_scene.h"
 #include "geometry/polyline.h"
+#include "geometry/topology.h"
+#include "shading/image.h"
 #include "lines/chain.h"
 #include "lines/extract.h"
 #include "lines/intersections.h"
@@ -37,6 +39,17 @@ struct CameraSettings {
   std::optional<glm::dvec3> eye, target;
   glm::dvec3 up{0.0, 1.0, 0.0};
   double margin = 0.05;       // auto-framing margin per side, fraction of the image
+  // Blender-like lens (--focal-length, --sensor): the sensor spans the larger image side
+  // (Blender's sensor fit "auto"); replaces fov_y_degrees.
+  std::optional<double> focal_length_mm;
+  double sensor_mm = 36.0;
+  // A camera of the mesh file (glTF): by name (--camera), else the first the file has. What the
+  // settings say explicitly overrides it: a pose (view, azimuth, elevation, eye, up vector)
+  // replaces its pose, a lens (fov, ortho, focal length) its lens.
+  std::string file_camera;
+  bool view_given = false, up_given = false, fov_given = false;
+  bool pose_given() const { return view_given || up_given || eye || azimuth_degrees || elevation_degrees; }
+  bool lens_given() const { return fov_given || projection == Projection::orthographic || focal_length_mm.has_value(); }
 };
 
 struct LineSettings {
@@ -70,7 +83,12 @@ struct OutputSettings {
   // so memory does not grow with the image. 0: chosen, about 4 million pixels a band
   // (band_rows_for); -1: the whole image at once (as write_outputs; --svg-shading does so too).
   int band_rows = 0;
+  std::string stdout_format = "svg";   // the output "-" (standard output): svg, png or pdf
 };
+
+// "-" as an output: standard output (OutputSettings::stdout_format), written once every file
+// output is complete and renamed into place.
+inline bool is_stdout_path(const std::filesystem::path& path) { return path == "-"; }
 
 // "cpu": exact lines over CPU shading; "gl": the report's geometry-shader technique.
 enum class Backend { cpu, gl };
@@ -94,8 +112,12 @@ struct RenderSettings {
   std::vector<MeshPlacement> placements;  // empty, or one per mesh (same order)
   std::vector<std::filesystem::path> outputs;
   ImportOptions import;
+  std::string input_format;            // a mesh "-" (standard input): obj, ply, ...; empty: sniffed
   std::filesystem::path texture;       // overrides the materials' diffuse texture
   int width = 1600, height = 1200;
+  // false: width x height are the defaults, and a file camera made for another aspect (glTF
+  // aspectRatio, xmag/ymag) sets the height from the width (render()).
+  bool size_given = false;
   CameraSettings camera;
   bool shading = true;                 // false: --style none, lines on white paper
   ShadeOptions shade;
@@ -142,8 +164,15 @@ Canvas make_canvas(const RenderSettings& settings);
 void check_image_size(const Canvas& canvas, const RenderSettings& settings);
 
 // The camera the settings describe for this mesh (auto-framed, named view, orbit angles, or
-// exact eye/target/up).
+// exact eye/target/up), or the mesh file's own camera (settings.file_camera; the first of
+// mesh.cameras by default) where the settings give no pose or lens of their own. Throws
+// InputError when a named file camera is not there.
 Camera make_camera(const CameraSettings& settings, const Mesh& mesh, int width, int height);
+
+// The vertical field of view in degrees of a lens of focal_mm on a sensor of sensor_mm that
+// spans the image's larger side (Blender's sensor fit "auto"): 50 mm on 36 mm at 1920x1080
+// is 39.6 deg across, 22.9 deg up.
+double fov_y_from_focal_length(double focal_mm, double sensor_mm, int width, int height);
 
 // Loads every mesh of the settings into one, ids renumbered per file.
 Mesh load_meshes(const RenderSettings& settings);
@@ -153,8 +182,8 @@ Mesh load_meshes(const RenderSettings& settings);
 Mesh load_meshes(const RenderSettings& settings, std::vector<ObjectShade>& object_shades);
 
 // Throws InputError for an output whose format is unknown or whose folder does not exist,
-// before any work is done.
-void check_outputs(const std::vector<std::filesystem::path>& outputs);
+// before any work is done; "-" (standard output) takes stdout_format, at most once.
+void check_outputs(const std::vector<std::filesystem::path>& outputs, const std::string& stdout_format = "svg");
 
 // The visible (and, if asked, hidden) feature lines as image-space chains.
 struct LineDrawing {
@@ -204,5 +233,14 @@ void write_outputs_in_bands(const RenderSettings& settings, const Canvas& canvas
                             RenderReport& report);
 
 RenderReport render(const RenderSettings& settings, Progress& progress);
+
+// The OpenGL path (--backend gl) lives in linework-gl, so that `linework` itself needs no GL,
+// EGL, GLFW or X11 library: linework-gl sets it (apps/gl_main.cpp) before running the command.
+// Unset, --backend gl is refused.
+struct GlBackend {
+  Image (*render)(const Mesh& mesh, const Topology& topology, const Camera& camera, const ShadeOptions& shade,
+                  bool outlines) = nullptr;
+};
+GlBackend& gl_backend();
 
 }  // namespace lw

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -61,6 +62,8 @@ class ImageRowWriter {
   struct State;
   std::unique_ptr<State> state_;
 };
+// The PNG file write_image would write for a .png path, in memory (for standard output).
+std::string encode_png_file(const Image& image, const ImageWriteOptions& options = {});
 
 // Reads PNG (natively) or any image OpenImageIO knows (through its plugin, loaded on first
 // use) into linear premultiplied RGBA; integer files are taken as sRGB. Throws InputError

@@ -202,6 +202,33 @@ PluginImage read_with_plugin(const fs::path& path, int max_side = 0) {
 
 }  // namespace
 
+namespace {
+
+// PNG samples of the image as write_image stores them: sRGB 8 or 16 bit, alpha kept or dropped.
+RawImage png_samples(const Image& image, const ImageWriteOptions& options) {
+  RawImage raw;
+  raw.width = image.width;
+  raw.height = image.height;
+  raw.channels = options.alpha ? 4 : 3;
+  raw.bits = options.bits == 16 ? 16 : 8;
+  if (raw.bits == 16)
+    raw.bytes16 = quantize<std::uint16_t>(image, options.alpha, 65535.0f);
+  else
+    raw.bytes8 = quantize8(image, options.alpha);
+  return raw;
+}
+
+}  // namespace
+
+std::string encode_png_file(const Image& image, const ImageWriteOptions& options) {
+  if (image.width <= 0 || image.height <= 0) throw InputError("cannot write an empty image");
+  PngWriteOptions png_options;
+  png_options.dpi = options.dpi;
+  const std::vector<std::uint8_t> bytes = png_bytes(png_samples(image, options), png_options);
+  return std::string(bytes.begin(), bytes.end());
+}
+
+
 struct ImageRowWriter::State {
   fs::path path;
   int width = 0, height = 0, rows_written = 0;

@@ -51,14 +51,37 @@ void draw_strokes(cairo_t* cr, const std::vector<Stroke>& strokes) {
 
 }  // namespace
 
-PdfBandWriter::PdfBandWriter(const std::filesystem::path& path, const PdfOptions& options)
-    : path_(path), options_(options) {
+namespace {
+
+cairo_status_t append_bytes(void* closure, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
+}
+
+void check_page(const std::filesystem::path& name, const PdfOptions& options) {
   const PageLayout& layout = options.layout;
   if (!(layout.page.width_mm > 0 && layout.page.height_mm > 0 && layout.mm_per_px > 0))
-    throw InputError(path.string() + ": PDF page size and mm per pixel must be positive");
-  surface_ = cairo_pdf_surface_create(path.c_str(), layout.page.width_mm * kPointsPerMm,
-                                      layout.page.height_mm * kPointsPerMm);
-  throw_if_failed(cairo_surface_status(surface_), path);
+    throw InputError(name.string() + ": PDF page size and mm per pixel must be positive");
+}
+
+}  // namespace
+
+PdfBandWriter::PdfBandWriter(const std::filesystem::path& path, const PdfOptions& options)
+    : PdfBandWriter(path, options,
+                    (check_page(path, options),
+                     cairo_pdf_surface_create(path.c_str(), options.layout.page.width_mm * kPointsPerMm,
+                                              options.layout.page.height_mm * kPointsPerMm))) {}
+
+PdfBandWriter::PdfBandWriter(std::string& memory, const PdfOptions& options)
+    : PdfBandWriter("PDF", options,
+                    (check_page("PDF", options),
+                     cairo_pdf_surface_create_for_stream(append_bytes, &memory,
+                                                         options.layout.page.width_mm * kPointsPerMm,
+                                                         options.layout.page.height_mm * kPointsPerMm))) {}
+
+PdfBandWriter::PdfBandWriter(const std::filesystem::path& name, const PdfOptions& options, cairo_surface_t* surface)
+    : path_(name), options_(options), surface_(surface) {
+  throw_if_failed(cairo_surface_status(surface_), path_);
   cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_CREATOR, "linework");
   if (!options.title.empty()) cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_TITLE, options.title.c_str());
   if (!options.subject.empty())
@@ -110,6 +133,27 @@ void write_pdf(const std::filesystem::path& path, const Image& shading,
     writer.add_shading_rows(shading, 0);
     writer.finish(strokes);
   });
+}
+
+std::string pdf_document(const Image& shading, const std::vector<Stroke>& strokes, const PdfOptions& options) {
+  const std::filesystem::path name = "PDF";
+  check_document(name, strokes, options);
+  const PageLayout& layout = options.layout;
+  std::string bytes;
+  draw_document(cairo_pdf_surface_create_for_stream(append_bytes, &bytes, layout.page.width_mm * kPointsPerMm,
+                                                    layout.page.height_mm * kPointsPerMm),
+                name, shading, strokes, options);
+  return bytes;
+}
+
+std::string pdf_document(const Image& shading, const std::vector<Stroke>& strokes, const PdfOptions& options) {
+  std::string bytes;
+  {
+    PdfBandWriter writer(bytes, options);
+    writer.add_shading_rows(shading, 0);
+    writer.finish(strokes);
+  }
+  return bytes;
 }
 
 }  // namespace lw

@@ -34,6 +34,8 @@ void write_pdf(const std::filesystem::path& path, const Image& shading,
 class PdfBandWriter {
  public:
   PdfBandWriter(const std::filesystem::path& path, const PdfOptions& options);
+  // The same document appended to `memory` (for standard output), which must outlive it.
+  PdfBandWriter(std::string& memory, const PdfOptions& options);
   ~PdfBandWriter();
   PdfBandWriter(const PdfBandWriter&) = delete;
   PdfBandWriter& operator=(const PdfBandWriter&) = delete;
@@ -42,11 +44,15 @@ class PdfBandWriter {
   void finish(const std::vector<Stroke>& strokes);
 
  private:
+  // Takes `surface` (destroyed with the writer); `name` for messages.
+  PdfBandWriter(const std::filesystem::path& name, const PdfOptions& options, cairo_surface_t* surface);
   std::filesystem::path path_;
   PdfOptions options_;
   cairo_surface_t* surface_ = nullptr;
   cairo_t* cr_ = nullptr;
   Image last_row_;  // the previous band's last row, under the next band's top edge
 };
+// The same document in memory (for standard output).
+std::string pdf_document(const Image& shading, const std::vector<Stroke>& strokes, const PdfOptions& options);
 
 }  // namespace lw

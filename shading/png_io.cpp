@@ -158,11 +158,25 @@ PngRowWriter::PngRowWriter(const fs::path& path, int width, int height, int chan
   put(png_header(width, height, channels, bits, options));
 }
 
+PngRowWriter::PngRowWriter(std::vector<std::uint8_t>& memory, int width, int height, int channels, int bits,
+                           const PngWriteOptions& options)
+    : path_("<memory>"), memory_(&memory), width_(width), height_(height), channels_(channels), bits_(bits),
+      compression_(options.compression), row_size_(std::size_t(width) * std::size_t(channels) * std::size_t(bits / 8)) {
+  LW_CHECK(channels == 3 || channels == 4);
+  LW_CHECK(bits == 8 || bits == 16);
+  LW_CHECK(width > 0 && height > 0);
+  put(png_header(width, height, channels, bits, options));
+}
+
 PngRowWriter::~PngRowWriter() {
   if (file_) std::fclose(file_);
 }
 
 void PngRowWriter::put(const std::vector<std::uint8_t>& bytes) {
+  if (memory_ != nullptr) {
+    memory_->insert(memory_->end(), bytes.begin(), bytes.end());
+    return;
+  }
   if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size())
     throw InputError(path_.string() + ": cannot write the file (disk full or not writable?)");
 }
@@ -253,6 +267,7 @@ void PngRowWriter::finish() {
   std::vector<std::uint8_t> end;
   put_chunk(end, "IEND", nullptr, 0);
   put(end);
+  if (memory_ != nullptr) return;
   std::FILE* file = file_;
   file_ = nullptr;
   const bool flushed = std::fflush(file) == 0;
@@ -401,6 +416,20 @@ ReducedImage read_png_reduced(const fs::path& path, int max_side, std::int64_t m
   if (!read_rows_reduced(png.reader(), h, reducer, row, values))
     throw InputError(path.string() + ": damaged PNG: " + png.reader().error);
   return {reducer.out_width(), reducer.out_height(), h.channels, h.dpi, reducer.take()};
+}
+
+std::vector<std::uint8_t> png_bytes(const RawImage& image, const PngWriteOptions& options) {
+  LW_CHECK(image.channels == 3 || image.channels == 4);
+  LW_CHECK(image.bits == 8 || image.bits == 16);
+  LW_CHECK(image.width > 0 && image.height > 0);
+  std::vector<std::uint8_t> bytes;
+  PngRowWriter writer(bytes, image.width, image.height, image.channels, image.bits, options);
+  if (image.bits == 8)
+    writer.write_rows(image.bytes8.data(), image.height);
+  else
+    writer.write_rows(image.bytes16.data(), image.height);
+  writer.finish();
+  return bytes;
 }
 
 void write_png(const RawImage& image, const fs::path& path, const PngWriteOptions& options) {

@@ -32,6 +32,9 @@ struct PngWriteOptions {
 // wrap it). Byte-identical output for any thread count. Throws InputError naming the file.
 void write_png(const RawImage& image, const std::filesystem::path& path, const PngWriteOptions& options = {});
 
+// The PNG file write_png writes, in memory.
+std::vector<std::uint8_t> png_bytes(const RawImage& image, const PngWriteOptions& options = {});
+
 // Reads a PNG into its stored samples, palette and low bit depths expanded to 8 bits, grey
 // kept as 1 or 2 channels, tRNS turned into an alpha channel. Refuses more than max_pixels.
 // Throws InputError naming the file.
@@ -57,6 +60,9 @@ class PngRowWriter {
   // Opens `path` (not atomically: callers wrap it) and writes the header chunks.
   PngRowWriter(const std::filesystem::path& path, int width, int height, int channels, int bits,
                const PngWriteOptions& options = {});
+  // The same file appended to `memory` (for standard output), which must outlive the writer.
+  PngRowWriter(std::vector<std::uint8_t>& memory, int width, int height, int channels, int bits,
+               const PngWriteOptions& options = {});
   ~PngRowWriter();
   PngRowWriter(const PngRowWriter&) = delete;
   PngRowWriter& operator=(const PngRowWriter&) = delete;
@@ -73,6 +79,7 @@ class PngRowWriter {
 
   std::filesystem::path path_;
   std::FILE* file_ = nullptr;
+  std::vector<std::uint8_t>* memory_ = nullptr;  // instead of file_
   int width_, height_, channels_, bits_, compression_;
   std::size_t row_size_;
   int rows_in_ = 0;          // rows handed in so far

@@ -20,6 +20,9 @@ function(linework_test_folder folder)
   # Tests that run the command need it built; the library tests do not wait for it.
   if(folder STREQUAL "apps")
     add_dependencies(${target} linework)
+    if(TARGET linework-gl)
+      add_dependencies(${target} linework-gl)  # `linework preview` and `compare` run it
+    endif()
   endif()
   # CTest runs each binary in a few gtest shards, both cores busy, rather than one process per
   # TEST (whose fixtures, such as the generated corpus, would be rebuilt each time). A failing
@@ -48,6 +51,9 @@ if(LINEWORK_SANITIZE)
   add_executable(test_bad_input ${bad_input_sources})
   target_link_libraries(test_bad_input PRIVATE lw_app lw_testing GTest::gtest_main lw_warnings)
   add_dependencies(test_bad_input linework)
+  if(TARGET linework-gl)
+    add_dependencies(test_bad_input linework-gl)
+  endif()
 endif()
 
 # The installed C++ package: install into a temporary prefix, build examples/consumer against
@@ -57,6 +63,40 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME package.consumer
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/package/test_consumer.py ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(package.consumer PROPERTIES TIMEOUT 600)
+endif()
+# The man pages, the bash completion and the scene schema agree with the command
+# (tests/package/test_cli_files.py).
+if(Python3_Interpreter_FOUND)
+  if(HELP2MAN_PROGRAM)
+    set(_lw_man 1)
+  else()
+    set(_lw_man 0)
+  endif()
+  add_test(NAME package.cli_files
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/package/test_cli_files.py ${CMAKE_BINARY_DIR}
+      ${PROJECT_SOURCE_DIR} $<TARGET_FILE:linework> ${_lw_man})
+  set_tests_properties(package.cli_files PROPERTIES TIMEOUT 120)
+  # The .deb packages: runtime dependencies only, none of the GL path's in linework's
+  # (tests/package/test_deb.py); needs dpkg-shlibdeps (dpkg-dev, in build-essential).
+  find_program(DPKG_SHLIBDEPS_PROGRAM dpkg-shlibdeps)
+  if(DPKG_SHLIBDEPS_PROGRAM AND LINEWORK_GL)
+    add_test(NAME package.deb
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/package/test_deb.py ${CMAKE_BINARY_DIR} $<TARGET_FILE:linework>)
+    set_tests_properties(package.deb PROPERTIES TIMEOUT 300)
+  endif()
+endif()
+# The Blender add-on: its camera conversion in plain Python, and the add-on itself in headless
+# Blender when Debian's blender is installed (tests/blender/test_addon.py).
+if(Python3_Interpreter_FOUND)
+  add_test(NAME blender.camera
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/blender/test_addon.py ${PROJECT_SOURCE_DIR} $<TARGET_FILE:linework>)
+  find_program(BLENDER_PROGRAM blender)
+  if(BLENDER_PROGRAM)
+    add_test(NAME blender.addon
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/blender/test_addon.py ${PROJECT_SOURCE_DIR}
+        $<TARGET_FILE:linework> ${BLENDER_PROGRAM})
+    set_tests_properties(blender.addon PROPERTIES TIMEOUT 300)
+  endif()
 endif()
 if(LINEWORK_PYTHON)
   add_test(NAME python.linework COMMAND ${Python3_EXECUTABLE} -m unittest -v test_linework
