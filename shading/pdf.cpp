@@ -91,7 +91,7 @@ PdfBandWriter::PdfBandWriter(const std::filesystem::path& name, const PdfOptions
   cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_CREATE_DATE, date.c_str());
   cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_MOD_DATE, date.c_str());
   cr_ = cairo_create(surface_);
-  set_image_space(cr_, layout);
+  set_image_space(cr_, options.layout);
 }
 
 PdfBandWriter::~PdfBandWriter() {
@@ -133,17 +133,6 @@ void write_pdf(const std::filesystem::path& path, const Image& shading,
     writer.add_shading_rows(shading, 0);
     writer.finish(strokes);
   });
-}
-
-std::string pdf_document(const Image& shading, const std::vector<Stroke>& strokes, const PdfOptions& options) {
-  const std::filesystem::path name = "PDF";
-  check_document(name, strokes, options);
-  const PageLayout& layout = options.layout;
-  std::string bytes;
-  draw_document(cairo_pdf_surface_create_for_stream(append_bytes, &bytes, layout.page.width_mm * kPointsPerMm,
-                                                    layout.page.height_mm * kPointsPerMm),
-                name, shading, strokes, options);
-  return bytes;
 }
 
 std::string pdf_document(const Image& shading, const std::vector<Stroke>& strokes, const PdfOptions& options) {
