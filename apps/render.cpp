@@ -311,7 +311,7 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
 
   auto* output = cmd->add_option_group("Output");
   output->add_option("--page", s.output.page,
-                     "Print size: A0 to A6, letter, legal, tabloid or WxHmm / WxHin; sets the pixel size with --dpi");
+                     "Print size: A0, A1, A2, A3, A4, A5, A6, letter, legal, tabloid or WxHmm / WxHin; sets the pixel size with --dpi");
   output->add_option("--orientation", s.output.orientation, "portrait or landscape (with --page)")
       ->check(one_of({"portrait", "landscape"}));
   output->add_option("--dpi", s.output.dpi, "Print resolution (default 300 with --page); written into PNG/TIFF")
