@@ -140,8 +140,6 @@ void apply_scene(RenderSettings& settings, const Scene& scene, const SceneOutput
     add_named_looks(placement, output.looks);
     settings.placements.push_back(std::move(placement));
   }
-  if (scene.light_direction) settings.shade.light_dir = *scene.light_direction;
-  if (scene.ambient) settings.shade.ambient = *scene.ambient;
   if (command_line_lines) return;  // --lines on the command line replaces the line sets
   for (const SceneLineSet& set : scene.line_sets)
     for (int t = 0; t < kLineTypeCount; ++t) {

@@ -105,6 +105,31 @@ PageLayout layout_for(const Canvas& canvas) {
 
 }  // namespace
 
+bool page_turns_to_drawing(const RenderSettings& s) {
+  return !s.output.page.empty() && s.output.orientation.empty() &&
+         s.output.page.find_first_of("0123456789") == std::string::npos;
+}
+
+bool drawing_is_wide(const CameraSettings& settings, const Mesh& mesh) {
+  // Framed in a square image, the drawing's own aspect shows in its projected extents.
+  const Camera camera = make_camera(settings, mesh, 1000, 1000);
+  const Projector projector(camera);
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (const glm::vec3& p : mesh.positions) {
+    const ImagePoint q = projector.project(glm::dvec3(p));
+    if (!(q.depth > 0)) continue;
+    x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
+  }
+  return x1 - x0 > y1 - y0;
+}
+
+Canvas make_canvas(const RenderSettings& s, const Mesh& mesh) {
+  if (!page_turns_to_drawing(s)) return make_canvas(s);
+  RenderSettings turned = s;
+  turned.output.orientation = drawing_is_wide(s.camera, mesh) ? "landscape" : "portrait";
+  return make_canvas(turned);
+}
+
 Canvas make_canvas(const RenderSettings& s) {
   Canvas canvas;
   if (!s.output.page.empty()) {
@@ -399,8 +424,37 @@ std::string drawing_description(const RenderSettings& settings, const Camera& ca
 // The outputs, each by its own writer. Raster outputs share one composited image; it takes
 // the shading over (no 64 MB copy at 2048x2048) unless a PDF or SVG still needs the shading
 // alone.
+std::vector<std::string> plotter_leaves_out(const RenderSettings& settings) {
+  std::vector<std::string> out;
+  const StyleOptions& style = settings.lines.style;
+  if (style.taper_px > 0 || style.near_factor != 1.0 || style.far_factor != 1.0)
+    out.push_back("--plotter: the SVG leaves out --taper and --depth-width: a pen draws one width (--pen-width); "
+                  "the PNG, PDF and plain SVG keep them");
+  if (style.curve_tolerance_px > 0)
+    out.push_back("--plotter: the SVG leaves out --curves: its paths are merged, cut and simplified as polylines, "
+                  "which a pen follows point to point");
+  if (settings.output.svg_shading)
+    out.push_back("--plotter: the SVG leaves out --svg-shading: a plotter draws lines only");
+  return out;
+}
+
+int pixel_grid(const RenderSettings& settings) {
+  const int block = settings.shading ? effective_pixel_block(settings.shade) : 0;
+  return block > 1 ? block : 0;
+}
+
+std::vector<glm::vec3> stroke_colors(const std::vector<Stroke>& strokes) {
+  std::vector<glm::vec3> colors;
+  for (const Stroke& s : strokes) {
+    const glm::vec3 c(s.style.color);
+    if (std::find(colors.begin(), colors.end(), c) == colors.end()) colors.push_back(c);
+  }
+  return colors;
+}
+
 void write_outputs(const RenderSettings& settings, const Canvas& canvas, const Camera& camera, Image shading,
-                   bool shaded, const std::vector<Stroke>& strokes, RenderReport& report) {
+                   bool shaded, const std::vector<Stroke>& strokes, RenderReport& report,
+                   const std::vector<glm::vec3>& palette) {
   const std::string title = settings.meshes.empty() ? std::string("Linework drawing")
                                                     : settings.meshes.front().stem().string();
   const std::string description = drawing_description(settings, camera);
@@ -413,7 +467,11 @@ void write_outputs(const RenderSettings& settings, const Canvas& canvas, const C
       if (!shaded) composited.emplace(canvas.width, canvas.height, glm::vec4(1.0f));
       else if (shading_needed_alone) composited.emplace(shading);
       else composited.emplace(std::move(shading));
-      composite_strokes(*composited, strokes);
+      // Pixel art: the outline on the blocks' grid, one block wide, in palette colours.
+      if (const int block = pixel_grid(settings); block > 0 && shaded)
+        composite_strokes_on_grid(*composited, strokes, block, palette);
+      else
+        composite_strokes(*composited, strokes);
     }
     write_image(*composited, out, image_write_options(settings, canvas));
   };
@@ -452,6 +510,10 @@ void write_outputs(const RenderSettings& settings, const Canvas& canvas, const C
     pdf.subject = description;
     write_pdf(out, shaded ? shading : Image(), strokes, pdf);
   };
+  const bool plotter_svg = settings.output.plotter && std::any_of(settings.outputs.begin(), settings.outputs.end(),
+                                                                  [](const fs::path& out) { return *output_kind(out) == OutputKind::svg; });
+  if (plotter_svg)
+    for (std::string& warning : plotter_leaves_out(settings)) report.warnings.push_back(std::move(warning));
   OutputTransaction outputs;  // every output complete before any is renamed into place
   for (const fs::path& out : settings.outputs) {
     switch (*output_kind(out)) {
@@ -469,13 +531,15 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   // Every check that can fail does so before the long work, so a typo costs nothing.
   check_outputs(settings.outputs);
   check_gl_outputs(settings);
-  const Canvas canvas = make_canvas(settings);
+  // Portrait until the mesh is loaded (a turned page has as many pixels).
+  Canvas canvas = make_canvas(settings);
   check_image_size(canvas, settings);
   const StagesNeeded needed = stages_needed(settings);
 
   timer.start("import");
   ShadeOptions shade = settings.shade;  // plus the scene's per-object looks
   const Mesh mesh = load_meshes(settings, shade.objects);
+  canvas = make_canvas(settings, mesh);  // a named page without --orientation turns to the drawing
   report.triangles = mesh.triangle_count();
   report.vertices = mesh.vertex_count();
 
@@ -516,15 +580,19 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   }
 
   Image shading;
+  std::vector<glm::vec3> palette;
   if (needed.shading) {
     timer.start("shade");
+    // Pixel art with a counted palette keeps the lines' colours in it: the outline stays ink.
+    if (pixel_grid(settings) > 0 && shade.pixelate.palette.empty()) shade.pixelate.keep_colors = stroke_colors(strokes);
     ShadeResult shaded = shade_image_with_stats(mesh, *scene, camera, shade, normals);
     shading = std::move(shaded.image);
     report.shading = shaded.stats;
+    palette = std::move(shaded.palette);
   }
 
   timer.start("write");
-  write_outputs(settings, canvas, camera, std::move(shading), needed.shading, strokes, report);
+  write_outputs(settings, canvas, camera, std::move(shading), needed.shading, strokes, report, palette);
   timer.stop();
   progress.finish();
   return report;

@@ -125,6 +125,10 @@ struct Canvas {
   std::optional<PageLayout> page;
 };
 Canvas make_canvas(const RenderSettings& settings);
+// The same, where a named page (A4, letter, ...) without --orientation turns to the drawing:
+// landscape when the mesh, framed by the settings' camera, is wider than tall. A custom size
+// (200x150mm) keeps the order it was written in.
+Canvas make_canvas(const RenderSettings& settings, const Mesh& mesh);
 // Throws InputError when the canvas, or the canvas times the samples when shading, is over
 // settings.max_pixels: before any allocation.
 void check_image_size(const Canvas& canvas, const RenderSettings& settings);
@@ -172,9 +176,21 @@ LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScen
 std::vector<Stroke> draw_strokes(const Mesh& mesh, const Topology& topology, const RayScene& scene,
                                  const Camera& camera, const LineSettings& settings, const Canvas& canvas,
                                  std::span<const glm::vec3> corner_normals, RenderReport& report);
-// `camera` goes into the metadata of SVG and PDF files.
+// `camera` goes into the metadata of SVG and PDF files. With the pixel pass (style pixel or
+// --pixel-size), raster outputs draw the lines on its block grid in `palette` colours (the
+// palette the shading was quantized to, ShadeResult::palette; empty: the strokes' colours).
 void write_outputs(const RenderSettings& settings, const Canvas& canvas, const Camera& camera, Image shading,
-                   bool shaded, const std::vector<Stroke>& strokes, RenderReport& report);
+                   bool shaded, const std::vector<Stroke>& strokes, RenderReport& report,
+                   const std::vector<glm::vec3>& palette = {});
+
+// What --plotter's SVG cannot hold of what the settings ask for, one warning each (a pen draws
+// one width along polylines, and no image): --taper, --depth-width, --curves, --svg-shading.
+std::vector<std::string> plotter_leaves_out(const RenderSettings& settings);
+
+// The pixel pass's block size for these settings (> 1: lines go on its grid), or 0.
+int pixel_grid(const RenderSettings& settings);
+// The distinct colours (linear RGB) of the strokes, in order, for the palette to keep.
+std::vector<glm::vec3> stroke_colors(const std::vector<Stroke>& strokes);
 
 RenderReport render(const RenderSettings& settings, Progress& progress);
 

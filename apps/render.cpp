@@ -1,6 +1,7 @@
 // `linework render MESH... -o OUT`: the drawing, with defaults that do the right thing.
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <optional>
 
@@ -19,6 +20,7 @@
 #include "geometry/error.h"
 #include "geometry/file_policy.h"
 #include "lines/line_types.h"
+#include "shading/palette.h"
 
 namespace lw {
 
@@ -37,6 +39,7 @@ struct RenderCommandArgs {
   bool timings = false, line_stats = false;
   std::string timings_json;  // --timings-json FILE
   std::optional<int> threads;  // --threads: cores the whole run may use
+  std::string light, palette, gooch_cool, gooch_warm;
 };
 
 void check_timings_json_path(const std::filesystem::path& path) {
@@ -81,6 +84,34 @@ nlohmann::json timings_json(const RenderReport& report, const RenderSettings& se
                         {"faces", v->faces},
                         {"inconsistent_faces", v->inconsistent_faces}};
   return out;
+}
+
+// --palette N (a colour count, median cut) or FILE (a GIMP .gpl or hex list).
+void apply_palette(const std::string& text, PixelateParams& p) {
+  if (!text.empty() && text.find_first_not_of("0123456789") == std::string::npos) {
+    const long n = text.size() > 4 ? 100000 : std::stol(text);
+    if (n < 1 || n > 256) throw InputError("--palette " + text + ": a colour count must be in 1..256 (or give a palette file)");
+    p.palette_colors = int(n);
+    return;
+  }
+  p.palette = read_palette_file(text);
+}
+
+// --gooch-cool / --gooch-warm: one number (the paper's b or y: blue (0,0,b), yellow (y,y,0)),
+// three numbers r,g,b (linear, added as the paper adds its tones), or #rrggbb (sRGB).
+glm::vec3 parse_gooch_tone(const std::string& option, const std::string& text, bool cool) {
+  if (!text.empty() && text[0] == '#') return glm::vec3(parse_scene_color(text, "--" + option));
+  if (text.find(',') != std::string::npos) {
+    const glm::dvec3 v = parse_vec3("--" + option, text);
+    if (glm::any(glm::lessThan(v, glm::dvec3(0.0))) || glm::any(glm::greaterThan(v, glm::dvec3(1.0))))
+      throw InputError("--" + option + " " + text + ": each channel must be in 0..1");
+    return glm::vec3(v);
+  }
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || !(v >= 0 && v <= 1))
+    throw InputError("--" + option + " " + text + ": expected a number in 0..1, r,g,b or #rrggbb");
+  return cool ? glm::vec3(0.0f, 0.0f, float(v)) : glm::vec3(float(v), float(v), 0.0f);
 }
 
 UpAxis parse_up_axis(const std::string& text) {
@@ -140,6 +171,13 @@ void apply(RenderCommandArgs& a) {
   if (a.exact_visibility) s.lines.visibility.cleanup = false;
   s.output.plotter_options.pens = parse_pen_layers(a.pens);
   if (!a.texture.empty()) s.texture = a.texture;
+  if (!a.light.empty()) {
+    s.shade.light_dir = glm::vec3(parse_vec3("--light", a.light));
+    if (!(glm::length(s.shade.light_dir) > 0.0f)) throw InputError("--light " + a.light + ": the direction is zero");
+  }
+  if (!a.palette.empty()) apply_palette(a.palette, s.shade.pixelate);
+  if (!a.gooch_cool.empty()) s.shade.gooch.cool = parse_gooch_tone("gooch-cool", a.gooch_cool, true);
+  if (!a.gooch_warm.empty()) s.shade.gooch.warm = parse_gooch_tone("gooch-warm", a.gooch_warm, false);
   s.backend = a.backend == "gl" ? Backend::gl : Backend::cpu;
   if (!s.shading && !s.lines.enabled) throw InputError("--style none with --lines none draws nothing");
 }
@@ -171,6 +209,26 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
   cmd->add_flag("--transparent", s.shade.transparent, "Transparent background (alpha) instead of white");
   cmd->add_flag("--shadows", s.shade.shadows, "Cast shadows from the key light");
   cmd->add_option("--levels", s.shade.toon.levels, "Toon: number of light bands (default 4)")->check(finite_range(2, 64));
+  cmd->add_option("--light", args->light,
+                  "Direction towards the key light x,y,z in CAMERA space (+x right, +y up, +z towards the "
+                  "viewer), so it stays put as the view turns (default -0.5,0.6,0.62: upper left, in front)");
+  cmd->add_option("--ambient", s.shade.ambient, "Ambient light level 0..1: the unlit side's share of the colour (default 0.2)")
+      ->check(finite_range(0.0, 1.0));
+  cmd->add_option("--pixel-size", s.shade.pixelate.block_px,
+                  "Pixel art: block size in output pixels (default 8 for --style pixel; any other style is "
+                  "pixelated too when given); lines are drawn on the block grid, one block wide")
+      ->check(finite_range(1, 4096));
+  cmd->add_option("--palette", args->palette,
+                  "Pixel art: N, a palette of N colours chosen from the image (median cut; the lines' colours "
+                  "kept in it), or FILE, a GIMP .gpl or hex list (one rrggbb a line) to draw in");
+  cmd->add_option("--gooch-cool", args->gooch_cool,
+                  "Gooch: the cool tone k_blue, as b (blue (0,0,b)), r,g,b (linear) or #rrggbb (default 0.4)");
+  cmd->add_option("--gooch-warm", args->gooch_warm,
+                  "Gooch: the warm tone k_yellow, as y (yellow (y,y,0)), r,g,b (linear) or #rrggbb (default 0.4)");
+  cmd->add_option("--gooch-alpha", s.shade.gooch.alpha, "Gooch: share of the surface colour in the cool tone (default 0.2)")
+      ->check(finite_range(0.0, 1.0));
+  cmd->add_option("--gooch-beta", s.shade.gooch.beta, "Gooch: share of the surface colour in the warm tone (default 0.6)")
+      ->check(finite_range(0.0, 1.0));
 
   auto* lines = cmd->add_option_group("Lines", "Exact feature lines, visibility by ray casting");
   lines->add_option("--lines", args->lines,

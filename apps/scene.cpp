@@ -4,6 +4,7 @@
 #include "apps/scene.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -351,19 +352,24 @@ Scene parse_scene(const std::string& text, const fs::path& file) {
       if (!names.insert(camera.name).second)
         throw InputError(camera.where + ": two cameras are named '" + camera.name + "'");
   }
-  if (root.value.contains("light")) {
+  // "light": {direction, ambient, shadows} is the options light, ambient and shadows (so the
+  // command line beats them as it beats every key); "light": [x, y, z] is --light itself.
+  if (root.value.contains("light") && root.value.at("light").is_object()) {
     const Node light = r.child(root, "light");
-    r.expect_object(light);
     r.check_keys(light, {"direction", "ambient", "shadows"});
     if (light.value.contains("direction")) {
       const Node direction = r.child(light, "direction");
-      scene.light_direction = glm::vec3(r.vec3(direction));
-      if (!(glm::length(*scene.light_direction) > 0)) r.fail(direction, direction.path + ": must not be zero");
+      const glm::dvec3 d = r.vec3(direction);
+      if (!(glm::length(d) > 0)) r.fail(direction, direction.path + ": must not be zero");
+      char text[96];
+      std::snprintf(text, sizeof text, "%.9g,%.9g,%.9g", d.x, d.y, d.z);
+      scene.options.push_back({"light", {text}, r.where(direction)});
     }
     if (light.value.contains("ambient")) {
       const Node ambient = r.child(light, "ambient");
-      scene.ambient = float(r.number(ambient));
-      if (!(*scene.ambient >= 0 && *scene.ambient <= 1)) r.fail(ambient, ambient.path + ": must be in 0..1");
+      const double a = r.number(ambient);
+      if (!(a >= 0 && a <= 1)) r.fail(ambient, ambient.path + ": must be in 0..1");
+      scene.options.push_back({"ambient", {scalar_text(r, ambient)}, r.where(ambient)});
     }
     if (light.value.contains("shadows"))
       scene.options.push_back({"shadows", {r.boolean(r.child(light, "shadows")) ? "true" : "false"}, r.where(r.child(light, "shadows"))});
@@ -400,7 +406,10 @@ Scene parse_scene(const std::string& text, const fs::path& file) {
   }
   // Every other top-level key is a render option; paths in them resolve against the file.
   std::vector<SceneOption> options;
-  read_options(r, root, {"lines", "output", "outputs"}, options);
+  read_options(r, root, {"lines", "output", "outputs", "light"}, options);
+  if (root.value.contains("light") && !root.value.at("light").is_object())
+    if (const RenderOptionInfo* info = find_option("light"))
+      if (auto option = option_from_json(r, r.child(root, "light"), *info)) options.push_back(*option);
   if (root.value.contains("lines") && !root.value.at("lines").is_array()) {
     const RenderOptionInfo* info = find_option("lines");
     if (info != nullptr)

@@ -111,8 +111,6 @@ struct Scene {
   std::vector<SceneOutput> outputs;           // empty: the command line's -o, or a default
   std::vector<SceneLineSet> line_sets;
   std::vector<SceneLook> looks;               // top-level "objects": by name, in every mesh
-  std::optional<glm::vec3> light_direction;   // camera space, towards the light
-  std::optional<float> ambient;
   int turntable = 0;                          // > 0: frames per camera
   std::string turntable_where;
 };

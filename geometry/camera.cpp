@@ -171,6 +171,77 @@ PivotFit fit_about_pivot(std::span<const glm::vec3> points, const Camera& orient
   return fit;
 }
 
+namespace {
+
+// Projected extents of the points seen from `eye` (camera-oriented coordinates: x right, y up,
+// z towards the eye), in units of the tangent at unit depth, with the depth of the point that
+// sets each extent.
+struct ProjectedExtents {
+  double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+  double lo_depth[2] = {1, 1}, hi_depth[2] = {1, 1};
+  double min_depth = 1e300;
+};
+
+ProjectedExtents projected_extents(std::span<const glm::vec3> points, const glm::dmat3& camera_from_world_rotation,
+                                   const glm::dvec3& eye) {
+  ProjectedExtents e;
+  for (const glm::vec3& p : points) {
+    const glm::dvec3 c = camera_from_world_rotation * glm::dvec3(p) - eye;
+    const double depth = -c.z;
+    e.min_depth = std::min(e.min_depth, depth);
+    const double uv[2] = {c.x / depth, c.y / depth};
+    for (int k = 0; k < 2; ++k) {
+      if (uv[k] < e.lo[k]) e.lo[k] = uv[k], e.lo_depth[k] = depth;
+      if (uv[k] > e.hi[k]) e.hi[k] = uv[k], e.hi_depth[k] = depth;
+    }
+  }
+  return e;
+}
+
+// Perspective auto-framing made exact: the eye moves across and along the view (its
+// orientation kept) until the projected drawing is centred and its tighter side sits at the
+// margin. The fit about the bounding-box centre that gives the starting eye sets the tighter
+// side at the margin but not the centre: a mesh whose near part lies to one side projects
+// larger there (margins of 326 px left and 78 px right on the teapot, issue 17). Each pass is
+// one Newton step per unknown: moving the eye sideways by d shifts a point at depth z by d / z,
+// moving it back by d scales its projection by z / (z + d); the extreme points' depths are the
+// derivatives. A few passes converge (each one pass over the points); a step that would bring a
+// point behind the eye is damped. Returns the starting eye when the passes do not converge.
+glm::dvec3 centred_eye(std::span<const glm::vec3> points, const glm::dmat3& camera_from_world_rotation,
+                       const glm::dvec3& start, double tx, double ty) {
+  glm::dvec3 eye = start;
+  const double t[2] = {tx, ty};
+  for (int pass = 0; pass < 40; ++pass) {
+    const ProjectedExtents e = projected_extents(points, camera_from_world_rotation, eye);
+    if (!(e.min_depth > 0)) return start;
+    double scale = 0;
+    int tight = 0;
+    bool done = true;
+    for (int k = 0; k < 2; ++k) {
+      const double offset = 0.5 * (e.hi[k] + e.lo[k]);
+      // Centre: shift by the offset at the mean depth of the two extreme points.
+      eye[k] += offset * 0.5 * (e.hi_depth[k] + e.lo_depth[k]);
+      const double s = 0.5 * (e.hi[k] - e.lo[k]) / t[k];
+      if (s > scale) scale = s, tight = k;
+      done = done && std::abs(offset) < 1e-6 * t[k];
+    }
+    // Distance: the tighter side's extreme points at the margin (aimed a hair inside it, so
+    // rounding never puts a vertex past it).
+    constexpr double kTarget = 1.0 - 1e-6;
+    const double depth = 0.5 * (e.hi_depth[tight] + e.lo_depth[tight]);
+    double step = depth * (scale - kTarget);
+    step = std::max(step, -0.5 * e.min_depth);  // never past the nearest point
+    eye.z += step;
+    if (done && std::abs(scale - kTarget) < 1e-7) break;
+  }
+  const ProjectedExtents e = projected_extents(points, camera_from_world_rotation, eye);
+  const bool fits = e.min_depth > 0 && e.hi[0] <= tx * 1.001 && -e.lo[0] <= tx * 1.001 && e.hi[1] <= ty * 1.001 &&
+                    -e.lo[1] <= ty * 1.001;
+  return fits && std::isfinite(eye.x + eye.y + eye.z) ? eye : start;
+}
+
+}  // namespace
+
 Camera frame_points(std::span<const glm::vec3> points, const ViewAngles& view, const Camera& intrinsics,
                     double margin) {
   if (points.empty()) throw InputError("camera: nothing to frame (the mesh has no vertices)");
@@ -204,8 +275,12 @@ Camera frame_points(std::span<const glm::vec3> points, const ViewAngles& view, c
     }
     distance = std::max(distance, 1e-6 * size);
   }
-  const glm::dvec3 centre_world = glm::dmat3(oriented.world_from_camera) * mid;
-  const glm::dvec3 eye = centre_world + toward_eye * distance;
+  glm::dvec3 eye_oriented = mid + glm::dvec3(0.0, 0.0, distance);  // camera-oriented coordinates
+  if (camera.projection == Projection::perspective) {
+    const double ty = std::tan(0.5 * radians(camera.fov_y_degrees)) * usable;
+    eye_oriented = centred_eye(points, camera_from_world_rotation, eye_oriented, ty * camera.aspect(), ty);
+  }
+  const glm::dvec3 eye = glm::dmat3(oriented.world_from_camera) * eye_oriented;
   camera.world_from_camera[3] = glm::dvec4(eye, 1.0);
   Bounds3 bounds;
   bounds.extend(glm::dmat3(oriented.world_from_camera) * lo);

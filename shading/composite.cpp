@@ -12,6 +12,7 @@
 
 #include "geometry/error.h"
 #include "geometry/math.h"
+#include "shading/shade.h"
 
 // How this file avoids sRGB/linear mistakes
 // -----------------------------------------
@@ -100,6 +101,69 @@ void composite_strokes(Image& shading, const std::vector<Stroke>& strokes) {
         const float coverage = float(row[x]) * (1.0f / 255.0f);
         glm::vec4& dst = shading.at(x, y);
         dst = premultiplied * coverage + dst * (1.0f - colour.a * coverage);
+      }
+    });
+  }
+}
+
+namespace {
+
+// The stroke on a grid of `block` pixels, one grid cell a pixel: one cell wide, its dashes at
+// least two cells on and one off (so a dash survives the coarse grid), no width profile (a
+// taper has no meaning one cell wide).
+Stroke grid_stroke(const Stroke& stroke, int block) {
+  const double k = 1.0 / double(block);
+  Stroke s;
+  s.line = stroke.line;
+  for (glm::dvec3& p : s.line.points) p = glm::dvec3(p.x * k, p.y * k, p.z);
+  for (const glm::dvec2& c : stroke.curve) s.curve.push_back(c * k);
+  s.style.color = stroke.style.color;
+  s.style.width_px = 1.0;
+  for (std::size_t i = 0; i < stroke.style.dash_px.size(); ++i)
+    s.style.dash_px.push_back(std::max(stroke.style.dash_px[i] * k, i % 2 == 0 ? 2.0 : 1.0));
+  return s;
+}
+
+}  // namespace
+
+void composite_strokes_on_grid(Image& image, const std::vector<Stroke>& strokes, int block,
+                               const std::vector<glm::vec3>& palette) {
+  check_width_profiles(strokes);
+  block = std::max(block, 1);
+  const int gw = (image.width + block - 1) / block, gh = (image.height + block - 1) / block;
+  if (gw <= 0 || gh <= 0) return;
+  std::vector<Stroke> grid;
+  grid.reserve(strokes.size());
+  for (const Stroke& s : strokes) grid.push_back(grid_stroke(s, block));
+  for (const std::vector<std::size_t>& group : colour_groups(grid)) {
+    const glm::vec4 colour = grid[group.front()].style.color;  // linear, straight alpha
+    SurfacePtr layer =
+        checked_surface(cairo_image_surface_create(CAIRO_FORMAT_A8, gw, gh), "stroke layer");
+    {
+      ContextPtr cr(cairo_create(layer.get()));
+      cairo_set_source_rgba(cr.get(), 1, 1, 1, 1);
+      // Whole cells only: a cell is ink where the one-cell-wide line covers its centre.
+      cairo_set_antialias(cr.get(), CAIRO_ANTIALIAS_NONE);
+      for (std::size_t i : group) cairo_drawing::draw_stroke(cr.get(), grid[i]);
+    }
+    cairo_surface_flush(layer.get());
+    const unsigned char* data = cairo_image_surface_get_data(layer.get());
+    const int stride = cairo_image_surface_get_stride(layer.get());
+    tbb::parallel_for(0, gh, [&](int cy) {
+      const unsigned char* row = data + std::ptrdiff_t(cy) * stride;
+      for (int cx = 0; cx < gw; ++cx) {
+        if (row[cx] == 0) continue;
+        // The block's colour under the ink (its top-left pixel: the pixel pass made it uniform),
+        // the ink over it, then the nearest palette colour, so the block stays in the palette.
+        const glm::vec4 under = image.at(cx * block, cy * block);
+        const glm::vec4 over(glm::vec3(colour) * colour.a + glm::vec3(under) * (1.0f - colour.a),
+                             colour.a + under.a * (1.0f - colour.a));
+        glm::vec4 out = over;
+        if (!palette.empty() && over.a > 0.0f)
+          out = glm::vec4(nearest_palette_color(palette, glm::vec3(over) / over.a) * over.a, over.a);
+        const int x1 = std::min((cx + 1) * block, image.width), y1 = std::min((cy + 1) * block, image.height);
+        for (int y = cy * block; y < y1; ++y)
+          for (int x = cx * block; x < x1; ++x) image.at(x, y) = out;
       }
     });
   }

@@ -17,6 +17,13 @@ namespace lw {
 // pixels: (0,0) is the top-left corner of the top-left pixel.
 void composite_strokes(Image& shading, const std::vector<Stroke>& strokes);
 
+// Pixel art: the strokes on the grid of `block` x `block` pixel blocks the pixel pass made
+// (aligned to the top-left corner), so outline and blocks agree: every stroke one block wide,
+// without anti-aliasing (a block is ink where the line, scaled to one pixel a block, covers
+// its centre), in its colour over the block, then the nearest `palette` colour (none: as is).
+void composite_strokes_on_grid(Image& image, const std::vector<Stroke>& strokes, int block,
+                               const std::vector<glm::vec3>& palette);
+
 // The union coverage (0..1, row-major from the top) the strokes leave on a width x height
 // raster, ignoring colour: what composite_strokes blends, for masks and tests.
 std::vector<float> stroke_coverage(int width, int height, const std::vector<Stroke>& strokes);

@@ -49,11 +49,18 @@ struct ToonParams {
 // k_warm = k_yellow + beta k_d, I = (1 + l.n)/2 k_warm + (1 - l.n)/2 k_cool + specular.
 // (The report's equation (2) swaps the two weights and its equation (4) writes yellow as
 // (0,y,y); we follow the paper: lit side warm, far side cool, yellow = red + green.)
+// `cool` and `warm` are k_blue and k_yellow as colours (linear), so any hue pair can be set
+// (--gooch-cool, --gooch-warm). Defaults: b = 0.55, y = 0.3, alpha = 0.25, beta = 0.5, the
+// values of Gooch et al.'s "Interactive Technical Illustration" (1999), rather than the 1998
+// figure's b = y = 0.4, alpha = 0.2, beta = 0.6: under the default light (in front, upper
+// left) most of what is seen faces the light, the darkest visible quartile of a sphere has a
+// mean l.n of only -0.10, and symmetric tones leave it barely cool (R - B -9 of 255 on a grey
+// sphere, against -34 with these).
 struct GoochParams {
-  float b = 0.4f;
-  float y = 0.4f;
-  float alpha = 0.2f;
-  float beta = 0.6f;
+  glm::vec3 cool{0.0f, 0.0f, 0.55f};  // k_blue
+  glm::vec3 warm{0.3f, 0.3f, 0.0f};   // k_yellow
+  float alpha = 0.25f;
+  float beta = 0.5f;
   float specular = 0.5f;      // strength of the white Blinn-Phong highlight (0 = none)
   float shininess = 32.0f;
 };
@@ -92,9 +99,21 @@ struct PixelateParams {
   int block_px = 0;
   PixelateMode mode = PixelateMode::top_left;
   int palette_colors = 0;     // > 0: quantize blocks to a palette of this many colours
+  // A fixed palette (linear RGB), e.g. from a GIMP .gpl or hex list file (read_palette_file):
+  // when given, every block takes its nearest entry and palette_colors is ignored.
+  std::vector<glm::vec3> palette;
+  // Colours a counted palette always holds, counted in palette_colors (the pixel style's line
+  // colours, so its outline keeps its ink instead of the nearest shading colour).
+  std::vector<glm::vec3> keep_colors;
   bool lit = true;            // style pixel: snapped texture times lit(intensity); false = unlit
 };
 inline constexpr int kDefaultPixelBlock = 8;
+
+// Gooch's surface colour where the material has none (linear grey). The paper's tones assume
+// a neutral k_d, which leaves the warm/cool shift to k_yellow and k_blue alone. The palette's
+// default blue would add its own blue to k_warm and turn the lit side sage green (R - B +18
+// of 255 on the bunny, issue 17).
+inline constexpr float kGoochDefaultGrey = 0.45f;
 
 // Another look for the triangles of one object (scene files: "toon on one object, Gooch on
 // another, a colour"): its style and that style's parameters replace the image-wide ones, and
@@ -115,7 +134,12 @@ struct ShadeOptions {
   ShadeStyle style = ShadeStyle::toon;
   glm::vec3 light_dir{-0.5f, 0.6f, 0.62f};  // camera space, towards the light: upper left, front
   float ambient = 0.2f;
-  bool shadows = false;       // cast shadows by occlusion rays (adds a shadow band in toon)
+  // Shadows by occlusion rays. Where the light does not reach, cast shadow and the side facing
+  // away alike (one region, so no lit sliver is left between them), each style takes its own
+  // shadow tone: toon, diffuse and pixel kd * ambient * shadow_level (a band below every lit
+  // band), hatch the hatching of that level (denser than any lit tone), Gooch its cool tone.
+  bool shadows = false;
+  float shadow_level = 0.5f;  // the shadow's light, as a share of the ambient
   int samples = 4;            // samples per pixel (stratified, jittered with a fixed seed)
   // Fewer rays: the other samples of a pixel whose first sample and its 4 neighbours' first
   // samples see one continuous surface take that triangle (or a neighbour's) when their ray
@@ -160,6 +184,9 @@ struct ShadeStats {
 struct ShadeResult {
   Image image;
   ShadeStats stats;
+  // The colours the pixel pass quantized the blocks to (linear), for lines drawn on its grid;
+  // empty when there was no palette.
+  std::vector<glm::vec3> palette;
 };
 
 // Shades the mesh seen by the camera. `scene` must be built from `mesh`. Throws InputError
@@ -220,6 +247,7 @@ glm::vec2 pixelate_texcoord(const glm::vec2& uv, const glm::vec2& texture_size, 
 int effective_pixel_block(const ShadeOptions& options);
 
 // Colour for objects whose material has no diffuse colour: a fixed, pleasant palette (linear).
+// Gooch takes kGoochDefaultGrey instead (see base colours in styles.cpp).
 glm::vec3 palette_color(std::uint32_t object_id);
 
 // Screen-space pixelation of an image in place: blocks of `block` pixels aligned to the top-left
@@ -227,5 +255,13 @@ glm::vec3 palette_color(std::uint32_t object_id);
 // if palette_colors > 0, every block is replaced by the nearest of palette_colors colours
 // chosen from the blocks by median cut (deterministic).
 void pixelate_image(Image& image, int block, PixelateMode mode, int palette_colors);
+// The same with the palette the params give (a fixed one, or palette_colors chosen by median
+// cut around keep_colors). With `paper` given, blocks are whole: a partly transparent block
+// becomes paper below half coverage, else its straight colour, opaque; and paper blocks are
+// neither counted for the palette nor changed. Returns the palette used (empty: none).
+std::vector<glm::vec3> pixelate_image(Image& image, int block, const PixelateParams& params,
+                                      const std::optional<glm::vec4>& paper);
+// The nearest palette entry to c (distance in sRGB-encoded space); c itself when empty.
+glm::vec3 nearest_palette_color(const std::vector<glm::vec3>& palette, const glm::vec3& c);
 
 }  // namespace lw

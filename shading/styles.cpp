@@ -122,9 +122,7 @@ glm::vec3 toon_color(const glm::vec3& kd, const glm::vec3& n, const glm::vec3& l
 GoochTones gooch_tones(const glm::vec3& kd, const GoochParams& p) {
   // Gooch et al. 1998, section 4.3: yellow is (y, y, 0). The report's equation (4) writes
   // (0, y, y), which is cyan; we follow the paper.
-  const glm::vec3 k_blue(0.0f, 0.0f, p.b);
-  const glm::vec3 k_yellow(p.y, p.y, 0.0f);
-  return {k_blue + p.alpha * kd, k_yellow + p.beta * kd};
+  return {p.cool + p.alpha * kd, p.warm + p.beta * kd};
 }
 
 glm::vec3 gooch_color(const glm::vec3& n, const glm::vec3& l, const glm::vec3& v,
@@ -267,7 +265,20 @@ glm::vec3 nearest(const std::vector<glm::vec3>& palette, const glm::vec3& c) {
 }  // namespace
 
 void pixelate_image(Image& image, int block, PixelateMode mode, int palette_colors) {
-  if (block <= 1 && palette_colors <= 0) return;
+  PixelateParams params;
+  params.mode = mode;
+  params.palette_colors = palette_colors;
+  pixelate_image(image, block, params, std::nullopt);
+}
+
+glm::vec3 nearest_palette_color(const std::vector<glm::vec3>& palette, const glm::vec3& c) {
+  return palette.empty() ? c : nearest(palette, c);
+}
+
+std::vector<glm::vec3> pixelate_image(Image& image, int block, const PixelateParams& params,
+                                      const std::optional<glm::vec4>& paper) {
+  const bool quantize = !params.palette.empty() || params.palette_colors > 0;
+  if (block <= 1 && !quantize) return {};
   block = std::max(block, 1);
   const int bw = (image.width + block - 1) / block, bh = (image.height + block - 1) / block;
   std::vector<glm::vec4> blocks(std::size_t(bw) * std::size_t(bh));
@@ -276,26 +287,38 @@ void pixelate_image(Image& image, int block, PixelateMode mode, int palette_colo
       for (int bx = 0; bx < bw; ++bx) {
         const int x0 = bx * block, y0 = by * block;
         glm::vec4 c = image.at(x0, y0);  // eq. (8): the block's top-left sample
-        if (mode == PixelateMode::average) {
+        if (params.mode == PixelateMode::average) {
           const int x1 = std::min(x0 + block, image.width), y1 = std::min(y0 + block, image.height);
           glm::vec4 sum(0.0f);
           for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x) sum += image.at(x, y);
           c = sum / float((x1 - x0) * (y1 - y0));
         }
+        // Pixel art has no partial coverage: a block is the surface or paper, never a blend
+        // (blended edge blocks made a light halo, and took a palette entry of their own).
+        if (paper && c.a < 1.0f) c = c.a < 0.5f ? *paper : glm::vec4(glm::vec3(c) / c.a, 1.0f);
         blocks[std::size_t(by) * std::size_t(bw) + std::size_t(bx)] = c;
       }
   });
-  if (palette_colors > 0) {
-    // Quantize straight (not premultiplied) colour of the covered blocks; alpha is kept.
-    std::vector<glm::vec3> colors;
-    colors.reserve(blocks.size());
-    for (const glm::vec4& b : blocks)
-      if (b.a > 0.0f) colors.push_back(glm::vec3(b) / b.a);
-    const std::vector<glm::vec3> palette = median_cut(std::move(colors), palette_colors);
+  std::vector<glm::vec3> palette;
+  if (quantize) {
+    // Quantize straight (not premultiplied) colour of the covered blocks; alpha is kept. Open
+    // paper is left out: it is not the drawing's colour and must not take a palette entry.
+    const auto is_paper = [&](const glm::vec4& b) { return b.a <= 0.0f || (paper && b == *paper); };
+    if (!params.palette.empty()) {
+      palette = params.palette;
+    } else {
+      std::vector<glm::vec3> colors;
+      colors.reserve(blocks.size());
+      for (const glm::vec4& b : blocks)
+        if (!is_paper(b)) colors.push_back(glm::vec3(b) / b.a);
+      const int kept = std::min<int>(int(params.keep_colors.size()), params.palette_colors - 1);
+      palette = median_cut(std::move(colors), params.palette_colors - std::max(kept, 0));
+      palette.insert(palette.end(), params.keep_colors.begin(), params.keep_colors.begin() + std::max(kept, 0));
+    }
     tbb::parallel_for(std::size_t(0), blocks.size(), [&](std::size_t i) {
       glm::vec4& b = blocks[i];
-      if (b.a > 0.0f) b = glm::vec4(nearest(palette, glm::vec3(b) / b.a) * b.a, b.a);
+      if (!is_paper(b)) b = glm::vec4(nearest(palette, glm::vec3(b) / b.a) * b.a, b.a);
     });
   }
   tbb::parallel_for(tbb::blocked_range<int>(0, image.height), [&](const tbb::blocked_range<int>& rows) {
@@ -303,6 +326,7 @@ void pixelate_image(Image& image, int block, PixelateMode mode, int palette_colo
       for (int x = 0; x < image.width; ++x)
         image.at(x, y) = blocks[std::size_t(y / block) * std::size_t(bw) + std::size_t(x / block)];
   });
+  return palette;
 }
 
 // ---- shade_image ----
@@ -357,7 +381,9 @@ glm::vec3 base_color(const StyleContext& c, const SurfaceSample& s, const Look& 
   if (look.color != nullptr) return *look.color;
   const Material& m = c.mesh->materials[std::min<std::size_t>(s.material_id, c.mesh->materials.size() - 1)];
   const Image& texture = c.textures[std::min<std::size_t>(s.material_id, c.textures.size() - 1)];
-  glm::vec3 kd = m.has_diffuse ? m.diffuse : palette_color(s.object_id);
+  // Gooch wants a neutral surface colour under its warm and cool tones (kGoochDefaultGrey).
+  const glm::vec3 fallback = look.style == ShadeStyle::gooch ? glm::vec3(kGoochDefaultGrey) : palette_color(s.object_id);
+  glm::vec3 kd = m.has_diffuse ? m.diffuse : fallback;
   if (texture.width > 0) {
     glm::vec4 t;
     if (look.style == ShadeStyle::pixel) {
@@ -430,15 +456,42 @@ HatchTexel hatch_tones(const StyleContext& c, const SurfaceSample& s, const glm:
   return sample_tam_footprint(*c.tam, s.uv * r, s.duv_dx * (r * k), s.duv_dy * (r * k));
 }
 
+// With shadows on: the light does not reach the point, because its shading normal or its face
+// looks away from the light or something lies between. Both kinds are one shadow region: were
+// only occluded points shadowed, the unlit side would keep its ambient band between the
+// terminator and a cast shadow, a light sliver along the shadow's edge.
+bool in_shadow(const StyleContext& c, const SurfaceSample& s) {
+  return glm::dot(s.normal, c.light) <= 0.0f || shadow_visibility(c, s) == 0.0f;
+}
+
 glm::vec3 shade_sample(const StyleContext& c, const SurfaceSample& s, const glm::dvec2& pixel) {
   const ShadeOptions& o = *c.options;
   const Look& look = look_of(c, s);
-  if (look.style == ShadeStyle::gooch) {
-    // The paper's model has no cast shadows: the cool side is its shadow.
-    return glm::clamp(gooch_color(s.normal, c.light, s.view, base_color(c, s, look), *look.gooch), 0.0f, 1.0f);
-  }
   if (look.style == ShadeStyle::flat) return base_color(c, s, look);
-  const float visibility = glm::dot(s.normal, c.light) > 0.0f ? shadow_visibility(c, s) : 1.0f;
+  const bool shadowed = o.shadows && in_shadow(c, s);
+  if (look.style == ShadeStyle::gooch) {
+    // The paper's model has no cast shadows: its cool tone is the shadow's colour.
+    const glm::vec3 kd = base_color(c, s, look);
+    if (shadowed) return glm::clamp(gooch_tones(kd, *look.gooch).cool, 0.0f, 1.0f);
+    return glm::clamp(gooch_color(s.normal, c.light, s.view, kd, *look.gooch), 0.0f, 1.0f);
+  }
+  // The shadow's own light level, below the darkest lit band (lit(0) = ambient).
+  const float shadow_light = o.ambient * o.shadow_level;
+  if (shadowed) {
+    switch (look.style) {
+      case ShadeStyle::hatch: {
+        const HatchParams& hatch = *look.hatch;
+        const float paper = hatch_blend(shadow_light, hatch_tones(c, s, pixel, look));
+        const glm::vec3 paper_color = hatch.tint ? hatch.paper * base_color(c, s, look) : hatch.paper;
+        return glm::mix(hatch.ink, paper_color, paper);
+      }
+      case ShadeStyle::pixel:
+        return o.pixelate.lit ? base_color(c, s, look) * shadow_light : base_color(c, s, look);
+      default:
+        return base_color(c, s, look) * shadow_light;
+    }
+  }
+  const float visibility = 1.0f;
   const float intensity = light_intensity(s.normal, c.light, visibility);
   switch (look.style) {
     case ShadeStyle::toon:
@@ -473,8 +526,12 @@ void validate(const ShadeOptions& o, const Camera& camera) {
       throw InputError("hatch scale must be positive");
   }
   if (!(glm::length(o.light_dir) > 0.0f)) throw InputError("light direction must not be zero");
+  if (!(o.ambient >= 0.0f && o.ambient <= 1.0f)) throw InputError("--ambient must be in 0..1");
+  if (!(o.shadow_level >= 0.0f && o.shadow_level <= 1.0f)) throw InputError("shadow level must be in 0..1");
   if (o.pixelate.block_px < 0 || o.pixelate.texel_size < 1)
     throw InputError("pixel size must be at least 1");
+  if (o.pixelate.palette_colors < 0 || o.pixelate.palette_colors > 256)
+    throw InputError("--palette: a colour count must be in 1..256 (got " + std::to_string(o.pixelate.palette_colors) + ")");
   if (o.hatch.uv_repeats <= 0 || o.hatch.screen_tile_px <= 0 || o.hatch.triplanar_tiles <= 0 ||
       o.hatch.stroke_width_px <= 0)
     throw InputError("hatch scale must be positive");
@@ -577,7 +634,12 @@ ShadeResult shade_image_with_stats(const Mesh& mesh, const RayScene& scene, cons
   const int n = options.samples;
   const SamplePattern pattern = make_sample_pattern(n, options.seed);
 
-  const glm::vec4 background = options.transparent ? glm::vec4(0.0f) : glm::vec4(options.background, 1.0f);
+  // The pixel pass needs coverage to make whole blocks: it shades over a transparent background
+  // and puts the paper under the blocks afterwards.
+  const int block = std::max(effective_pixel_block(options), 1);
+  const bool pixel_pass = block > 1 || options.pixelate.palette_colors > 0 || !options.pixelate.palette.empty();
+  const glm::vec4 paper = options.transparent ? glm::vec4(0.0f) : glm::vec4(options.background, 1.0f);
+  const glm::vec4 background = pixel_pass ? glm::vec4(0.0f) : paper;
   Image image(camera.width, camera.height);
   // Tiles of 32: the first samples of a one-pixel border are traced twice (by both tiles),
   // 13% extra at 32 against 27% at 16.
@@ -679,14 +741,16 @@ ShadeResult shade_image_with_stats(const Mesh& mesh, const RayScene& scene, cons
     rays_traced.fetch_add(traced, std::memory_order_relaxed);
     hits_reused.fetch_add(reused, std::memory_order_relaxed);
   });
-  const int block = effective_pixel_block(options);
-  if (block > 1 || options.pixelate.palette_colors > 0)
-    pixelate_image(image, std::max(block, 1), options.pixelate.mode, options.pixelate.palette_colors);
+  // The pixel pass: whole blocks, the paper taking no palette entry.
+  std::vector<glm::vec3> palette;
+  if (pixel_pass) {
+    palette = pixelate_image(image, block, options.pixelate, paper);
+  }
   ShadeStats stats;
   stats.primary_rays = rays_traced.load();
   stats.reused_hits = hits_reused.load();
   stats.samples = std::size_t(camera.width) * std::size_t(camera.height) * std::size_t(n);
-  return {std::move(image), stats};
+  return {std::move(image), stats, std::move(palette)};
 }
 
 }  // namespace lw

@@ -162,8 +162,8 @@ void GlRenderer::Impl::set_style_uniforms(const Camera& camera, const ShadeOptio
   set("ToonShininess", o.toon.shininess);
   set("ToonSpecularThreshold", o.toon.specular_threshold);
   set("ToonSpecularColor", o.toon.specular_color);
-  set("GoochB", o.gooch.b);
-  set("GoochY", o.gooch.y);
+  set("GoochCool", o.gooch.cool);
+  set("GoochWarm", o.gooch.warm);
   set("GoochAlpha", o.gooch.alpha);
   set("GoochBeta", o.gooch.beta);
   set("GoochSpecular", o.gooch.specular);

@@ -136,14 +136,15 @@ Image OffscreenGl::render(const Camera& camera, const GlOptions& options) const 
   const glm::vec4 clear = o.transparent ? glm::vec4(0.0f) : glm::vec4(o.background, 1.0f);
   const int samples = msaa_samples(o.samples);
   const int block = effective_pixel_block(o);
-  if (block <= 1 && o.pixelate.palette_colors <= 0)
+  if (block <= 1 && o.pixelate.palette_colors <= 0 && o.pixelate.palette.empty())
     return draw_resolved(renderer_, camera, options, GlOutput::shaded, samples, clear);
 
   // Pixelate the shading alone, then blend the outlines (their anti-aliased coverage) over it.
   GlOptions shading_only = options;
   shading_only.outlines = false;
   Image image = draw_resolved(renderer_, camera, shading_only, GlOutput::shaded, samples, clear);
-  pixelate_image(image, std::max(block, 1), o.pixelate.mode, o.pixelate.palette_colors);
+  pixelate_image(image, std::max(block, 1), o.pixelate,
+                 o.transparent ? std::nullopt : std::optional<glm::vec4>(clear));
   if (!options.outlines) return image;
   const Image coverage = draw_resolved(renderer_, camera, options, GlOutput::line_mask, samples, glm::vec4(0.0f));
   const glm::vec4 line(options.line_color, 1.0f);

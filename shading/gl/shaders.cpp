@@ -184,8 +184,8 @@ uniform bool ToonSpecular;
 uniform float ToonShininess;
 uniform float ToonSpecularThreshold;
 uniform vec3 ToonSpecularColor;
-uniform float GoochB;
-uniform float GoochY;
+uniform vec3 GoochCool;
+uniform vec3 GoochWarm;
 uniform float GoochAlpha;
 uniform float GoochBeta;
 uniform float GoochSpecular;
@@ -254,8 +254,8 @@ vec3 toonColor(vec3 kd, vec3 n, vec3 l, vec3 v) {
 }
 
 vec3 goochColor(vec3 kd, vec3 n, vec3 l, vec3 v) {
-  vec3 cool = vec3(0.0, 0.0, GoochB) + GoochAlpha * kd;
-  vec3 warm = vec3(GoochY, GoochY, 0.0) + GoochBeta * kd;
+  vec3 cool = GoochCool + GoochAlpha * kd;
+  vec3 warm = GoochWarm + GoochBeta * kd;
   float ln = dot(l, n);
   vec3 color = 0.5 * (1.0 + ln) * warm + 0.5 * (1.0 - ln) * cool;
   if (GoochSpecular > 0.0 && ln > 0.0) {

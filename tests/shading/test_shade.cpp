@@ -108,7 +108,11 @@ TEST(ToonColor, PrecomputedCutoffGivesTheSameColoursForInterleavedLooks) {
 }
 
 TEST(Gooch, TonesFollowThePaper) {
-  const GoochParams p;  // b = y = 0.4, alpha = 0.2, beta = 0.6
+  GoochParams p;  // the 1998 paper's figure: b = y = 0.4, alpha = 0.2, beta = 0.6
+  p.cool = {0.0f, 0.0f, 0.4f};
+  p.warm = {0.4f, 0.4f, 0.0f};
+  p.alpha = 0.2f;
+  p.beta = 0.6f;
   const glm::vec3 kd(1.0f, 0.0f, 0.0f);
   const GoochTones t = gooch_tones(kd, p);
   expect_near_rgb(glm::vec4(t.cool, 1), {0.2f, 0.0f, 0.4f}, 1e-6f, "cool = (0,0,b) + alpha kd");
@@ -262,6 +266,10 @@ TEST(ShadeImage, GoochFacingTheLightIsWarmAndAwayIsCool) {
   ShadeOptions o;
   o.style = ShadeStyle::gooch;
   o.gooch.specular = 0.2f;
+  o.gooch.cool = {0.0f, 0.0f, 0.4f};  // b = y = 0.4, alpha = 0.2, beta = 0.6
+  o.gooch.warm = {0.4f, 0.4f, 0.0f};
+  o.gooch.alpha = 0.2f;
+  o.gooch.beta = 0.6f;
   o.samples = 1;
   const GoochTones tones = gooch_tones(kd, o.gooch);
   const glm::vec3 k_warm = glm::vec3(0.4f, 0.4f, 0.0f) + 0.6f * kd;
@@ -323,7 +331,7 @@ TEST(ShadeImage, IsDeterministicAndTransparentBackgroundIsPremultiplied) {
   EXPECT_GT(partial, 10);
 }
 
-TEST(ShadeImage, ShadowsAddTheDarkestToonBand) {
+TEST(ShadeImage, ShadowsTakeTheirOwnToonBand) {
   // A plane at z = 0 facing the camera, a box in front of it; light from the right front, so
   // the box's shadow falls on the plane to its left: x in [-1.5, 0] at y in [-0.5, 0.5].
   Mesh plane = make_plane(0, 0, 0, 4.0, 1);
@@ -344,7 +352,7 @@ TEST(ShadeImage, ShadowsAddTheDarkestToonBand) {
   const Image shadowed = shade_image(scene_mesh, scene, camera, o);
   const float expected_lit = 0.8f * lit(toon_band(std::sqrt(0.5f), o.toon.levels, 0.0f), o.ambient);
   EXPECT_NEAR(lit_image.at(16, 32).r, expected_lit, 1e-5f);
-  EXPECT_NEAR(shadowed.at(16, 32).r, 0.8f * o.ambient, 1e-5f);
+  EXPECT_NEAR(shadowed.at(16, 32).r, 0.8f * o.ambient * o.shadow_level, 1e-5f);  // below the darkest band
   EXPECT_NEAR(shadowed.at(48, 32).r, expected_lit, 1e-5f);  // right of the box: lit
   EXPECT_NEAR(shadowed.at(16, 5).r, expected_lit, 1e-5f);   // above the shadow: lit
 }
