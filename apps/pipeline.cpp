@@ -107,7 +107,7 @@ PageLayout layout_for(const Canvas& canvas) {
 
 bool page_turns_to_drawing(const RenderSettings& s) {
   return !s.output.page.empty() && s.output.orientation.empty() &&
-         s.output.page.find_first_of("0123456789") == std::string::npos;
+         s.output.page.find_first_of("xX") == std::string::npos;  // a custom size is WxH
 }
 
 bool drawing_is_wide(const CameraSettings& settings, const Mesh& mesh) {

@@ -39,7 +39,7 @@ struct RenderCommandArgs {
   bool timings = false, line_stats = false;
   std::string timings_json;  // --timings-json FILE
   std::optional<int> threads;  // --threads: cores the whole run may use
-  std::string light, palette, gooch_cool, gooch_warm;
+  std::string light, palette, gooch_cool, gooch_warm, plotter_dashes = "paths";
 };
 
 void check_timings_json_path(const std::filesystem::path& path) {
@@ -170,6 +170,7 @@ void apply(RenderCommandArgs& a) {
   if (a.qi_max) s.lines.visibility.max_qi = *a.qi_max;
   if (a.exact_visibility) s.lines.visibility.cleanup = false;
   s.output.plotter_options.pens = parse_pen_layers(a.pens);
+  s.output.plotter_options.dashes_as_paths = a.plotter_dashes != "pattern";
   if (!a.texture.empty()) s.texture = a.texture;
   if (!a.light.empty()) {
     s.shade.light_dir = glm::vec3(parse_vec3("--light", a.light));
@@ -313,6 +314,11 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
   output->add_flag("--plotter", s.output.plotter,
                    "Plotter-ready SVG: chains merged, duplicates removed, simplified, ordered to cut pen-up travel");
   output->add_option("--pens", args->pens, "Plotter pen layers: one, type, type-visibility or colour");
+  output->add_option("--plotter-dashes", args->plotter_dashes,
+                     "Dashed (hidden) lines in the plotter SVG: paths (default), one path per dash, merged and "
+                     "ordered like any line; or pattern, one whole path per line with its stroke-dasharray, in "
+                     "a layer of its own (far fewer pen-up moves for a plotter program that follows the pattern)")
+      ->check(one_of({"paths", "pattern"}));
   output->add_option("--pen-width", s.output.pen_width_mm, "Plotter pen width in mm (default 0.3)")
       ->check(finite_range(0.01, 10.0));
   cmd->add_option("--backend", args->backend,

@@ -361,9 +361,9 @@ Scene parse_scene(const std::string& text, const fs::path& file) {
       const Node direction = r.child(light, "direction");
       const glm::dvec3 d = r.vec3(direction);
       if (!(glm::length(d) > 0)) r.fail(direction, direction.path + ": must not be zero");
-      char text[96];
-      std::snprintf(text, sizeof text, "%.9g,%.9g,%.9g", d.x, d.y, d.z);
-      scene.options.push_back({"light", {text}, r.where(direction)});
+      char value[96];
+      std::snprintf(value, sizeof value, "%.9g,%.9g,%.9g", d.x, d.y, d.z);
+      scene.options.push_back({"light", {value}, r.where(direction)});
     }
     if (light.value.contains("ambient")) {
       const Node ambient = r.child(light, "ambient");

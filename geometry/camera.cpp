@@ -244,6 +244,11 @@ glm::dvec3 centred_eye(std::span<const glm::vec3> points, const glm::dmat3& came
 
 Camera frame_points(std::span<const glm::vec3> points, const ViewAngles& view, const Camera& intrinsics,
                     double margin) {
+  return frame_points(points, view, intrinsics, margin, true);
+}
+
+Camera frame_points(std::span<const glm::vec3> points, const ViewAngles& view, const Camera& intrinsics,
+                    double margin, bool centre_projection) {
   if (points.empty()) throw InputError("camera: nothing to frame (the mesh has no vertices)");
   const glm::dvec3 toward_eye = orbit_direction(view);
   Camera oriented = look_at(toward_eye, glm::dvec3(0.0), orbit_up(view), intrinsics);
@@ -276,7 +281,7 @@ Camera frame_points(std::span<const glm::vec3> points, const ViewAngles& view, c
     distance = std::max(distance, 1e-6 * size);
   }
   glm::dvec3 eye_oriented = mid + glm::dvec3(0.0, 0.0, distance);  // camera-oriented coordinates
-  if (camera.projection == Projection::perspective) {
+  if (centre_projection && camera.projection == Projection::perspective) {
     const double ty = std::tan(0.5 * radians(camera.fov_y_degrees)) * usable;
     eye_oriented = centred_eye(points, camera_from_world_rotation, eye_oriented, ty * camera.aspect(), ty);
   }
@@ -295,7 +300,7 @@ Camera frame_bounds(const Bounds3& bounds, const ViewAngles& view, const Camera&
   for (int i = 0; i < 8; ++i)
     corners[std::size_t(i)] = glm::vec3((i & 1) ? bounds.hi.x : bounds.lo.x, (i & 2) ? bounds.hi.y : bounds.lo.y,
                                         (i & 4) ? bounds.hi.z : bounds.lo.z);
-  return frame_points(corners, view, intrinsics, margin);
+  return frame_points(corners, view, intrinsics, margin, false);
 }
 
 void fit_clip_planes(Camera& camera, const Bounds3& bounds) {

@@ -130,14 +130,22 @@ PivotFit fit_about_pivot(std::span<const glm::vec3> points, const Camera& orient
 
 // Places the camera on a sphere around the bounds so the whole mesh fits the image with the
 // given margin (fraction of the smaller image side on each side), keeping intrinsics' lens.
-// Sets near/far planes from the bounds.
+// Sets near/far planes from the bounds. The bounds' centre stays on the view axis (views of one
+// box from several sides turn about one point); the box's perspective projection is then not
+// centred: frame_points centres a drawing.
 Camera frame_bounds(const Bounds3& bounds, const ViewAngles& view, const Camera& intrinsics,
                     double margin = 0.05);
 
 // Like frame_bounds, but fits the given points themselves (tighter: a sphere fills the frame
-// instead of its bounding box). Used for meshes: linear in the number of points.
+// instead of its bounding box), and centres their projection: equal margins left and right,
+// top and bottom, the tighter side at the margin (perspective moves the eye across and along
+// the view until it is, a few passes over the points). Used for meshes.
 Camera frame_points(std::span<const glm::vec3> points, const ViewAngles& view, const Camera& intrinsics,
                     double margin = 0.05);
+// The same; centre_projection false keeps the points' bounding-box centre on the view axis
+// instead (the framing before issue 17, and frame_bounds').
+Camera frame_points(std::span<const glm::vec3> points, const ViewAngles& view, const Camera& intrinsics,
+                    double margin, bool centre_projection);
 
 // Sets near/far to enclose the bounds as seen from the camera (for exact cameras).
 void fit_clip_planes(Camera& camera, const Bounds3& bounds);

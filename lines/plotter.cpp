@@ -187,6 +187,9 @@ void two_opt(std::vector<Ordered>& order, const std::vector<dvec2>& starts,
   }
 }
 
+// Added to the pen key of whole dashed paths (dashes_as_paths false): past every pen's key.
+constexpr std::size_t kDashedLayerKey = std::size_t(1) << 20;
+
 std::size_t pen_key(const Stroke& s, PenLayers pens, std::vector<glm::vec4>& colours) {
   switch (pens) {
     case PenLayers::one: return 0;
@@ -295,7 +298,10 @@ PlotPlan plan_plot(const std::vector<Stroke>& input, const PlotterOptions& o, Pl
     // A pen draws one width along plain polylines: the paths below are cut, merged and
     // reversed, which a width profile or a fitted curve would not follow.
     Stroke s{drawn.line, drawn.style, {}, {}};
-    const std::size_t key = pen_key(s, o.pens, colours);
+    // Whole dashed paths go in their own layer: merging one with a solid path would lose its
+    // pattern, or dash the solid one.
+    const bool whole_dashed = !o.dashes_as_paths && !s.style.dash_px.empty();
+    const std::size_t key = pen_key(s, o.pens, colours) + (whole_dashed ? kDashedLayerKey : 0);
     auto it = std::find(keys.begin(), keys.end(), key);
     if (it == keys.end()) {
       keys.push_back(key);
@@ -307,8 +313,7 @@ PlotPlan plan_plot(const std::vector<Stroke>& input, const PlotterOptions& o, Pl
     if (o.dashes_as_paths) {
       for (Stroke& piece : split_dashes(s)) pen.push_back(std::move(piece));
     } else {
-      pen.push_back(s);
-      pen.back().style.dash_px.clear();
+      pen.push_back(s);  // solid, or dashed with its pattern
     }
   }
   std::vector<std::size_t> by_key(keys.size());
@@ -321,7 +326,8 @@ PlotPlan plan_plot(const std::vector<Stroke>& input, const PlotterOptions& o, Pl
   std::vector<SvgLayer> before_layers;
   for (std::size_t number = 0; number < by_key.size(); ++number) {
     std::vector<Stroke>& paths = pens[by_key[number]];
-    const std::string label = pen_label(number + 1, representative[by_key[number]], o.pens);
+    std::string label = pen_label(number + 1, representative[by_key[number]], o.pens);
+    if (keys[by_key[number]] >= kDashedLayerKey) label += " dashed";
     SvgLayer before_layer{label, {}};
     for (const Stroke& s : paths) {
       before_layer.strokes.push_back(before.size());

@@ -35,7 +35,10 @@ struct PlotterOptions {
   double min_overlap_mm = 1.0;        //   ...when at least this long (crossings and junctions
                                       //   touch briefly and are kept) or the whole path
   double simplify_tolerance_mm = 0.05;  // Ramer-Douglas-Peucker; 0: keep every point
-  bool dashes_as_paths = true;          // a dashed stroke becomes one path per dash
+  // true: a dashed stroke becomes one path per dash (a pen lift each). false: it stays one
+  // path with its dash pattern, in a layer of its own beside each pen's solid lines (a
+  // plotter program that follows stroke-dasharray lifts the pen itself; --plotter-dashes).
+  bool dashes_as_paths = true;
   PenLayers pens = PenLayers::one;
   glm::dvec2 home_px{0.0, 0.0};         // where the pen starts each layer
   double two_opt_seconds = 1.0;         // time bound for 2-opt (per plan); 0: greedy only

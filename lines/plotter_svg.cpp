@@ -8,7 +8,7 @@ std::string plotter_svg_document(const PlotPlan& plan, const SvgOptions& options
   std::vector<Stroke> strokes = plan.strokes;
   for (Stroke& s : strokes) {
     s.style.width_px = pen_width_mm / options.mm_per_px;
-    s.style.dash_px.clear();
+    // Dashes left in the plan are whole dashed paths (PlotterOptions::dashes_as_paths false).
     s.style.color.a = 1.0f;
     s.widths_px.clear();  // a pen draws one width
     s.curve.clear();

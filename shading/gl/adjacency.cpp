@@ -44,9 +44,9 @@ std::vector<GlVertex> build_gl_vertices(const Mesh& mesh, const Topology& topolo
   tbb::parallel_for(std::size_t(0), face_count, [&](std::size_t f) {
     const std::uint32_t material = mesh.material_ids.empty() ? 0 : mesh.material_ids[f];
     const std::uint32_t object = mesh.object_ids.empty() ? 0 : mesh.object_ids[f];
-    glm::vec3 color = palette_color(object);
+    glm::vec4 color(palette_color(object), 0.0f);
     if (material < mesh.materials.size() && mesh.materials[material].has_diffuse)
-      color = mesh.materials[material].diffuse;
+      color = glm::vec4(mesh.materials[material].diffuse, 1.0f);
     for (std::size_t k = 0; k < 3; ++k) {
       GlVertex& v = vertices[3 * f + k];
       v.position = mesh.positions[mesh.triangles[f][glm::length_t(k)]];

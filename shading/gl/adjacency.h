@@ -17,7 +17,8 @@ struct GlVertex {
   glm::vec3 position{0.0f};  // world space
   glm::vec3 normal{0.0f, 0.0f, 1.0f};  // world space shading normal, unit
   glm::vec2 uv{0.0f};
-  glm::vec3 color{0.8f};     // diffuse colour k_d (linear), per triangle
+  glm::vec4 color{0.8f, 0.8f, 0.8f, 1.0f};  // diffuse colour k_d (linear), per triangle; a = 0: a
+                                            // palette colour (the material has none)
 };
 
 // #F*3 vertices. Shading normals are the mesh's corner normals, computed with

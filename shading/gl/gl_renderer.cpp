@@ -163,6 +163,7 @@ void GlRenderer::Impl::set_style_uniforms(const Camera& camera, const ShadeOptio
   set("ToonSpecularThreshold", o.toon.specular_threshold);
   set("ToonSpecularColor", o.toon.specular_color);
   set("GoochCool", o.gooch.cool);
+  set("GoochDefaultGrey", kGoochDefaultGrey);
   set("GoochWarm", o.gooch.warm);
   set("GoochAlpha", o.gooch.alpha);
   set("GoochBeta", o.gooch.beta);
@@ -252,7 +253,7 @@ GlRenderer::GlRenderer(const Mesh& mesh, const Topology& topology, const ShadeOp
   attribute(0, 3, offsetof(GlVertex, position));
   attribute(1, 3, offsetof(GlVertex, normal));
   attribute(2, 2, offsetof(GlVertex, uv));
-  attribute(3, 3, offsetof(GlVertex, color));
+  attribute(3, 4, offsetof(GlVertex, color));
 
   // Texture units: 0 material texture, 1 tonal art map, 2 edge depth.
   r.set("DiffuseTexture", 0);

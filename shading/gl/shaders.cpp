@@ -7,7 +7,7 @@ const char* const kOutlineVertexShader = R"glsl(
 layout(location = 0) in vec3 VertexPosition;
 layout(location = 1) in vec3 VertexNormal;
 layout(location = 2) in vec2 VertexTexCoord;
-layout(location = 3) in vec3 VertexColor;
+layout(location = 3) in vec4 VertexColor;  // a = 0: the material has no colour (palette)
 
 uniform mat4 ModelViewMatrix;   // camera_from_world
 uniform mat3 NormalMatrix;      // its rotation (cameras are rigid)
@@ -17,7 +17,7 @@ out VertexData {
   vec3 position;  // camera space
   vec3 normal;    // camera space
   vec2 uv;
-  vec3 color;
+  vec4 color;
   vec3 world;
 } vs_out;
 
@@ -41,7 +41,7 @@ in VertexData {
   vec3 position;
   vec3 normal;
   vec2 uv;
-  vec3 color;
+  vec4 color;
   vec3 world;
 } gs_in[];
 
@@ -49,7 +49,7 @@ out FragData {
   vec3 position;
   vec3 normal;
   vec2 uv;
-  vec3 color;
+  vec4 color;
   vec3 world;
   vec2 edge_pixel;   // quads: window position of the edge point this fragment extends
   float edge_depth;  // quads: window depth of that edge point
@@ -152,7 +152,7 @@ in FragData {
   vec3 position;
   vec3 normal;
   vec2 uv;
-  vec3 color;
+  vec4 color;
   vec3 world;
   vec2 edge_pixel;
   float edge_depth;
@@ -185,6 +185,7 @@ uniform float ToonShininess;
 uniform float ToonSpecularThreshold;
 uniform vec3 ToonSpecularColor;
 uniform vec3 GoochCool;
+uniform float GoochDefaultGrey;
 uniform vec3 GoochWarm;
 uniform float GoochAlpha;
 uniform float GoochBeta;
@@ -350,7 +351,9 @@ void hatchTones(HatchFrame f, vec3 n, out float h[6]) {
 
 vec3 baseColor() {
   if (HasObjectColor) return ObjectColor;
-  vec3 kd = fs_in.color;
+  vec3 kd = fs_in.color.rgb;
+  // As the CPU shader: Gooch shades a neutral grey where the material has no colour.
+  if (Style == 1 && fs_in.color.a == 0.0) kd = vec3(GoochDefaultGrey);
   if (HasTexture) {
     vec4 t;
     if (Style == 3) {

@@ -180,3 +180,34 @@ TEST(PlotterCli, SaysWhatThePlotterSvgLeavesOut) {
 
 }  // namespace
 }  // namespace lw
+
+namespace lw {
+namespace {
+
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+TEST(PlotterCli, HiddenLinesAsWholeDashedPaths) {
+  const fs::path dir = scratch_dir();
+  const fs::path mesh = torus_and_sphere(dir);
+  const auto plot = [&](const std::string& dashes) {
+    const fs::path out = dir / (dashes + ".svg");
+    const auto result = run_linework({"render", mesh.string(), "--hidden", "--plotter", "--plotter-dashes", dashes,
+                                      "--size", "400x300", "-q", "-o", out.string()});
+    EXPECT_EQ(result.exit_code, 0) << result.output;
+    return lw::testing::read_file(out);
+  };
+  const std::string paths = plot("paths"), pattern = plot("pattern");
+  EXPECT_EQ(count_of(paths, "stroke-dasharray"), 0u);
+  EXPECT_GE(count_of(pattern, "stroke-dasharray"), 1u);
+  EXPECT_NE(pattern.find("dashed"), std::string::npos) << "the dashed lines' layer is named";
+  // Every dash its own path against one path per hidden line: the pattern file has far fewer.
+  EXPECT_LT(count_of(pattern, "<path"), count_of(paths, "<path") * 3 / 4)
+      << count_of(pattern, "<path") << " vs " << count_of(paths, "<path");
+}
+
+}  // namespace
+}  // namespace lw

@@ -94,7 +94,7 @@ TEST(GlAdjacency, VerticesCarryCornerNormalsAndColours) {
       EXPECT_NEAR(glm::length(v.normal), 1.0f, 1e-5f);
       // A box's corners split at its 90-degree creases: each corner normal is its face's.
       EXPECT_NEAR(glm::dot(glm::dvec3(v.normal), topology.face_normals[f]), 1.0, 1e-5);
-      EXPECT_EQ(v.color, glm::vec3(0.2f, 0.4f, 0.6f));
+      EXPECT_EQ(v.color, glm::vec4(0.2f, 0.4f, 0.6f, 1.0f));
     }
 }
 

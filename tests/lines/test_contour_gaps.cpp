@@ -217,18 +217,20 @@ std::vector<glm::dvec2> open_ends_in(const std::vector<Polyline>& chains, const 
   return out;
 }
 
-// `linework render data/demo/demo.obj --azimuth 20 --elevation 28 --size 1600x1000`: the
-// blob's inner outline (a bump in front of its top) had a gap at about (363, 263). The mesh
+// `linework render data/demo/demo.obj --azimuth 20 --elevation 28 --size 1600x1000`, as framed
+// before issue 17 centred the projection (the bounding-box centre on the view axis; the centred
+// view has no cusp pair there): the blob's inner outline (a bump in front of its top) had a gap
+// at about (363, 263). The mesh
 // contour there is exact: the left fold ends in a cusp at one vertex, the right fold in a cusp
 // at the next, and the edge between them has two front faces, by far more than rounding.
 TEST(ContourGaps, DemoBlobOutlineHasNoGapWithBridges) {
   const Mesh mesh = load_mesh(testing::source_dir() / "data/demo/demo.obj");
   const Topology topo = build_topology(mesh);
   const RayScene rays(mesh);
-  Camera intrinsics;  // the render command's camera for --azimuth/--elevation
+  Camera intrinsics;  // the render command's camera for --azimuth/--elevation, before issue 17
   intrinsics.width = 1600;
   intrinsics.height = 1000;
-  const Camera camera = frame_points(mesh.positions, {20.0, 28.0}, intrinsics, 0.05);
+  const Camera camera = frame_points(mesh.positions, {20.0, 28.0}, intrinsics, 0.05, false);
   const Window window{{330.0, 235.0}, {400.0, 295.0}};
 
   const std::vector<Polyline> exact = visible_contours(draw(mesh, topo, rays, camera, false));
