@@ -415,9 +415,14 @@ Scene parse_scene(const std::string& text, const fs::path& file) {
     if (info != nullptr)
       if (auto option = option_from_json(r, r.child(root, "lines"), *info)) options.push_back(*option);
   }
-  for (SceneOption& option : options)
+  for (SceneOption& option : options) {
     if (option.name == "texture")
       for (std::string& v : option.values) v = resolve(base, v).string();
+    // A palette file (not a colour count) is found beside the scene, as a texture.
+    if (option.name == "palette")
+      for (std::string& v : option.values)
+        if (v.find_first_not_of("0123456789") != std::string::npos) v = resolve(base, v).string();
+  }
   scene.options.insert(scene.options.begin(), options.begin(), options.end());
   return scene;
 }

@@ -211,3 +211,23 @@ TEST(PlotterCli, HiddenLinesAsWholeDashedPaths) {
 
 }  // namespace
 }  // namespace lw
+
+namespace lw {
+namespace {
+
+TEST(StyleOptions, ScenePaletteFileIsFoundBesideTheScene) {
+  const fs::path dir = scratch_dir();
+  torus_and_sphere(dir);
+  lw::testing::write_file(dir / "two.hex", "000000\nffffff\n");
+  const Scene scene = parse_scene("{\"meshes\": [\"scene.obj\"], \"palette\": \"two.hex\", \"outputs\": [{\"file\": \"a.png\"}]}",
+                                  dir / "scene.json");
+  const std::vector<RenderJob> jobs = plan_batch(scene, {});
+  ASSERT_EQ(jobs.size(), 1u);
+  EXPECT_EQ(jobs[0].settings.shade.pixelate.palette.size(), 2u);
+  const Scene counted = parse_scene("{\"meshes\": [\"scene.obj\"], \"palette\": 6, \"outputs\": [{\"file\": \"b.png\"}]}",
+                                    dir / "scene.json");
+  EXPECT_EQ(plan_batch(counted, {}).at(0).settings.shade.pixelate.palette_colors, 6);
+}
+
+}  // namespace
+}  // namespace lw
