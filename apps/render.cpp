@@ -223,12 +223,12 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
                   "Pixel art: N, a palette of N colours chosen from the image (median cut; the lines' colours "
                   "kept in it), or FILE, a GIMP .gpl or hex list (one rrggbb a line) to draw in");
   cmd->add_option("--gooch-cool", args->gooch_cool,
-                  "Gooch: the cool tone k_blue, as b (blue (0,0,b)), r,g,b (linear) or #rrggbb (default 0.4)");
+                  "Gooch: the cool tone k_blue, as b (blue (0,0,b)), r,g,b (linear) or #rrggbb (default 0.55)");
   cmd->add_option("--gooch-warm", args->gooch_warm,
-                  "Gooch: the warm tone k_yellow, as y (yellow (y,y,0)), r,g,b (linear) or #rrggbb (default 0.4)");
-  cmd->add_option("--gooch-alpha", s.shade.gooch.alpha, "Gooch: share of the surface colour in the cool tone (default 0.2)")
+                  "Gooch: the warm tone k_yellow, as y (yellow (y,y,0)), r,g,b (linear) or #rrggbb (default 0.3)");
+  cmd->add_option("--gooch-alpha", s.shade.gooch.alpha, "Gooch: share of the surface colour in the cool tone (default 0.25)")
       ->check(finite_range(0.0, 1.0));
-  cmd->add_option("--gooch-beta", s.shade.gooch.beta, "Gooch: share of the surface colour in the warm tone (default 0.6)")
+  cmd->add_option("--gooch-beta", s.shade.gooch.beta, "Gooch: share of the surface colour in the warm tone (default 0.5)")
       ->check(finite_range(0.0, 1.0));
 
   auto* lines = cmd->add_option_group("Lines", "Exact feature lines, visibility by ray casting");
