@@ -96,4 +96,14 @@ std::vector<double> dashes_for_round_caps(const std::vector<double>& dash_px, do
 // other.
 std::optional<std::array<glm::dvec2, 4>> tangent_quad(glm::dvec2 a, glm::dvec2 b, double r0, double r1);
 
+// A variable-width stroke's outline as closed polygons to fill with the nonzero rule: for an
+// open line one loop (the left outer tangents forward, a round cap, the right ones back, a round
+// cap), for a closed line two (the left side forward, the right side backward), with round
+// joins; arcs within `tolerance_px` of their circles. Where the line turns tighter than its
+// width the inner side zigzags over itself, always wound as the whole loop, so the nonzero fill
+// still gives the union of the discs and tangent quads, as one path instead of one per point.
+// widths: one per point of `line` (px).
+std::vector<std::vector<glm::dvec2>> stroke_outline(const Polyline& line, const std::vector<double>& widths,
+                                                    double tolerance_px = 0.05);
+
 }  // namespace lw

@@ -105,34 +105,16 @@ void append_curve_path(std::string& d, const std::vector<glm::dvec2>& controls, 
   if (closed) d += 'Z';
 }
 
-// The variable-width outline as in shading/composite.cpp: a disc per point (two arcs with
-// sweep-flag 1) and the outer-tangent quad per segment, all with positive orientation so the
-// default nonzero fill rule gives their union.
+// The variable-width outline as in shading/composite.cpp: stroke_outline's one loop (two for a
+// closed line), filled with the default nonzero rule.
 void append_outline_path(std::string& d, const Polyline& line, const std::vector<double>& widths,
                          int decimals) {
   LW_CHECK(widths.size() == line.points.size());
   PathWriter w{d, decimals};
-  const std::size_t n = line.points.size();
-  auto point = [&](std::size_t i) { return glm::dvec2(line.points[i % n]); };
-  auto radius = [&](std::size_t i) { return 0.5 * std::max(widths[i % n], 0.0); };
-  for (std::size_t i = 0; i < n; ++i) {
-    const glm::dvec2 p = point(i);
-    const double r = radius(i);
-    if (r <= 0) continue;
-    const std::string rr = number(r, decimals);
-    w.command('M', p + glm::dvec2(r, 0));
-    d += "A" + rr + " " + rr + " 0 1 1 ";
-    w.point(p - glm::dvec2(r, 0));
-    d += "A" + rr + " " + rr + " 0 1 1 ";
-    w.point(p + glm::dvec2(r, 0));
-    d += 'Z';
-  }
-  const std::size_t segments = line.closed ? n : n - 1;
-  for (std::size_t i = 0; i < segments && n > 1; ++i) {
-    const std::optional<std::array<glm::dvec2, 4>> q = tangent_quad(point(i), point(i + 1), radius(i), radius(i + 1));
-    if (!q) continue;
-    w.command('M', (*q)[0]);
-    for (int k = 1; k < 4; ++k) w.command('L', (*q)[k]);
+  for (const std::vector<glm::dvec2>& loop : stroke_outline(line, widths)) {
+    if (loop.empty()) continue;
+    w.command('M', loop[0]);
+    for (std::size_t i = 1; i < loop.size(); ++i) w.command('L', loop[i]);
     d += 'Z';
   }
 }

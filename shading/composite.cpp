@@ -228,22 +228,10 @@ void add_centre_path(cairo_t* cr, const Polyline& line, const std::vector<glm::d
 
 void add_outline_path(cairo_t* cr, const Polyline& line, const std::vector<double>& widths) {
   LW_CHECK(widths.size() == line.points.size());
-  const std::size_t n = line.points.size();
-  auto point = [&](std::size_t i) { return glm::dvec2(line.points[i % n]); };
-  auto radius = [&](std::size_t i) { return 0.5 * std::max(widths[i % n], 0.0); };
-  for (std::size_t i = 0; i < n; ++i) {
-    const glm::dvec2 p = point(i);
-    cairo_new_sub_path(cr);
-    cairo_arc(cr, p.x, p.y, radius(i), 0.0, 2.0 * kPi);
-    cairo_close_path(cr);
-  }
-  const std::size_t segments = line.closed ? n : n - 1;
-  for (std::size_t i = 0; i < segments && n > 1; ++i) {
-    // Wound like cairo_arc's circles, so the nonzero fill takes the union.
-    const std::optional<std::array<glm::dvec2, 4>> q = tangent_quad(point(i), point(i + 1), radius(i), radius(i + 1));
-    if (!q) continue;
-    cairo_move_to(cr, (*q)[0].x, (*q)[0].y);
-    for (int k = 1; k < 4; ++k) cairo_line_to(cr, (*q)[k].x, (*q)[k].y);
+  for (const std::vector<glm::dvec2>& loop : stroke_outline(line, widths)) {
+    if (loop.empty()) continue;
+    cairo_move_to(cr, loop[0].x, loop[0].y);
+    for (std::size_t i = 1; i < loop.size(); ++i) cairo_line_to(cr, loop[i].x, loop[i].y);
     cairo_close_path(cr);
   }
 }

@@ -43,8 +43,8 @@ namespace lw::cairo_drawing {
 void set_pen(cairo_t* cr, const StrokeStyle& style);
 // Appends the stroke's path: the polyline, or `curve` (Bezier controls) when given.
 void add_centre_path(cairo_t* cr, const Polyline& line, const std::vector<glm::dvec2>* curve);
-// Appends the variable-width outline (discs + tangent quads, all one orientation so a nonzero
-// fill gives their exact union): fill it, do not stroke it.
+// Appends the variable-width outline (stroke_outline: one loop per open line, nonzero fill
+// gives the union of its discs and tangent quads): fill it, do not stroke it.
 void add_outline_path(cairo_t* cr, const Polyline& line, const std::vector<double>& widths);
 // Strokes or fills one stroke with the current source: its width profile as a filled outline,
 // else its curve or its polyline, stroked.

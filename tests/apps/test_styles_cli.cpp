@@ -231,3 +231,30 @@ TEST(StyleOptions, ScenePaletteFileIsFoundBesideTheScene) {
 
 }  // namespace
 }  // namespace lw
+
+namespace lw {
+namespace {
+
+TEST(TaperCli, SvgHoldsOneOutlineLoopPerStroke) {
+  const fs::path dir = scratch_dir();
+  const fs::path mesh = torus_and_sphere(dir);
+  const fs::path out = dir / "taper.svg";
+  const auto result = run_linework({"render", mesh.string(), "--style", "none", "--taper", "12", "--depth-width", "0.5",
+                                    "--size", "400x300", "-q", "-o", out.string()});
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const std::string svg = lw::testing::read_file(out);
+  std::size_t outlines = 0;
+  for (std::size_t at = svg.find("<path fill="); at != std::string::npos; at = svg.find("<path fill=", at + 1)) {
+    const std::size_t d = svg.find(" d=\"", at), end = svg.find('"', d + 4);
+    const std::string path = svg.substr(d + 4, end - d - 4);
+    const std::size_t loops = count_of(path, "M");
+    EXPECT_GE(loops, 1u);
+    EXPECT_LE(loops, 2u) << "one loop per open stroke, two for a closed one";
+    EXPECT_EQ(count_of(path, "A"), 0u) << "no disc per point";
+    ++outlines;
+  }
+  EXPECT_GE(outlines, 3u);  // the torus and sphere outlines at least
+}
+
+}  // namespace
+}  // namespace lw

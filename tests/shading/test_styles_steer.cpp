@@ -322,5 +322,96 @@ TEST(Shadows, GoochShadowIsCoolAndHatchShadowIsDenser) {
   EXPECT_LT(hatch_blend(o.ambient * o.shadow_level, h), hatch_blend(o.ambient, h));
 }
 
+// ---- variable-width strokes as one outline ----
+
+double distance_to(const Polyline& line, glm::dvec2 q) {
+  double best = 1e300;
+  const std::size_t n = line.points.size(), segments = line.closed ? n : n - 1;
+  for (std::size_t k = 0; k < segments; ++k) {
+    const glm::dvec2 a(line.points[k]), b(line.points[(k + 1) % n]);
+    const double t = std::clamp(glm::dot(q - a, b - a) / std::max(glm::dot(b - a, b - a), 1e-30), 0.0, 1.0);
+    best = std::min(best, glm::length(q - (a + t * (b - a))));
+  }
+  return best;
+}
+
+TEST(StrokeOutline, OneLoopWhoseFillIsTheWholeStrokeEvenWhereItTurnsTighterThanItsWidth) {
+  std::vector<Polyline> lines;
+  Polyline zigzag;  // 120 degree turns, segments shorter than the width
+  for (int i = 0; i < 12; ++i) zigzag.points.push_back({20.0 + 5.0 * i, i % 2 == 0 ? 20.0 : 28.0, 1.0});
+  lines.push_back(zigzag);
+  Polyline spiral;  // curvature radius down to 1.5 px under a 10 px wide stroke
+  for (int i = 0; i < 80; ++i) {
+    const double a = 0.25 * i, radius = 1.5 + 0.3 * i;
+    spiral.points.push_back({60.0 + radius * std::cos(a), 70.0 + radius * std::sin(a), 1.0});
+  }
+  lines.push_back(spiral);
+  Polyline ring;  // closed, dense, a hole in the middle
+  for (int i = 0; i < 90; ++i) {
+    const double a = 2.0 * kPi * i / 90.0;
+    ring.points.push_back({30.0 + 12.0 * std::cos(a), 75.0 + 12.0 * std::sin(a), 1.0});
+  }
+  ring.closed = true;
+  lines.push_back(ring);
+  Polyline hairpin{{{80.0, 20.0, 1.0}, {100.0, 20.0, 1.0}, {80.0, 21.0, 1.0}}};  // turns back on itself
+  lines.push_back(hairpin);
+  const double width = 10.0;
+  for (std::size_t li = 0; li < lines.size(); ++li) {
+    const Polyline& line = lines[li];
+    const std::vector<double> widths(line.points.size(), width);
+    const auto loops = stroke_outline(line, widths);
+    EXPECT_EQ(loops.size(), line.closed ? 2u : 1u) << "line " << li;
+    Stroke s;
+    s.line = line;
+    s.widths_px = widths;
+    const int w = 120, h = 100;
+    const std::vector<float> coverage = stroke_coverage(w, h, {s});
+    int inside = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const double d = distance_to(line, {x + 0.5, y + 0.5});
+        const float c = coverage[std::size_t(y) * w + std::size_t(x)];
+        if (d < 0.5 * width - 0.75) {
+          ++inside;
+          ASSERT_GT(c, 0.5f) << "a hole at " << x << "," << y << " in line " << li;
+        }
+        if (d > 0.5 * width + 0.75) {
+          ASSERT_LT(c, 0.5f) << "ink outside at " << x << "," << y << " in line " << li;
+        }
+      }
+    EXPECT_GT(inside, 50) << "line " << li;
+  }
+}
+
+TEST(StrokeOutline, TaperedStrokeFollowsItsWidths) {
+  Polyline line;
+  std::vector<double> widths;
+  for (int i = 0; i <= 40; ++i) {
+    line.points.push_back({10.0 + 2.0 * i, 30.0 + 8.0 * std::sin(i * 0.15), 1.0});
+    widths.push_back(1.0 + 0.25 * i);  // 1 px to 11 px
+  }
+  Stroke s;
+  s.line = line;
+  s.widths_px = widths;
+  const std::vector<float> coverage = stroke_coverage(100, 60, {s});
+  for (int y = 0; y < 60; ++y)
+    for (int x = 0; x < 100; ++x) {
+      // The radius of the nearest point's disc, near enough for a taper this gentle.
+      const glm::dvec2 q(x + 0.5, y + 0.5);
+      double d = 1e300, radius = 0;
+      for (std::size_t i = 0; i < line.points.size(); ++i) {
+        const double di = glm::length(q - glm::dvec2(line.points[i])) - 0.5 * widths[i];
+        if (di < d) d = di, radius = 0.5 * widths[i];
+      }
+      const float c = coverage[std::size_t(y) * 100 + std::size_t(x)];
+      if (d < -1.0) {
+        ASSERT_GT(c, 0.5f) << x << "," << y << " r " << radius;
+      }
+      if (d > 1.5) {
+        ASSERT_LT(c, 0.5f) << x << "," << y << " r " << radius;
+      }
+    }
+}
+
 }  // namespace
 }  // namespace lw
