@@ -29,6 +29,12 @@ StrokeRows stroke_rows(const std::vector<Stroke>& strokes);
 // translated by -y0, a whole number of pixels, clipped to the band), up to cairo's rounding of
 // the shifted coordinates to its 1/256 pixel grid: at most one level of coverage on an edge.
 void composite_strokes_rows(Image& band, int y0, const std::vector<Stroke>& strokes, const StrokeRows& rows);
+// Pixel art: the strokes on the grid of `block` x `block` pixel blocks the pixel pass made
+// (aligned to the top-left corner), so outline and blocks agree: every stroke one block wide,
+// without anti-aliasing (a block is ink where the line, scaled to one pixel a block, covers
+// its centre), in its colour over the block, then the nearest `palette` colour (none: as is).
+void composite_strokes_on_grid(Image& image, const std::vector<Stroke>& strokes, int block,
+                               const std::vector<glm::vec3>& palette);
 
 // The union coverage (0..1, row-major from the top) the strokes leave on a width x height
 // raster, ignoring colour: what composite_strokes blends, for masks and tests.
@@ -49,8 +55,8 @@ namespace lw::cairo_drawing {
 void set_pen(cairo_t* cr, const StrokeStyle& style);
 // Appends the stroke's path: the polyline, or `curve` (Bezier controls) when given.
 void add_centre_path(cairo_t* cr, const Polyline& line, const std::vector<glm::dvec2>* curve);
-// Appends the variable-width outline (discs + tangent quads, all one orientation so a nonzero
-// fill gives their exact union): fill it, do not stroke it.
+// Appends the variable-width outline (stroke_outline: one loop per open line, nonzero fill
+// gives the union of its discs and tangent quads): fill it, do not stroke it.
 void add_outline_path(cairo_t* cr, const Polyline& line, const std::vector<double>& widths);
 // Strokes or fills one stroke with the current source: its width profile as a filled outline,
 // else its curve or its polyline, stroked.

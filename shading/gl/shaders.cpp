@@ -7,7 +7,7 @@ const char* const kOutlineVertexShader = R"glsl(
 layout(location = 0) in vec3 VertexPosition;
 layout(location = 1) in vec3 VertexNormal;
 layout(location = 2) in vec2 VertexTexCoord;
-layout(location = 3) in vec3 VertexColor;
+layout(location = 3) in vec4 VertexColor;  // a = 0: the material has no colour (palette)
 
 uniform mat4 ModelViewMatrix;   // camera_from_world
 uniform mat3 NormalMatrix;      // its rotation (cameras are rigid)
@@ -17,7 +17,7 @@ out VertexData {
   vec3 position;  // camera space
   vec3 normal;    // camera space
   vec2 uv;
-  vec3 color;
+  vec4 color;
   vec3 world;
 } vs_out;
 
@@ -41,7 +41,7 @@ in VertexData {
   vec3 position;
   vec3 normal;
   vec2 uv;
-  vec3 color;
+  vec4 color;
   vec3 world;
 } gs_in[];
 
@@ -49,7 +49,7 @@ out FragData {
   vec3 position;
   vec3 normal;
   vec2 uv;
-  vec3 color;
+  vec4 color;
   vec3 world;
   vec2 edge_pixel;   // quads: window position of the edge point this fragment extends
   float edge_depth;  // quads: window depth of that edge point
@@ -152,7 +152,7 @@ in FragData {
   vec3 position;
   vec3 normal;
   vec2 uv;
-  vec3 color;
+  vec4 color;
   vec3 world;
   vec2 edge_pixel;
   float edge_depth;
@@ -184,8 +184,9 @@ uniform bool ToonSpecular;
 uniform float ToonShininess;
 uniform float ToonSpecularThreshold;
 uniform vec3 ToonSpecularColor;
-uniform float GoochB;
-uniform float GoochY;
+uniform vec3 GoochCool;
+uniform float GoochDefaultGrey;
+uniform vec3 GoochWarm;
 uniform float GoochAlpha;
 uniform float GoochBeta;
 uniform float GoochSpecular;
@@ -254,8 +255,8 @@ vec3 toonColor(vec3 kd, vec3 n, vec3 l, vec3 v) {
 }
 
 vec3 goochColor(vec3 kd, vec3 n, vec3 l, vec3 v) {
-  vec3 cool = vec3(0.0, 0.0, GoochB) + GoochAlpha * kd;
-  vec3 warm = vec3(GoochY, GoochY, 0.0) + GoochBeta * kd;
+  vec3 cool = GoochCool + GoochAlpha * kd;
+  vec3 warm = GoochWarm + GoochBeta * kd;
   float ln = dot(l, n);
   vec3 color = 0.5 * (1.0 + ln) * warm + 0.5 * (1.0 - ln) * cool;
   if (GoochSpecular > 0.0 && ln > 0.0) {
@@ -350,7 +351,9 @@ void hatchTones(HatchFrame f, vec3 n, out float h[6]) {
 
 vec3 baseColor() {
   if (HasObjectColor) return ObjectColor;
-  vec3 kd = fs_in.color;
+  vec3 kd = fs_in.color.rgb;
+  // As the CPU shader: Gooch shades a neutral grey where the material has no colour.
+  if (Style == 1 && fs_in.color.a == 0.0) kd = vec3(GoochDefaultGrey);
   if (HasTexture) {
     vec4 t;
     if (Style == 3) {

@@ -64,7 +64,7 @@ void expect_drawn(const StoredImage& image) {
 
 class BandedOutputs : public ::testing::TestWithParam<const char*> {};
 
-// Bands of 7 rows (the pixel style rounds them up to its 8-pixel blocks) against the whole
+// Bands of 7 rows (the pixel style is made whole, so both are the whole image) against the whole
 // image, for each raster format and the PDF. Strokes drawn shifted by a band's first row may
 // round differently on cairo's 1/256 pixel grid: one level on a few edge samples at most.
 TEST_P(BandedOutputs, AgreeWithTheWholeImage) {
@@ -131,7 +131,11 @@ TEST_P(BandedOutputs, AgreeWithTheWholeImage) {
     EXPECT_EQ(largest, 0) << "band " << bands << " at row " << y0;
     y0 += band.height - 1;
   }
-  EXPECT_GE(bands, 15);  // 120 rows in bands of 7 (8 for the pixel style's blocks)
+  // 120 rows in bands of 7; the pixel pass is made whole (its palette needs every block).
+  if (style == "pixel")
+    EXPECT_EQ(bands, 1);
+  else
+    EXPECT_GE(bands, 15);
   EXPECT_EQ(y0 + 1, 120);
   // Drawn by a viewer they look alike: poppler places each image on its own, so edge pixels
   // move a little (it does not reproduce even the whole image 1:1), but not on average.

@@ -71,8 +71,9 @@ TEST(CurvatureCommand, SceneFileLineSetAndThreshold) {
   EXPECT_NE(text.find("#c03020"), std::string::npos);
 }
 
-// From this view the torus's suggestive contours are two hooks a few pixels long at the ends
-// of the inner contour: the default minimum length (10 px) leaves them out, 0 keeps them.
+// From this view the torus's suggestive contours are two hooks about 12 px long at the ends of
+// the inner contour (with the centred framing): a minimum length of 20 px leaves them out, 0
+// keeps them.
 TEST(CurvatureCommand, MinimumLengthLeavesOutShortRuns) {
   const fs::path dir = scratch_dir();
   const fs::path mesh = torus_file(dir);
@@ -85,7 +86,7 @@ TEST(CurvatureCommand, MinimumLengthLeavesOutShortRuns) {
     return read_file(out);
   };
   EXPECT_TRUE(has_layer(svg_with("0"), "suggestive visible"));
-  EXPECT_FALSE(has_layer(svg_with("10"), "suggestive visible"));
+  EXPECT_FALSE(has_layer(svg_with("20"), "suggestive visible"));
 }
 
 TEST(CurvatureCommand, BadThresholdIsRefusedWithExitTwo) {

@@ -56,10 +56,10 @@ TEST_P(BandedShading, BandsAreTheWholeImagesRows) {
   ShadeStats stats;
   Image whole = shade_image(mesh, scene, camera, options, mesh.corner_normals);
   if (options.style == ShadeStyle::pixel) {
-    // The pixel pass (whole blocks, BandedPixelPass below) comes after the rows: without it,
-    // the rows are the image shade_image pixelates.
+    // The pixel pass (whole blocks over the paper) comes after the rows, which are shaded over
+    // a transparent background for it: without it, the rows are the image shade_image pixelates.
     Image rows = shader.shade(0, camera.height, stats);
-    pixelate_image(rows, kDefaultPixelBlock, options.pixelate.mode, options.pixelate.palette_colors);
+    pixelate_image(rows, kDefaultPixelBlock, options.pixelate, paper_colour(options));
     EXPECT_EQ(largest_difference(whole, rows, 0), 0.0f);
     whole = shader.shade(0, camera.height, stats);
     stats = {};
@@ -84,38 +84,6 @@ INSTANTIATE_TEST_SUITE_P(Styles, BandedShading,
                                            StyleCase{"pixel", ShadeStyle::pixel}, StyleCase{"flat", ShadeStyle::flat},
                                            StyleCase{"diffuse", ShadeStyle::diffuse}),
                          [](const ::testing::TestParamInfo<StyleCase>& p) { return std::string(p.param.name); });
-
-// The pixel pass in its three steps over bands (a multiple of the block high) equals
-// pixelate_image on the whole image, palette included (which needs every block first).
-TEST(BandedPixelPass, BlocksOfBandsGiveTheWholeImagesPass) {
-  const Mesh mesh = shade_test::sphere_and_box();
-  const RayScene scene(mesh);
-  const Camera camera = shade_test::reference_camera(100);  // 100 = 12 blocks of 8 and 4 rows
-  ShadeOptions options;
-  options.style = ShadeStyle::toon;
-  options.samples = 1;
-  const Image shaded = shade_image(mesh, scene, camera, options, mesh.corner_normals);
-  for (PixelateMode mode : {PixelateMode::top_left, PixelateMode::average})
-    for (int palette : {0, 5}) {
-      Image whole = shaded;
-      pixelate_image(whole, 8, mode, palette);
-      std::vector<glm::vec4> blocks;
-      for (int y0 = 0; y0 < shaded.height; y0 += 24) {
-        const int y1 = std::min(shaded.height, y0 + 24);
-        Image band(shaded.width, y1 - y0);
-        std::copy(shaded.pixels.begin() + std::ptrdiff_t(y0) * shaded.width,
-                  shaded.pixels.begin() + std::ptrdiff_t(y1) * shaded.width, band.pixels.begin());
-        append_pixel_blocks(band, 8, mode, blocks);
-      }
-      EXPECT_EQ(blocks.size(), 13u * 13u);
-      quantize_pixel_blocks(blocks, palette);
-      for (int y0 = 0; y0 < shaded.height; y0 += 17) {  // any rows can be filled in
-        const int y1 = std::min(shaded.height, y0 + 17);
-        const Image rows = expand_pixel_blocks(blocks, shaded.width, 8, y0, y1);
-        EXPECT_EQ(largest_difference(whole, rows, y0), 0.0f) << "palette " << palette << " rows " << y0;
-      }
-    }
-}
 
 std::vector<Stroke> crossing_strokes() {
   std::vector<Stroke> strokes;
