@@ -415,12 +415,20 @@ glm::vec3 base_color(const StyleContext& c, const SurfaceSample& s, const Look& 
 
 float shadow_visibility(const StyleContext& c, const SurfaceSample& s) {
   if (!c.options->shadows) return 1.0f;
-  if (glm::dot(s.geometric_normal, c.light) <= 0.0f) return 0.0f;  // the face itself looks away
   const glm::dvec3 ng = c.world_from_camera_rotation * glm::dvec3(s.geometric_normal);
   Ray ray;
   ray.origin = s.position + c.shadow_offset * ng;
   ray.direction = c.light_world;
   ray.tmin = 0.0;
+  // A face that looks away from the light while its shading normal does not lies at the smooth
+  // terminator: its neighbours, not an occluder, are what a ray toward the light meets first.
+  // Counting the face as shadowed made the terminator follow the triangles (a jagged shadow
+  // edge on every low-poly sphere); hits within a few of its edge lengths are passed over.
+  if (glm::dot(s.geometric_normal, c.light) <= 0.0f) {
+    const Mesh& mesh = *c.mesh;
+    const glm::dvec3 a = mesh.corner(s.triangle, 0), b = mesh.corner(s.triangle, 1), d = mesh.corner(s.triangle, 2);
+    ray.tmin = 2.0 * std::max({glm::distance(a, b), glm::distance(b, d), glm::distance(d, a)});
+  }
   const std::uint32_t self[1] = {s.triangle};
   return c.scene->occluded(ray, self) ? 0.0f : 1.0f;
 }

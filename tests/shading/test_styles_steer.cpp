@@ -217,7 +217,7 @@ enum class Region { sphere_lit, sphere_dark, floor_lit, floor_shadow, edge };
 // Where pixel (x, y)'s centre ray lands, analytically: on the sphere (lit or facing away, with a
 // margin about the terminator) or on the floor (in the sphere's shadow along the world light
 // or not, with a margin of 4% of the radius about the shadow's edge), or near an edge.
-Region region_of(const ShadowScene& s, const glm::dvec3& light_world, int x, int y) {
+Region region_of(const ShadowScene& s, const glm::dvec3& light_world, int x, int y, double terminator = 0.15) {
   const Ray ray = camera_ray(s.camera, x + 0.5, y + 0.5);
   const glm::dvec3 d = glm::normalize(ray.direction);
   const glm::dvec3 oc = ray.origin - s.centre;
@@ -227,7 +227,7 @@ Region region_of(const ShadowScene& s, const glm::dvec3& light_world, int x, int
     if (disc < 0.05) return Region::edge;  // grazing the silhouette
     const glm::dvec3 p = ray.origin + d * (-b - std::sqrt(disc));
     const double nl = glm::dot(glm::normalize(p - s.centre), light_world);
-    if (std::abs(nl) < 0.15) return Region::edge;  // the terminator, drawn by facets
+    if (std::abs(nl) < terminator) return Region::edge;  // about the terminator
     return nl > 0 ? Region::sphere_lit : Region::sphere_dark;
   }
   const double t = (-1.0 - ray.origin.y) / d.y;
@@ -285,6 +285,38 @@ TEST(Shadows, ToonShadowIsItsOwnBandWithNoLitSliver) {
   // The shadow is its own band: below the darkest lit band, so every shadowed pixel changes.
   EXPECT_LT(shadow_tone, 0.8f * o.ambient);
   EXPECT_GT(changed, pixels / 10);
+}
+
+// The shadow's edge on the sphere is its smooth terminator (where the interpolated normal turns
+// from the light), not the facets': a face that looks away while its shading normals do not is
+// lit, unless something beyond its neighbours blocks the light. With faces looking away counted
+// as shadow, the edge zigzagged along the triangles, over a band of n.l up to about 0.1 here.
+TEST(Shadows, TerminatorFollowsTheShadingNormalsNotTheFacets) {
+  const ShadowScene s = sphere_over_plane();
+  const RayScene scene(s.mesh);
+  ShadeOptions o;
+  o.style = ShadeStyle::toon;
+  o.toon.specular = false;
+  o.light_dir = {0.3f, 0.9f, 0.2f};
+  o.samples = 1;
+  o.shadows = true;
+  const Image shadowed = shade_image(s.mesh, scene, s.camera, o);
+  const glm::dvec3 l = glm::normalize(glm::dmat3(s.camera.world_from_camera) * glm::dvec3(glm::normalize(o.light_dir)));
+  const float shadow_tone = 0.8f * o.ambient * o.shadow_level;
+  int lit_near_terminator = 0;
+  for (int y = 0; y < s.camera.height; ++y)
+    for (int x = 0; x < s.camera.width; ++x) {
+      const Region r = region_of(s, l, x, y, 0.03);
+      const float v = shadowed.at(x, y).r;
+      if (r == Region::sphere_lit) {
+        ASSERT_GT(v, shadow_tone + 0.05f) << "lit sphere at " << x << "," << y;
+        if (region_of(s, l, x, y) == Region::edge) ++lit_near_terminator;
+      }
+      if (r == Region::sphere_dark) {
+        ASSERT_NEAR(v, shadow_tone, 1e-5f) << "sphere facing away at " << x << "," << y;
+      }
+    }
+  EXPECT_GT(lit_near_terminator, 20);  // the band the old margin left out is really tested
 }
 
 TEST(Shadows, GoochShadowIsCoolAndHatchShadowIsDenser) {
