@@ -4,6 +4,7 @@
 set -euo pipefail
 packages=(
   build-essential cmake ninja-build ccache pkg-config git
+  file  # cpack -G DEB (CPACK_DEBIAN_PACKAGE_SHLIBDEPS) needs the file utility: not in a bare Debian
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libembree-dev libtbb-dev
   libopenimageio-dev openimageio-tools libopenexr-dev
