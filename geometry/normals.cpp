@@ -16,6 +16,7 @@
 #include <tbb/parallel_reduce.h>
 
 #include "geometry/error.h"
+#include "geometry/vertex_corners.h"
 #include "geometry/math.h"
 
 namespace lw {
@@ -34,24 +35,6 @@ double corner_angle(const Mesh& mesh, std::uint32_t f, std::uint32_t k) {
   const glm::dvec3 a = mesh.corner(f, int(k)), b = mesh.corner(f, int(k + 1) % 3), c = mesh.corner(f, int(k + 2) % 3);
   const glm::dvec3 u = b - a, w = c - a;
   return std::atan2(glm::length(glm::cross(u, w)), glm::dot(u, w));
-}
-
-// The corners at each vertex, in ascending corner (hence face) order: a CSR layout.
-struct VertexCorners {
-  std::vector<std::uint32_t> offsets;  // #V + 1
-  std::vector<std::uint32_t> corners;  // #F*3
-};
-
-VertexCorners corners_by_vertex(const Mesh& mesh) {
-  VertexCorners vc;
-  vc.offsets.assign(mesh.positions.size() + 1, 0);
-  for (const glm::uvec3& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k) ++vc.offsets[t[k] + 1];
-  for (std::size_t v = 0; v < mesh.positions.size(); ++v) vc.offsets[v + 1] += vc.offsets[v];
-  vc.corners.resize(3 * mesh.triangles.size());
-  std::vector<std::uint32_t> next(vc.offsets.begin(), vc.offsets.end() - 1);
-  for (std::uint32_t c = 0; c < vc.corners.size(); ++c) vc.corners[next[mesh.triangles[c / 3][c % 3]]++] = c;
-  return vc;
 }
 
 // Scratch space for one vertex's corners, reused across vertices by each thread.
