@@ -627,7 +627,7 @@ void write_outputs(const RenderSettings& settings, const Canvas& canvas, const C
       if (const int block = pixel_grid(settings); block > 0 && shaded)
         composite_strokes_on_grid(*composited, strokes, block, palette);
       else
-        composite_strokes(*composited, strokes);
+        composite_strokes(*composited, strokes, settings.output.line_blend);
     }
     if (is_stdout_path(out)) to_stdout = encode_png_file(*composited, image_write_options(settings, canvas));
     else write_image(*composited, out, image_write_options(settings, canvas));
@@ -745,7 +745,7 @@ void write_outputs_in_bands(const RenderSettings& settings, const Canvas& canvas
       Image band = shading_rows(y0, y1);
       for (auto& pdf : pdfs) pdf->add_shading_rows(band, y0);  // the shading alone, lines above it
       if (rasters.empty()) continue;
-      composite_strokes_rows(band, y0, strokes, stroke_extent);
+      composite_strokes_rows(band, y0, strokes, stroke_extent, settings.output.line_blend);
       for (auto& raster : rasters) raster->write(band);
     }
     for (auto& raster : rasters) raster->finish();

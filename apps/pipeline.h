@@ -15,6 +15,7 @@
 #include "geometry/ray_scene.h"
 #include "geometry/polyline.h"
 #include "geometry/topology.h"
+#include "shading/composite.h"
 #include "shading/image.h"
 #include "lines/chain.h"
 #include "lines/extract.h"
@@ -84,6 +85,7 @@ struct OutputSettings {
   // (band_rows_for); -1: the whole image at once (as write_outputs; --svg-shading does so too).
   int band_rows = 0;
   std::string stdout_format = "svg";   // the output "-" (standard output): svg, png or pdf
+  LineBlend line_blend = LineBlend::srgb;  // how raster line edges mix with the shading
 };
 
 // "-" as an output: standard output (OutputSettings::stdout_format), written once every file

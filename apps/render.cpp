@@ -36,7 +36,7 @@ struct RenderCommandArgs {
   std::string lines = "default", contours = "auto", pens = "one";
   bool hidden = false, exact_visibility = false, no_hidden_dash = false;
   std::optional<int> qi_max;
-  std::string texture, backend = "cpu", bvh_quality;
+  std::string texture, backend = "cpu", bvh_quality, line_blend;
   bool timings = false, line_stats = false;
   std::string timings_json;  // --timings-json FILE
   std::optional<int> threads;  // --threads: cores the whole run may use
@@ -211,6 +211,7 @@ void apply(RenderCommandArgs& a) {
   if (a.bvh_quality == "low") s.bvh_quality = BvhQuality::low;
   if (a.bvh_quality == "medium") s.bvh_quality = BvhQuality::medium;
   if (a.bvh_quality == "high") s.bvh_quality = BvhQuality::high;
+  if (a.line_blend == "linear") s.output.line_blend = LineBlend::linear;
   if (!s.shading && !s.lines.enabled) throw InputError("--style none with --lines none draws nothing");
 }
 
@@ -387,6 +388,11 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
                      "band; -1: the whole image at once)")
       ->check(finite_range(-1, kMaxImageSide));
   output->add_flag("--svg-shading", s.output.svg_shading, "Embed the shading under the SVG line art");
+  output->add_option("--line-blend", args->line_blend,
+                     "How anti-aliased line edges mix with the shading in PNG, TIFF, EXR and JPEG: srgb (default), "
+                     "in display values as SVG and PDF viewers draw lines, so the raster carries the SVG's ink; or "
+                     "linear, in linear light (lighter edges, about a sixth less ink)")
+      ->check(one_of({"srgb", "linear"}));
   output->add_flag("--plotter", s.output.plotter,
                    "Plotter-ready SVG: chains merged, duplicates removed, simplified, ordered to cut pen-up travel");
   output->add_option("--pens", args->pens, "Plotter pen layers: one, type, type-visibility or colour");

@@ -176,7 +176,7 @@ struct Drawing {
   py::object image() const {
     if (!shading) return py::none();
     Image composited = *shading;
-    composite_strokes(composited, strokes);
+    composite_strokes(composited, strokes, settings.output.line_blend);
     py::array_t<float> array({py::ssize_t(composited.height), py::ssize_t(composited.width), py::ssize_t(4)});
     std::copy_n(&composited.pixels[0][0], composited.pixels.size() * 4, array.mutable_data());
     return py::object(std::move(array));

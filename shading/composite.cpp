@@ -16,17 +16,17 @@
 
 // How this file avoids sRGB/linear mistakes
 // -----------------------------------------
-// cairo blends whatever numbers it is given as if they were linear, and its 8-bit buffers are
-// too coarse for linear colour (dark linear values band). So cairo is never given a colour
-// here: every group of same-coloured strokes is drawn in opaque white into an A8 surface,
-// which then holds pure geometric coverage, a fraction of the pixel's area and so a linear
-// quantity by nature, in [0, 1] with 1/255 steps that only matter on anti-aliased edges. The
-// blend happens afterwards, in float, in linear light, on premultiplied values:
+// cairo blends whatever numbers it is given, and its 8-bit buffers are too coarse for linear
+// colour (dark linear values band). So cairo is never given a colour here: every group of
+// same-coloured strokes is drawn in opaque white into an A8 surface, which then holds pure
+// geometric coverage (a fraction of the pixel's area) in [0, 1] with 1/255 steps that only
+// matter on anti-aliased edges. The blend happens afterwards, in float, on premultiplied values:
 //     out = colour * (alpha * coverage) + out * (1 - alpha * coverage)
-// A half-covered edge pixel of a black line over white becomes linear 0.5 (sRGB 0.74): the
-// physically right grey, where blending in sRGB would give 0.5 sRGB (linear 0.21), making
-// anti-aliased lines look too heavy and jagged. The image is converted to sRGB only when an
-// 8-bit file is written (shading/image_io.cpp, and srgb_surface below for PDF and PNG embeds).
+// either on linear values (LineBlend::linear) or on sRGB-encoded ones (LineBlend::srgb, the
+// default), the numbers every SVG and PDF viewer blends, so that a PNG and the SVG of the same
+// drawing carry the same ink. Fully covered pixels get the line's colour either way; the image
+// stays linear and is converted to sRGB only when an 8-bit file is written
+// (shading/image_io.cpp, and srgb_surface below for PDF and PNG embeds).
 
 namespace lw {
 
@@ -80,6 +80,22 @@ std::vector<std::vector<std::size_t>> colour_groups(const std::vector<Stroke>& s
   return groups;
 }
 
+glm::vec3 srgb_encoded(const glm::vec3& linear) {
+  return {srgb_from_linear(linear.r), srgb_from_linear(linear.g), srgb_from_linear(linear.b)};
+}
+
+// `line` (straight sRGB) at opacity `a` over `under` (premultiplied linear), mixed as a viewer
+// mixes premultiplied sRGB values; the result is premultiplied linear again.
+glm::vec4 blend_in_srgb(const glm::vec3& line, float a, const glm::vec4& under) {
+  const float out_alpha = a + under.a * (1.0f - a);
+  if (out_alpha <= 0.0f) return glm::vec4(0.0f);
+  glm::vec3 mixed = line * a;
+  if (under.a > 0.0f) mixed += srgb_encoded(glm::vec3(under) / under.a) * (under.a * (1.0f - a));
+  mixed /= out_alpha;
+  return glm::vec4(linear_from_srgb(mixed.r), linear_from_srgb(mixed.g), linear_from_srgb(mixed.b), 1.0f) *
+         out_alpha;
+}
+
 void check_width_profiles(const std::vector<Stroke>& strokes) {
   for (const Stroke& s : strokes) LW_CHECK(s.widths_px.empty() || s.widths_px.size() == s.line.points.size());
 }
@@ -110,7 +126,8 @@ StrokeRows stroke_rows(const std::vector<Stroke>& strokes) {
   return rows;
 }
 
-void composite_strokes_rows(Image& band, int y0, const std::vector<Stroke>& strokes, const StrokeRows& rows) {
+void composite_strokes_rows(Image& band, int y0, const std::vector<Stroke>& strokes, const StrokeRows& rows,
+                            LineBlend blend) {
   check_width_profiles(strokes);
   if (band.width <= 0 || band.height <= 0) return;
   LW_CHECK(rows.top.size() == strokes.size());
@@ -123,20 +140,24 @@ void composite_strokes_rows(Image& band, int y0, const std::vector<Stroke>& stro
     SurfacePtr layer = coverage_surface(band.width, band.height, strokes, group, y0);
     const unsigned char* data = cairo_image_surface_get_data(layer.get());
     const int stride = cairo_image_surface_get_stride(layer.get());
+    const glm::vec3 encoded_colour = srgb_encoded(glm::vec3(colour));
     tbb::parallel_for(0, band.height, [&](int y) {
       const unsigned char* row = data + std::ptrdiff_t(y) * stride;
       for (int x = 0; x < band.width; ++x) {
         if (row[x] == 0) continue;
         const float coverage = float(row[x]) * (1.0f / 255.0f);
         glm::vec4& dst = band.at(x, y);
-        dst = premultiplied * coverage + dst * (1.0f - colour.a * coverage);
+        if (blend == LineBlend::srgb && colour.a * coverage < 1.0f)
+          dst = blend_in_srgb(encoded_colour, colour.a * coverage, dst);
+        else
+          dst = premultiplied * coverage + dst * (1.0f - colour.a * coverage);
       }
     });
   }
 }
 
-void composite_strokes(Image& shading, const std::vector<Stroke>& strokes) {
-  composite_strokes_rows(shading, 0, strokes, stroke_rows(strokes));
+void composite_strokes(Image& shading, const std::vector<Stroke>& strokes, LineBlend blend) {
+  composite_strokes_rows(shading, 0, strokes, stroke_rows(strokes), blend);
 }
 
 namespace {

@@ -1,5 +1,5 @@
 // The outputs of one render agree with each other: the raster lines and the SVG (rendered by
-// rsvg-convert) cover the same pixels; the PDF page has the requested size.
+// rsvg-convert) cover the same pixels and carry the same ink; the PDF page has the requested size.
 #include <gtest/gtest.h>
 
 
@@ -25,17 +25,14 @@ std::vector<bool> ink_mask(const fs::path& png, int& width, int& height) {
   width = image.width;
   height = image.height;
   std::vector<bool> mask(std::size_t(width) * std::size_t(height));
-  auto linear = [](unsigned char v) {
-    const double c = v / 255.0;
-    return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
-  };
   for (std::size_t i = 0; i < mask.size(); ++i) {
     const unsigned char* p = &image.data[i * 4];
-    // Ink in linear light over white paper (rsvg leaves the background transparent and the
-    // raster is already over white): the same coverage test for both.
+    // The value a viewer shows over white paper, mixed in sRGB as viewers mix (rsvg leaves the
+    // background transparent; the raster is already over white): the same test for both. The
+    // threshold takes in the grey hidden lines (sRGB 0.6) where they are more than half covered.
     const double alpha = p[3] / 255.0;
-    const double value = alpha * (linear(p[0]) + linear(p[1]) + linear(p[2])) / 3.0 + (1.0 - alpha);
-    mask[i] = value < 0.5;
+    const double value = alpha * (p[0] + p[1] + p[2]) / (3.0 * 255.0) + (1.0 - alpha);
+    mask[i] = value < 0.8;
   }
   return mask;
 }
@@ -64,6 +61,53 @@ TEST(Outputs, RasterLinesAndSvgCoverTheSamePixels) {
   }
   ASSERT_GT(either, 2000u);  // there are lines to compare
   EXPECT_GE(double(both) / double(either), 0.95) << both << " / " << either;
+}
+
+// Ink as a viewer shows it: the sum over pixels of 1 - the displayed (sRGB) value, over white.
+double displayed_ink(const fs::path& png) {
+  const lw::testing::Rgba8 image = lw::testing::read_rgba8(png);
+  if (!image.ok()) return -1.0;
+  double ink = 0;
+  for (std::size_t i = 0; i < std::size_t(image.width) * std::size_t(image.height); ++i) {
+    const unsigned char* p = &image.data[i * 4];
+    const double alpha = p[3] / 255.0, value = (p[0] + p[1] + p[2]) / (3.0 * 255.0);
+    ink += alpha * (1.0 - value);
+  }
+  return ink;
+}
+
+// Issue 17: the PNG's lines weigh what the SVG's lines weigh in a viewer (within 5% of ink),
+// lines alone and over the shading (the SVG embedding it), because raster edges blend in sRGB
+// as viewers blend them. --line-blend linear, the physical mean of each pixel, is lighter.
+TEST(Outputs, RasterLinesCarryTheInkTheSvgShows) {
+  const fs::path dir = scratch_dir();
+  const fs::path mesh = dir / "scene.obj";
+  Mesh scene = make_hex_nut(1.0, 0.5, 0.6, 6);
+  append_mesh(scene, make_uv_sphere({2.5, 0.5, 0}, 0.8, 24, 48));
+  write_obj(mesh, scene);
+  struct Case {
+    std::vector<std::string> options;
+    double min_ratio, max_ratio;
+  };
+  const std::vector<Case> cases = {
+      {{"--style", "none", "--hidden"}, 0.95, 1.05},
+      {{"--style", "toon", "--svg-shading"}, 0.95, 1.05},
+      {{"--style", "none", "--hidden", "--line-blend", "linear"}, 0.5, 0.92},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> args{"render", mesh.string(), "--size", "600x400", "-o", (dir / "lines.png").string(),
+                                  "-o", (dir / "lines.svg").string()};
+    args.insert(args.end(), c.options.begin(), c.options.end());
+    const auto result = run_linework(args);
+    ASSERT_EQ(result.exit_code, 0) << result.output;
+    const std::string convert = "rsvg-convert -b white -w 600 -h 400 '" + (dir / "lines.svg").string() + "' -o '" +
+                                (dir / "rsvg.png").string() + "'";
+    ASSERT_EQ(std::system(convert.c_str()), 0) << "rsvg-convert (librsvg2-bin) is needed: run scripts/install-deps.sh";
+    const double raster = displayed_ink(dir / "lines.png"), svg = displayed_ink(dir / "rsvg.png");
+    ASSERT_GT(svg, 2000.0) << "there are lines to compare";
+    EXPECT_GE(raster / svg, c.min_ratio) << c.options.back() << ": raster " << raster << " svg " << svg;
+    EXPECT_LE(raster / svg, c.max_ratio) << c.options.back() << ": raster " << raster << " svg " << svg;
+  }
 }
 
 TEST(Outputs, PdfPageHasTheRequestedSizeAndRasterTheRequestedDpi) {

@@ -1,4 +1,4 @@
-// Raster compositing: strokes cover the area their width says, blend in linear light, keep the
+// Raster compositing: strokes cover the area their width says, blend in sRGB (or linear light), keep the
 // dash duty cycle, and cover the same pixels as the exact geometry and as rsvg-convert's
 // rendering of the same strokes. Page sizes and the DPI written into PNG and TIFF files.
 #include <gtest/gtest.h>
@@ -11,6 +11,7 @@
 
 
 #include "geometry/error.h"
+#include "geometry/math.h"
 #include "shading/composite.h"
 #include "shading/image.h"
 #include "shading/page.h"
@@ -126,12 +127,13 @@ TEST(Composite, StrokeOfWidthWCoversItsArea) {
   EXPECT_NEAR(sum(ring), 2 * std::numbers::pi * 60 * 3, 0.02 * 2 * std::numbers::pi * 60 * 3);
 }
 
-TEST(Composite, BlendsInLinearLight) {
+TEST(Composite, BlendsInLinearLightWhenAsked) {
+  const LineBlend linear = LineBlend::linear;
   // Half-transparent black over linear white: exactly linear 0.5 where fully covered.
   Image image(60, 20, glm::vec4(1.0f));
   Stroke s = make_stroke({{5, 10}, {55, 10}}, false, 6);
   s.style.color = {0, 0, 0, 0.5f};
-  composite_strokes(image, {s});
+  composite_strokes(image, {s}, linear);
   EXPECT_NEAR(image.at(30, 10).r, 0.5f, 1e-6f);
   EXPECT_NEAR(image.at(30, 10).a, 1.0f, 1e-6f);
   EXPECT_EQ(image.at(30, 2).r, 1.0f);  // untouched
@@ -139,7 +141,7 @@ TEST(Composite, BlendsInLinearLight) {
   // (blending in sRGB would make the two partly covered edge pixels count about double).
   // cairo samples 15 sub-rows per pixel, so each horizontal edge is good to 1/30 px.
   Image white(60, 20, glm::vec4(1.0f));
-  composite_strokes(white, {make_stroke({{5, 10.2}, {55, 10.2}}, false, 2.5)});
+  composite_strokes(white, {make_stroke({{5, 10.2}, {55, 10.2}}, false, 2.5)}, linear);
   double ink = 0;
   for (int y = 0; y < 20; ++y) ink += 1.0 - white.at(30, y).r;
   EXPECT_NEAR(ink, 2.5, 0.07);
@@ -147,13 +149,56 @@ TEST(Composite, BlendsInLinearLight) {
   Image clear(60, 20);
   Stroke red = make_stroke({{5, 10.3}, {55, 10.3}}, false, 6);
   red.style.color = {0.8f, 0.1f, 0.0f, 1.0f};
-  composite_strokes(clear, {red});
+  composite_strokes(clear, {red}, linear);
   EXPECT_NEAR(clear.at(30, 10).r, 0.8f, 1e-6f);
   EXPECT_NEAR(clear.at(30, 10).a, 1.0f, 1e-6f);
   const glm::vec4 edge = clear.at(30, 7);  // the stroke's edge (y = 7.3) crosses this pixel
   EXPECT_GT(edge.a, 0.0f);
   EXPECT_LT(edge.a, 1.0f);
   EXPECT_NEAR(edge.r, 0.8f * edge.a, 1e-6f);
+}
+
+// The default: edges mix in sRGB-encoded values, as cairo, rsvg and PDF viewers mix them.
+TEST(Composite, BlendsInDisplayValuesByDefault) {
+  const auto srgb = [](float linear) { return srgb_from_linear(linear); };
+  // Half-transparent black over white: sRGB 0.5 where fully covered (linear 0.214).
+  Image image(60, 20, glm::vec4(1.0f));
+  Stroke s = make_stroke({{5, 10}, {55, 10}}, false, 6);
+  s.style.color = {0, 0, 0, 0.5f};
+  composite_strokes(image, {s});
+  EXPECT_NEAR(srgb(image.at(30, 10).r), 0.5f, 1e-5f);
+  EXPECT_NEAR(image.at(30, 10).a, 1.0f, 1e-6f);
+  EXPECT_EQ(image.at(30, 2).r, 1.0f);  // untouched
+  // Opaque black 2.5 px wide across a column: the ink removed, in display values, is the width.
+  Image white(60, 20, glm::vec4(1.0f));
+  composite_strokes(white, {make_stroke({{5, 10.2}, {55, 10.2}}, false, 2.5)});
+  double ink = 0, linear_ink = 0;
+  for (int y = 0; y < 20; ++y) {
+    ink += 1.0 - srgb(white.at(30, y).r);
+    linear_ink += 1.0 - white.at(30, y).r;
+  }
+  EXPECT_NEAR(ink, 2.5, 0.07);
+  EXPECT_GT(linear_ink, 2.5 + 0.1);  // in linear light the edge pixels are darker than their area share
+  // A coloured edge over a coloured background: the sRGB mix of the two, a the coverage.
+  Image blue(60, 20, glm::vec4(0.05f, 0.2f, 0.6f, 1.0f));
+  Stroke red = make_stroke({{5, 10.3}, {55, 10.3}}, false, 6);
+  red.style.color = {0.8f, 0.1f, 0.0f, 1.0f};
+  composite_strokes(blue, {red});
+  const std::vector<float> coverage = stroke_coverage(60, 20, {red});
+  const float a = coverage[7 * 60 + 30];
+  ASSERT_GT(a, 0.05f);
+  ASSERT_LT(a, 0.95f);
+  const glm::vec4 edge = blue.at(30, 7);
+  EXPECT_NEAR(srgb(edge.r), srgb(0.8f) * a + srgb(0.05f) * (1 - a), 1e-5f);
+  EXPECT_NEAR(srgb(edge.g), srgb(0.1f) * a + srgb(0.2f) * (1 - a), 1e-5f);
+  EXPECT_NEAR(srgb(edge.b), srgb(0.0f) * a + srgb(0.6f) * (1 - a), 1e-5f);
+  EXPECT_NEAR(blue.at(30, 10).r, 0.8f, 1e-6f);  // fully covered: the line's colour
+  // Over a transparent image: premultiplied, the colour as a viewer would show it.
+  Image clear(60, 20);
+  composite_strokes(clear, {red});
+  const glm::vec4 over_nothing = clear.at(30, 7);
+  EXPECT_NEAR(over_nothing.a, a, 1e-6f);
+  EXPECT_NEAR(over_nothing.r / over_nothing.a, 0.8f, 1e-5f);
 }
 
 TEST(Composite, LaterColoursGoOnTop) {

@@ -62,14 +62,8 @@ TEST(Pdf, PageHasTheRequestedSize) {
   }
 }
 
-// Ink coverage over white. The raster blends in linear light, so its coverage is the linear
-// darkness; PDF renderers blend anti-aliased edges in sRGB, so there coverage is the sRGB one
-// (comparing both in linear would count poppler's edges about twice as dark).
-std::vector<float> linear_darkness(const Image& image) {
-  std::vector<float> d(image.pixels.size());
-  for (std::size_t i = 0; i < d.size(); ++i) d[i] = 1.0f - image.pixels[i].g;
-  return d;
-}
+// Ink coverage over white, in display (sRGB) values: PDF renderers blend anti-aliased edges in
+// sRGB, and so does the raster by default (LineBlend::srgb).
 std::vector<float> srgb_darkness(const Image& image) {
   std::vector<float> d(image.pixels.size());
   for (std::size_t i = 0; i < d.size(); ++i) d[i] = 1.0f - srgb_from_linear(image.pixels[i].g);
@@ -111,7 +105,7 @@ TEST(Pdf, LinesLandWhereTheRasterPutsThemAndTheShadingIsUnderneath) {
   composite_strokes(raster, strokes);
   write_image(raster, folder / "raster.png");
   // Lines: the same dark pixels (the red block is dark in green too, so compare outside it).
-  std::vector<float> a = srgb_darkness(page), b = linear_darkness(raster);
+  std::vector<float> a = srgb_darkness(page), b = srgb_darkness(raster);
   for (int y = h / 2 - 3; y < h; ++y)
     for (int x = w / 2 - 3; x < w; ++x) a[std::size_t(y) * std::size_t(w) + std::size_t(x)] = b[std::size_t(y) * std::size_t(w) + std::size_t(x)] = 0;
   const double score = iou(a, b);
