@@ -697,22 +697,24 @@ void write_outputs_in_bands(const RenderSettings& settings, const Canvas& canvas
   const int width = canvas.width, height = canvas.height;
   const int rows = band_rows_for(settings, shade, width, height);
   double shade_seconds = 0, shade_cpu = 0;
-  const auto timed_shade = [&](int y0, int y1) {
+  const auto timed_shade = [&](int y0, int y1, Image& band) {
     const auto start = std::chrono::steady_clock::now();
     const double cpu_start = process_cpu_seconds();
-    Image band = shader->shade(y0, y1, report.shading);
+    shader->shade_into(y0, y1, band, report.shading);
     shade_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     shade_cpu += process_cpu_seconds() - cpu_start;
-    return band;
   };
   const auto start = std::chrono::steady_clock::now();
   const double cpu_start = process_cpu_seconds();
   // The pixel pass (whole blocks over the paper, a palette, lines on its grid) is made whole:
   // render() does not band it.
   LW_CHECK(shader == nullptr || !has_pixel_pass(shade));
-  const auto shading_rows = [&](int y0, int y1) {
-    if (shader == nullptr) return Image(width, y1 - y0, glm::vec4(1.0f));
-    return timed_shade(y0, y1);
+  // One band's memory, reused by every band (see RowShader::shade_into).
+  const auto shading_rows = [&](int y0, int y1, Image& band) {
+    if (shader != nullptr) return timed_shade(y0, y1, band);
+    band.width = width;
+    band.height = y1 - y0;
+    band.pixels.assign(std::size_t(width) * std::size_t(y1 - y0), glm::vec4(1.0f));
   };
 
   std::vector<fs::path> banded, svgs;
@@ -740,9 +742,10 @@ void write_outputs_in_bands(const RenderSettings& settings, const Canvas& canvas
     }
     // Lines-only PDFs and SVGs need no rows at all.
     const bool rows_needed = !rasters.empty() || (!pdfs.empty() && shader != nullptr);
+    Image band;
     for (int y0 = 0; rows_needed && y0 < height; y0 += rows) {
       const int y1 = std::min(height, y0 + rows);
-      Image band = shading_rows(y0, y1);
+      shading_rows(y0, y1, band);
       for (auto& pdf : pdfs) pdf->add_shading_rows(band, y0);  // the shading alone, lines above it
       if (rasters.empty()) continue;
       composite_strokes_rows(band, y0, strokes, stroke_extent, settings.output.line_blend);

@@ -13,6 +13,7 @@
 #include "geometry/error.h"
 #include "geometry/math.h"
 #include "shading/shade.h"
+#include "shading/srgb8.h"
 
 // How this file avoids sRGB/linear mistakes
 // -----------------------------------------
@@ -320,6 +321,11 @@ cairo_surface_t* srgb_surface(const Image& image) {
       const float a = std::clamp(p.a, 0.0f, 1.0f);
       if (a <= 0.0f) {
         row[x] = 0;
+        continue;
+      }
+      if (a >= 1.0f) {  // the common case: opaque
+        row[x] = 0xffu << 24 | std::uint32_t(srgb8_from_linear(p.r)) << 16 |
+                 std::uint32_t(srgb8_from_linear(p.g)) << 8 | srgb8_from_linear(p.b);
         continue;
       }
       // Unpremultiply, encode to sRGB, premultiply again in the encoded space (cairo's format).

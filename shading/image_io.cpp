@@ -18,6 +18,7 @@
 #include "shading/image.h"
 #include "shading/oiio/oiio_plugin.h"
 #include "shading/png_io.h"
+#include "shading/srgb8.h"
 #include "shading/source_date.h"
 
 namespace lw {
@@ -39,34 +40,25 @@ glm::vec4 display_value(const glm::vec4& premultiplied, bool keep_alpha) {
   return {srgb_from_linear(v.r), srgb_from_linear(v.g), srgb_from_linear(v.b), std::clamp(v.a, 0.0f, 1.0f)};
 }
 
-// 8-bit sRGB encoding by table: powf for 12 million channels costs more than the PNG's
-// compression. 2^16 buckets over [0, 1]: the curve's steepest slope (12.92) moves the exact
-// result by at most 0.05 of a level across a bucket, so a bucket's value is the exact encoding
-// of its centre, at most one level off right at a rounding boundary.
-std::uint8_t srgb_byte(float linear) {
-  static const std::vector<std::uint8_t> table = [] {
-    std::vector<std::uint8_t> t(65536);
-    for (std::size_t i = 0; i < t.size(); ++i)
-      t[i] = std::uint8_t(std::lround(srgb_from_linear(float(i) / 65535.0f) * 255.0f));
-    return t;
-  }();
-  const float c = std::clamp(linear, 0.0f, 1.0f);  // NaN becomes 0 below
-  return table[c > 0.0f ? std::size_t(c * 65535.0f + 0.5f) : 0];
-}
-
-std::vector<std::uint8_t> quantize8(const Image& image, bool keep_alpha) {
+// Into `data`, whose memory is reused from band to band (ImageRowWriter).
+void quantize8_into(const Image& image, bool keep_alpha, std::vector<std::uint8_t>& data) {
   const int channels = keep_alpha ? 4 : 3;
-  std::vector<std::uint8_t> data(image.pixels.size() * std::size_t(channels));
+  data.resize(image.pixels.size() * std::size_t(channels));  // every byte is written below
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, image.pixels.size(), 1 << 14), [&](const auto& range) {
     for (std::size_t i = range.begin(); i != range.end(); ++i) {
       const glm::vec4 v = straight_value(image.pixels[i], keep_alpha);
       std::uint8_t* out = &data[i * std::size_t(channels)];
-      out[0] = srgb_byte(v.r);
-      out[1] = srgb_byte(v.g);
-      out[2] = srgb_byte(v.b);
-      if (keep_alpha) out[3] = std::uint8_t(std::lround(std::clamp(v.a, 0.0f, 1.0f) * 255.0f));
+      out[0] = srgb8_from_linear(v.r);
+      out[1] = srgb8_from_linear(v.g);
+      out[2] = srgb8_from_linear(v.b);
+      if (keep_alpha) out[3] = std::uint8_t(std::clamp(v.a, 0.0f, 1.0f) * 255.0f + 0.5f);  // lround, for [0, 255]
     }
   });
+}
+
+std::vector<std::uint8_t> quantize8(const Image& image, bool keep_alpha) {
+  std::vector<std::uint8_t> data;
+  quantize8_into(image, keep_alpha, data);
   return data;
 }
 
@@ -238,6 +230,7 @@ struct ImageRowWriter::State {
   const OiioPlugin* plugin = nullptr;
   LwOiioWriter* oiio = nullptr;  // closed by finish or the destructor
   std::string date_time;
+  std::vector<std::uint8_t> bytes8;  // the band being written, memory kept for the next
 };
 
 ImageRowWriter::ImageRowWriter(const fs::path& path, int width, int height, const ImageWriteOptions& options)
@@ -294,14 +287,14 @@ void ImageRowWriter::write(const Image& rows) {
   State& s = *state_;
   LW_CHECK(rows.width == s.width && s.rows_written + rows.height <= s.height);
   if (rows.height == 0) return;
-  std::vector<std::uint8_t> bytes8;
+  std::vector<std::uint8_t>& bytes8 = s.bytes8;
   std::vector<std::uint16_t> bytes16;
   const void* pixels = rows.pixels.data();
   if (s.bits == 16 && !s.exr) {
     bytes16 = quantize<std::uint16_t>(rows, s.keep_alpha, 65535.0f);
     pixels = bytes16.data();
   } else if (!s.exr) {
-    bytes8 = quantize8(rows, s.keep_alpha);
+    quantize8_into(rows, s.keep_alpha, bytes8);
     pixels = bytes8.data();
   }
   if (s.png) {

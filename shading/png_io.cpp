@@ -59,27 +59,53 @@ int paeth(int a, int b, int c) {
 // magnitudes. out holds the filter type byte then the filtered row.
 void filter_row(const std::uint8_t* row, const std::uint8_t* above, std::size_t n, std::size_t bpp,
                 std::uint8_t* out, std::vector<std::uint8_t>& scratch) {
-  scratch.resize(4 * n);
+  scratch.assign(5 * n, 0);  // four filtered rows, then a row of zeros above the first row
   std::uint8_t* sub = scratch.data();
   std::uint8_t* up = sub + n;
   std::uint8_t* avg = up + n;
   std::uint8_t* pth = avg + n;
+  if (above == nullptr) above = pth + n;
+  const auto mag = [](std::uint8_t v) { return std::uint32_t(v < 128 ? v : 256 - v); };
   std::array<std::uint64_t, 5> cost{};
-  for (std::size_t i = 0; i < n; ++i) {
-    const int x = row[i];
-    const int a = i >= bpp ? row[i - bpp] : 0;
-    const int b = above ? above[i] : 0;
-    const int c = (above && i >= bpp) ? above[i - bpp] : 0;
-    sub[i] = std::uint8_t(x - a);
+  // The first pixel has no left neighbour (a = c = 0); the rest, without a branch per byte,
+  // in runs short enough that 32-bit sums cannot overflow.
+  for (std::size_t i = 0; i < std::min(bpp, n); ++i) {
+    const int x = row[i], b = above[i];
+    sub[i] = std::uint8_t(x);
     up[i] = std::uint8_t(x - b);
-    avg[i] = std::uint8_t(x - ((a + b) >> 1));
-    pth[i] = std::uint8_t(x - paeth(a, b, c));
-    const auto mag = [](std::uint8_t v) { return std::uint64_t(v < 128 ? v : 256 - v); };
+    avg[i] = std::uint8_t(x - (b >> 1));
+    pth[i] = std::uint8_t(x - paeth(0, b, 0));
+  }
+  for (std::size_t i = 0; i < std::min(bpp, n); ++i) {
     cost[0] += mag(row[i]);
     cost[1] += mag(sub[i]);
     cost[2] += mag(up[i]);
     cost[3] += mag(avg[i]);
     cost[4] += mag(pth[i]);
+  }
+  constexpr std::size_t kRun = 1 << 20;
+  for (std::size_t begin = bpp; begin < n; begin += kRun) {
+    const std::size_t end = std::min(n, begin + kRun);
+    std::uint32_t c0 = 0, c1 = 0, c2 = 0, c3 = 0, c4 = 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      const int x = row[i], a = row[i - bpp], b = above[i], c = above[i - bpp];
+      const int pa = std::abs(b - c), pb = std::abs(a - c), pc = std::abs(a + b - 2 * c);
+      const int predicted = (pa <= pb && pa <= pc) ? a : (pb <= pc ? b : c);
+      sub[i] = std::uint8_t(x - a);
+      up[i] = std::uint8_t(x - b);
+      avg[i] = std::uint8_t(x - ((a + b) >> 1));
+      pth[i] = std::uint8_t(x - predicted);
+      c0 += mag(std::uint8_t(x));
+      c1 += mag(sub[i]);
+      c2 += mag(up[i]);
+      c3 += mag(avg[i]);
+      c4 += mag(pth[i]);
+    }
+    cost[0] += c0;
+    cost[1] += c1;
+    cost[2] += c2;
+    cost[3] += c3;
+    cost[4] += c4;
   }
   const auto best = std::size_t(std::min_element(cost.begin(), cost.end()) - cost.begin());
   out[0] = std::uint8_t(best);
@@ -226,7 +252,8 @@ void PngRowWriter::compress(const std::uint8_t* data, int rows) {
   // The window before these rows, then their filtered bytes: one buffer, so a band's
   // dictionary is simply the 32 KiB before it.
   const std::size_t window = window_.size();
-  std::vector<std::uint8_t> filtered(window + stride * std::size_t(rows));
+  std::vector<std::uint8_t>& filtered = filtered_;
+  filtered.resize(window + stride * std::size_t(rows));  // every byte is written below
   std::copy(window_.begin(), window_.end(), filtered.begin());
   tbb::parallel_for(0, band_count, [&](int b) {
     std::vector<std::uint8_t> scratch;

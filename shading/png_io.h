@@ -87,6 +87,7 @@ class PngRowWriter {
   std::vector<std::uint8_t> raw_;       // pending rows, big-endian file bytes
   std::vector<std::uint8_t> previous_;  // the last row handed in (the filter's "above")
   std::vector<std::uint8_t> window_;    // the last 32 KiB of the filtered stream so far
+  std::vector<std::uint8_t> filtered_;  // the window and the rows being compressed (memory kept)
   unsigned long adler_ = 1;
 };
 

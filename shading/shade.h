@@ -233,6 +233,9 @@ class RowShader {
   int height() const;
   // Rows [y0, y1) as a width x (y1 - y0) image; adds what it cast to `stats`.
   Image shade(int y0, int y1, ShadeStats& stats) const;
+  // The same into `out`, whose memory is reused: band after band of a print-size image, a
+  // fresh 64 MB image each time is page faults and zeroing (a tenth of such a run here).
+  void shade_into(int y0, int y1, Image& out, ShadeStats& stats) const;
 
  private:
   struct State;

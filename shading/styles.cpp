@@ -692,6 +692,12 @@ int RowShader::width() const { return state_->samples.camera.width; }
 int RowShader::height() const { return state_->samples.camera.height; }
 
 Image RowShader::shade(int row_begin, int row_end, ShadeStats& stats) const {
+  Image image;
+  shade_into(row_begin, row_end, image, stats);
+  return image;
+}
+
+void RowShader::shade_into(int row_begin, int row_end, Image& image, ShadeStats& stats) const {
   const State& state = *state_;
   const ShadeOptions& options = state.options;
   const SampleContext& samples = state.samples;
@@ -704,7 +710,9 @@ Image RowShader::shade(int row_begin, int row_end, ShadeStats& stats) const {
   LW_CHECK(0 <= row_begin && row_begin <= row_end && row_end <= camera.height);
 
   const glm::vec4 background = state.background;
-  Image image(camera.width, row_end - row_begin);
+  image.width = camera.width;
+  image.height = row_end - row_begin;
+  image.pixels.resize(std::size_t(image.width) * std::size_t(image.height));  // every pixel is written below
   // Tiles of 32: the first samples of a one-pixel border are traced twice (by both tiles),
   // 13% extra at 32 against 27% at 16.
   constexpr int kTile = 32;
@@ -809,7 +817,6 @@ Image RowShader::shade(int row_begin, int row_end, ShadeStats& stats) const {
   stats.primary_rays += rays_traced.load();
   stats.reused_hits += hits_reused.load();
   stats.samples += std::size_t(camera.width) * std::size_t(row_end - row_begin) * std::size_t(n);
-  return image;
 }
 
 ShadeResult shade_image_with_stats(const Mesh& mesh, const RayScene& scene, const Camera& camera,
