@@ -6,6 +6,8 @@
 
 #include "apps/numbers.h"
 #include "geometry/error.h"
+#include "shading/palette.h"
+#include "shading/shade.h"
 
 namespace lw {
 
@@ -53,6 +55,16 @@ glm::dvec3 parse_vec3(const std::string& option, const std::string& text) {
     throw InputError(option + " " + text + ": expected three numbers x,y,z, e.g. 1,2.5,-3");
   for (int i = 0; i < 3; ++i) check_number(option + " " + text + ": coordinate", v[i], -kMaxCoordinate, kMaxCoordinate);
   return v;
+}
+
+void apply_palette(const std::string& text, PixelateParams& p) {
+  if (!text.empty() && text.find_first_not_of("0123456789") == std::string::npos) {
+    const long n = text.size() > 4 ? 100000 : std::stol(text);
+    if (n < 1 || n > 256) throw InputError("--palette " + text + ": a colour count must be in 1..256 (or give a palette file)");
+    p.palette_colors = int(n);
+    return;
+  }
+  p.palette = read_palette_file(text);
 }
 
 }  // namespace lw

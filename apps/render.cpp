@@ -91,17 +91,6 @@ nlohmann::json timings_json(const RenderReport& report, const RenderSettings& se
   return out;
 }
 
-// --palette N (a colour count, median cut) or FILE (a GIMP .gpl or hex list).
-void apply_palette(const std::string& text, PixelateParams& p) {
-  if (!text.empty() && text.find_first_not_of("0123456789") == std::string::npos) {
-    const long n = text.size() > 4 ? 100000 : std::stol(text);
-    if (n < 1 || n > 256) throw InputError("--palette " + text + ": a colour count must be in 1..256 (or give a palette file)");
-    p.palette_colors = int(n);
-    return;
-  }
-  p.palette = read_palette_file(text);
-}
-
 // --gooch-cool / --gooch-warm: one number (the paper's b or y: blue (0,0,b), yellow (y,y,0)),
 // three numbers r,g,b (linear, added as the paper adds its tones), or #rrggbb (sRGB).
 glm::vec3 parse_gooch_tone(const std::string& option, const std::string& text, bool cool) {

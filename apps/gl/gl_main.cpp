@@ -5,6 +5,10 @@
 #include "apps/gl/gl_commands.h"
 #include "apps/huge_pages.h"
 #include "apps/pipeline.h"
+#include <cstdio>
+
+#include "shading/gl/framebuffer.h"
+#include "shading/gl/gl_context.h"
 #include "shading/gl/render_gl.h"
 
 namespace {
@@ -14,6 +18,14 @@ lw::Image render_with_gl(const lw::Mesh& mesh, const lw::Topology& topology, con
   lw::GlOptions gl;
   gl.shade = shade;
   gl.outlines = outlines;
+  // --samples beyond GL_MAX_SAMPLES is capped (render_gl.h); said once per run, not per image.
+  static bool told = false;
+  lw::shared_headless_context();
+  if (const int max_samples = lw::max_msaa_samples(); shade.samples > max_samples && !told) {
+    std::fprintf(stderr, "linework: --backend gl: --samples %d is more than this GL driver allows (GL_MAX_SAMPLES %d): using %d\n",
+                 shade.samples, max_samples, max_samples);
+    told = true;
+  }
   return lw::render_gl(mesh, topology, camera, gl);
 }
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,8 +23,10 @@
 #include "geometry/error.h"
 #include "geometry/math.h"
 #include "lines/line_types.h"
+#include "shading/gl/framebuffer.h"
 #include "shading/gl/gl_context.h"
 #include "shading/gl/gl_renderer.h"
+#include "shading/gl/present.h"
 #include "shading/gl/render_gl.h"
 
 namespace lw {
@@ -46,6 +49,7 @@ struct PreviewArgs {
   double pct_extend = GlOptions{}.pct_extend;
   double edge_width = GlOptions{}.edge_width_px;
   bool overlay = false;
+  std::string palette;
   std::string screenshot;
   int screenshot_frames = 3;  // the first frame pays for llvmpipe's shader compilation
 };
@@ -259,6 +263,40 @@ void update_title(GLFWwindow* window, const PreviewState& s) {
   glfwSetWindowTitle(window, full.c_str());
 }
 
+// The window's offscreen targets: the scene is drawn multisampled into `drawn` and resolved
+// into `resolved` (one sample, a texture the present pass reads), remade when the window's
+// framebuffer changes size. With one sample it is drawn into `resolved` directly.
+struct WindowTargets {
+  std::optional<GlFramebuffer> drawn, resolved;
+
+  const GlFramebuffer& draw_target() const { return drawn ? *drawn : *resolved; }
+  void fit(int width, int height, int samples) {
+    if (resolved && resolved->width() == width && resolved->height() == height) return;
+    drawn.reset();
+    resolved.emplace(width, height, 1, GL_RGBA32F);
+    if (samples > 1) drawn.emplace(width, height, samples, GL_RGBA32F);
+  }
+};
+
+// One frame of the scene into the bound window framebuffer: the same image the headless
+// renderer makes (render_gl_image) when the pixel pass runs, else drawn offscreen and resolved
+// on the GPU (no read-back), then shown sRGB-encoded.
+void draw_scene(const GlRenderer& renderer, const Camera& camera, const GlOptions& options, int samples,
+                WindowTargets& targets, GlPresenter& presenter) {
+  if (has_pixel_pass(options.shade)) {
+    const Image image = render_gl_image(renderer, camera, options);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    presenter.show(image);
+    return;
+  }
+  targets.fit(camera.width, camera.height, samples);
+  const glm::vec4 clear(options.shade.background, 1.0f);
+  draw_into(targets.draw_target(), renderer, camera, options, GlOutput::shaded, clear);
+  if (targets.drawn) resolve_into(*targets.drawn, *targets.resolved);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  presenter.show(targets.resolved->color_texture(), camera.width, camera.height);
+}
+
 struct GlfwSession {
   GlfwSession() {
     glfwSetErrorCallback([](int code, const char* message) { std::fprintf(stderr, "linework preview: GLFW error %d: %s\n", code, message); });
@@ -286,6 +324,7 @@ void run_preview(PreviewArgs& a) {
   s.camera_settings = rs.camera;
   s.options.shade = rs.shade;
   s.options.shade.style = parse_shade_style(a.style.c_str());
+  if (!a.palette.empty()) apply_palette(a.palette, s.options.shade.pixelate);
   s.options.pct_extend = a.pct_extend;
   s.options.edge_width_px = a.edge_width;
   s.overlay = a.overlay;
@@ -308,8 +347,9 @@ void run_preview(PreviewArgs& a) {
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
   glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-  glfwWindowHint(GLFW_SAMPLES, std::clamp(rs.shade.samples, 0, 8));
-  glfwWindowHint(GLFW_SRGB_CAPABLE, GLFW_TRUE);
+  // The window needs neither samples nor sRGB of its own: the scene is drawn into framebuffer
+  // objects (WindowTargets) and shown sRGB-encoded by the present pass.
+  glfwWindowHint(GLFW_SAMPLES, 0);
   GLFWwindow* window = glfwCreateWindow(size.width, size.height, "linework preview", nullptr, nullptr);
   if (!window) throw GlError("GLFW: cannot open a window with an OpenGL 4.5 core context");
   glfwMakeContextCurrent(window);
@@ -324,17 +364,18 @@ void run_preview(PreviewArgs& a) {
     state_of(w).overlay_dirty = true;
   });
   if (a.screenshot.empty()) std::fprintf(stderr, "linework preview: %s\n%s\n", current_gl_description().c_str(), kKeyHelp);
-  // The shading is linear; the window shows 8-bit values, so they must be sRGB-encoded, by the
-  // framebuffer when it can, else by the fragment shader.
-  GLint encoding = GL_LINEAR;
-  glGetNamedFramebufferAttachmentParameteriv(0, GL_BACK_LEFT, GL_FRAMEBUFFER_ATTACHMENT_COLOR_ENCODING, &encoding);
-  const bool srgb_window = encoding == GL_SRGB;
-  s.options.encode_srgb = !srgb_window;
+  // --samples beyond what the driver can do is capped, and the user told so once.
+  const int samples = msaa_samples(rs.shade.samples);
+  if (samples < rs.shade.samples)
+    std::fprintf(stderr, "linework preview: --samples %d is more than this GL driver allows (GL_MAX_SAMPLES %d): using %d\n",
+                 rs.shade.samples, max_msaa_samples(), samples);
 
   {
     // GL objects live inside this scope, so they go before the context does.
     const GlRenderer renderer(mesh, topology, s.options.shade);
     Overlay overlay;
+    GlPresenter presenter;
+    WindowTargets targets;
     int frames = 0;
     while (!glfwWindowShouldClose(window)) {
       if (!s.redraw && a.screenshot.empty()) glfwWaitEvents();
@@ -357,16 +398,7 @@ void run_preview(PreviewArgs& a) {
       }
 
       const auto t = Clock::now();
-      glBindFramebuffer(GL_FRAMEBUFFER, 0);
-      const glm::vec3 bg = s.options.shade.background;
-      glClearColor(bg.r, bg.g, bg.b, 1.0f);
-      glClearDepth(1.0);
-      glDepthMask(GL_TRUE);
-      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-      glEnable(GL_MULTISAMPLE);
-      if (srgb_window) glEnable(GL_FRAMEBUFFER_SRGB);
-      renderer.draw(camera, s.options, GlOutput::shaded);
-      glDisable(GL_FRAMEBUFFER_SRGB);
+      draw_scene(renderer, camera, s.options, samples, targets, presenter);
       if (s.overlay && !s.overlay_dirty) overlay.draw(width, height);
       glFinish();
       s.frame_ms = 1000.0 * seconds_since(t);
@@ -405,7 +437,17 @@ void add_preview_command(CLI::App& app) {
   cmd->add_option("--pct-extend", a.pct_extend, "PctExtend: fraction of each edge added at both ends (default 0.1)")
       ->check(finite_range(0.0, 10.0));
   cmd->add_option("--edge-width", a.edge_width, "EdgeWidth in pixels (default 2)")->check(finite_range(0.1, 100.0));
-  cmd->add_option("--samples", s.shade.samples, "MSAA samples (default 4)")->check(finite_range(1, 16));
+  cmd->add_option("--samples", s.shade.samples,
+                  "MSAA samples of the offscreen framebuffer, every sample shaded (default 4; capped at the "
+                  "driver's GL_MAX_SAMPLES, said on stderr)")
+      ->check(finite_range(1, 64));
+  cmd->add_option("--pixel-size", s.shade.pixelate.block_px,
+                  "Pixel art: block size in window pixels (default 8 for style pixel, key 4; any other style is "
+                  "pixelated too when given); outlines on the block grid, one block wide")
+      ->check(finite_range(1, 4096));
+  cmd->add_option("--palette", a.palette,
+                  "Pixel art: N, a palette of N colours chosen from each frame (median cut; the line colour "
+                  "kept in it), or FILE, a GIMP .gpl or hex list (one rrggbb a line)");
   cmd->add_flag("--overlay", a.overlay, "Start with the exact lines overlaid (key X)");
   cmd->add_option("--screenshot", a.screenshot, "Draw a few frames, write the last to this image file and exit");
   cmd->add_option("--screenshot-frames", a.screenshot_frames, "Frames drawn before the screenshot (default 3)")

@@ -289,7 +289,6 @@ void GlRenderer::draw(const Camera& camera, const GlOptions& options, GlOutput o
   r.set("DrawTriangles", output != GlOutput::edge_depth);
   r.set("Output", output == GlOutput::shaded ? 0 : output == GlOutput::line_mask ? 1 : 2);
   r.set("LineColor", options.line_color);
-  r.set("EncodeSrgb", options.encode_srgb && output == GlOutput::shaded);
   r.set("Orthographic", camera.projection == Projection::orthographic);
   r.set("NearPlane", camera.near_plane);
   r.set("FarPlane", camera.far_plane);

@@ -28,9 +28,6 @@ struct GlOptions {
   // lie behind the surface seen around it and still count as visible; 0 = 1% of the mesh's
   // bounding radius.
   double edge_depth_bias = 0.0;
-  // Shaded output written sRGB-encoded, for window framebuffers that are not sRGB-capable
-  // (offscreen rendering keeps linear floats, as Image wants).
-  bool encode_srgb = false;
 };
 
 // What a draw writes to colour attachment 0.

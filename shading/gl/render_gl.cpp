@@ -1,11 +1,14 @@
 #include "shading/gl/render_gl.h"
 
 #include <algorithm>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <epoxy/gl.h>
 
 #include "geometry/error.h"
+#include "shading/gl/framebuffer.h"
 #include "shading/gl/gl_context.h"
 
 namespace lw {
@@ -13,70 +16,6 @@ namespace lw {
 namespace {
 
 const HeadlessGlContext& context() { return shared_headless_context(); }
-
-// A framebuffer with a colour and a depth attachment: multisampled renderbuffers, or (one
-// sample) textures, so the depth can be sampled by the edge-depth pass.
-class Framebuffer {
- public:
-  Framebuffer(int width, int height, int samples, GLenum color_format) : samples_(samples) {
-    glCreateFramebuffers(1, &fbo_);
-    if (samples > 1) {
-      glCreateRenderbuffers(1, &color_rb_);
-      glNamedRenderbufferStorageMultisample(color_rb_, samples, color_format, width, height);
-      glCreateRenderbuffers(1, &depth_rb_);
-      glNamedRenderbufferStorageMultisample(depth_rb_, samples, GL_DEPTH_COMPONENT32F, width, height);
-      glNamedFramebufferRenderbuffer(fbo_, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_rb_);
-      glNamedFramebufferRenderbuffer(fbo_, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_rb_);
-    } else {
-      glCreateTextures(GL_TEXTURE_2D, 1, &color_tex_);
-      glTextureStorage2D(color_tex_, 1, color_format, width, height);
-      glCreateTextures(GL_TEXTURE_2D, 1, &depth_tex_);
-      glTextureStorage2D(depth_tex_, 1, GL_DEPTH_COMPONENT32F, width, height);
-      glTextureParameteri(depth_tex_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-      glTextureParameteri(depth_tex_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-      glNamedFramebufferTexture(fbo_, GL_COLOR_ATTACHMENT0, color_tex_, 0);
-      glNamedFramebufferTexture(fbo_, GL_DEPTH_ATTACHMENT, depth_tex_, 0);
-    }
-    const GLenum status = glCheckNamedFramebufferStatus(fbo_, GL_FRAMEBUFFER);
-    if (status != GL_FRAMEBUFFER_COMPLETE) {
-      release();
-      throw GlError("GL: the offscreen framebuffer (" + std::to_string(width) + "x" + std::to_string(height) +
-                    ", " + std::to_string(samples) + " samples) is incomplete");
-    }
-  }
-  ~Framebuffer() { release(); }
-  Framebuffer(const Framebuffer&) = delete;
-  Framebuffer& operator=(const Framebuffer&) = delete;
-
-  GLuint id() const { return fbo_; }
-  GLuint depth_texture() const { return depth_tex_; }
-  void detach_depth() const { glNamedFramebufferTexture(fbo_, GL_DEPTH_ATTACHMENT, 0, 0); }
-  void bind_and_clear(const glm::vec4& color) const {
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
-    glClearColor(color.r, color.g, color.b, color.a);
-    glClearDepth(1.0);
-    glDepthMask(GL_TRUE);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  }
-
- private:
-  void release() {
-    if (fbo_) glDeleteFramebuffers(1, &fbo_);
-    if (color_rb_) glDeleteRenderbuffers(1, &color_rb_);
-    if (depth_rb_) glDeleteRenderbuffers(1, &depth_rb_);
-    if (color_tex_) glDeleteTextures(1, &color_tex_);
-    if (depth_tex_) glDeleteTextures(1, &depth_tex_);
-    fbo_ = color_rb_ = depth_rb_ = color_tex_ = depth_tex_ = 0;
-  }
-  int samples_ = 1;
-  GLuint fbo_ = 0, color_rb_ = 0, depth_rb_ = 0, color_tex_ = 0, depth_tex_ = 0;
-};
-
-int msaa_samples(int wanted) {
-  GLint max_samples = 1;
-  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
-  return std::clamp(wanted, 1, std::max(1, int(max_samples)));
-}
 
 void validate(const Camera& camera) {
   if (camera.width <= 0 || camera.height <= 0)
@@ -93,20 +32,37 @@ void validate(const Camera& camera) {
 Image draw_resolved(const GlRenderer& renderer, const Camera& camera, const GlOptions& options, GlOutput output,
                     int samples, const glm::vec4& clear) {
   const int w = camera.width, h = camera.height;
-  Framebuffer target(w, h, samples, GL_RGBA32F);
-  target.bind_and_clear(clear);
-  if (samples > 1) {
-    // Shade every sample, as the CPU shader does, so toon bands and hatching anti-alias alike.
-    glEnable(GL_MULTISAMPLE);
-    glEnable(GL_SAMPLE_SHADING);
-    glMinSampleShading(1.0f);
-  }
-  renderer.draw(camera, options, output);
-  glDisable(GL_SAMPLE_SHADING);
+  const GlFramebuffer target(w, h, samples, GL_RGBA32F);
+  draw_into(target, renderer, camera, options, output, clear);
   if (samples <= 1) return read_framebuffer(target.id(), w, h);
-  Framebuffer resolved(w, h, 1, GL_RGBA32F);
-  glBlitNamedFramebuffer(target.id(), resolved.id(), 0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  const GlFramebuffer resolved(w, h, 1, GL_RGBA32F);
+  resolve_into(target, resolved);
   return read_framebuffer(resolved.id(), w, h);
+}
+
+// Pixel art's outline as the CPU path draws it (shading/composite.h composite_strokes_on_grid):
+// one block wide, whole blocks, no anti-aliasing, in the palette. The quads are drawn one block
+// wide at one sample per pixel, and a block is ink where they cover the pixel the pixel pass
+// took its colour from (top_left: its top-left pixel; average: its centre). The quads reach a
+// block outward from the silhouette, so the block just outside the surface's samples is always
+// ink: no paper notch between outline and blocks (sampling the centre in top_left mode left
+// one wherever a silhouette block's top-left pixel was paper).
+void draw_lines_on_grid(Image& image, const GlRenderer& renderer, const Camera& camera, const GlOptions& options,
+                        int block, const std::vector<glm::vec3>& palette) {
+  const int w = camera.width, h = camera.height;
+  GlOptions grid = options;
+  grid.edge_width_px = double(block);
+  const Image mask = draw_resolved(renderer, camera, grid, GlOutput::line_mask, 1, glm::vec4(0.0f));
+  const glm::vec4 ink(nearest_palette_color(palette, options.line_color), 1.0f);
+  const bool centre = options.shade.pixelate.mode == PixelateMode::average;
+  for (int y0 = 0; y0 < h; y0 += block)
+    for (int x0 = 0; x0 < w; x0 += block) {
+      const int x1 = std::min(x0 + block, w), y1 = std::min(y0 + block, h);
+      const int sx = centre ? (x0 + x1 - 1) / 2 : x0, sy = centre ? (y0 + y1 - 1) / 2 : y0;
+      if (mask.at(sx, sy).r < 0.5f) continue;
+      for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x) image.at(x, y) = ink;
+    }
 }
 
 }  // namespace
@@ -125,28 +81,35 @@ Image read_framebuffer(std::uint32_t framebuffer, int width, int height) {
   return image;
 }
 
-OffscreenGl::OffscreenGl(const Mesh& mesh, const Topology& topology, const ShadeOptions& shade)
-    : renderer_((context(), GlRenderer(mesh, topology, shade))) {}
-
-Image OffscreenGl::render(const Camera& camera, const GlOptions& options) const {
-  context();
+Image render_gl_image(const GlRenderer& renderer, const Camera& camera, const GlOptions& options) {
   validate(camera);
   const ShadeOptions& o = options.shade;
   if (o.samples < 1) throw InputError("--samples must be at least 1 (got " + std::to_string(o.samples) + ")");
   const glm::vec4 clear = o.transparent ? glm::vec4(0.0f) : glm::vec4(o.background, 1.0f);
   const int samples = msaa_samples(o.samples);
-  const int block = effective_pixel_block(o);
-  if (block <= 1 && o.pixelate.palette_colors <= 0 && o.pixelate.palette.empty())
-    return draw_resolved(renderer_, camera, options, GlOutput::shaded, samples, clear);
+  if (!has_pixel_pass(o)) return draw_resolved(renderer, camera, options, GlOutput::shaded, samples, clear);
 
-  // Pixelate the shading alone, then blend the outlines (their anti-aliased coverage) over it.
+  // Pixelate the shading alone, then draw the outlines over it: on the block grid when there
+  // are blocks (as the CPU pipeline composites lines after pixelation).
+  const int block = std::max(effective_pixel_block(o), 1);
   GlOptions shading_only = options;
   shading_only.outlines = false;
-  Image image = draw_resolved(renderer_, camera, shading_only, GlOutput::shaded, samples, clear);
-  pixelate_image(image, std::max(block, 1), o.pixelate,
-                 o.transparent ? std::nullopt : std::optional<glm::vec4>(clear));
+  // Drawn on transparent black, so a block's coverage is its alpha and pixelate_image makes
+  // it paper or surface, never a blend with paper (as the CPU path: no light halo blocks).
+  Image image = draw_resolved(renderer, camera, shading_only, GlOutput::shaded, samples, glm::vec4(0.0f));
+  PixelateParams params = o.pixelate;
+  // A counted palette keeps the ink, as the CPU path keeps its strokes' colours.
+  if (options.outlines && block > 1 && params.palette.empty() && params.keep_colors.empty())
+    params.keep_colors = {options.line_color};
+  const std::vector<glm::vec3> palette =
+      pixelate_image(image, block, params, o.transparent ? std::nullopt : std::optional<glm::vec4>(clear));
   if (!options.outlines) return image;
-  const Image coverage = draw_resolved(renderer_, camera, options, GlOutput::line_mask, samples, glm::vec4(0.0f));
+  if (block > 1) {
+    draw_lines_on_grid(image, renderer, camera, options, block, palette);
+    return image;
+  }
+  // A palette without blocks: the outlines' anti-aliased coverage blended over it.
+  const Image coverage = draw_resolved(renderer, camera, options, GlOutput::line_mask, samples, glm::vec4(0.0f));
   const glm::vec4 line(options.line_color, 1.0f);
   for (std::size_t i = 0; i < image.pixels.size(); ++i) {
     const float c = coverage.pixels[i].r;
@@ -155,11 +118,19 @@ Image OffscreenGl::render(const Camera& camera, const GlOptions& options) const 
   return image;
 }
 
+OffscreenGl::OffscreenGl(const Mesh& mesh, const Topology& topology, const ShadeOptions& shade)
+    : renderer_((context(), GlRenderer(mesh, topology, shade))) {}
+
+Image OffscreenGl::render(const Camera& camera, const GlOptions& options) const {
+  context();
+  return render_gl_image(renderer_, camera, options);
+}
+
 LineMask OffscreenGl::render_lines(const Camera& camera, const GlOptions& options, EdgeDepthTest depth) const {
   context();
   validate(camera);
   const int w = camera.width, h = camera.height;
-  Framebuffer target(w, h, 1, GL_R8);
+  const GlFramebuffer target(w, h, 1, GL_R8);
   target.bind_and_clear(glm::vec4(0.0f));
   if (depth == EdgeDepthTest::standard) {
     renderer_.draw(camera, options, GlOutput::line_mask);

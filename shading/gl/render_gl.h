@@ -26,11 +26,7 @@ class OffscreenGl {
  public:
   OffscreenGl(const Mesh& mesh, const Topology& topology, const ShadeOptions& shade = {});
 
-  // Shading with outlines, the report's single pass; options.shade.samples becomes the MSAA
-  // sample count (capped at GL_MAX_SAMPLES) with per-sample shading, as the CPU shader takes
-  // that many samples per pixel. Screen-space pixelation (style pixel, or block_px > 0) runs
-  // pixelate_image on the read-back shading, then the outlines are blended over it, as the
-  // CPU pipeline composites lines after pixelation.
+  // render_gl_image on the shared headless context.
   Image render(const Camera& camera, const GlOptions& options) const;
   // The outline pixels alone, one sample per pixel at its centre: the line mask compared
   // with the exact lines. options.shade is ignored.
@@ -42,6 +38,17 @@ class OffscreenGl {
  private:
   GlRenderer renderer_;
 };
+
+// Shading with outlines, the report's single pass, drawn with whatever GL context is current
+// (the shared headless one, or the preview window's), always into framebuffer objects.
+// options.shade.samples becomes the MSAA sample count (capped at GL_MAX_SAMPLES, see
+// msaa_samples in framebuffer.h) with per-sample shading, as the CPU shader takes that many
+// samples per pixel. The screen-space pixel pass (style pixel, block_px > 0 or a palette) runs
+// pixelate_image on the read-back shading, as the CPU path; the outlines then go over the
+// blocks on the block grid, one block wide, in the palette (the quads drawn one block wide, a
+// block inked where they cover the pixel its colour came from), or, without blocks, blended with their
+// anti-aliased coverage.
+Image render_gl_image(const GlRenderer& renderer, const Camera& camera, const GlOptions& options);
 
 Image render_gl(const Mesh& mesh, const Topology& topology, const Camera& camera, const GlOptions& options);
 LineMask render_gl_lines(const Mesh& mesh, const Topology& topology, const Camera& camera,

@@ -166,7 +166,6 @@ layout(location = 0) out vec4 FragColor;
 // pass by the depth at their edge (EdgeDepth texture) instead of their own depth.
 uniform int Output;
 uniform vec3 LineColor;
-uniform bool EncodeSrgb;         // shaded output for a window framebuffer that is not sRGB
 uniform sampler2D EdgeDepth;     // Output 2: window depth of the triangles alone
 uniform float EdgeDepthBias;     // Output 2: camera-space distance an edge may lie behind
 uniform bool Orthographic;
@@ -216,13 +215,6 @@ float linearDepth(float window_depth) {
   if (Orthographic) return NearPlane + 0.5 * (z + 1.0) * (FarPlane - NearPlane);
   return 2.0 * FarPlane * NearPlane / ((FarPlane + NearPlane) - z * (FarPlane - NearPlane));
 }
-
-vec3 srgbFromLinear(vec3 c) {
-  c = clamp(c, 0.0, 1.0);
-  return mix(12.92 * c, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
-}
-
-vec4 encoded(vec4 c) { return EncodeSrgb ? vec4(srgbFromLinear(c.rgb), c.a) : c; }
 
 float lit(float intensity) { return Ambient + (1.0 - Ambient) * intensity; }
 
@@ -392,7 +384,7 @@ void main() {
     return;
   }
   if (GIsEdge == 1) {
-    FragColor = encoded(vec4(LineColor, 1.0));
+    FragColor = vec4(LineColor, 1.0);
     return;
   }
 
@@ -425,7 +417,7 @@ void main() {
   } else {
     color = baseColor() * lit(max(0.0, dot(n, l)));
   }
-  FragColor = encoded(vec4(color, 1.0));
+  FragColor = vec4(color, 1.0);
 }
 )glsl";
 
