@@ -158,6 +158,7 @@ struct PreviewState {
   bool dragging_orbit = false, dragging_pan = false;
   double last_x = 0, last_y = 0;
   double frame_ms = 0;
+  int samples = 1;  // of the offscreen framebuffer (--samples capped at GL_MAX_SAMPLES)
 };
 
 LineTypeSet overlay_line_types(int which) {
@@ -255,6 +256,9 @@ void update_title(GLFWwindow* window, const PreviewState& s) {
                 s.options.border_quads ? "on" : "off", s.options.pct_extend, s.options.edge_width_px, s.frame_ms,
                 s.overlay ? " | exact " : "", s.overlay ? overlay_types_name(s.overlay_types) : "");
   std::string full = title;
+  full += " | " + std::to_string(s.samples) + (s.samples > 1 ? " samples" : " sample");
+  if (has_pixel_pass(s.options.shade))
+    full += ", blocks " + std::to_string(std::max(effective_pixel_block(s.options.shade), 1)) + " px";
   if (s.overlay) {
     char extra[128];
     std::snprintf(extra, sizeof extra, " (%zu chains, %.2f s)", s.overlay_chains, s.overlay_seconds);
@@ -366,6 +370,7 @@ void run_preview(PreviewArgs& a) {
   if (a.screenshot.empty()) std::fprintf(stderr, "linework preview: %s\n%s\n", current_gl_description().c_str(), kKeyHelp);
   // --samples beyond what the driver can do is capped, and the user told so once.
   const int samples = msaa_samples(rs.shade.samples);
+  s.samples = samples;
   if (samples < rs.shade.samples)
     std::fprintf(stderr, "linework preview: --samples %d is more than this GL driver allows (GL_MAX_SAMPLES %d): using %d\n",
                  rs.shade.samples, max_msaa_samples(), samples);
