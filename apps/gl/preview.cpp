@@ -269,33 +269,40 @@ void update_title(GLFWwindow* window, const PreviewState& s) {
 
 // The window's offscreen targets: the scene is drawn multisampled into `drawn` and resolved
 // into `resolved` (one sample, a texture the present pass reads), remade when the window's
-// framebuffer changes size. With one sample it is drawn into `resolved` directly.
+// framebuffer changes size or the frame's sample count changes. With one sample it is drawn
+// into `resolved` directly.
 struct WindowTargets {
   std::optional<GlFramebuffer> drawn, resolved;
 
   const GlFramebuffer& draw_target() const { return drawn ? *drawn : *resolved; }
   void fit(int width, int height, int samples) {
-    if (resolved && resolved->width() == width && resolved->height() == height) return;
+    if (resolved && resolved->width() == width && resolved->height() == height &&
+        (drawn ? drawn->samples() : 1) == samples)
+      return;
     drawn.reset();
     resolved.emplace(width, height, 1, GL_RGBA32F);
     if (samples > 1) drawn.emplace(width, height, samples, GL_RGBA32F);
   }
 };
 
-// One frame of the scene into the bound window framebuffer: the same image the headless
+// One frame of the scene into the window, with `samples` samples: the same image the headless
 // renderer makes (render_gl_image) when the pixel pass runs, else drawn offscreen and resolved
-// on the GPU (no read-back), then shown sRGB-encoded.
+// on the GPU (no read-back), shaded once per pixel (multisampling anti-aliases the edges, at
+// about a third of the frame time of shading every sample on llvmpipe); then shown
+// sRGB-encoded.
 void draw_scene(const GlRenderer& renderer, const Camera& camera, const GlOptions& options, int samples,
                 WindowTargets& targets, GlPresenter& presenter) {
   if (has_pixel_pass(options.shade)) {
-    const Image image = render_gl_image(renderer, camera, options);
+    GlOptions frame = options;
+    frame.shade.samples = samples;
+    const Image image = render_gl_image(renderer, camera, frame);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     presenter.show(image);
     return;
   }
   targets.fit(camera.width, camera.height, samples);
   const glm::vec4 clear(options.shade.background, 1.0f);
-  draw_into(targets.draw_target(), renderer, camera, options, GlOutput::shaded, clear);
+  draw_into(targets.draw_target(), renderer, camera, options, GlOutput::shaded, clear, SampleShading::per_pixel);
   if (targets.drawn) resolve_into(*targets.drawn, *targets.resolved);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   presenter.show(targets.resolved->color_texture(), camera.width, camera.height);
@@ -403,7 +410,9 @@ void run_preview(PreviewArgs& a) {
       }
 
       const auto t = Clock::now();
-      draw_scene(renderer, camera, s.options, samples, targets, presenter);
+      // One sample while the camera moves (llvmpipe draws 4 samples at a third of the rate),
+      // all of them once it rests: releasing the mouse redraws.
+      draw_scene(renderer, camera, s.options, resting ? samples : 1, targets, presenter);
       if (s.overlay && !s.overlay_dirty) overlay.draw(width, height);
       glFinish();
       s.frame_ms = 1000.0 * seconds_since(t);

@@ -91,12 +91,14 @@ int max_msaa_samples() {
 int msaa_samples(int wanted) { return std::clamp(wanted, 1, max_msaa_samples()); }
 
 void draw_into(const GlFramebuffer& target, const GlRenderer& renderer, const Camera& camera,
-               const GlOptions& options, GlOutput output, const glm::vec4& clear) {
+               const GlOptions& options, GlOutput output, const glm::vec4& clear, SampleShading shading) {
   target.bind_and_clear(clear);
   if (target.samples() > 1) {
     glEnable(GL_MULTISAMPLE);
-    glEnable(GL_SAMPLE_SHADING);
-    glMinSampleShading(1.0f);
+    if (shading == SampleShading::every_sample) {
+      glEnable(GL_SAMPLE_SHADING);
+      glMinSampleShading(1.0f);
+    }
   } else {
     // A one-sample target takes one sample at each pixel's centre, whatever state a window
     // context was left in.
