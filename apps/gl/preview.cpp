@@ -348,8 +348,12 @@ void run_preview(PreviewArgs& a) {
     if (rs.camera.elevation_degrees) angles.elevation_degrees = *rs.camera.elevation_degrees;
     s.home.azimuth = angles.azimuth_degrees;
     s.home.elevation = std::clamp(angles.elevation_degrees, -89.5, 89.5);
-    s.home.target = s.bounds.center();
-    s.home.distance = glm::length(camera_eye(framed) - s.home.target);
+    // The orbit turns about the point on the framed camera's axis nearest the mesh's centre,
+    // so the first frame is the framed view (make_camera centres the projected drawing, which
+    // puts the bounds' centre off the axis; orbiting about it cropped the teapot's spout).
+    const glm::dvec3 eye = camera_eye(framed), forward = camera_forward(framed);
+    s.home.distance = std::max(glm::dot(s.bounds.center() - eye, forward), 1e-9);
+    s.home.target = eye + s.home.distance * forward;
     s.orbit = s.home;
   }
 

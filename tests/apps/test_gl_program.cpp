@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "geometry/export.h"
 #include "geometry/primitives.h"
@@ -161,6 +163,36 @@ TEST(GlProgram, PreviewPixelStyleDrawsSolidBlocksWithoutUvs) {
   EXPECT_GT(colours.size(), 15u);  // the lit sphere in shades, not one flat colour
   EXPECT_GT(ink, 20);              // its outline, in whole blocks
   std::printf("%d blocks, %d one colour, %zu colours, %d ink blocks\n", blocks, uniform, colours.size(), ink);
+}
+
+// The window shows the headless renderer's image: same framing, shading, outlines and pixel
+// pass, sRGB-encoded by the present pass, within one level of 255 (float vs 8-bit rounding).
+TEST(GlProgram, PreviewShowsTheHeadlessImage) {
+  if (!have_linework_gl()) GTEST_SKIP() << "built without LINEWORK_GL: no linework-gl";
+  const fs::path dir = lw::testing::scratch_dir();
+  Mesh mesh = make_icosphere({0.0, 0.0, 0.0}, 1.0, 3);
+  append_mesh(mesh, make_box({1.2, -0.8, -0.6}, {2.4, 0.4, 0.6}));
+  write_obj(dir / "scene.obj", mesh);
+  const std::string obj = (dir / "scene.obj").string();
+  lw::testing::ImageCompareOptions within_a_level;
+  within_a_level.mean_tolerance = 0.1;
+  within_a_level.pixel_tolerance = 1;
+  within_a_level.max_bad_fraction = 0.0;
+  const std::vector<std::vector<std::string>> looks = {{"--style", "toon", "--samples", "1"},
+                                                       {"--style", "pixel", "--pixel-size", "6", "--palette", "8"}};
+  for (const std::vector<std::string>& look : looks) {
+    const std::string name = look[1];
+    const fs::path window = dir / (name + "_window.png"), headless = dir / (name + "_headless.png");
+    std::string options;
+    for (const std::string& option : look) options += " " + option;
+    const auto shot = preview_screenshot(obj + " --size 160x120" + options + " --screenshot " + window.string());
+    ASSERT_EQ(shot.exit_code, 0) << shot.output;
+    std::vector<std::string> args = {"render", obj, "--backend", "gl", "--size", "160x120", "--quiet", "-o", headless.string()};
+    args.insert(args.end(), look.begin(), look.end());
+    const auto render = lw::testing::run_linework(args);
+    ASSERT_EQ(render.exit_code, 0) << render.output;
+    EXPECT_EQ(lw::testing::compare_png_files(window, headless, within_a_level), "") << name;
+  }
 }
 
 }  // namespace
