@@ -285,11 +285,9 @@ struct WindowTargets {
   }
 };
 
-// One frame of the scene into the window, with `samples` samples: the same image the headless
+// One frame of the scene into the window, with `samples` samples: the image the headless
 // renderer makes (render_gl_image) when the pixel pass runs, else drawn offscreen and resolved
-// on the GPU (no read-back), shaded once per pixel (multisampling anti-aliases the edges, at
-// about a third of the frame time of shading every sample on llvmpipe); then shown
-// sRGB-encoded.
+// on the GPU (no read-back); then shown sRGB-encoded.
 void draw_scene(const GlRenderer& renderer, const Camera& camera, const GlOptions& options, int samples,
                 WindowTargets& targets, GlPresenter& presenter) {
   if (has_pixel_pass(options.shade)) {
@@ -302,7 +300,7 @@ void draw_scene(const GlRenderer& renderer, const Camera& camera, const GlOption
   }
   targets.fit(camera.width, camera.height, samples);
   const glm::vec4 clear(options.shade.background, 1.0f);
-  draw_into(targets.draw_target(), renderer, camera, options, GlOutput::shaded, clear, SampleShading::per_pixel);
+  draw_into(targets.draw_target(), renderer, camera, options, GlOutput::shaded, clear);
   if (targets.drawn) resolve_into(*targets.drawn, *targets.resolved);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   presenter.show(targets.resolved->color_texture(), camera.width, camera.height);
@@ -336,6 +334,9 @@ void run_preview(PreviewArgs& a) {
   s.options.shade = rs.shade;
   s.options.shade.style = parse_shade_style(a.style.c_str());
   if (!a.palette.empty()) apply_palette(a.palette, s.options.shade.pixelate);
+  // Shaded once per pixel: multisampling still anti-aliases every edge, at about a third of
+  // the frame time of shading every sample on llvmpipe (toon bands inside stay hard).
+  s.options.sample_shading = SampleShading::per_pixel;
   s.options.pct_extend = a.pct_extend;
   s.options.edge_width_px = a.edge_width;
   s.overlay = a.overlay;

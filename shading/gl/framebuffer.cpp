@@ -91,11 +91,11 @@ int max_msaa_samples() {
 int msaa_samples(int wanted) { return std::clamp(wanted, 1, max_msaa_samples()); }
 
 void draw_into(const GlFramebuffer& target, const GlRenderer& renderer, const Camera& camera,
-               const GlOptions& options, GlOutput output, const glm::vec4& clear, SampleShading shading) {
+               const GlOptions& options, GlOutput output, const glm::vec4& clear) {
   target.bind_and_clear(clear);
   if (target.samples() > 1) {
     glEnable(GL_MULTISAMPLE);
-    if (shading == SampleShading::every_sample) {
+    if (options.sample_shading == SampleShading::every_sample) {
       glEnable(GL_SAMPLE_SHADING);
       glMinSampleShading(1.0f);
     }

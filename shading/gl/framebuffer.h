@@ -46,18 +46,10 @@ int max_msaa_samples();
 // [1, GL_MAX_SAMPLES]. The caller compares with `wanted` to tell the user it was capped.
 int msaa_samples(int wanted);
 
-// How a multisampled target is shaded.
-enum class SampleShading {
-  every_sample,  // the fragment shader runs per sample, as the CPU shader takes --samples
-                 // samples per pixel: toon bands and hatching anti-alias, not only edges
-  per_pixel,     // once per pixel, its colour written to the covered samples: edges still
-                 // anti-alias, at about the cost of one sample (the interactive preview)
-};
-
-// Clears `target` to `clear` and draws one output of `renderer` into it.
+// Clears `target` to `clear` and draws one output of `renderer` into it, a multisampled target
+// shaded as options.sample_shading says.
 void draw_into(const GlFramebuffer& target, const GlRenderer& renderer, const Camera& camera,
-               const GlOptions& options, GlOutput output, const glm::vec4& clear,
-               SampleShading shading = SampleShading::every_sample);
+               const GlOptions& options, GlOutput output, const glm::vec4& clear);
 // Resolves (averages the samples of) `from`'s colour into `to`, the same size: glBlitFramebuffer.
 void resolve_into(const GlFramebuffer& from, const GlFramebuffer& to);
 

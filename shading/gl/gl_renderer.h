@@ -15,6 +15,14 @@
 
 namespace lw {
 
+// How a multisampled target is shaded.
+enum class SampleShading {
+  every_sample,  // the fragment shader runs per sample, as the CPU shader takes --samples
+                 // samples per pixel: toon bands and hatching anti-alias, not only edges
+  per_pixel,     // once per pixel, its colour written to the covered samples: edges still
+                 // anti-alias, at about the cost of one sample (the interactive preview)
+};
+
 // Options of the GL path. Shading comes from ShadeOptions, with the CPU styles' parameters
 // and defaults; the outline options are the report's uniforms.
 struct GlOptions {
@@ -28,6 +36,7 @@ struct GlOptions {
   // lie behind the surface seen around it and still count as visible; 0 = 1% of the mesh's
   // bounding radius.
   double edge_depth_bias = 0.0;
+  SampleShading sample_shading = SampleShading::every_sample;
 };
 
 // What a draw writes to colour attachment 0.

@@ -167,6 +167,7 @@ TEST(GlProgram, PreviewPixelStyleDrawsSolidBlocksWithoutUvs) {
 
 // The window shows the headless renderer's image: same framing, shading, outlines and pixel
 // pass, sRGB-encoded by the present pass, within one level of 255 (float vs 8-bit rounding).
+// One sample: the window shades once per pixel, the headless path every sample.
 TEST(GlProgram, PreviewShowsTheHeadlessImage) {
   if (!have_linework_gl()) GTEST_SKIP() << "built without LINEWORK_GL: no linework-gl";
   const fs::path dir = lw::testing::scratch_dir();
@@ -179,7 +180,7 @@ TEST(GlProgram, PreviewShowsTheHeadlessImage) {
   within_a_level.pixel_tolerance = 1;
   within_a_level.max_bad_fraction = 0.0;
   const std::vector<std::vector<std::string>> looks = {{"--style", "toon", "--samples", "1"},
-                                                       {"--style", "pixel", "--pixel-size", "6", "--palette", "8"}};
+                                                       {"--style", "pixel", "--pixel-size", "6", "--palette", "8", "--samples", "1"}};
   for (const std::vector<std::string>& look : looks) {
     const std::string name = look[1];
     const fs::path window = dir / (name + "_window.png"), headless = dir / (name + "_headless.png");
