@@ -1,12 +1,12 @@
 // linework-gl: the `linework` command with the OpenGL path (preview, compare, --backend gl),
 // which needs GL, EGL, GLFW and X11 libraries. `linework` runs it for those commands, so a
 // headless node without them still renders.
+#include <cstdio>
+
 #include "apps/commands.h"
 #include "apps/gl/gl_commands.h"
 #include "apps/huge_pages.h"
 #include "apps/pipeline.h"
-#include <cstdio>
-
 #include "shading/gl/framebuffer.h"
 #include "shading/gl/gl_context.h"
 #include "shading/gl/render_gl.h"

@@ -457,8 +457,8 @@ void add_preview_command(CLI::App& app) {
       ->check(finite_range(0.0, 10.0));
   cmd->add_option("--edge-width", a.edge_width, "EdgeWidth in pixels (default 2)")->check(finite_range(0.1, 100.0));
   cmd->add_option("--samples", s.shade.samples,
-                  "MSAA samples of the offscreen framebuffer, every sample shaded (default 4; capped at the "
-                  "driver's GL_MAX_SAMPLES, said on stderr)")
+                  "MSAA samples of the offscreen framebuffer (default 4; capped at the driver's GL_MAX_SAMPLES, "
+                  "said on stderr); one sample while the mouse drags")
       ->check(finite_range(1, 64));
   cmd->add_option("--pixel-size", s.shade.pixelate.block_px,
                   "Pixel art: block size in window pixels (default 8 for style pixel, key 4; any other style is "
