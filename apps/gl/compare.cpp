@@ -22,11 +22,21 @@
 #include "lines/line_types.h"
 #include "lines/visibility.h"
 #include "shading/gl/compare.h"
+#include "shading/gl/framebuffer.h"
 #include "shading/gl/gl_context.h"
 #include "shading/gl/render_gl.h"
 #include "shading/shade.h"
 
 namespace lw {
+
+void say_if_samples_capped(const char* who, int wanted) {
+  static bool said = false;
+  const int used = msaa_samples(wanted);
+  if (said || used >= wanted) return;
+  std::fprintf(stderr, "%s: --samples %d is more than this GL driver allows (GL_MAX_SAMPLES %d): using %d\n", who,
+               wanted, max_msaa_samples(), used);
+  said = true;
+}
 
 LineTypeSet gl_comparable_line_types() { return LineTypeSet{}.add(LineType::contour).add(LineType::border); }
 
@@ -197,6 +207,8 @@ void run_compare(CompareArgs& a) {
   gl_options.border_quads = !a.no_border_quads;
   r.gl_renderer = shared_headless_context().description();
   const OffscreenGl gl(mesh, topology, s.shade);
+  // The CPU shading takes all the samples, the GL one at most GL_MAX_SAMPLES.
+  say_if_samples_capped("linework compare", s.shade.samples);
   t = Clock::now();
   const LineMask standard = gl.render_lines(camera, gl_options, EdgeDepthTest::standard);
   const LineMask at_edge = gl.render_lines(camera, gl_options, EdgeDepthTest::at_edge);

@@ -23,6 +23,10 @@ void add_compare_command(CLI::App& app);
 // The camera options preview and compare share (named view, orbit angles, fov) and --scale.
 void add_orbit_camera_options(CLI::App* cmd, RenderSettings& settings, const std::string& description);
 
+// Says on stderr, once per process, that --samples `wanted` is more than the current GL
+// context's GL_MAX_SAMPLES and what is used instead (`who`: "linework preview", ...).
+void say_if_samples_capped(const char* who, int wanted);
+
 // The line types the GL technique draws, for comparing like with like: contours (the report's
 // front/back test) and borders (adjacency.h gives borders a degenerate neighbour).
 LineTypeSet gl_comparable_line_types();

@@ -383,9 +383,7 @@ void run_preview(PreviewArgs& a) {
   // --samples beyond what the driver can do is capped, and the user told so once.
   const int samples = msaa_samples(rs.shade.samples);
   s.samples = samples;
-  if (samples < rs.shade.samples)
-    std::fprintf(stderr, "linework preview: --samples %d is more than this GL driver allows (GL_MAX_SAMPLES %d): using %d\n",
-                 rs.shade.samples, max_msaa_samples(), samples);
+  say_if_samples_capped("linework preview", rs.shade.samples);
 
   {
     // GL objects live inside this scope, so they go before the context does.

@@ -126,8 +126,17 @@ TEST(GlProgram, PreviewScreenshotIsAntialiasedBySamples) {
   // More samples than the driver has: capped, and said.
   const auto many = preview_screenshot(common + (dir / "samples64.png").string() + " --samples 64");
   EXPECT_EQ(many.exit_code, 0) << many.output;
-  EXPECT_NE(many.output.find("--samples 64 is more than this GL driver allows (GL_MAX_SAMPLES"), std::string::npos)
+  EXPECT_NE(many.output.find("linework preview: --samples 64 is more than this GL driver allows (GL_MAX_SAMPLES"),
+            std::string::npos)
       << many.output;
+  // And headless, once per run.
+  const auto headless = lw::testing::run_linework({"render", (dir / "square.obj").string(), "--backend", "gl", "--samples", "64",
+                                                   "--size", "32x32", "-o", (dir / "headless64.png").string()});
+  EXPECT_EQ(headless.exit_code, 0) << headless.output;
+  const std::string said = "linework: --backend gl: --samples 64 is more than this GL driver allows (GL_MAX_SAMPLES";
+  const std::size_t first = headless.output.find(said);
+  EXPECT_NE(first, std::string::npos) << headless.output;
+  EXPECT_EQ(headless.output.find(said, first + 1), std::string::npos) << headless.output;
 }
 
 // Style pixel on a mesh without uvs: blocks of --pixel-size on the window's grid (from its top
