@@ -363,9 +363,10 @@ void run_preview(PreviewArgs& a) {
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
   glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-  // The window needs neither samples nor sRGB of its own: the scene is drawn into framebuffer
+  // The window needs no samples, depth or sRGB of its own: the scene is drawn into framebuffer
   // objects (WindowTargets) and shown sRGB-encoded by the present pass.
   glfwWindowHint(GLFW_SAMPLES, 0);
+  glfwWindowHint(GLFW_DEPTH_BITS, 0);
   GLFWwindow* window = glfwCreateWindow(size.width, size.height, "linework preview", nullptr, nullptr);
   if (!window) throw GlError("GLFW: cannot open a window with an OpenGL 4.5 core context");
   glfwMakeContextCurrent(window);
