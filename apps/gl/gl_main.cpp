@@ -5,6 +5,7 @@
 #include "apps/gl/gl_commands.h"
 #include "apps/huge_pages.h"
 #include "apps/pipeline.h"
+#include "shading/gl/gl_context.h"
 #include "shading/gl/render_gl.h"
 
 namespace {
@@ -14,6 +15,8 @@ lw::Image render_with_gl(const lw::Mesh& mesh, const lw::Topology& topology, con
   lw::GlOptions gl;
   gl.shade = shade;
   gl.outlines = outlines;
+  lw::shared_headless_context();
+  lw::say_if_samples_capped("linework: --backend gl", shade.samples);  // capped in render_gl.h
   return lw::render_gl(mesh, topology, camera, gl);
 }
 

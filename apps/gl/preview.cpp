@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,8 +23,10 @@
 #include "geometry/error.h"
 #include "geometry/math.h"
 #include "lines/line_types.h"
+#include "shading/gl/framebuffer.h"
 #include "shading/gl/gl_context.h"
 #include "shading/gl/gl_renderer.h"
+#include "shading/gl/present.h"
 #include "shading/gl/render_gl.h"
 
 namespace lw {
@@ -46,6 +49,7 @@ struct PreviewArgs {
   double pct_extend = GlOptions{}.pct_extend;
   double edge_width = GlOptions{}.edge_width_px;
   bool overlay = false;
+  std::string palette;
   std::string screenshot;
   int screenshot_frames = 3;  // the first frame pays for llvmpipe's shader compilation
 };
@@ -154,6 +158,7 @@ struct PreviewState {
   bool dragging_orbit = false, dragging_pan = false;
   double last_x = 0, last_y = 0;
   double frame_ms = 0;
+  int samples = 1;  // of the offscreen framebuffer (--samples capped at GL_MAX_SAMPLES)
 };
 
 LineTypeSet overlay_line_types(int which) {
@@ -251,12 +256,54 @@ void update_title(GLFWwindow* window, const PreviewState& s) {
                 s.options.border_quads ? "on" : "off", s.options.pct_extend, s.options.edge_width_px, s.frame_ms,
                 s.overlay ? " | exact " : "", s.overlay ? overlay_types_name(s.overlay_types) : "");
   std::string full = title;
+  full += " | " + std::to_string(s.samples) + (s.samples > 1 ? " samples" : " sample");
+  if (has_pixel_pass(s.options.shade))
+    full += ", blocks " + std::to_string(std::max(effective_pixel_block(s.options.shade), 1)) + " px";
   if (s.overlay) {
     char extra[128];
     std::snprintf(extra, sizeof extra, " (%zu chains, %.2f s)", s.overlay_chains, s.overlay_seconds);
     full += extra;
   }
   glfwSetWindowTitle(window, full.c_str());
+}
+
+// The window's offscreen targets: the scene is drawn multisampled into `drawn` and resolved
+// into `resolved` (one sample, a texture the present pass reads), remade when the window's
+// framebuffer changes size or the frame's sample count changes. With one sample it is drawn
+// into `resolved` directly.
+struct WindowTargets {
+  std::optional<GlFramebuffer> drawn, resolved;
+
+  const GlFramebuffer& draw_target() const { return drawn ? *drawn : *resolved; }
+  void fit(int width, int height, int samples) {
+    if (resolved && resolved->width() == width && resolved->height() == height &&
+        (drawn ? drawn->samples() : 1) == samples)
+      return;
+    drawn.reset();
+    resolved.emplace(width, height, 1, GL_RGBA32F);
+    if (samples > 1) drawn.emplace(width, height, samples, GL_RGBA32F);
+  }
+};
+
+// One frame of the scene into the window, with `samples` samples: the image the headless
+// renderer makes (render_gl_image) when the pixel pass runs, else drawn offscreen and resolved
+// on the GPU (no read-back); then shown sRGB-encoded.
+void draw_scene(const GlRenderer& renderer, const Camera& camera, const GlOptions& options, int samples,
+                WindowTargets& targets, GlPresenter& presenter) {
+  if (has_pixel_pass(options.shade)) {
+    GlOptions frame = options;
+    frame.shade.samples = samples;
+    const Image image = render_gl_image(renderer, camera, frame);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    presenter.show(image);
+    return;
+  }
+  targets.fit(camera.width, camera.height, samples);
+  const glm::vec4 clear(options.shade.background, 1.0f);
+  draw_into(targets.draw_target(), renderer, camera, options, GlOutput::shaded, clear);
+  if (targets.drawn) resolve_into(*targets.drawn, *targets.resolved);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  presenter.show(targets.resolved->color_texture(), camera.width, camera.height);
 }
 
 struct GlfwSession {
@@ -286,6 +333,10 @@ void run_preview(PreviewArgs& a) {
   s.camera_settings = rs.camera;
   s.options.shade = rs.shade;
   s.options.shade.style = parse_shade_style(a.style.c_str());
+  if (!a.palette.empty()) apply_palette(a.palette, s.options.shade.pixelate);
+  // Shaded once per pixel: multisampling still anti-aliases every edge, at about a third of
+  // the frame time of shading every sample on llvmpipe (toon bands inside stay hard).
+  s.options.sample_shading = SampleShading::per_pixel;
   s.options.pct_extend = a.pct_extend;
   s.options.edge_width_px = a.edge_width;
   s.overlay = a.overlay;
@@ -298,8 +349,12 @@ void run_preview(PreviewArgs& a) {
     if (rs.camera.elevation_degrees) angles.elevation_degrees = *rs.camera.elevation_degrees;
     s.home.azimuth = angles.azimuth_degrees;
     s.home.elevation = std::clamp(angles.elevation_degrees, -89.5, 89.5);
-    s.home.target = s.bounds.center();
-    s.home.distance = glm::length(camera_eye(framed) - s.home.target);
+    // The orbit turns about the point on the framed camera's axis nearest the mesh's centre,
+    // so the first frame is the framed view (make_camera centres the projected drawing, which
+    // puts the bounds' centre off the axis; orbiting about it cropped the teapot's spout).
+    const glm::dvec3 eye = camera_eye(framed), forward = camera_forward(framed);
+    s.home.distance = std::max(glm::dot(s.bounds.center() - eye, forward), 1e-9);
+    s.home.target = eye + s.home.distance * forward;
     s.orbit = s.home;
   }
 
@@ -308,8 +363,10 @@ void run_preview(PreviewArgs& a) {
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
   glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-  glfwWindowHint(GLFW_SAMPLES, std::clamp(rs.shade.samples, 0, 8));
-  glfwWindowHint(GLFW_SRGB_CAPABLE, GLFW_TRUE);
+  // The window needs no samples, depth or sRGB of its own: the scene is drawn into framebuffer
+  // objects (WindowTargets) and shown sRGB-encoded by the present pass.
+  glfwWindowHint(GLFW_SAMPLES, 0);
+  glfwWindowHint(GLFW_DEPTH_BITS, 0);
   GLFWwindow* window = glfwCreateWindow(size.width, size.height, "linework preview", nullptr, nullptr);
   if (!window) throw GlError("GLFW: cannot open a window with an OpenGL 4.5 core context");
   glfwMakeContextCurrent(window);
@@ -324,17 +381,17 @@ void run_preview(PreviewArgs& a) {
     state_of(w).overlay_dirty = true;
   });
   if (a.screenshot.empty()) std::fprintf(stderr, "linework preview: %s\n%s\n", current_gl_description().c_str(), kKeyHelp);
-  // The shading is linear; the window shows 8-bit values, so they must be sRGB-encoded, by the
-  // framebuffer when it can, else by the fragment shader.
-  GLint encoding = GL_LINEAR;
-  glGetNamedFramebufferAttachmentParameteriv(0, GL_BACK_LEFT, GL_FRAMEBUFFER_ATTACHMENT_COLOR_ENCODING, &encoding);
-  const bool srgb_window = encoding == GL_SRGB;
-  s.options.encode_srgb = !srgb_window;
+  // --samples beyond what the driver can do is capped, and the user told so once.
+  const int samples = msaa_samples(rs.shade.samples);
+  s.samples = samples;
+  say_if_samples_capped("linework preview", rs.shade.samples);
 
   {
     // GL objects live inside this scope, so they go before the context does.
     const GlRenderer renderer(mesh, topology, s.options.shade);
     Overlay overlay;
+    GlPresenter presenter;
+    WindowTargets targets;
     int frames = 0;
     while (!glfwWindowShouldClose(window)) {
       if (!s.redraw && a.screenshot.empty()) glfwWaitEvents();
@@ -357,16 +414,9 @@ void run_preview(PreviewArgs& a) {
       }
 
       const auto t = Clock::now();
-      glBindFramebuffer(GL_FRAMEBUFFER, 0);
-      const glm::vec3 bg = s.options.shade.background;
-      glClearColor(bg.r, bg.g, bg.b, 1.0f);
-      glClearDepth(1.0);
-      glDepthMask(GL_TRUE);
-      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-      glEnable(GL_MULTISAMPLE);
-      if (srgb_window) glEnable(GL_FRAMEBUFFER_SRGB);
-      renderer.draw(camera, s.options, GlOutput::shaded);
-      glDisable(GL_FRAMEBUFFER_SRGB);
+      // One sample while the camera moves (llvmpipe draws 4 samples at a third of the rate),
+      // all of them once it rests: releasing the mouse redraws.
+      draw_scene(renderer, camera, s.options, resting ? samples : 1, targets, presenter);
       if (s.overlay && !s.overlay_dirty) overlay.draw(width, height);
       glFinish();
       s.frame_ms = 1000.0 * seconds_since(t);
@@ -405,7 +455,17 @@ void add_preview_command(CLI::App& app) {
   cmd->add_option("--pct-extend", a.pct_extend, "PctExtend: fraction of each edge added at both ends (default 0.1)")
       ->check(finite_range(0.0, 10.0));
   cmd->add_option("--edge-width", a.edge_width, "EdgeWidth in pixels (default 2)")->check(finite_range(0.1, 100.0));
-  cmd->add_option("--samples", s.shade.samples, "MSAA samples (default 4)")->check(finite_range(1, 16));
+  cmd->add_option("--samples", s.shade.samples,
+                  "MSAA samples of the offscreen framebuffer (default 4; capped at the driver's GL_MAX_SAMPLES, "
+                  "said on stderr); one sample while the mouse drags")
+      ->check(finite_range(1, 64));
+  cmd->add_option("--pixel-size", s.shade.pixelate.block_px,
+                  "Pixel art: block size in window pixels (default 8 for style pixel, key 4; any other style is "
+                  "pixelated too when given); outlines on the block grid, one block wide")
+      ->check(finite_range(1, 4096));
+  cmd->add_option("--palette", a.palette,
+                  "Pixel art: N, a palette of N colours chosen from each frame (median cut; the line colour "
+                  "kept in it), or FILE, a GIMP .gpl or hex list (one rrggbb a line)");
   cmd->add_flag("--overlay", a.overlay, "Start with the exact lines overlaid (key X)");
   cmd->add_option("--screenshot", a.screenshot, "Draw a few frames, write the last to this image file and exit");
   cmd->add_option("--screenshot-frames", a.screenshot_frames, "Frames drawn before the screenshot (default 3)")
