@@ -52,9 +52,9 @@ struct ToonParams {
 // (The report's equation (2) swaps the two weights and its equation (4) writes yellow as
 // (0,y,y); we follow the paper: lit side warm, far side cool, yellow = red + green.)
 // `cool` and `warm` are k_blue and k_yellow as colours (linear), so any hue pair can be set
-// (--gooch-cool, --gooch-warm). Defaults: b = 0.55, y = 0.3, alpha = 0.25, beta = 0.5, the
-// values of Gooch et al.'s "Interactive Technical Illustration" (1999), rather than the 1998
-// figure's b = y = 0.4, alpha = 0.2, beta = 0.6: under the default light (in front, upper
+// (--gooch-cool, --gooch-warm). Defaults: b = 0.55, y = 0.3, alpha = 0.25, beta = 0.5, ours
+// (chosen for the default light and checked by the Gooch quartile test; not a published set),
+// rather than the 1998 figure's b = y = 0.4, alpha = 0.2, beta = 0.6: under the default light (in front, upper
 // left) most of what is seen faces the light, the darkest visible quartile of a sphere has a
 // mean l.n of only -0.10, and symmetric tones leave it barely cool (R - B -9 of 255 on a grey
 // sphere, against -34 with these).
