@@ -140,15 +140,10 @@ void apply_scene(RenderSettings& settings, const Scene& scene, const SceneOutput
     add_named_looks(placement, output.looks);
     settings.placements.push_back(std::move(placement));
   }
-  if (command_line_lines) return;  // --lines on the command line replaces the line sets
-  for (const SceneLineSet& set : scene.line_sets)
-    for (int t = 0; t < kLineTypeCount; ++t) {
-      if (!set.types.has(LineType(t))) continue;
-      StrokeStyle& style = settings.lines.style.table.style(LineType(t), !set.hidden);
-      if (set.color) style.color = *set.color;
-      if (set.width_px) style.width_px = *set.width_px;
-      if (set.dash_px) style.dash_px = *set.dash_px;
-    }
+  // --lines or --line-set on the command line replaces the scene's line sets.
+  if (command_line_lines || scene.line_sets.empty()) return;
+  settings.lines.sets = scene.line_sets;
+  apply_line_sets(settings.lines);
 }
 
 std::string style_name(const RenderSettings& s) { return s.shading ? shade_style_name(s.shade.style) : "none"; }
@@ -302,7 +297,7 @@ std::vector<RenderJob> plan_batch(const Scene& scene, const BatchOptions& option
   const bool command_line_style = std::any_of(options.command_line.begin(), options.command_line.end(),
                                               [](const SceneOption& o) { return o.name == "style"; });
   const bool command_line_lines = std::any_of(options.command_line.begin(), options.command_line.end(),
-                                              [](const SceneOption& o) { return o.name == "lines"; });
+                                              [](const SceneOption& o) { return o.name == "lines" || o.name == "line-set"; });
 
   // Outputs: the command line's -o, else the scene's, else one PNG per camera (and frame).
   const fs::path scene_folder = scene.file.parent_path();

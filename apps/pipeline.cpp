@@ -341,6 +341,69 @@ Mesh load_meshes(const RenderSettings& settings, std::vector<ObjectShade>& objec
   return mesh;
 }
 
+void apply_line_sets(LineSettings& lines) {
+  if (lines.sets.empty()) return;
+  LineTypeSet types;
+  int min_qi = kAllHiddenQi, max_qi = 0;
+  for (const LineSetRequest& r : lines.sets) {
+    types.bits |= r.types_given ? r.set.types.bits : lines.extract.types.bits;
+    min_qi = std::min(min_qi, r.set.qi_min);
+    max_qi = std::max(max_qi, r.set.qi_max);
+  }
+  lines.extract.types = types;
+  lines.visibility.min_qi = min_qi;
+  lines.visibility.max_qi = max_qi;
+}
+
+std::vector<LineSet> resolve_line_sets(const std::vector<LineSetRequest>& requests, const Mesh& mesh) {
+  std::vector<LineSet> sets;
+  for (const LineSetRequest& r : requests) {
+    LineSet set = r.set;
+    set.objects.clear();
+    for (const std::string& name : r.objects) {
+      bool found = false;
+      for (std::uint32_t id = 0; id < mesh.object_names.size(); ++id)
+        if (mesh.object_names[id] == name) set.objects.push_back(id), found = true;
+      if (found) continue;
+      std::string names;
+      for (const std::string& n : mesh.object_names) names += (names.empty() ? "" : ", ") + n;
+      std::vector<std::string_view> candidates(mesh.object_names.begin(), mesh.object_names.end());
+      throw InputError(r.where + ": no object named '" + name + "' (there are: " + names + ")" +
+                       did_you_mean(name, candidates));
+    }
+    sets.push_back(std::move(set));
+  }
+  return sets;
+}
+
+namespace {
+
+// Each feature's object (Mesh::object_ids): that of its first face (a mesh edge's first face
+// around it, else FeatureEdge::faces[0]), through the view mesh to the input face it lies in.
+std::vector<std::uint32_t> feature_objects(const Mesh& mesh, const ViewSurface& surface,
+                                           std::span<const FeatureEdge> features) {
+  std::vector<std::uint32_t> objects(features.size(), kNoObject);
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    const FeatureEdge& f = features[i];
+    std::uint32_t face = f.faces[0];
+    if (f.edge != kNoEdge) {
+      const std::span<const std::uint32_t> around = surface.faces_of(f.edge);
+      if (!around.empty()) face = around[0];
+    }
+    if (face == kNoFace) continue;
+    const std::uint32_t input = surface.input_face(face);
+    if (input < mesh.object_ids.size()) objects[i] = mesh.object_ids[input];
+  }
+  return objects;
+}
+
+bool selects_objects(const LineSettings& settings) {
+  return std::any_of(settings.sets.begin(), settings.sets.end(),
+                     [](const LineSetRequest& r) { return !r.objects.empty(); });
+}
+
+}  // namespace
+
 namespace {
 
 // The drawing on mesh, or, with a view mesh, on the view surface it makes of mesh (scene then
@@ -382,8 +445,11 @@ LineDrawing draw_lines_on(const Mesh& mesh, const Topology& topology, const RayS
   if (const std::size_t squares = drawing.visibility.stats.squares_saturated_by_budget; squares > 0)
     drawing.warnings.push_back("visibility: the lines lie too densely to test crossings pairwise in " +
                                std::to_string(squares) + " image squares; there their visibility is decided by rays alone");
+  // Line sets that select objects need chains of one object each; others chain as ever.
+  std::vector<std::uint32_t> objects;
+  if (selects_objects(settings)) objects = feature_objects(mesh, surface, drawing.features);
   drawing.chains = chain_pieces(camera, drawing.features, drawing.visibility.pieces, settings.chain,
-                                &drawing.tidy);
+                                &drawing.tidy, objects);
   // Callers get features of the mesh they gave (the pieces and chains keep their indices).
   if (view)
     for (FeatureEdge& f : drawing.features) f = input_feature(surface, *view, f);
@@ -470,6 +536,7 @@ std::vector<Stroke> draw_strokes(const Mesh& mesh, const Topology& topology, con
   report.warnings.insert(report.warnings.end(), drawing.warnings.begin(), drawing.warnings.end());
   StyleOptions style = settings.style;
   if (canvas.dpi > 0) style.scale *= canvas.dpi / 150.0;
+  style.sets = resolve_line_sets(settings.sets, mesh);
   return stylize(drawing.chains, style);
 }
 
@@ -533,6 +600,12 @@ std::string drawing_description(const RenderSettings& settings, const Camera& ca
   return text + ". Camera: " + camera_text;
 }
 
+std::vector<std::string> line_set_names(const LineSettings& lines) {
+  std::vector<std::string> names;
+  for (const LineSetRequest& r : lines.sets) names.push_back(r.set.name);
+  return names;
+}
+
 // One SVG output: the strokes (plotter-ready when asked), over the shading when given.
 // `to_stdout`: where the document goes when `out` is "-" (standard output, written last).
 void write_svg_output(const RenderSettings& settings, const Canvas& canvas, const Camera& camera, const fs::path& out,
@@ -557,6 +630,7 @@ void write_svg_output(const RenderSettings& settings, const Canvas& canvas, cons
   if (settings.output.plotter) {
     PlotterOptions plot = settings.output.plotter_options;
     plot.mm_per_px = canvas.mm_per_px;
+    plot.set_names = line_set_names(settings.lines);  // --pens auto: a pen per line set
     PlotterReport plot_report;
     const PlotPlan plan = plan_plot(strokes, plot, &plot_report);
     report.plotter_summary = describe(plot_report);
@@ -567,10 +641,14 @@ void write_svg_output(const RenderSettings& settings, const Canvas& canvas, cons
     return;
   }
   if (underlay != nullptr) svg.underlay_png = encode_png(*underlay);
+  // Line sets: a layer each, named as the set, in set order; else a layer per type and visibility.
+  const std::vector<SvgLayer> layers = settings.lines.sets.empty()
+                                           ? layers_by_type_and_visibility(strokes)
+                                           : layers_by_line_set(strokes, line_set_names(settings.lines));
   if (piped)
-    *to_stdout = svg_document(strokes, svg);
+    *to_stdout = svg_document(strokes, layers, svg);
   else
-    write_svg(out, strokes, svg);
+    write_text_atomically(out, svg_document(strokes, layers, svg));
 }
 
 }  // namespace

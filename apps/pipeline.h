@@ -52,8 +52,20 @@ struct CameraSettings {
   bool lens_given() const { return fov_given || projection == Projection::orthographic || focal_length_mm.has_value(); }
 };
 
+// A line set as asked for (--line-set, a scene file's "lines"): objects by name, resolved
+// against the loaded mesh (resolve_line_sets).
+struct LineSetRequest {
+  LineSet set;                         // set.objects is filled by resolve_line_sets
+  bool types_given = false;            // false: the types --lines draws
+  std::vector<std::string> objects;    // object names (Mesh::object_names); empty: every object
+  std::string where;                   // for errors: "scene.json:12: lines[1]", "--line-set 'name=a;...'"
+};
+
 struct LineSettings {
   bool enabled = true;                 // false: shading only (--lines none)
+  // Non-empty: these sets draw the lines (StyleOptions::sets), one SVG layer, PDF group and
+  // plotter pen each; apply_line_sets makes extraction and visibility find what they select.
+  std::vector<LineSetRequest> sets;
   // Types, crease angle, contours (automatic: smooth ones where the surface is smooth, see
   // ContourMode); cusp bridges (one-edge gaps where a fold of a fine mesh vanishes) for
   // drawing, while tidying is on (chain.join_distance_px > 0).
@@ -67,6 +79,14 @@ struct LineSettings {
   StyleOptions style{.min_length_px = 3.0};
   IntersectionOptions intersections;   // the intersection search's work budget
 };
+
+// With line sets: the drawn types become those the sets name (with --lines' own for a set that
+// names none), and visibility counts QI over the sets' ranges (min_qi, max_qi), so a range
+// [1, 1] gets exactly the lines behind one surface. Without sets: unchanged.
+void apply_line_sets(LineSettings& lines);
+// The sets with their objects' ids in `mesh` (every object of that name, in any file). Throws
+// InputError naming the set's place and the objects there are, for a name the mesh lacks.
+std::vector<LineSet> resolve_line_sets(const std::vector<LineSetRequest>& requests, const Mesh& mesh);
 
 struct OutputSettings {
   std::string page;                    // "A4", "200x150mm", ...; empty: --size decides

@@ -33,7 +33,8 @@ struct RenderCommandArgs {
   std::string size, up, eye, target, style = "toon", projection_view, hatch = "auto";
   std::optional<int> width, height;
   std::optional<double> ortho;
-  std::string lines = "default", contours = "auto", pens = "one";
+  std::string lines = "default", contours = "auto", pens = "auto";
+  std::vector<std::string> line_sets;  // --line-set, each one set
   bool hidden = false, exact_visibility = false, no_hidden_dash = false;
   std::optional<int> qi_max;
   std::string texture, backend = "cpu", bvh_quality;
@@ -197,6 +198,8 @@ void apply(RenderCommandArgs& a) {
   if (a.hidden) s.lines.visibility.max_qi = 1000;
   if (a.qi_max) s.lines.visibility.max_qi = *a.qi_max;
   if (a.exact_visibility) s.lines.visibility.cleanup = false;
+  for (const std::string& text : a.line_sets) s.lines.sets.push_back(parse_line_set(text));
+  apply_line_sets(s.lines);
   s.output.plotter_options.pens = parse_pen_layers(a.pens);
   s.output.plotter_options.dashes_as_paths = a.plotter_dashes != "pattern";
   if (!a.texture.empty()) s.texture = a.texture;
@@ -306,6 +309,16 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
   lines->add_flag("--hidden", args->hidden, "Also draw hidden lines (grey, dashed)");
   lines->add_option("--qi-max", args->qi_max, "Draw lines hidden by at most N surfaces (0 = visible only)")
       ->check(finite_range(0, 1000));
+  lines->add_option("--line-set", args->line_sets,
+                    "A line set, as Freestyle's (repeatable; drawn in order, the first underneath): "
+                    "'name=outline;types=contour,border;qi=0..0;objects=a,b;color=#000000;width=3;dash=4,2', "
+                    "fields separated by ';' (quote it), all optional: name (its SVG layer, PDF group and plotter "
+                    "pen), types (default: those --lines draws), visibility=visible|hidden|all or qi=MIN..MAX "
+                    "(surfaces in front: 1..1 behind exactly one; MIN.. every level from MIN; default visible), "
+                    "objects (OBJ o/g or glTF node names; default all), color, width (px), dash (on,off px or "
+                    "none), taper (px), depth-width (farthest width factor); unset style fields take the "
+                    "default style of the line's type and visibility. With sets, a line no set selects is not "
+                    "drawn, and one several select is drawn by each");
   lines->add_flag("--exact-visibility", args->exact_visibility,
                   "Keep sub-pixel visibility flips along contours (no cleanup of specks and gaps)");
   lines->add_option("--join", s.lines.chain.join_distance_px,
@@ -389,7 +402,9 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
   output->add_flag("--svg-shading", s.output.svg_shading, "Embed the shading under the SVG line art");
   output->add_flag("--plotter", s.output.plotter,
                    "Plotter-ready SVG: chains merged, duplicates removed, simplified, ordered to cut pen-up travel");
-  output->add_option("--pens", args->pens, "Plotter pen layers: one, type, type-visibility or colour");
+  output->add_option("--pens", args->pens,
+                     "Plotter pen layers: auto (default: set with --line-set or a scene's line sets, else one), "
+                     "one, type, type-visibility, colour, or set (one per line set, named as the set)");
   output->add_option("--plotter-dashes", args->plotter_dashes,
                      "Dashed (hidden) lines in the plotter SVG: paths (default), one path per dash, merged and "
                      "ordered like any line; or pattern, one whole path per line with its stroke-dasharray, in "

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -250,19 +251,73 @@ SceneOutput read_output(const SceneReader& r, const Node& node) {
   return output;
 }
 
-SceneLineSet read_line_set(const SceneReader& r, const Node& node) {
+// What a line set's range is called, and what the words mean as ranges.
+struct Visibility {
+  const char* word;
+  int qi_min, qi_max;
+};
+constexpr Visibility kVisibilities[] = {{"visible", 0, 0}, {"hidden", 1, kAllHiddenQi}, {"all", 0, kAllHiddenQi}};
+
+std::optional<Visibility> visibility_named(const std::string& word) {
+  for (const Visibility& v : kVisibilities)
+    if (word == v.word) return v;
+  return std::nullopt;
+}
+
+LineSetRequest read_line_set(const SceneReader& r, const Node& node) {
   r.expect_object(node);
-  r.check_keys(node, {"types", "color", "width", "dash", "hidden"});
-  SceneLineSet set;
-  set.where = r.where(node) + ": " + node.path;
-  if (!node.value.contains("types")) r.fail(node, node.path + ": a line set needs 'types', e.g. \"contour,border\"");
-  const Node types = r.child(node, "types");
+  r.check_keys(node, {"name", "types", "visibility", "qi", "objects", "color", "width", "dash", "taper",
+                      "depth-width", "hidden"});
+  LineSetRequest request;
+  LineSet& set = request.set;
+  request.where = r.where(node) + ": " + node.path;
   std::string list;
-  for (const std::string& t : r.strings(types)) list += (list.empty() ? "" : ",") + t;
-  try {
-    set.types = parse_line_types(list);
-  } catch (const InputError& e) {
-    r.fail(types, types.path + ": " + e.what());
+  if (node.value.contains("types")) {
+    const Node types = r.child(node, "types");
+    for (const std::string& t : r.strings(types)) list += (list.empty() ? "" : ",") + t;
+    try {
+      set.types = parse_line_types(list);
+    } catch (const InputError& e) {
+      r.fail(types, types.path + ": " + e.what());
+    }
+    request.types_given = true;
+  }
+  // The range: "visibility", or "qi" [min, max] (or one level), or the old "hidden": true.
+  const int ranges = int(node.value.contains("visibility")) + int(node.value.contains("qi")) +
+                     int(node.value.contains("hidden"));
+  if (ranges > 1)
+    r.fail(node, node.path + ": give one of 'visibility', 'qi' and 'hidden' (they all choose the hidden levels)");
+  if (node.value.contains("visibility")) {
+    const Node visibility = r.child(node, "visibility");
+    const std::string word = r.string(visibility);
+    const std::optional<Visibility> v = visibility_named(word);
+    if (!v)
+      r.fail(visibility, visibility.path + ": unknown visibility '" + word + "' (expected visible, hidden or all)" +
+                             did_you_mean(word, std::vector<std::string_view>{"visible", "hidden", "all"}));
+    set.qi_min = v->qi_min, set.qi_max = v->qi_max;
+  }
+  if (node.value.contains("qi")) {
+    const Node qi = r.child(node, "qi");
+    const auto level = [&](const Node& n) {
+      const double v = r.number(n, 0, kAllHiddenQi);
+      if (v != std::floor(v)) r.fail(n, n.path + ": a QI level is a whole number of surfaces");
+      return int(v);
+    };
+    if (qi.value.is_number()) {
+      set.qi_min = set.qi_max = level(qi);
+    } else {
+      if (!qi.value.is_array() || qi.value.size() != 2) r.wrong_type(qi, "[min, max] (surfaces in front, 0 = visible) or one level");
+      set.qi_min = level(r.element(qi, 0));
+      set.qi_max = level(r.element(qi, 1));
+      if (set.qi_min > set.qi_max)
+        r.fail(qi, qi.path + ": min " + std::to_string(set.qi_min) + " is over max " + std::to_string(set.qi_max));
+    }
+  }
+  if (node.value.contains("hidden") && r.boolean(r.child(node, "hidden"))) set.qi_min = 1, set.qi_max = kAllHiddenQi;
+  if (node.value.contains("objects")) {
+    const Node objects = r.child(node, "objects");
+    request.objects = r.strings(objects);
+    if (request.objects.empty()) r.fail(objects, objects.path + ": name at least one object (leave it out for every object)");
   }
   if (node.value.contains("color")) set.color = color_from_json(r, r.child(node, "color"));
   if (node.value.contains("width")) {
@@ -280,18 +335,125 @@ SceneLineSet read_line_set(const SceneReader& r, const Node& node) {
     }
     set.dash_px = lengths;
   }
-  if (node.value.contains("hidden")) set.hidden = r.boolean(r.child(node, "hidden"));
-  return set;
+  if (node.value.contains("taper")) set.taper_px = r.number(r.child(node, "taper"), 0.0, 10000.0);
+  if (node.value.contains("depth-width")) set.far_factor = r.number(r.child(node, "depth-width"), 0.01, 10.0);
+  set.name = node.value.contains("name") ? r.string(r.child(node, "name"))
+                                         : default_line_set_name(list, set.qi_min, set.qi_max);
+  if (set.name.empty()) r.fail(r.child(node, "name"), node.path + ".name: must not be empty");
+  return request;
 }
 
-std::string line_type_list(LineTypeSet types) {
-  std::string list;
-  for (int t = 0; t < kLineTypeCount; ++t)
-    if (types.has(LineType(t))) list += (list.empty() ? "" : ",") + std::string(line_type_name(LineType(t)));
-  return list;
-}
 
 }  // namespace
+
+std::string default_line_set_name(const std::string& types, int qi_min, int qi_max) {
+  std::string range = "qi " + std::to_string(qi_min) + ".." + std::to_string(qi_max);
+  for (const Visibility& v : kVisibilities)
+    if (qi_min == v.qi_min && qi_max == v.qi_max) range = v.word;
+  return (types.empty() ? std::string("lines") : types) + " " + range;
+}
+
+LineSetRequest parse_line_set(const std::string& text) {
+  const std::string what = "--line-set '" + text + "'";
+  LineSetRequest request;
+  request.where = what;
+  LineSet& set = request.set;
+  const auto fail = [&](const std::string& message) -> void { throw InputError(what + ": " + message); };
+  const auto number = [&](const std::string& key, const std::string& value, double lo, double hi) {
+    char* end = nullptr;
+    const double v = std::strtod(value.c_str(), &end);
+    if (value.empty() || end != value.c_str() + value.size()) fail(key + "=" + value + ": expected a number");
+    const std::string problem = number_problem(v, lo, hi);
+    if (!problem.empty()) fail(key + "=" + value + ": " + problem);
+    return v;
+  };
+  const auto level = [&](const std::string& value) {
+    const double v = number("qi", value, 0, kAllHiddenQi);
+    if (v != std::floor(v)) fail("qi=" + value + ": a QI level is a whole number of surfaces");
+    return int(v);
+  };
+  const auto split = [](const std::string& list, char separator) {
+    std::vector<std::string> parts;
+    std::size_t at = 0;
+    while (true) {
+      const std::size_t next = list.find(separator, at);
+      parts.push_back(list.substr(at, next == std::string::npos ? std::string::npos : next - at));
+      if (next == std::string::npos) return parts;
+      at = next + 1;
+    }
+  };
+  static const std::vector<std::string_view> keys{"name",  "types", "visibility", "qi",    "objects",
+                                                  "color", "width", "dash",       "taper", "depth-width"};
+  std::string types, range_key;
+  std::vector<std::string> seen;
+  for (const std::string& field : split(text, ';')) {
+    if (field.empty()) continue;  // "a=1;;b=2" and a trailing ';'
+    const std::size_t eq = field.find('=');
+    if (eq == std::string::npos) fail("'" + field + "': expected key=value (keys: name, types, visibility, qi, objects, color, width, dash, taper, depth-width)");
+    std::string key = field.substr(0, eq);
+    const std::string value = field.substr(eq + 1);
+    if (key == "colour") key = "color";
+    if (std::find(keys.begin(), keys.end(), key) == keys.end())
+      fail("unknown key '" + key + "'" + did_you_mean(key, keys) +
+           " (keys: name, types, visibility, qi, objects, color, width, dash, taper, depth-width)");
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) fail("'" + key + "' is given twice");
+    seen.push_back(key);
+    if (key == "name") {
+      if (value.empty()) fail("name=: must not be empty");
+      set.name = value;
+    } else if (key == "types") {
+      try {
+        set.types = parse_line_types(value);
+      } catch (const InputError& e) {
+        fail(std::string("types=") + value + ": " + e.what());
+      }
+      types = value;
+      request.types_given = true;
+    } else if (key == "visibility" || key == "qi") {
+      if (!range_key.empty()) fail("give visibility or qi, not both (visibility is a name for a qi range)");
+      range_key = key;
+      if (key == "visibility") {
+        const std::optional<Visibility> v = visibility_named(value);
+        if (!v)
+          fail("visibility=" + value + ": expected visible, hidden or all" +
+               did_you_mean(value, std::vector<std::string_view>{"visible", "hidden", "all"}));
+        set.qi_min = v->qi_min, set.qi_max = v->qi_max;
+      } else {
+        const std::size_t dots = value.find("..");
+        if (dots == std::string::npos) {
+          set.qi_min = set.qi_max = level(value);
+        } else {
+          set.qi_min = level(value.substr(0, dots));
+          const std::string max = value.substr(dots + 2);
+          set.qi_max = max.empty() ? kAllHiddenQi : level(max);
+          if (set.qi_min > set.qi_max)
+            fail("qi=" + value + ": min " + std::to_string(set.qi_min) + " is over max " + std::to_string(set.qi_max));
+        }
+      }
+    } else if (key == "objects") {
+      for (const std::string& name : split(value, ','))
+        if (!name.empty()) request.objects.push_back(name);
+      if (request.objects.empty()) fail("objects=: name at least one object (leave it out for every object)");
+    } else if (key == "color") {
+      std::string hex = value;
+      if (hex.size() == 4 && hex[0] == '#') hex = std::string("#") + hex[1] + hex[1] + hex[2] + hex[2] + hex[3] + hex[3];
+      set.color = parse_scene_color(hex, what + ": color");
+    } else if (key == "width") {
+      set.width_px = number(key, value, 0.01, 999.0);
+    } else if (key == "dash") {
+      std::vector<double> lengths;
+      if (value != "none")
+        for (const std::string& d : split(value, ',')) lengths.push_back(number(key, d, 0.01, 10000.0));
+      set.dash_px = lengths;
+    } else if (key == "taper") {
+      set.taper_px = number(key, value, 0.0, 10000.0);
+    } else if (key == "depth-width") {
+      set.far_factor = number(key, value, 0.01, 10.0);
+    }
+  }
+  if (set.name.empty()) set.name = default_line_set_name(types, set.qi_min, set.qi_max);
+  return request;
+}
 
 glm::vec4 parse_scene_color(const std::string& text, const std::string& where) {
   const auto hex = [](char c) -> int {
@@ -374,18 +536,11 @@ Scene parse_scene(const std::string& text, const fs::path& file) {
     if (light.value.contains("shadows"))
       scene.options.push_back({"shadows", {r.boolean(r.child(light, "shadows")) ? "true" : "false"}, r.where(r.child(light, "shadows"))});
   }
+  // Line sets draw what they select (apply_line_sets makes extraction and visibility find it);
+  // --lines or --line-set on the command line replaces them.
   if (root.value.contains("lines") && root.value.at("lines").is_array()) {
     const Node lines = r.child(root, "lines");
-    LineTypeSet all;
-    bool hidden = false;
-    for (std::size_t i = 0; i < lines.value.size(); ++i) {
-      scene.line_sets.push_back(read_line_set(r, r.element(lines, i)));
-      all.bits |= scene.line_sets.back().types.bits;
-      hidden = hidden || scene.line_sets.back().hidden;
-    }
-    // The sets' types are what is drawn: the same as --lines, so the command line can override.
-    if (!scene.line_sets.empty()) scene.options.push_back({"lines", {line_type_list(all)}, r.where(lines)});
-    if (hidden) scene.options.push_back({"hidden", {"true"}, r.where(lines)});
+    for (std::size_t i = 0; i < lines.value.size(); ++i) scene.line_sets.push_back(read_line_set(r, r.element(lines, i)));
   }
   for (const char* key : {"outputs", "output"}) {
     if (!root.value.contains(key)) continue;

@@ -86,15 +86,6 @@ struct SceneOutput {
   std::string where;
 };
 
-// A line set: how lines of some types look (visible ones, or with hidden, the hidden ones).
-struct SceneLineSet {
-  LineTypeSet types;
-  std::optional<glm::vec4> color;    // linear RGB, alpha
-  std::optional<double> width_px;
-  std::optional<std::vector<double>> dash_px;
-  bool hidden = false;               // styles the hidden parts, and draws hidden lines
-  std::string where;
-};
 
 struct SceneMesh {
   std::filesystem::path file;         // resolved
@@ -109,7 +100,7 @@ struct Scene {
   std::vector<SceneOption> options;           // top-level render options
   std::vector<SceneCamera> cameras;           // empty: one camera, "default", from the options
   std::vector<SceneOutput> outputs;           // empty: the command line's -o, or a default
-  std::vector<SceneLineSet> line_sets;
+  std::vector<LineSetRequest> line_sets;     // "lines": [...], drawn in order
   std::vector<SceneLook> looks;               // top-level "objects": by name, in every mesh
   int turntable = 0;                          // > 0: frames per camera
   std::string turntable_where;
@@ -124,6 +115,15 @@ Scene read_scene(const std::filesystem::path& file);
 // Colours in scene files: "#rrggbb" or [r, g, b] (optionally a 4th alpha), sRGB 0..1;
 // returned linear. Throws InputError naming `where`.
 glm::vec4 parse_scene_color(const std::string& text, const std::string& where);
+
+// A --line-set value: fields "key=value" separated by ';' (name, types, visibility, qi,
+// objects, color, width, dash, taper, depth-width); see the option's --help. Throws InputError
+// "--line-set '...': ..." naming the bad field.
+LineSetRequest parse_line_set(const std::string& text);
+
+// A set's name when none is given: its types as written ("lines" for all drawn) and its range
+// ("visible", "hidden", "all", "qi 1..2"): "contour,border visible".
+std::string default_line_set_name(const std::string& types, int qi_min, int qi_max);
 
 // ---- batches ----
 

@@ -58,12 +58,18 @@ struct EdgePiece {
   int qi = 0;
 };
 
+// Polyline::object when the chains were not told the objects (lines/chain.h chain_pieces).
+inline constexpr std::uint32_t kNoObject = 0xffffffffu;
+
 // An image-space polyline: x, y in pixels (image space, see camera.h), z = depth.
 struct Polyline {
   std::vector<glm::dvec3> points;
   LineType type = LineType::contour;
   int qi = 0;  // 0 = visible
   bool closed = false;  // last point joins the first (not repeated)
+  // Mesh::object_ids of the faces the line lies on (its first piece's), when chaining was given
+  // them; then no chain spans two objects. kNoObject otherwise.
+  std::uint32_t object = kNoObject;
   bool visible() const { return qi == 0; }
 };
 
@@ -84,6 +90,9 @@ struct Stroke {
   // fit_stroke_curves, which stylize calls), drawn instead of the polyline by every writer
   // where there is no width profile.
   std::vector<glm::dvec2> curve;
+  // The line set (lines/stylize.h StyleOptions::sets) that drew it, or -1 for the default
+  // style table: writers group strokes by it (an SVG layer, a PDF group, a pen per set).
+  int line_set = -1;
 };
 
 double polyline_length_2d(const Polyline& line);

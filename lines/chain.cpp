@@ -30,15 +30,17 @@ struct EndRecord {
 
 std::uint64_t group_of(LineType type, int qi) { return (std::uint64_t(type) << 32) | std::uint32_t(qi); }
 
-EndRecord end_record(std::span<const FeatureEdge> features, const EdgePiece& piece, std::uint32_t end) {
+// `object`: the piece's object when chains split by object, else 0 (one group for all).
+EndRecord end_record(std::span<const FeatureEdge> features, const EdgePiece& piece, std::uint32_t end,
+                     std::uint64_t object) {
   const FeatureEdge& f = features[piece.feature];
   const double t = (end & 1) ? piece.t1 : piece.t0;
   const std::uint64_t group = group_of(f.type, piece.qi);
   if (t == 0.0 || t == 1.0) {
     const glm::dvec3& p = t == 0.0 ? f.a : f.b;
-    return {{group, 0, bits(p.x), bits(p.y), bits(p.z)}, end};
+    return {{group, object << 1, bits(p.x), bits(p.y), bits(p.z)}, end};
   }
-  return {{group, 1, piece.feature, bits(t), 0}, end};
+  return {{group, object << 1 | 1, piece.feature, bits(t), 0}, end};
 }
 
 struct ImageEnds {
@@ -160,10 +162,14 @@ std::vector<LinkChain> walk_links(std::span<const std::int64_t> partner) {
 
 std::vector<Polyline> chain_pieces(const Camera& camera, std::span<const FeatureEdge> features,
                                    std::span<const EdgePiece> pieces, const ChainOptions& options,
-                                   TidyReport* report) {
+                                   TidyReport* report, std::span<const std::uint32_t> feature_objects) {
   if (!(options.join_distance_px >= 0))
     throw InputError("chaining: join distance must be >= 0 pixels");
   for (const EdgePiece& p : pieces) LW_CHECK(p.feature < features.size() && p.t0 <= p.t1);
+  LW_CHECK(feature_objects.empty() || feature_objects.size() == features.size());
+  const auto object_of = [&](const EdgePiece& p) -> std::uint64_t {
+    return feature_objects.empty() ? 0 : feature_objects[p.feature];
+  };
 
   const Projector projector(camera);
   std::vector<ImageEnds> ends(pieces.size());
@@ -172,8 +178,8 @@ std::vector<Polyline> chain_pieces(const Camera& camera, std::span<const Feature
     const EdgePiece& p = pieces[i];
     const FeatureEdge& f = features[p.feature];
     ends[i] = {image_point(projector, f, p.t0), image_point(projector, f, p.t1)};
-    records[2 * i] = end_record(features, p, std::uint32_t(2 * i));
-    records[2 * i + 1] = end_record(features, p, std::uint32_t(2 * i + 1));
+    records[2 * i] = end_record(features, p, std::uint32_t(2 * i), object_of(p));
+    records[2 * i + 1] = end_record(features, p, std::uint32_t(2 * i + 1), object_of(p));
   });
   tbb::parallel_sort(records.begin(), records.end());
 
@@ -197,6 +203,7 @@ std::vector<Polyline> chain_pieces(const Camera& camera, std::span<const Feature
     const EdgePiece& first = pieces[chain.steps.front().item];
     line.type = features[first.feature].type;
     line.qi = first.qi;
+    if (!feature_objects.empty()) line.object = feature_objects[first.feature];
     line.closed = chain.closed;
     line.points.reserve(chain.steps.size() + 1);
     for (const detail::LinkStep& step : chain.steps) {

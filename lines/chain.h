@@ -5,7 +5,7 @@
 // Rules:
 //   - Two piece ends meet when they are the same 3D point: the same end (t = 0 or 1) of
 //     features with bitwise-equal end points, or the same parameter of one feature.
-//   - At a point where exactly two ends of a group (type, qi) meet, they are joined. Where
+//   - At a point where exactly two ends of a group (type, qi, and object when given) meet, they are joined. Where
 //     more meet (a junction), ends are paired greedily by straightest continuation in the
 //     image (most opposite outgoing directions first); an odd one out ends its chain. Above 32
 //     ends (a fan around one vertex) each end is paired with the one half way round in order
@@ -42,9 +42,13 @@ struct TidyReport {
   double seconds = 0;
 };
 
+// feature_objects (#features, or empty): each feature's object (Mesh::object_ids); given, pieces
+// of different objects are never joined (nor tidied into one another) and every chain carries
+// its object (Polyline::object), for line sets that select objects. Empty: chains as ever,
+// object kNoObject.
 std::vector<Polyline> chain_pieces(const Camera& camera, std::span<const FeatureEdge> features,
                                    std::span<const EdgePiece> pieces, const ChainOptions& options = {},
-                                   TidyReport* report = nullptr);
+                                   TidyReport* report = nullptr, std::span<const std::uint32_t> feature_objects = {});
 
 // Drawing cleanup of exact chains. A mesh contour of a fine smooth mesh zigzags: seen at
 // pixel scale it folds back on itself, visibility hides the folded-back stretch, and the

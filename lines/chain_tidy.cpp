@@ -80,8 +80,8 @@ struct Trimmer {
   SegmentGrid* grid = nullptr;
   TidyReport report;
 
-  // Whether q (on chain c, at arc length arc_q) lies along a kept strand of c's type whose QI
-  // is at most c's. With self, c's own segments ending more than self_gap before arc_q count too.
+  // Whether q (on chain c, at arc length arc_q) lies along a kept strand of c's type and object
+  // whose QI is at most c's. With self, c's own segments ending more than self_gap before arc_q count too.
   bool covered(std::uint32_t c, dvec2 q, double arc_q, bool self) const {
     const Polyline& line = chains[c];
     bool hit = false;
@@ -92,7 +92,7 @@ struct Trimmer {
       } else {
         if (!s.accepted) return false;
         const Polyline& other = chains[s.chain];
-        if (other.type != line.type || other.qi > line.qi) return false;
+        if (other.type != line.type || other.qi > line.qi || other.object != line.object) return false;
       }
       hit = covers(s, q, distance2);
       return hit;
@@ -312,7 +312,7 @@ std::vector<Polyline> join_near_ends(std::vector<Polyline> chains, double distan
         for (auto it = first_in_cell(e.cx + dx, e.cy + dy); in_cell(it, e.cx + dx, e.cy + dy); ++it) {
           if (it->end <= e.end) continue;  // each pair once, never an end with itself
           const Polyline &ca = chains[e.end / 2], &cb = chains[it->end / 2];
-          if (ca.type != cb.type || ca.qi != cb.qi) continue;
+          if (ca.type != cb.type || ca.qi != cb.qi || ca.object != cb.object) continue;
           const dvec2 gap = xy(point_of(it->end)) - xy(point_of(e.end));
           const double d = glm::length(gap);
           // Closing needs an area: a loop, not a short piece folded onto itself.
@@ -346,6 +346,7 @@ std::vector<Polyline> join_near_ends(std::vector<Polyline> chains, double distan
     Polyline joined;
     joined.type = chains[meta.steps[0].item].type;
     joined.qi = chains[meta.steps[0].item].qi;
+    joined.object = chains[meta.steps[0].item].object;
     joined.closed = meta.closed;
     for (const detail::LinkStep& step : meta.steps) {
       const std::vector<dvec3>& pts = chains[step.item].points;

@@ -196,6 +196,8 @@ std::size_t pen_key(const Stroke& s, PenLayers pens, std::vector<glm::vec4>& col
     case PenLayers::by_type: return std::size_t(s.line.type);
     case PenLayers::by_type_and_visibility:
       return std::size_t(s.line.visible() ? kLineTypeCount : 0) + std::size_t(s.line.type);
+    case PenLayers::by_line_set: return std::size_t(s.line_set + 1);  // -1 (no set) first
+    case PenLayers::automatic: break;  // resolved by plan_plot
     case PenLayers::by_colour: {
       auto it = std::find(colours.begin(), colours.end(), s.style.color);
       if (it != colours.end()) return std::size_t(it - colours.begin());
@@ -206,9 +208,13 @@ std::size_t pen_key(const Stroke& s, PenLayers pens, std::vector<glm::vec4>& col
   return 0;
 }
 
-std::string pen_label(std::size_t number, const Stroke& s, PenLayers pens) {
+std::string pen_label(std::size_t number, const Stroke& s, PenLayers pens, const std::vector<std::string>& set_names) {
   std::string name;
   switch (pens) {
+    case PenLayers::by_line_set:
+      name = s.line_set >= 0 && std::size_t(s.line_set) < set_names.size() ? set_names[std::size_t(s.line_set)] : "lines";
+      break;
+    case PenLayers::automatic:
     case PenLayers::one: name = "lines"; break;
     case PenLayers::by_type: name = line_type_name(s.line.type); break;
     case PenLayers::by_type_and_visibility:
@@ -260,7 +266,9 @@ PenLayers parse_pen_layers(const std::string& name) {
   if (name == "type") return PenLayers::by_type;
   if (name == "type-visibility") return PenLayers::by_type_and_visibility;
   if (name == "colour" || name == "color") return PenLayers::by_colour;
-  throw InputError("pen layers \"" + name + "\": expected one, type, type-visibility or colour");
+  if (name == "set") return PenLayers::by_line_set;
+  if (name == "auto") return PenLayers::automatic;
+  throw InputError("pen layers \"" + name + "\": expected one, type, type-visibility, colour or set");
 }
 
 double pen_up_distance(const std::vector<Stroke>& strokes, const std::vector<SvgLayer>& layers,
@@ -283,8 +291,10 @@ double pen_up_distance(const std::vector<Stroke>& strokes, glm::dvec2 home) {
   return pen_up_distance(strokes, {all}, home);
 }
 
-PlotPlan plan_plot(const std::vector<Stroke>& input, const PlotterOptions& o, PlotterReport* report) {
-  LW_CHECK(o.mm_per_px > 0);
+PlotPlan plan_plot(const std::vector<Stroke>& input, const PlotterOptions& options, PlotterReport* report) {
+  LW_CHECK(options.mm_per_px > 0);
+  PlotterOptions o = options;
+  if (o.pens == PenLayers::automatic) o.pens = o.set_names.empty() ? PenLayers::one : PenLayers::by_line_set;
   const auto started = Clock::now();
   const double px = 1.0 / o.mm_per_px;  // px per mm
 
@@ -297,7 +307,7 @@ PlotPlan plan_plot(const std::vector<Stroke>& input, const PlotterOptions& o, Pl
     if (drawn.line.points.size() < 2) continue;
     // A pen draws one width along plain polylines: the paths below are cut, merged and
     // reversed, which a width profile or a fitted curve would not follow.
-    Stroke s{drawn.line, drawn.style, {}, {}};
+    Stroke s{drawn.line, drawn.style, {}, {}, drawn.line_set};
     // Whole dashed paths go in their own layer: merging one with a solid path would lose its
     // pattern, or dash the solid one.
     const bool whole_dashed = !o.dashes_as_paths && !s.style.dash_px.empty();
@@ -326,7 +336,7 @@ PlotPlan plan_plot(const std::vector<Stroke>& input, const PlotterOptions& o, Pl
   std::vector<SvgLayer> before_layers;
   for (std::size_t number = 0; number < by_key.size(); ++number) {
     std::vector<Stroke>& paths = pens[by_key[number]];
-    std::string label = pen_label(number + 1, representative[by_key[number]], o.pens);
+    std::string label = pen_label(number + 1, representative[by_key[number]], o.pens, o.set_names);
     if (keys[by_key[number]] >= kDashedLayerKey) label += " dashed";
     SvgLayer before_layer{label, {}};
     for (const Stroke& s : paths) {

@@ -23,8 +23,10 @@ enum class PenLayers {
   by_type,                 // one pen per line type
   by_type_and_visibility,  // one pen per line type and visibility
   by_colour,               // one pen per stroke colour
+  by_line_set,             // one pen per line set (Stroke::line_set), named as the set
+  automatic,               // by_line_set when there are line sets (set_names), else one
 };
-// "one" | "type" | "type-visibility" | "colour" (or "color"); throws InputError.
+// "one" | "type" | "type-visibility" | "colour" (or "color") | "set" | "auto"; throws InputError.
 PenLayers parse_pen_layers(const std::string& name);
 
 struct PlotterOptions {
@@ -40,6 +42,7 @@ struct PlotterOptions {
   // plotter program that follows stroke-dasharray lifts the pen itself; --plotter-dashes).
   bool dashes_as_paths = true;
   PenLayers pens = PenLayers::one;
+  std::vector<std::string> set_names;  // line set names, by Stroke::line_set (pens by_line_set)
   glm::dvec2 home_px{0.0, 0.0};         // where the pen starts each layer
   double two_opt_seconds = 1.0;         // time bound for 2-opt (per plan); 0: greedy only
   int two_opt_neighbours = 8;           // candidate neighbours per path end

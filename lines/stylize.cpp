@@ -31,9 +31,23 @@ DepthRange depth_range(const Lines& lines, GetPoints points_of) {
   return r;
 }
 
-bool scales_by_depth(const StyleOptions& o) { return o.near_factor != 1.0 || o.far_factor != 1.0; }
+// How one stroke's width varies: the options', or its line set's where the set says.
+struct WidthParams {
+  double near_factor = 1.0, far_factor = 1.0, taper_px = 0.0;
+  bool by_depth() const { return near_factor != 1.0 || far_factor != 1.0; }
+};
 
-double depth_factor(const StyleOptions& o, const DepthRange& range, double depth) {
+WidthParams width_params(const StyleOptions& o, const Stroke& s) {
+  WidthParams p{o.near_factor, o.far_factor, o.taper_px};
+  if (s.line_set >= 0 && std::size_t(s.line_set) < o.sets.size()) {
+    const LineSet& set = o.sets[std::size_t(s.line_set)];
+    if (set.far_factor) p.far_factor = *set.far_factor;
+    if (set.taper_px) p.taper_px = *set.taper_px;
+  }
+  return p;
+}
+
+double depth_factor(const WidthParams& o, const DepthRange& range, double depth) {
   if (!range.varies()) return 0.5 * (o.near_factor + o.far_factor);
   const double t = std::clamp((depth - range.nearest) / (range.farthest - range.nearest), 0.0, 1.0);
   return o.near_factor + (o.far_factor - o.near_factor) * t;
@@ -95,28 +109,68 @@ bool is_speck(const Polyline& line, double min_px) {
 
 }  // namespace
 
+bool LineSet::selects(const Polyline& line) const {
+  return types.has(line.type) && line.qi >= qi_min && line.qi <= qi_max &&
+         (objects.empty() || std::find(objects.begin(), objects.end(), line.object) != objects.end());
+}
+
+namespace {
+
+Stroke styled(const Polyline& line, StrokeStyle style, double scale, int set) {
+  Stroke stroke{line, std::move(style), {}, {}, set};
+  stroke.style.width_px *= scale;
+  for (double& d : stroke.style.dash_px) d *= scale;
+  return stroke;
+}
+
+// The table's style for the line, with what the set gives in its place.
+StrokeStyle set_style(const StyleTable& table, const LineSet& set, const Polyline& line) {
+  StrokeStyle style = table.style(line.type, line.visible());
+  if (set.color) style.color = *set.color;
+  if (set.width_px) style.width_px = *set.width_px;
+  if (set.dash_px) style.dash_px = *set.dash_px;
+  return style;
+}
+
+}  // namespace
+
 std::vector<Stroke> stylize(const std::vector<Polyline>& lines, const StyleOptions& options) {
   LW_CHECK(options.scale > 0);
   const double min_px = options.min_length_px * options.scale;
   std::vector<Stroke> strokes;
   strokes.reserve(lines.size());
-  for (int pass = 0; pass < 2; ++pass) {  // hidden first, visible on top
-    const bool want_visible = pass == 1;
-    if (!want_visible && !options.keep_hidden) continue;
-    for (const Polyline& line : lines) {
-      if (line.visible() != want_visible || line.points.size() < 2 || is_speck(line, min_px)) continue;
-      Stroke stroke{line, options.table.style(line.type, line.visible()), {}, {}};
-      stroke.style.width_px *= options.scale;
-      for (double& d : stroke.style.dash_px) d *= options.scale;
-      strokes.push_back(std::move(stroke));
+  if (options.sets.empty()) {
+    for (int pass = 0; pass < 2; ++pass) {  // hidden first, visible on top
+      const bool want_visible = pass == 1;
+      if (!want_visible && !options.keep_hidden) continue;
+      for (const Polyline& line : lines) {
+        if (line.visible() != want_visible || line.points.size() < 2 || is_speck(line, min_px)) continue;
+        strokes.push_back(styled(line, options.table.style(line.type, line.visible()), options.scale, -1));
+      }
+    }
+  } else {
+    for (std::size_t k = 0; k < options.sets.size(); ++k) {
+      const LineSet& set = options.sets[k];
+      LW_CHECK(set.qi_min >= 0 && set.qi_min <= set.qi_max);
+      for (int pass = 0; pass < 2; ++pass) {  // within a set too, hidden first
+        const bool want_visible = pass == 1;
+        for (const Polyline& line : lines) {
+          if (line.visible() != want_visible || line.points.size() < 2 || !set.selects(line) || is_speck(line, min_px))
+            continue;
+          strokes.push_back(styled(line, set_style(options.table, set, line), options.scale, int(k)));
+        }
+      }
     }
   }
-  if (scales_by_depth(options)) {
+  bool any_by_depth = false;
+  for (const Stroke& s : strokes) any_by_depth = any_by_depth || width_params(options, s).by_depth();
+  if (any_by_depth) {
     const DepthRange range = depth_range(strokes, [](const Stroke& s) -> const auto& { return s.line.points; });
     for (Stroke& s : strokes) {
-      if (s.style.dash_px.empty()) continue;
+      const WidthParams p = width_params(options, s);
+      if (s.style.dash_px.empty() || !p.by_depth()) continue;
       double sum = 0;
-      for (const glm::dvec3& p : s.line.points) sum += depth_factor(options, range, p.z);
+      for (const glm::dvec3& q : s.line.points) sum += depth_factor(p, range, q.z);
       s.style.width_px *= sum / double(s.line.points.size());
     }
   }
@@ -132,18 +186,25 @@ std::vector<Stroke> stylize(const std::vector<Polyline>& lines, const StyleOptio
 std::vector<std::vector<double>> stroke_width_profiles(const std::vector<Stroke>& strokes,
                                                        const StyleOptions& options) {
   std::vector<std::vector<double>> widths(strokes.size());
-  const bool by_depth = scales_by_depth(options);
-  const double taper = options.taper_px * options.scale;
-  if (!by_depth && taper <= 0) return widths;
+  bool any = false;
+  for (const Stroke& s : strokes) {
+    const WidthParams p = width_params(options, s);
+    any = any || p.by_depth() || p.taper_px > 0;
+  }
+  if (!any) return widths;
   const DepthRange range = depth_range(strokes, [](const Stroke& s) -> const auto& { return s.line.points; });
   for (std::size_t k = 0; k < strokes.size(); ++k) {
     const Stroke& s = strokes[k];
     if (!s.style.dash_px.empty()) continue;  // constant; stylize already set its mean width
+    const WidthParams p = width_params(options, s);
+    const bool by_depth = p.by_depth();
+    const double taper = p.taper_px * options.scale;
+    if (!by_depth && taper <= 0) continue;
     const std::size_t n = s.line.points.size();
     std::vector<double>& w = widths[k];
     w.assign(n, s.style.width_px);
     if (by_depth)
-      for (std::size_t i = 0; i < n; ++i) w[i] *= depth_factor(options, range, s.line.points[i].z);
+      for (std::size_t i = 0; i < n; ++i) w[i] *= depth_factor(p, range, s.line.points[i].z);
     if (taper > 0 && !s.line.closed) {
       const std::vector<double> arc = arc_lengths(s.line);
       // Short lines taper over half their length from each end, so they still reach full width

@@ -4,6 +4,9 @@
 // tapered ends (Stroke::widths_px), and the optional fitted Bezier curve (Stroke::curve). Every
 // drawer (shading/composite.h, shading/pdf.h, lines/svg.h) reads the strokes as they are.
 #include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "geometry/polyline.h"
@@ -26,8 +29,33 @@ struct StyleTable {
 // 6 on / 4 off. Widths suit about 100-150 dpi; StyleOptions::scale adapts them to print sizes.
 StyleTable default_style_table();
 
+// Quantitative invisibility deep enough for "every hidden level" (--hidden, visibility hidden).
+inline constexpr int kAllHiddenQi = 1000;
+
+// A line set, as Freestyle's: which polylines it draws (types, a QI range, objects) and how.
+// Style fields left unset take the table's style for the line's type and visibility, so a set
+// that only selects looks like the default drawing.
+struct LineSet {
+  std::string name;
+  LineTypeSet types = LineTypeSet::all();
+  int qi_min = 0, qi_max = 0;           // inclusive: [0, 0] visible, [1, kAllHiddenQi] hidden
+  std::vector<std::uint32_t> objects;   // Polyline::object ids; empty: every object
+  std::optional<glm::vec4> color;       // linear RGB, straight alpha
+  std::optional<double> width_px;       // scaled by StyleOptions::scale as the table's widths
+  std::optional<std::vector<double>> dash_px;  // empty list: solid
+  // Per set, else StyleOptions' own: tapered ends (px) and the farthest width factor (the
+  // nearest stays StyleOptions::near_factor).
+  std::optional<double> taper_px;
+  std::optional<double> far_factor;
+  bool selects(const Polyline& line) const;
+};
+
 struct StyleOptions {
   StyleTable table = default_style_table();
+  // Non-empty: the lines are drawn by these sets instead, in order (the first underneath), each
+  // polyline by every set that selects it, and not at all when none does. keep_hidden is then
+  // the sets' business (a set whose range starts at 0 draws visible lines).
+  std::vector<LineSet> sets = {};
   double scale = 1.0;         // multiplies every width and dash length (e.g. dpi / 100)
   bool keep_hidden = true;    // false: hidden polylines are dropped
 
@@ -52,7 +80,8 @@ struct StyleOptions {
 };
 
 // Styles every polyline (hidden first, so visible lines are drawn over them; otherwise in input
-// order), with width profiles and curves as the options ask. Lines shorter than 2 points, and
+// order), with width profiles and curves as the options ask. With line sets: set by set, in
+// the sets' order, each set's hidden lines first; Stroke::line_set says which set drew it. Lines shorter than 2 points, and
 // specks under min_length_px, are dropped. With width by depth, dashed strokes get their mean depth width as their one width (a
 // dash pattern already breaks the line).
 std::vector<Stroke> stylize(const std::vector<Polyline>& lines, const StyleOptions& options = {});

@@ -190,6 +190,17 @@ std::vector<SvgLayer> layers_by_type_and_visibility(const std::vector<Stroke>& s
   return layers;
 }
 
+std::vector<SvgLayer> layers_by_line_set(const std::vector<Stroke>& strokes, const std::vector<std::string>& names) {
+  std::vector<SvgLayer> layers(names.size());
+  for (std::size_t k = 0; k < names.size(); ++k) layers[k].label = names[k];
+  for (std::size_t i = 0; i < strokes.size(); ++i) {
+    const int set = strokes[i].line_set;
+    if (set >= 0 && std::size_t(set) < layers.size()) layers[std::size_t(set)].strokes.push_back(i);
+  }
+  std::erase_if(layers, [](const SvgLayer& layer) { return layer.strokes.empty(); });
+  return layers;
+}
+
 std::string svg_document(const std::vector<Stroke>& strokes, const std::vector<SvgLayer>& layers,
                          const SvgOptions& o) {
   if (o.width_px <= 0 || o.height_px <= 0)

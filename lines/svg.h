@@ -1,6 +1,6 @@
 #pragma once
 // Layered SVG line art: size in mm with a viewBox in image pixels, one Inkscape layer (<g
-// inkscape:groupmode="layer">) per line type and visibility, each chain one <path>, the group's
+// inkscape:groupmode="layer">) per line type and visibility (or per line set), each chain one <path>, the group's
 // stroke style on the <g>, coordinates rounded to 0.01 px. Optionally the shading underneath as
 // an embedded PNG. The plotter writer (lines/plotter_svg.h) reuses it with its own layers.
 #include <cstddef>
@@ -41,6 +41,10 @@ struct SvgLayer {
 // One layer per (line type, visibility) that has strokes: hidden layers first (underneath),
 // then visible, each in LineType order; labels "<type> visible" / "<type> hidden".
 std::vector<SvgLayer> layers_by_type_and_visibility(const std::vector<Stroke>& strokes);
+
+// One layer per line set (Stroke::line_set indexes `names`), in set order, labelled with the
+// set's name; a set that drew nothing has no layer. Strokes of no set (line_set -1) are left out.
+std::vector<SvgLayer> layers_by_line_set(const std::vector<Stroke>& strokes, const std::vector<std::string>& names);
 
 // The whole document as text. Throws InputError when the canvas size is not positive.
 std::string svg_document(const std::vector<Stroke>& strokes, const std::vector<SvgLayer>& layers,

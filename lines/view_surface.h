@@ -56,6 +56,8 @@ class ViewSurface {
   std::uint32_t first_new_vertex() const { return V_; }
   std::uint32_t first_new_edge() const { return E_; }
 
+  // The input face a surface face lies in (itself for an input face).
+  std::uint32_t input_face(std::uint32_t f) const { return f < F_ ? f : patch_.parents[f - F_]; }
   bool replaced(std::uint32_t f) const { return f < F_ && !patch_.replaced.empty() && patch_.replaced[f]; }
   glm::uvec3 triangle(std::uint32_t f) const { return f < F_ ? mesh_.triangles[f] : patch_.triangles[f - F_]; }
   glm::dvec3 position(std::uint32_t v) const {

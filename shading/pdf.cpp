@@ -41,11 +41,24 @@ void paint_rows(cairo_t* cr, const Image& rows, int y0) {
 }
 
 void draw_strokes(cairo_t* cr, const std::vector<Stroke>& strokes) {
-  // Vector colours cannot stay linear in a PDF: viewers treat DeviceRGB as sRGB.
-  for (std::size_t i = 0; i < strokes.size(); ++i) {
-    const glm::vec4 c = strokes[i].style.color;
-    cairo_set_source_rgba(cr, srgb_from_linear(c.r), srgb_from_linear(c.g), srgb_from_linear(c.b), c.a);
-    cairo_drawing::draw_stroke(cr, strokes[i]);
+  for (std::size_t i = 0; i < strokes.size();) {
+    // A line set's strokes (they come set by set) go in one group, which cairo writes as a
+    // form XObject of its own: the set stays one object for a PDF editor. No set: no group.
+    std::size_t end = i + 1;
+    while (end < strokes.size() && strokes[end].line_set == strokes[i].line_set) ++end;
+    const bool group = strokes[i].line_set >= 0;
+    if (group) cairo_push_group(cr);
+    for (std::size_t k = i; k < end; ++k) {
+      // Vector colours cannot stay linear in a PDF: viewers treat DeviceRGB as sRGB.
+      const glm::vec4 c = strokes[k].style.color;
+      cairo_set_source_rgba(cr, srgb_from_linear(c.r), srgb_from_linear(c.g), srgb_from_linear(c.b), c.a);
+      cairo_drawing::draw_stroke(cr, strokes[k]);
+    }
+    if (group) {
+      cairo_pop_group_to_source(cr);
+      cairo_paint(cr);
+    }
+    i = end;
   }
 }
 
