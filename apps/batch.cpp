@@ -140,8 +140,9 @@ void apply_scene(RenderSettings& settings, const Scene& scene, const SceneOutput
     add_named_looks(placement, output.looks);
     settings.placements.push_back(std::move(placement));
   }
-  // --lines or --line-set on the command line replaces the scene's line sets.
-  if (command_line_lines || scene.line_sets.empty()) return;
+  // --lines or --line-set on the command line replaces the scene's line sets, and so does a
+  // "line-set" key (in --line-set's syntax) of the output or camera.
+  if (command_line_lines || scene.line_sets.empty() || !settings.lines.sets.empty()) return;
   settings.lines.sets = scene.line_sets;
   apply_line_sets(settings.lines);
 }

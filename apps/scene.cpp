@@ -540,6 +540,9 @@ Scene parse_scene(const std::string& text, const fs::path& file) {
   // --lines or --line-set on the command line replaces them.
   if (root.value.contains("lines") && root.value.at("lines").is_array()) {
     const Node lines = r.child(root, "lines");
+    for (const char* key : {"line-set", "line_set"})
+      if (root.value.contains(key))
+        r.fail(r.child(root, key), std::string(key) + ": give the line sets once, as \"lines\": [...] or as \"line-set\"");
     for (std::size_t i = 0; i < lines.value.size(); ++i) scene.line_sets.push_back(read_line_set(r, r.element(lines, i)));
   }
   for (const char* key : {"outputs", "output"}) {

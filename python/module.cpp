@@ -56,7 +56,8 @@ std::vector<RenderOptionInfo> python_options() {
 std::string text_of(const py::handle& value) { return py::str(value).cast<std::string>(); }
 
 // A keyword's value as the command line would write it: flags by truth, sequences joined
-// ("800x600" for size, "1,2,3" otherwise), everything else as str() writes it.
+// ("800x600" for size, "1,2,3" otherwise) or, for a repeatable option (line_set), given once
+// per item, everything else as str() writes it.
 std::vector<std::string> option_arguments(const RenderOptionInfo& option, const py::handle& value) {
   const std::string dashed = "--" + option.name;
   if (option.flag) {
@@ -65,6 +66,12 @@ std::vector<std::string> option_arguments(const RenderOptionInfo& option, const 
     return value.cast<bool>() ? std::vector<std::string>{dashed} : std::vector<std::string>{};
   }
   if (py::isinstance<py::str>(value) || !py::isinstance<py::sequence>(value)) return {dashed, text_of(value)};
+  // A repeatable option (line_set=[...]): the option once per item, as on the command line.
+  if (option.multiple) {
+    std::vector<std::string> out;
+    for (const py::handle item : py::reinterpret_borrow<py::sequence>(value)) out.insert(out.end(), {dashed, text_of(item)});
+    return out;
+  }
   std::string joined;
   const char* separator = option.name == "size" ? "x" : ",";
   for (const py::handle item : py::reinterpret_borrow<py::sequence>(value))

@@ -12,7 +12,7 @@ _linework_values() {
     --format) echo "svg png pdf" ;;
     --input-format) echo "obj ply stl off gltf glb" ;;
     --orientation) echo "portrait landscape" ;;
-    --pens) echo "one type type-visibility colour" ;;
+    --pens) echo "auto one type type-visibility colour set" ;;
     --backend) echo "cpu gl" ;;
     --bits) echo "8 16" ;;
     --page) echo "A3 A4 A5 letter legal" ;;

@@ -129,15 +129,22 @@ TEST(SceneFile, SectionsBecomeSettings) {
   EXPECT_EQ(s.shade.light_dir, glm::vec3(0, 0, 1));
   ASSERT_EQ(s.outputs.size(), 1u);
   EXPECT_EQ(s.outputs[0], dir / "out" / "side.png");
-  // Line sets: the drawn types, their styles, and hidden lines for the hidden set.
+  // Line sets: the drawn types, their styles, and hidden lines for the hidden set (the old
+  // "hidden": true, now visibility hidden: QI 1 and deeper).
   EXPECT_TRUE(s.lines.extract.types.has(LineType::contour));
   EXPECT_TRUE(s.lines.extract.types.has(LineType::ridge));
   EXPECT_FALSE(s.lines.extract.types.has(LineType::intersection));
-  EXPECT_GT(s.lines.visibility.max_qi, 0);
-  const StrokeStyle& contour = s.lines.style.table.style(LineType::contour, true);
-  EXPECT_EQ(contour.color, glm::vec4(1, 0, 0, 1));
-  EXPECT_EQ(contour.width_px, 4.0);
-  EXPECT_EQ(s.lines.style.table.style(LineType::valley, false).dash_px, (std::vector<double>{3, 2}));
+  EXPECT_EQ(s.lines.visibility.max_qi, kAllHiddenQi);
+  ASSERT_EQ(s.lines.sets.size(), 2u);
+  const LineSet& outline = s.lines.sets[0].set;
+  EXPECT_EQ(outline.name, "contour,border visible");
+  EXPECT_EQ(*outline.color, glm::vec4(1, 0, 0, 1));
+  EXPECT_EQ(*outline.width_px, 4.0);
+  EXPECT_EQ(outline.qi_max, 0);
+  const LineSet& hidden = s.lines.sets[1].set;
+  EXPECT_TRUE(hidden.types.has(LineType::valley));
+  EXPECT_EQ(hidden.qi_min, 1);
+  EXPECT_EQ(*hidden.dash_px, (std::vector<double>{3, 2}));
   // The mesh's look (gooch) and the object's colour, resolved per job.
   ASSERT_EQ(s.placements.size(), 1u);
   ASSERT_EQ(s.placements[0].looks.size(), 2u);

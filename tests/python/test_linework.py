@@ -132,6 +132,20 @@ class CubeFromFile(unittest.TestCase):
         self.assertEqual(png.read_bytes()[:8], b"\x89PNG\r\n\x1a\n")
 
 
+    def test_line_sets_pass_through_as_on_the_command_line(self):
+        # Seen as above: the silhouette's 4 px a unit per axis in one set, the visible creases in
+        # another; a list gives the option once per set, drawn in that order, a layer each.
+        drawing = linework.render(self.cube, size=(400, 400), eye=(3, 2, 4), target=(0, 0, 0), ortho=4,
+                                  style="none", join=0, lines="contour,crease",
+                                  line_set=["name=creases;types=crease;color=#0000ff", "name=outline;types=contour"])
+        svg = drawing.to_svg()
+        self.assertEqual(re.findall(r'inkscape:label="([^"]*)"', svg), ["creases", "outline"])
+        self.assertEqual([s.type for s in drawing.strokes][-1], "contour")
+        self.assertIn('stroke="#0000ff"', svg)
+        with self.assertRaisesRegex(ValueError, "no object named 'lid'"):
+            linework.render(self.cube, style="none", line_set="objects=lid")
+
+
 class Errors(unittest.TestCase):
     def test_unreadable_file_raises_value_error_naming_it(self):
         with tempfile.TemporaryDirectory() as folder:
