@@ -318,7 +318,8 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
                     "objects (OBJ o/g or glTF node names; default all), color, width (px), dash (on,off px or "
                     "none), taper (px), depth-width (farthest width factor); unset style fields take the "
                     "default style of the line's type and visibility. With sets, a line no set selects is not "
-                    "drawn, and one several select is drawn by each");
+                    "drawn, one several select is drawn by each, and --hidden and --qi-max give way to the "
+                    "sets' ranges");
   lines->add_flag("--exact-visibility", args->exact_visibility,
                   "Keep sub-pixel visibility flips along contours (no cleanup of specks and gaps)");
   lines->add_option("--join", s.lines.chain.join_distance_px,
