@@ -659,7 +659,10 @@ void write_svg_output(const RenderSettings& settings, const Canvas& canvas, cons
 std::vector<std::string> plotter_leaves_out(const RenderSettings& settings) {
   std::vector<std::string> out;
   const StyleOptions& style = settings.lines.style;
-  if (style.taper_px > 0 || style.near_factor != 1.0 || style.far_factor != 1.0)
+  const bool set_widths = std::any_of(settings.lines.sets.begin(), settings.lines.sets.end(), [](const LineSetRequest& r) {
+    return (r.set.taper_px && *r.set.taper_px > 0) || (r.set.far_factor && *r.set.far_factor != 1.0);
+  });
+  if (style.taper_px > 0 || style.near_factor != 1.0 || style.far_factor != 1.0 || set_widths)
     out.push_back("--plotter: the SVG leaves out --taper and --depth-width: a pen draws one width (--pen-width); "
                   "the PNG, PDF and plain SVG keep them");
   if (style.curve_tolerance_px > 0)
@@ -829,6 +832,9 @@ void write_outputs_in_bands(const RenderSettings& settings, const Canvas& canvas
     for (auto& raster : rasters) raster->finish();
     for (auto& pdf : pdfs) pdf->finish(strokes);
   });
+  // As write_outputs: the plotter SVG says what it leaves out (this path missed it before).
+  if (settings.output.plotter && !svgs.empty())
+    for (std::string& warning : plotter_leaves_out(settings)) report.warnings.push_back(std::move(warning));
   for (const fs::path& out : svgs) write_svg_output(settings, canvas, camera, out, strokes, nullptr, report, nullptr);
   outputs.commit();
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -289,6 +289,28 @@ TEST(LineSets, PlotterPensAndPdfGroupsPerSet) {
   EXPECT_EQ(forms(read_file(pdf)), forms(read_file(plain)) + 2);
 }
 
+// Taper and width by depth per set: only that set's strokes get a width profile (written as
+// filled outlines), and the plotter SVG says it leaves them out.
+TEST(LineSets, TaperPerSet) {
+  const fs::path dir = scratch_dir();
+  const fs::path mesh = nested_squares(dir), out = dir / "widths.svg";
+  // The squares lie at different depths, so width by depth varies along nothing but between
+  // them: each visible stroke still gets a profile, written as a filled outline.
+  const std::vector<std::string> sets = {"--line-set", "name=plain;qi=1..1", "--line-set",
+                                         "name=by depth;qi=0..0;depth-width=0.5"};
+  const auto result = run_linework(with({"render", mesh.string()}, with(kHeadOn, with(sets, {"-o", out.string()}))));
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const std::string svg = read_file(out);
+  ASSERT_EQ(labels(layers_of(svg)), (std::vector<std::string>{"plain", "by depth"}));
+  const std::size_t second = svg.find("inkscape:label=\"by depth\"");
+  EXPECT_EQ(svg.substr(0, second).find("stroke=\"none\""), std::string::npos);  // plain: stroked
+  EXPECT_NE(svg.find("stroke=\"none\"", second), std::string::npos);              // by depth: filled outline
+  const auto plot = run_linework(with({"render", mesh.string()},
+                                      with(kHeadOn, with(sets, {"--plotter", "-o", (dir / "plot.svg").string()}))));
+  ASSERT_EQ(plot.exit_code, 0) << plot.output;
+  EXPECT_NE(plot.output.find("leaves out --taper and --depth-width"), std::string::npos) << plot.output;
+}
+
 // Without line sets nothing changes: the layers are per type and visibility as before.
 TEST(LineSets, WithoutSetsLayersStayPerTypeAndVisibility) {
   const fs::path dir = scratch_dir();
@@ -328,6 +350,8 @@ TEST(LineSets, SceneFileMistakesNameTheLine) {
             file.string() + ":3: lines[0].objects: name at least one object (leave it out for every object)");
   EXPECT_EQ(scene_error(file, head + "  {\"nmae\": \"a\"}]}"),
             file.string() + ":3: unknown key 'nmae' in lines[0] (did you mean 'name'?)");
+  EXPECT_EQ(scene_error(file, "{\"meshes\": [\"squares.obj\"],\n \"line-set\": [\"qi=1\"],\n \"lines\": [{}]}"),
+            file.string() + ":2: line-set: give the line sets once, as \"lines\": [...] or as \"line-set\"");
   // An object the meshes lack: found when the mesh is loaded, named with those there are.
   write_file(file, head + "  {\"types\": \"border\"},\n  {\"objects\": [\"front\", \"midle\"]}]}");
   const auto result = run_linework({"render", "--scene", file.string()});
