@@ -277,6 +277,35 @@ void print_curvature(const std::string& name, const CurvatureResult& r) {
   std::fflush(stdout);
 }
 
+// What line sets cost the lines stage: the lines command without sets, and with one set that
+// selects the mesh's one object (objects are then carried through chaining, which splits
+// chains where the object changes). Both draw the same lines; CPU seconds, medians of the runs.
+struct LineSetsResult {
+  Spread plain_cpu, object_set_cpu;
+};
+
+LineSetsResult bench_line_sets(const fs::path& mesh_path, const BenchArgs& args, const fs::path& dir) {
+  const fs::path svg = dir / "bench-sets.svg", timings_path = dir / "bench-sets-timings.json";
+  std::vector<std::string> plain = {"render", mesh_path.string(), "--style", "none", "--lines", "contour,crease,border",
+                                    "--size", args.image, "-o", svg.string(), "--quiet", "--timings-json",
+                                    timings_path.string()};
+  std::vector<std::string> with_set = plain;
+  // A PLY file's one object is named after the file.
+  with_set.insert(with_set.end(), {"--line-set", "name=object;objects=" + mesh_path.stem().string()});
+  std::vector<double> plain_cpu, set_cpu;
+  const auto lines_cpu = [&](const std::vector<std::string>& cmd, std::vector<double>& out) {
+    if (run_self(cmd).exit_code != 0) throw InputError(mesh_path.string() + ": bench: the render failed");
+    out.push_back(stage_of(read_timings(timings_path).stages_cpu, "lines"));
+  };
+  for (int r = 0; r < args.runs; ++r) {
+    lines_cpu(plain, plain_cpu);
+    lines_cpu(with_set, set_cpu);
+  }
+  fs::remove(svg);
+  fs::remove(timings_path);
+  return {spread(plain_cpu), spread(set_cpu)};
+}
+
 // Time against pixels: the whole toon command on one mesh at growing square image sizes.
 nlohmann::json sweep_pixels(const fs::path& mesh_path, const BenchArgs& args, const fs::path& dir) {
   nlohmann::json rows = nlohmann::json::array();
@@ -422,6 +451,13 @@ void add_bench_command(CLI::App& app) {
                      {"lines_seconds", s(c.lines)}, {"lines_with_suggestive_seconds", s(c.lines_suggestive)},
                      {"curvature_cpu_seconds", s(c.curvature_cpu)}, {"lines_cpu_seconds", s(c.lines_cpu)},
                      {"lines_with_suggestive_cpu_seconds", s(c.lines_suggestive_cpu)}});
+      const LineSetsResult l = bench_line_sets(ply, *args, dir);
+      const double added = l.plain_cpu.median > 0 ? 100.0 * (l.object_set_cpu.median / l.plain_cpu.median - 1.0) : 0.0;
+      std::printf("%-28s lines stage CPU: no line sets %s, a set selecting the object %s (%+.0f%%)\n",
+                  ply.filename().string().c_str(), fmt(l.plain_cpu).c_str(), fmt(l.object_set_cpu).c_str(), added);
+      std::fflush(stdout);
+      all.push_back({{"kind", "line_sets"}, {"name", ply.filename().string()}, {"lines_cpu_seconds", s(l.plain_cpu)},
+                     {"lines_with_object_set_cpu_seconds", s(l.object_set_cpu)}});
     }
     for (const nlohmann::json& row : report_growth(generated)) all.push_back(row);
     if (!args->pages.empty() && !args->sizes.empty()) {

@@ -262,8 +262,13 @@ TEST(Cli, BenchReportsEveryStageOfTheWholeCommand) {
                                  "--pixel-sweep", "32", "96"});
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json results = nlohmann::json::parse(lw::testing::read_file(json_path));
-  ASSERT_EQ(results.size(), 5u);  // OBJ, PLY and the curvature case, then the two sweep sizes
+  ASSERT_EQ(results.size(), 6u);  // OBJ, PLY, the curvature and line set cases, then the two sweep sizes
   for (const nlohmann::json& r : results) {
+    if (r.contains("kind") && r["kind"] == "line_sets") {
+      EXPECT_GT(r["lines_cpu_seconds"]["median"].get<double>(), 0.0) << r.dump();
+      EXPECT_GT(r["lines_with_object_set_cpu_seconds"]["median"].get<double>(), 0.0) << r.dump();
+      continue;
+    }
     if (r.contains("kind") && r["kind"] == "curvature") {
       // Curvature is its own stage (milliseconds here: --timings may print 0.000).
       EXPECT_GE(r["curvature_seconds"]["median"].get<double>(), 0.0) << r.dump();
