@@ -336,7 +336,8 @@ LineSetRequest read_line_set(const SceneReader& r, const Node& node) {
     set.dash_px = lengths;
   }
   if (node.value.contains("taper")) set.taper_px = r.number(r.child(node, "taper"), 0.0, 10000.0);
-  if (node.value.contains("depth-width")) set.far_factor = r.number(r.child(node, "depth-width"), 0.01, 10.0);
+  for (const char* key : {"depth-width", "depth_width"})  // one key, as every option's two spellings
+    if (node.value.contains(key)) set.far_factor = r.number(r.child(node, key), 0.01, 10.0);
   set.name = node.value.contains("name") ? r.string(r.child(node, "name"))
                                          : default_line_set_name(list, set.qi_min, set.qi_max);
   if (set.name.empty()) r.fail(r.child(node, "name"), node.path + ".name: must not be empty");
