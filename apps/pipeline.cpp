@@ -378,21 +378,28 @@ std::vector<LineSet> resolve_line_sets(const std::vector<LineSetRequest>& reques
 
 namespace {
 
-// Each feature's object (Mesh::object_ids): that of its first face (a mesh edge's first face
-// around it, else FeatureEdge::faces[0]), through the view mesh to the input face it lies in.
-std::vector<std::uint32_t> feature_objects(const Mesh& mesh, const ViewSurface& surface,
-                                           std::span<const FeatureEdge> features) {
-  std::vector<std::uint32_t> objects(features.size(), kNoObject);
+// Each feature's objects (Mesh::object_ids, lowest and highest): those of the faces around a
+// mesh edge, else of FeatureEdge::faces (an intersection line's two, a smooth contour's one),
+// through the view mesh to the input face each lies in. A line between two objects (their shared
+// edge, where they pass through each other) belongs to both, as Freestyle draws it for each.
+std::vector<ObjectPair> feature_objects(const Mesh& mesh, const ViewSurface& surface,
+                                        std::span<const FeatureEdge> features) {
+  std::vector<ObjectPair> objects(features.size(), kNoObjects);
   for (std::size_t i = 0; i < features.size(); ++i) {
     const FeatureEdge& f = features[i];
-    std::uint32_t face = f.faces[0];
-    if (f.edge != kNoEdge) {
-      const std::span<const std::uint32_t> around = surface.faces_of(f.edge);
-      if (!around.empty()) face = around[0];
-    }
-    if (face == kNoFace) continue;
-    const std::uint32_t input = surface.input_face(face);
-    if (input < mesh.object_ids.size()) objects[i] = mesh.object_ids[input];
+    ObjectPair& o = objects[i];
+    const auto add = [&](std::uint32_t face) {
+      if (face == kNoFace) return;
+      const std::uint32_t input = surface.input_face(face);
+      if (input >= mesh.object_ids.size()) return;
+      const std::uint32_t id = mesh.object_ids[input];
+      if (o[0] == kNoObject) o = {id, id};
+      o = {std::min(o[0], id), std::max(o[1], id)};
+    };
+    if (f.edge != kNoEdge)
+      for (std::uint32_t face : surface.faces_of(f.edge)) add(face);
+    else
+      for (std::uint32_t face : f.faces) add(face);
   }
   return objects;
 }
@@ -446,7 +453,7 @@ LineDrawing draw_lines_on(const Mesh& mesh, const Topology& topology, const RayS
     drawing.warnings.push_back("visibility: the lines lie too densely to test crossings pairwise in " +
                                std::to_string(squares) + " image squares; there their visibility is decided by rays alone");
   // Line sets that select objects need chains of one object each; others chain as ever.
-  std::vector<std::uint32_t> objects;
+  std::vector<ObjectPair> objects;
   if (selects_objects(settings)) objects = feature_objects(mesh, surface, drawing.features);
   drawing.chains = chain_pieces(camera, drawing.features, drawing.visibility.pieces, settings.chain,
                                 &drawing.tidy, objects);

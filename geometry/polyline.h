@@ -58,8 +58,13 @@ struct EdgePiece {
   int qi = 0;
 };
 
-// Polyline::object when the chains were not told the objects (lines/chain.h chain_pieces).
+// Polyline::objects when the chains were not told the objects (lines/chain.h chain_pieces).
 inline constexpr std::uint32_t kNoObject = 0xffffffffu;
+
+// The objects (Mesh::object_ids) a line lies on: both the same inside one object; two for a
+// line between objects (an edge whose faces belong to two, an intersection line), lower first.
+using ObjectPair = std::array<std::uint32_t, 2>;
+inline constexpr ObjectPair kNoObjects{kNoObject, kNoObject};
 
 // An image-space polyline: x, y in pixels (image space, see camera.h), z = depth.
 struct Polyline {
@@ -67,9 +72,9 @@ struct Polyline {
   LineType type = LineType::contour;
   int qi = 0;  // 0 = visible
   bool closed = false;  // last point joins the first (not repeated)
-  // Mesh::object_ids of the faces the line lies on (its first piece's), when chaining was given
-  // them; then no chain spans two objects. kNoObject otherwise.
-  std::uint32_t object = kNoObject;
+  // The objects of the faces the line lies on or between, when chaining was given them; then
+  // every piece of a chain has these objects. kNoObjects otherwise.
+  ObjectPair objects = kNoObjects;
   bool visible() const { return qi == 0; }
 };
 

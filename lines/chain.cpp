@@ -23,24 +23,25 @@ std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x + 0.0); }  
 // Where a piece end lies, within its group (type, qi): a feature end point, by position, or a
 // parameter inside one feature.
 struct EndRecord {
-  std::array<std::uint64_t, 5> key;  // group, kind, three words of position or (feature, t)
+  // group, kind, three words of position or (feature, t), objects (0 unless chains split by them)
+  std::array<std::uint64_t, 6> key;
   std::uint32_t end = 0;             // 2 * piece + (0 = t0 end, 1 = t1 end)
   bool operator<(const EndRecord& o) const { return key != o.key ? key < o.key : end < o.end; }
 };
 
 std::uint64_t group_of(LineType type, int qi) { return (std::uint64_t(type) << 32) | std::uint32_t(qi); }
 
-// `object`: the piece's object when chains split by object, else 0 (one group for all).
+// `objects`: the piece's objects as one word when chains split by object, else 0.
 EndRecord end_record(std::span<const FeatureEdge> features, const EdgePiece& piece, std::uint32_t end,
-                     std::uint64_t object) {
+                     std::uint64_t objects) {
   const FeatureEdge& f = features[piece.feature];
   const double t = (end & 1) ? piece.t1 : piece.t0;
   const std::uint64_t group = group_of(f.type, piece.qi);
   if (t == 0.0 || t == 1.0) {
     const glm::dvec3& p = t == 0.0 ? f.a : f.b;
-    return {{group, object << 1, bits(p.x), bits(p.y), bits(p.z)}, end};
+    return {{group, 0, bits(p.x), bits(p.y), bits(p.z), objects}, end};
   }
-  return {{group, object << 1 | 1, piece.feature, bits(t), 0}, end};
+  return {{group, 1, piece.feature, bits(t), 0, objects}, end};
 }
 
 struct ImageEnds {
@@ -162,13 +163,15 @@ std::vector<LinkChain> walk_links(std::span<const std::int64_t> partner) {
 
 std::vector<Polyline> chain_pieces(const Camera& camera, std::span<const FeatureEdge> features,
                                    std::span<const EdgePiece> pieces, const ChainOptions& options,
-                                   TidyReport* report, std::span<const std::uint32_t> feature_objects) {
+                                   TidyReport* report, std::span<const ObjectPair> feature_objects) {
   if (!(options.join_distance_px >= 0))
     throw InputError("chaining: join distance must be >= 0 pixels");
   for (const EdgePiece& p : pieces) LW_CHECK(p.feature < features.size() && p.t0 <= p.t1);
   LW_CHECK(feature_objects.empty() || feature_objects.size() == features.size());
   const auto object_of = [&](const EdgePiece& p) -> std::uint64_t {
-    return feature_objects.empty() ? 0 : feature_objects[p.feature];
+    if (feature_objects.empty()) return 0;
+    const ObjectPair& o = feature_objects[p.feature];
+    return std::uint64_t(o[0]) << 32 | o[1];
   };
 
   const Projector projector(camera);
@@ -203,7 +206,7 @@ std::vector<Polyline> chain_pieces(const Camera& camera, std::span<const Feature
     const EdgePiece& first = pieces[chain.steps.front().item];
     line.type = features[first.feature].type;
     line.qi = first.qi;
-    if (!feature_objects.empty()) line.object = feature_objects[first.feature];
+    if (!feature_objects.empty()) line.objects = feature_objects[first.feature];
     line.closed = chain.closed;
     line.points.reserve(chain.steps.size() + 1);
     for (const detail::LinkStep& step : chain.steps) {

@@ -42,13 +42,13 @@ struct TidyReport {
   double seconds = 0;
 };
 
-// feature_objects (#features, or empty): each feature's object (Mesh::object_ids); given, pieces
-// of different objects are never joined (nor tidied into one another) and every chain carries
-// its object (Polyline::object), for line sets that select objects. Empty: chains as ever,
-// object kNoObject.
+// feature_objects (#features, or empty): each feature's objects (Mesh::object_ids of its faces);
+// given, pieces of different objects are never joined (nor tidied into one another) and every
+// chain carries them (Polyline::objects), for line sets that select objects. Empty: chains as
+// ever, objects kNoObjects.
 std::vector<Polyline> chain_pieces(const Camera& camera, std::span<const FeatureEdge> features,
                                    std::span<const EdgePiece> pieces, const ChainOptions& options = {},
-                                   TidyReport* report = nullptr, std::span<const std::uint32_t> feature_objects = {});
+                                   TidyReport* report = nullptr, std::span<const ObjectPair> feature_objects = {});
 
 // Drawing cleanup of exact chains. A mesh contour of a fine smooth mesh zigzags: seen at
 // pixel scale it folds back on itself, visibility hides the folded-back stretch, and the

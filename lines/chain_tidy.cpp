@@ -92,7 +92,7 @@ struct Trimmer {
       } else {
         if (!s.accepted) return false;
         const Polyline& other = chains[s.chain];
-        if (other.type != line.type || other.qi > line.qi || other.object != line.object) return false;
+        if (other.type != line.type || other.qi > line.qi || other.objects != line.objects) return false;
       }
       hit = covers(s, q, distance2);
       return hit;
@@ -312,7 +312,7 @@ std::vector<Polyline> join_near_ends(std::vector<Polyline> chains, double distan
         for (auto it = first_in_cell(e.cx + dx, e.cy + dy); in_cell(it, e.cx + dx, e.cy + dy); ++it) {
           if (it->end <= e.end) continue;  // each pair once, never an end with itself
           const Polyline &ca = chains[e.end / 2], &cb = chains[it->end / 2];
-          if (ca.type != cb.type || ca.qi != cb.qi || ca.object != cb.object) continue;
+          if (ca.type != cb.type || ca.qi != cb.qi || ca.objects != cb.objects) continue;
           const dvec2 gap = xy(point_of(it->end)) - xy(point_of(e.end));
           const double d = glm::length(gap);
           // Closing needs an area: a loop, not a short piece folded onto itself.
@@ -346,7 +346,7 @@ std::vector<Polyline> join_near_ends(std::vector<Polyline> chains, double distan
     Polyline joined;
     joined.type = chains[meta.steps[0].item].type;
     joined.qi = chains[meta.steps[0].item].qi;
-    joined.object = chains[meta.steps[0].item].object;
+    joined.objects = chains[meta.steps[0].item].objects;
     joined.closed = meta.closed;
     for (const detail::LinkStep& step : meta.steps) {
       const std::vector<dvec3>& pts = chains[step.item].points;

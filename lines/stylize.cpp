@@ -111,7 +111,8 @@ bool is_speck(const Polyline& line, double min_px) {
 
 bool LineSet::selects(const Polyline& line) const {
   return types.has(line.type) && line.qi >= qi_min && line.qi <= qi_max &&
-         (objects.empty() || std::find(objects.begin(), objects.end(), line.object) != objects.end());
+         (objects.empty() || std::find(objects.begin(), objects.end(), line.objects[0]) != objects.end() ||
+          std::find(objects.begin(), objects.end(), line.objects[1]) != objects.end());
 }
 
 namespace {

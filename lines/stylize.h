@@ -39,7 +39,8 @@ struct LineSet {
   std::string name;
   LineTypeSet types = LineTypeSet::all();
   int qi_min = 0, qi_max = 0;           // inclusive: [0, 0] visible, [1, kAllHiddenQi] hidden
-  std::vector<std::uint32_t> objects;   // Polyline::object ids; empty: every object
+  // Mesh::object_ids; a line on or between any of them (Polyline::objects); empty: every object
+  std::vector<std::uint32_t> objects;
   std::optional<glm::vec4> color;       // linear RGB, straight alpha
   std::optional<double> width_px;       // scaled by StyleOptions::scale as the table's widths
   std::optional<std::vector<double>> dash_px;  // empty list: solid

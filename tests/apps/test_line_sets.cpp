@@ -231,6 +231,38 @@ TEST(LineSets, ObjectSetsHoldOnlyTheirObjectsLines) {
   }
 }
 
+// A line between two objects belongs to both: where two boxes pass through each other, the
+// intersection line is in the set of either box, whole.
+TEST(LineSets, IntersectionLinesBelongToBothObjects) {
+  const fs::path dir = scratch_dir();
+  int v = 0;
+  write_file(dir / "pierced.obj", box("big", {-1, -1, -1}, {1, 1, 1}, v) + box("bar", {0, -0.5, -0.5}, {2, 0.5, 0.5}, v));
+  const fs::path out = dir / "pierced.svg";
+  const auto result = run_linework({"render", (dir / "pierced.obj").string(), "--eye", "3,2,4", "--target", "0.5,0,0",
+                                    "--size", "400x300", "--style", "none", "--line-set",
+                                    "name=big;types=intersection;objects=big", "--line-set",
+                                    "name=bar;types=intersection;objects=bar", "--line-set",
+                                    "name=all;types=intersection", "--line-set", "name=bar edges;types=crease;objects=bar",
+                                    "-o", out.string()});
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const std::vector<Layer> layers = layers_of(read_file(out));
+  ASSERT_EQ(labels(layers), (std::vector<std::string>{"big", "bar", "all", "bar edges"}));
+  ASSERT_GT(layers[2].length(), 100.0);
+  EXPECT_NEAR(layers[0].length(), layers[2].length(), 1e-6 * layers[2].length());
+  EXPECT_NEAR(layers[1].length(), layers[2].length(), 1e-6 * layers[2].length());
+  // The bar's own creases: its visible edges outside the big box, none of the big box's.
+  EXPECT_GT(layers[3].length(), 100.0);
+  const fs::path alone = dir / "big-creases.svg";
+  ASSERT_EQ(run_linework({"render", (dir / "pierced.obj").string(), "--eye", "3,2,4", "--target", "0.5,0,0", "--size",
+                          "400x300", "--style", "none", "--line-set", "types=crease", "--line-set",
+                          "types=crease;objects=big", "-o", alone.string()})
+                .exit_code,
+            0);
+  const std::vector<Layer> creases = layers_of(read_file(alone));
+  ASSERT_EQ(creases.size(), 2u);
+  EXPECT_NEAR(creases[1].length() + layers[3].length(), creases[0].length(), 0.01 * creases[0].length());
+}
+
 // Scene files: new keys and old ones; the old "hidden": true means visibility hidden, and a set
 // without a name is named by its types and range.
 TEST(LineSets, SceneFileSetsWithOldAndNewKeys) {
