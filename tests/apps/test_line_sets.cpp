@@ -3,6 +3,7 @@
 // in set order. Lengths are checked against what the geometry says they must be.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <map>
@@ -352,6 +353,32 @@ TEST(LineSets, WithoutSetsLayersStayPerTypeAndVisibility) {
   ASSERT_EQ(labels(layers), (std::vector<std::string>{"border hidden", "border visible"}));
   EXPECT_NEAR(layers[0].length(), kMiddlePx + kBackPx, 0.01 * (kMiddlePx + kBackPx));
   EXPECT_NEAR(layers[1].length(), kFrontPx, 0.01 * kFrontPx);
+}
+
+// One set that selects everything and sets no style draws what the default draws, in the same
+// order (hidden first): the PNG is byte for byte the default one, the SVG has the same paths.
+TEST(LineSets, ASetOfEverythingDrawsTheDefaultDrawing) {
+  const fs::path dir = scratch_dir();
+  const fs::path mesh = dir / "nut.obj";
+  ASSERT_EQ(run_linework({"generate", "hex-nut", "-o", mesh.string()}).exit_code, 0);
+  const auto render = [&](const std::string& name, std::vector<std::string> extra) {
+    std::vector<std::string> args = {"render", mesh.string(), "--size", "320x240", "--samples", "1", "-o",
+                                     (dir / (name + ".png")).string(), "-o", (dir / (name + ".svg")).string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto result = run_linework(args);
+    EXPECT_EQ(result.exit_code, 0) << result.output;
+  };
+  render("default", {"--hidden"});
+  render("set", {"--line-set", "name=everything;visibility=all"});
+  EXPECT_EQ(read_file(dir / "set.png"), read_file(dir / "default.png"));
+  const std::vector<Layer> by_type = layers_of(read_file(dir / "default.svg")), by_set = layers_of(read_file(dir / "set.svg"));
+  ASSERT_EQ(by_set.size(), 1u);
+  ASSERT_GE(by_type.size(), 3u);  // contour, ridge and valley at least, hidden and visible
+  std::vector<std::string> paths, set_paths = by_set[0].paths;
+  for (const Layer& l : by_type) paths.insert(paths.end(), l.paths.begin(), l.paths.end());
+  std::sort(paths.begin(), paths.end());
+  std::sort(set_paths.begin(), set_paths.end());
+  EXPECT_EQ(set_paths, paths);
 }
 
 // The message parse_scene or plan_batch throws, or "" when none.
