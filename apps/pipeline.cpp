@@ -867,6 +867,7 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   ShadeOptions shade = settings.shade;  // plus the scene's per-object looks
   const Mesh mesh = load_meshes(settings, shade.objects);
   canvas = make_canvas(settings, mesh);  // a named page without --orientation turns to the drawing
+  resolve_line_sets(settings.lines.sets, mesh);  // a set naming an object the mesh lacks: refused now, not after the BVH
   report.triangles = mesh.triangle_count();
   report.vertices = mesh.vertex_count();
   // A file camera made for an aspect (glTF aspectRatio, xmag/ymag) gets it, unless a size was asked for.
@@ -904,6 +905,8 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   }
 
   if (settings.backend == Backend::gl) {
+    if (!settings.lines.sets.empty())
+      report.warnings.push_back("--backend gl draws the report's outlines, not exact lines: the line sets are not used");
     timer.start("gl");
     render_with_gl(settings, mesh, *topology, camera, shade, canvas);
     timer.stop();
