@@ -1,8 +1,9 @@
 #pragma once
 // Polyline -> Stroke, made whole: one style per line type and visibility (colour, width,
-// dash), or line sets that select lines and style them (LineSet), the optional per-point width profile for width-by-depth (nearer is thicker) and
-// tapered ends (Stroke::widths_px), and the optional fitted Bezier curve (Stroke::curve). Every
-// drawer (shading/composite.h, shading/pdf.h, lines/svg.h) reads the strokes as they are.
+// dash), or line sets that select lines and style them (LineSet); the optional per-point width
+// profile for width-by-depth (nearer is thicker) and tapered ends (Stroke::widths_px), and the
+// optional fitted Bezier curve (Stroke::curve). Every drawer (shading/composite.h,
+// shading/pdf.h, lines/svg.h) reads the strokes as they are.
 #include <array>
 #include <cstdint>
 #include <optional>
