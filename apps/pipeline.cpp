@@ -344,14 +344,15 @@ Mesh load_meshes(const RenderSettings& settings, std::vector<ObjectShade>& objec
 void apply_line_sets(LineSettings& lines) {
   if (lines.sets.empty()) return;
   LineTypeSet types;
-  int min_qi = kAllHiddenQi, max_qi = 0;
+  int max_qi = 0;
   for (const LineSetRequest& r : lines.sets) {
     types.bits |= r.types_given ? r.set.types.bits : lines.extract.types.bits;
-    min_qi = std::min(min_qi, r.set.qi_min);
     max_qi = std::max(max_qi, r.set.qi_max);
   }
   lines.extract.types = types;
-  lines.visibility.min_qi = min_qi;
+  // From QI 0 even when no set draws visible lines: tidying drops hidden strands lying along
+  // visible ones (lines/chain.h), so a set's lines do not depend on which other sets there are.
+  lines.visibility.min_qi = 0;
   lines.visibility.max_qi = max_qi;
 }
 

@@ -81,7 +81,7 @@ struct LineSettings {
 };
 
 // With line sets: the drawn types become those the sets name (with --lines' own for a set that
-// names none), and visibility counts QI over the sets' ranges (min_qi, max_qi), so a range
+// names none), and visibility counts QI from 0 up to the largest max a set asks for, so a range
 // [1, 1] gets exactly the lines behind one surface. Without sets: unchanged.
 void apply_line_sets(LineSettings& lines);
 // The sets with their objects' ids in `mesh` (every object of that name, in any file). Throws

@@ -180,6 +180,15 @@ TEST(LineSets, VisibilityWordsAreQiRangesAndSetsOverlap) {
   EXPECT_NEAR(layers[0].length(), kFrontPx + kMiddlePx + kBackPx, 0.01 * (kFrontPx + kMiddlePx + kBackPx));
   EXPECT_NEAR(layers[1].length(), kMiddlePx + kBackPx, 0.01 * (kMiddlePx + kBackPx));
   EXPECT_NEAR(layers[2].length(), kBackPx, 0.01 * kBackPx);
+  // A set's lines do not depend on the other sets: the hidden set alone draws the same paths.
+  const fs::path alone = dir / "alone.svg";
+  ASSERT_EQ(run_linework(with({"render", mesh.string()}, with(kHeadOn, {"--line-set", "name=hidden;visibility=hidden",
+                                                                         "-o", alone.string()})))
+                .exit_code,
+            0);
+  const std::vector<Layer> hidden_alone = layers_of(read_file(alone));
+  ASSERT_EQ(hidden_alone.size(), 1u);
+  EXPECT_EQ(hidden_alone[0].paths, layers[1].paths);
   // Borders only: a set of creases selects nothing here, so it has no layer and nothing is drawn.
   const fs::path none = dir / "none.svg";
   ASSERT_EQ(run_linework(with({"render", mesh.string()}, with(kHeadOn, {"--line-set", "types=crease;visibility=all",
