@@ -341,6 +341,77 @@ Mesh load_meshes(const RenderSettings& settings, std::vector<ObjectShade>& objec
   return mesh;
 }
 
+void apply_line_sets(LineSettings& lines) {
+  if (lines.sets.empty()) return;
+  LineTypeSet types;
+  int max_qi = 0;
+  for (const LineSetRequest& r : lines.sets) {
+    types.bits |= r.types_given ? r.set.types.bits : lines.extract.types.bits;
+    max_qi = std::max(max_qi, r.set.qi_max);
+  }
+  lines.extract.types = types;
+  // From QI 0 even when no set draws visible lines: tidying drops hidden strands lying along
+  // visible ones (lines/chain.h), so a set's lines do not depend on which other sets there are.
+  lines.visibility.min_qi = 0;
+  lines.visibility.max_qi = max_qi;
+}
+
+std::vector<LineSet> resolve_line_sets(const std::vector<LineSetRequest>& requests, const Mesh& mesh) {
+  std::vector<LineSet> sets;
+  for (const LineSetRequest& r : requests) {
+    LineSet set = r.set;
+    set.objects.clear();
+    for (const std::string& name : r.objects) {
+      bool found = false;
+      for (std::uint32_t id = 0; id < mesh.object_names.size(); ++id)
+        if (mesh.object_names[id] == name) set.objects.push_back(id), found = true;
+      if (found) continue;
+      std::string names;
+      for (const std::string& n : mesh.object_names) names += (names.empty() ? "" : ", ") + n;
+      std::vector<std::string_view> candidates(mesh.object_names.begin(), mesh.object_names.end());
+      throw InputError(r.where + ": no object named '" + name + "' (there are: " + names + ")" +
+                       did_you_mean(name, candidates));
+    }
+    sets.push_back(std::move(set));
+  }
+  return sets;
+}
+
+namespace {
+
+// Each feature's objects (Mesh::object_ids, lowest and highest): those of the faces around a
+// mesh edge, else of FeatureEdge::faces (an intersection line's two, a smooth contour's one),
+// through the view mesh to the input face each lies in. A line between two objects (their shared
+// edge, where they pass through each other) belongs to both, as Freestyle draws it for each.
+std::vector<ObjectPair> feature_objects(const Mesh& mesh, const ViewSurface& surface,
+                                        std::span<const FeatureEdge> features) {
+  std::vector<ObjectPair> objects(features.size(), kNoObjects);
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    const FeatureEdge& f = features[i];
+    ObjectPair& o = objects[i];
+    const auto add = [&](std::uint32_t face) {
+      if (face == kNoFace) return;
+      const std::uint32_t input = surface.input_face(face);
+      if (input >= mesh.object_ids.size()) return;
+      const std::uint32_t id = mesh.object_ids[input];
+      if (o[0] == kNoObject) o = {id, id};
+      o = {std::min(o[0], id), std::max(o[1], id)};
+    };
+    if (f.edge != kNoEdge)
+      for (std::uint32_t face : surface.faces_of(f.edge)) add(face);
+    else
+      for (std::uint32_t face : f.faces) add(face);
+  }
+  return objects;
+}
+
+bool selects_objects(const LineSettings& settings) {
+  return std::any_of(settings.sets.begin(), settings.sets.end(),
+                     [](const LineSetRequest& r) { return !r.objects.empty(); });
+}
+
+}  // namespace
+
 namespace {
 
 // The drawing on mesh, or, with a view mesh, on the view surface it makes of mesh (scene then
@@ -382,8 +453,11 @@ LineDrawing draw_lines_on(const Mesh& mesh, const Topology& topology, const RayS
   if (const std::size_t squares = drawing.visibility.stats.squares_saturated_by_budget; squares > 0)
     drawing.warnings.push_back("visibility: the lines lie too densely to test crossings pairwise in " +
                                std::to_string(squares) + " image squares; there their visibility is decided by rays alone");
+  // Line sets that select objects need chains of one object each; others chain as ever.
+  std::vector<ObjectPair> objects;
+  if (selects_objects(settings)) objects = feature_objects(mesh, surface, drawing.features);
   drawing.chains = chain_pieces(camera, drawing.features, drawing.visibility.pieces, settings.chain,
-                                &drawing.tidy);
+                                &drawing.tidy, objects);
   // Callers get features of the mesh they gave (the pieces and chains keep their indices).
   if (view)
     for (FeatureEdge& f : drawing.features) f = input_feature(surface, *view, f);
@@ -470,6 +544,7 @@ std::vector<Stroke> draw_strokes(const Mesh& mesh, const Topology& topology, con
   report.warnings.insert(report.warnings.end(), drawing.warnings.begin(), drawing.warnings.end());
   StyleOptions style = settings.style;
   if (canvas.dpi > 0) style.scale *= canvas.dpi / 150.0;
+  style.sets = resolve_line_sets(settings.sets, mesh);
   return stylize(drawing.chains, style);
 }
 
@@ -533,6 +608,12 @@ std::string drawing_description(const RenderSettings& settings, const Camera& ca
   return text + ". Camera: " + camera_text;
 }
 
+std::vector<std::string> line_set_names(const LineSettings& lines) {
+  std::vector<std::string> names;
+  for (const LineSetRequest& r : lines.sets) names.push_back(r.set.name);
+  return names;
+}
+
 // One SVG output: the strokes (plotter-ready when asked), over the shading when given.
 // `to_stdout`: where the document goes when `out` is "-" (standard output, written last).
 void write_svg_output(const RenderSettings& settings, const Canvas& canvas, const Camera& camera, const fs::path& out,
@@ -557,6 +638,7 @@ void write_svg_output(const RenderSettings& settings, const Canvas& canvas, cons
   if (settings.output.plotter) {
     PlotterOptions plot = settings.output.plotter_options;
     plot.mm_per_px = canvas.mm_per_px;
+    plot.set_names = line_set_names(settings.lines);  // --pens auto: a pen per line set
     PlotterReport plot_report;
     const PlotPlan plan = plan_plot(strokes, plot, &plot_report);
     report.plotter_summary = describe(plot_report);
@@ -567,10 +649,14 @@ void write_svg_output(const RenderSettings& settings, const Canvas& canvas, cons
     return;
   }
   if (underlay != nullptr) svg.underlay_png = encode_png(*underlay);
+  // Line sets: a layer each, named as the set, in set order; else a layer per type and visibility.
+  const std::vector<SvgLayer> layers = settings.lines.sets.empty()
+                                           ? layers_by_type_and_visibility(strokes)
+                                           : layers_by_line_set(strokes, line_set_names(settings.lines));
   if (piped)
-    *to_stdout = svg_document(strokes, svg);
+    *to_stdout = svg_document(strokes, layers, svg);
   else
-    write_svg(out, strokes, svg);
+    write_text_atomically(out, svg_document(strokes, layers, svg));
 }
 
 }  // namespace
@@ -581,7 +667,10 @@ void write_svg_output(const RenderSettings& settings, const Canvas& canvas, cons
 std::vector<std::string> plotter_leaves_out(const RenderSettings& settings) {
   std::vector<std::string> out;
   const StyleOptions& style = settings.lines.style;
-  if (style.taper_px > 0 || style.near_factor != 1.0 || style.far_factor != 1.0)
+  const bool set_widths = std::any_of(settings.lines.sets.begin(), settings.lines.sets.end(), [](const LineSetRequest& r) {
+    return (r.set.taper_px && *r.set.taper_px > 0) || (r.set.far_factor && *r.set.far_factor != 1.0);
+  });
+  if (style.taper_px > 0 || style.near_factor != 1.0 || style.far_factor != 1.0 || set_widths)
     out.push_back("--plotter: the SVG leaves out --taper and --depth-width: a pen draws one width (--pen-width); "
                   "the PNG, PDF and plain SVG keep them");
   if (style.curve_tolerance_px > 0)
@@ -754,6 +843,9 @@ void write_outputs_in_bands(const RenderSettings& settings, const Canvas& canvas
     for (auto& raster : rasters) raster->finish();
     for (auto& pdf : pdfs) pdf->finish(strokes);
   });
+  // As write_outputs: the plotter SVG says what it leaves out (this path missed it before).
+  if (settings.output.plotter && !svgs.empty())
+    for (std::string& warning : plotter_leaves_out(settings)) report.warnings.push_back(std::move(warning));
   for (const fs::path& out : svgs) write_svg_output(settings, canvas, camera, out, strokes, nullptr, report, nullptr);
   outputs.commit();
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -779,6 +871,7 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   ShadeOptions shade = settings.shade;  // plus the scene's per-object looks
   const Mesh mesh = load_meshes(settings, shade.objects);
   canvas = make_canvas(settings, mesh);  // a named page without --orientation turns to the drawing
+  resolve_line_sets(settings.lines.sets, mesh);  // a set naming an object the mesh lacks: refused now, not after the BVH
   report.triangles = mesh.triangle_count();
   report.vertices = mesh.vertex_count();
   // A file camera made for an aspect (glTF aspectRatio, xmag/ymag) gets it, unless a size was asked for.
@@ -816,6 +909,8 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   }
 
   if (settings.backend == Backend::gl) {
+    if (!settings.lines.sets.empty())
+      report.warnings.push_back("--backend gl draws the report's outlines, not exact lines: the line sets are not used");
     timer.start("gl");
     render_with_gl(settings, mesh, *topology, camera, shade, canvas);
     timer.stop();

@@ -58,12 +58,23 @@ struct EdgePiece {
   int qi = 0;
 };
 
+// Polyline::objects when the chains were not told the objects (lines/chain.h chain_pieces).
+inline constexpr std::uint32_t kNoObject = 0xffffffffu;
+
+// The objects (Mesh::object_ids) a line lies on: both the same inside one object; two for a
+// line between objects (an edge whose faces belong to two, an intersection line), lower first.
+using ObjectPair = std::array<std::uint32_t, 2>;
+inline constexpr ObjectPair kNoObjects{kNoObject, kNoObject};
+
 // An image-space polyline: x, y in pixels (image space, see camera.h), z = depth.
 struct Polyline {
   std::vector<glm::dvec3> points;
   LineType type = LineType::contour;
   int qi = 0;  // 0 = visible
   bool closed = false;  // last point joins the first (not repeated)
+  // The objects of the faces the line lies on or between, when chaining was given them; then
+  // every piece of a chain has these objects. kNoObjects otherwise.
+  ObjectPair objects = kNoObjects;
   bool visible() const { return qi == 0; }
 };
 
@@ -84,6 +95,9 @@ struct Stroke {
   // fit_stroke_curves, which stylize calls), drawn instead of the polyline by every writer
   // where there is no width profile.
   std::vector<glm::dvec2> curve;
+  // The line set (lines/stylize.h StyleOptions::sets) that drew it, or -1 for the default
+  // style table: writers group strokes by it (an SVG layer, a PDF group, a pen per set).
+  int line_set = -1;
 };
 
 double polyline_length_2d(const Polyline& line);
