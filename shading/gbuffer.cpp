@@ -1,4 +1,5 @@
 #include "shading/gbuffer.h"
+#include "shading/hash.h"
 
 #include <algorithm>
 #include <array>
@@ -156,16 +157,6 @@ SurfaceSample surface_from_hit(const SampleContext& context, const Ray& ray, con
 namespace {
 
 // PCG-style integer hash: stateless, so every tile draws the same jitter in any thread order.
-std::uint32_t hash32(std::uint32_t x) {
-  x ^= x >> 16;
-  x *= 0x7feb352du;
-  x ^= x >> 15;
-  x *= 0x846ca68bu;
-  x ^= x >> 16;
-  return x;
-}
-
-double unit_float(std::uint32_t h) { return double(h >> 8) * (1.0 / 16777216.0); }
 
 }  // namespace
 
@@ -176,15 +167,15 @@ SamplePattern make_sample_pattern(int n, std::uint32_t seed) {
   p.rows = (p.n + p.cols - 1) / p.cols;
   p.inv_cols = 1.0 / p.cols;
   p.inv_rows = 1.0 / p.rows;
-  p.seed_hash = hash32(seed);
+  p.seed_hash = mix32(seed);
   return p;
 }
 
 glm::dvec2 sample_position(int px, int py, int k, const SamplePattern& p) {
   if (p.n <= 1) return {px + 0.5, py + 0.5};
-  const std::uint32_t h = hash32(std::uint32_t(px) * 0x9e3779b1u ^ std::uint32_t(py) * 0x85ebca6bu ^
+  const std::uint32_t h = mix32(std::uint32_t(px) * 0x9e3779b1u ^ std::uint32_t(py) * 0x85ebca6bu ^
                                  std::uint32_t(k) * 0xc2b2ae35u ^ p.seed_hash);
-  const double jx = unit_float(h), jy = unit_float(hash32(h));
+  const double jx = unit_interval(h), jy = unit_interval(mix32(h));
   const int column = k % p.cols, row = k / p.cols;
   return {px + (double(column) + jx) * p.inv_cols, py + (double(row) + jy) * p.inv_rows};
 }

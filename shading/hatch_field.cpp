@@ -9,6 +9,7 @@
 
 #include "geometry/error.h"
 #include "geometry/suggest.h"
+#include "shading/hash.h"
 #include "shading/shade.h"
 
 namespace lw {
@@ -50,15 +51,7 @@ Neighbours vertex_neighbours(const Topology& topology, std::size_t vertex_count)
   return nb;
 }
 
-std::uint32_t hash(std::uint32_t x) {
-  x ^= x >> 16;
-  x *= 0x7feb352du;
-  x ^= x >> 15;
-  x *= 0x846ca68bu;
-  x ^= x >> 16;
-  return x;
-}
-float unit_float(std::uint32_t h) { return float(h >> 8) * (1.0f / 16777216.0f); }
+float unit_float(std::uint32_t h) { return float(unit_interval(h)); }
 
 // What the rank map needs at each pixel centre.
 struct FieldTexel {
@@ -130,13 +123,13 @@ StrokeHit strokes_through(const std::vector<FieldTexel>& field, int width, int h
   StrokeHit best;
   const auto visit_seed = [&](const glm::vec2& q) {
     const int cx = int(std::floor(q.x / spacing)), cy = int(std::floor(q.y / spacing));
-    const std::uint32_t h = hash(std::uint32_t(cx) * 0x9e3779b1u ^ hash(std::uint32_t(cy) + 0x632be5abu * std::uint32_t(which + 1)));
+    const std::uint32_t h = mix32(std::uint32_t(cx) * 0x9e3779b1u ^ mix32(std::uint32_t(cy) + 0x632be5abu * std::uint32_t(which + 1)));
     const glm::vec2 seed = glm::vec2(float(cx), float(cy)) * spacing +
                            glm::vec2(margin + unit_float(h) * (spacing - 2.0f * margin),
-                                     margin + unit_float(hash(h)) * (spacing - 2.0f * margin));
+                                     margin + unit_float(mix32(h)) * (spacing - 2.0f * margin));
     const float cover = std::clamp(0.5f * width_px + 0.5f - glm::length(q - seed), 0.0f, 1.0f);
     if (cover <= 0.0f) return;
-    const float rank = unit_float(hash(h ^ 0x5bd1e995u));
+    const float rank = unit_float(mix32(h ^ 0x5bd1e995u));
     if (rank < best.rank) best = {rank, cover};
     else if (rank == best.rank) best.cover = std::max(best.cover, cover);
   };
