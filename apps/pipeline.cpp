@@ -750,32 +750,6 @@ void write_outputs(const RenderSettings& settings, const Canvas& canvas, const C
   if (!to_stdout.empty()) write_stdout(to_stdout);
 }
 
-std::vector<std::string> bound_hatch_map_memory(ShadeOptions& shade, std::int64_t pixels) {
-  if (pixels <= kMaxHatchMapPixels) return {};
-  bool made_triplanar = false, kept_curvature = false;
-  const auto bound = [&](ShadeStyle style, HatchParams& hatch) {
-    if (style != ShadeStyle::hatch) return;
-    if (hatch.space == HatchSpace::automatic) {
-      hatch.space = HatchSpace::triplanar;
-      made_triplanar = true;
-    }
-    kept_curvature = kept_curvature || hatch.space == HatchSpace::curvature;
-  };
-  bound(shade.style, shade.hatch);
-  for (ObjectShade& object : shade.objects) bound(object.style, object.hatch);
-  char size[96];
-  std::snprintf(size, sizeof size, "about %.1f GB at %.0f million pixels", double(pixels) * 42.0 / 1e9,
-                double(pixels) / 1e6);
-  std::vector<std::string> warnings;
-  if (made_triplanar)
-    warnings.push_back(std::string("hatching along the form keeps a stroke map of the whole image (") + size +
-                       "): hatching triplanar instead, in bands (--hatch curvature insists; --hatch triplanar is "
-                       "quiet)");
-  if (kept_curvature)
-    warnings.push_back(std::string("--hatch curvature keeps a stroke map of the whole image: ") + size);
-  return warnings;
-}
-
 int band_rows_for(const RenderSettings& settings, const ShadeOptions& shade, int width, int height) {
   // About 4 million pixels: 64 MB of float shading and a few smaller buffers per band, enough
   // rows that both cores have tiles to shade and PNG bands (64 rows) to compress.
@@ -946,9 +920,6 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
 
   // Curvature is a property of the mesh: computed once, for the curvature lines and for
   // hatching along the form alike.
-  if (needed.shading)
-    for (std::string& warning : bound_hatch_map_memory(shade, std::int64_t(canvas.width) * canvas.height))
-      report.warnings.push_back(std::move(warning));
   const bool hatch_along_form = needed.shading && hatches_along_form(shade);
   std::optional<Curvature> curvature;
   if ((needed.lines && needs_curvature(settings.lines.extract.types)) || hatch_along_form) {
@@ -971,8 +942,8 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
   const bool banded = settings.output.band_rows >= 0 && !(settings.output.svg_shading && needed.shading) && !piped &&
                       !(needed.shading && has_pixel_pass(shade));
   if (banded) {
-    // The shader's set-up (textures; with hatching along the form, the image's stroke map) has
-    // its own stage; the banded writer times shade and write itself.
+    // The shader's set-up (textures, looks, hatching's smooth faces) has its own stage; the
+    // banded writer times shade and write itself.
     std::optional<HatchDirections> directions;
     std::optional<RowShader> shader;
     if (needed.shading) {

@@ -258,14 +258,6 @@ int pixel_grid(const RenderSettings& settings);
 // The distinct colours (linear RGB) of the strokes, in order, for the palette to keep.
 std::vector<glm::vec3> stroke_colors(const std::vector<Stroke>& strokes);
 
-// Hatching along the form lays its strokes out once per image, in a map of every pixel (about
-// 42 bytes a pixel with the field it is traced from: 1.6 GB for A4 at 600 dpi), which bands
-// cannot shrink. Above kMaxHatchMapPixels, looks that hatch `auto` hatch triplanar instead (in
-// bands, like every other style) and a warning says so; an explicit `curvature` is kept, with a
-// warning of the memory it takes. Returns the warnings.
-inline constexpr std::int64_t kMaxHatchMapPixels = 75'000'000;  // A3 at 600 dpi (70 Mpx) fits: 3 GB
-std::vector<std::string> bound_hatch_map_memory(ShadeOptions& shade, std::int64_t pixels);
-
 // Rows per band for this canvas and settings: band_rows when given, else about 4 million
 // pixels' worth (at least one row); a multiple of the pixel pass's block.
 int band_rows_for(const RenderSettings& settings, const ShadeOptions& shade, int width, int height);

@@ -111,14 +111,24 @@ struct StrokeHit {
 
 // Walks the streamline of one direction field through pixel centre (x, y) both ways, and finds
 // the stroke seeds it passes within half a stroke width of: the lowest-ranked one wins.
-StrokeHit strokes_through(const std::vector<FieldTexel>& field, int width, int height, int x, int y, int which,
-                          float width_px) {
+// The field of image rows [y0, y1) (a band and its reach), in an image `height` rows high.
+struct FieldRows {
+  const std::vector<FieldTexel>& texels;
+  int width = 0, height = 0, y0 = 0, y1 = 0;
+};
+
+// How far a streamline walks from its pixel: the rows a band's field must reach beyond it.
+int stroke_reach_rows(float width_px) { return int(std::ceil(0.5f * kHatchStrokeLength * width_px)) + 1; }
+
+StrokeHit strokes_through(const FieldRows& field, int x, int y, int which, float width_px) {
   const float spacing = kHatchSeedSpacing * width_px, half_length = 0.5f * kHatchStrokeLength * width_px;
   const float margin = std::min(width_px, 0.25f * spacing);
+  const int width = field.width, height = field.height;
   const auto texel = [&](const glm::vec2& q) -> const FieldTexel* {
     const int ix = int(std::floor(q.x)), iy = int(std::floor(q.y));
-    if (ix < 0 || iy < 0 || ix >= width || iy >= height) return nullptr;
-    return &field[std::size_t(iy) * std::size_t(width) + std::size_t(ix)];
+    if (ix < 0 || iy < 0 || ix >= width || iy >= height) return nullptr;  // the image's edge
+    LW_CHECK(iy >= field.y0 && iy < field.y1);  // within the reach the band's field was traced for
+    return &field.texels[std::size_t(iy - field.y0) * std::size_t(width) + std::size_t(ix)];
   };
   StrokeHit best;
   const auto visit_seed = [&](const glm::vec2& q) {
@@ -236,27 +246,35 @@ std::vector<std::uint8_t> smooth_shaded_faces(const Mesh& mesh, std::span<const 
 }
 
 HatchRankMap make_hatch_rank_map(const SampleContext& context, const HatchDirections& directions,
-                                 std::span<const std::uint8_t> smooth_faces, float stroke_width_px) {
+                                 std::span<const std::uint8_t> smooth_faces, float stroke_width_px, int row_begin,
+                                 int row_end) {
   LW_CHECK(directions.primary.size() == context.mesh->vertex_count());
   const int width = context.camera.width, height = context.camera.height;
-  std::vector<FieldTexel> field(std::size_t(width) * std::size_t(height));
-  tbb::parallel_for(tbb::blocked_range<int>(0, height, 8), [&](const tbb::blocked_range<int>& rows) {
+  if (row_end < 0) row_end = height;
+  LW_CHECK(0 <= row_begin && row_begin <= row_end && row_end <= height);
+  const int reach = stroke_reach_rows(stroke_width_px);
+  const int field_y0 = std::max(0, row_begin - reach), field_y1 = std::min(height, row_end + reach);
+  std::vector<FieldTexel> texels(std::size_t(width) * std::size_t(field_y1 - field_y0));
+  tbb::parallel_for(tbb::blocked_range<int>(field_y0, field_y1, 8), [&](const tbb::blocked_range<int>& rows) {
     for (int y = rows.begin(); y < rows.end(); ++y)
       for (int x = 0; x < width; ++x)
-        field[std::size_t(y) * std::size_t(width) + std::size_t(x)] = field_at(context, directions, smooth_faces, x, y);
+        texels[std::size_t(y - field_y0) * std::size_t(width) + std::size_t(x)] =
+            field_at(context, directions, smooth_faces, x, y);
   });
+  const FieldRows field{texels, width, height, field_y0, field_y1};
   HatchRankMap map;
   map.width = width;
-  map.height = height;
-  map.texels.resize(field.size());
-  tbb::parallel_for(tbb::blocked_range<int>(0, height, 8), [&](const tbb::blocked_range<int>& rows) {
+  map.height = row_end - row_begin;
+  map.y0 = row_begin;
+  map.texels.resize(std::size_t(width) * std::size_t(map.height));
+  tbb::parallel_for(tbb::blocked_range<int>(row_begin, row_end, 8), [&](const tbb::blocked_range<int>& rows) {
     for (int y = rows.begin(); y < rows.end(); ++y)
       for (int x = 0; x < width; ++x) {
-        const std::size_t i = std::size_t(y) * std::size_t(width) + std::size_t(x);
-        if (!field[i].smooth) continue;
-        const StrokeHit a = strokes_through(field, width, height, x, y, 0, stroke_width_px);
-        const StrokeHit b = strokes_through(field, width, height, x, y, 1, stroke_width_px);
-        map.texels[i] = {a.rank, a.cover, b.rank, b.cover, true};
+        if (!texels[std::size_t(y - field_y0) * std::size_t(width) + std::size_t(x)].smooth) continue;
+        const StrokeHit a = strokes_through(field, x, y, 0, stroke_width_px);
+        const StrokeHit b = strokes_through(field, x, y, 1, stroke_width_px);
+        map.texels[std::size_t(y - row_begin) * std::size_t(width) + std::size_t(x)] = {a.rank, a.cover, b.rank,
+                                                                                        b.cover, true};
       }
   });
   return map;

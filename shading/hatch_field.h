@@ -50,12 +50,14 @@ struct HatchRankTexel {
   bool valid = false;                  // the pixel's centre sees a smooth face
 };
 
+// Image rows [y0, y0 + height) of the map (all of them, or a band's).
 struct HatchRankMap {
-  int width = 0, height = 0;
+  int width = 0, height = 0, y0 = 0;
   std::vector<HatchRankTexel> texels;
   const HatchRankTexel* at(double x, double y) const {
-    const int ix = int(x), iy = int(y);
-    if (x < 0 || y < 0 || ix >= width || iy >= height) return nullptr;
+    if (!(x >= 0 && y >= double(y0))) return nullptr;
+    const int ix = int(x), iy = int(y) - y0;
+    if (ix >= width || iy >= height) return nullptr;
     return &texels[std::size_t(iy) * std::size_t(width) + std::size_t(ix)];
   }
 };
@@ -64,10 +66,16 @@ struct HatchRankMap {
 inline constexpr float kHatchSeedSpacing = 6.0f;
 inline constexpr float kHatchStrokeLength = 18.0f;
 
-// The rank map of the image the context's camera sees: one primary ray per pixel centre, the
-// directions interpolated in the hit face and projected, then the streamlines.
+// The rank map of the image the context's camera sees, rows [row_begin, row_end) of it (-1:
+// to the last row): one primary ray per pixel centre, the directions interpolated in the hit
+// face and projected, then the streamlines. A pixel's texel depends only on the field along its
+// own streamline, at most half a stroke's length away, and seeds sit on a grid of the whole
+// image, so the map of a band is the whole image's map of those rows, texel for texel: it
+// traces the field over the band and that reach above and below it, and a print-size page
+// never needs the map of the whole image.
 HatchRankMap make_hatch_rank_map(const SampleContext& context, const HatchDirections& directions,
-                                 std::span<const std::uint8_t> smooth_faces, float stroke_width_px);
+                                 std::span<const std::uint8_t> smooth_faces, float stroke_width_px,
+                                 int row_begin = 0, int row_end = -1);
 
 // Paper brightness in [0, 1] at a texel for darkness in [0, 1] (1 - light intensity): none in
 // highlights, sparse primary strokes in lit areas, all of them by mid tones, cross-hatching in

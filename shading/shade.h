@@ -220,11 +220,13 @@ ShadeResult shade_image_with_stats(const Mesh& mesh, const RayScene& scene, cons
 // rows of shade_image_with_stats without its screen-space pixel pass (which needs whole
 // blocks: see pixel_blocks): a pixel reads only its own samples and its neighbours' first
 // samples, and a band traces the first samples one row beyond its edges as a tile does.
-// `mesh`, `scene` and `corner_normals` must outlive it.
+// `mesh`, `scene`, `corner_normals` and `directions` must outlive it. One band at a time: a
+// call keeps that band's hatch stroke map, so calls must not overlap.
 class RowShader {
  public:
   // directions: as for shade_image_with_stats (null: none). Hatching along the form lays its
-  // strokes out once for the whole image here (a rank per pixel), so that bands join.
+  // strokes out on one grid for the whole image, made a band at a time (make_hatch_rank_map of
+  // the band's rows and the stroke length around them), so that bands join.
   RowShader(const Mesh& mesh, const RayScene& scene, const Camera& camera, const ShadeOptions& options,
             std::span<const glm::vec3> corner_normals, const HatchDirections* directions = nullptr);
   ~RowShader();

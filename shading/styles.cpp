@@ -373,7 +373,7 @@ struct StyleContext {
   Look look;                         // image-wide
   std::vector<Look> object_looks;    // by object id; empty when no object has its own look
   const TonalArtMap* tam = nullptr;
-  HatchRankMap hatch_ranks;                 // curvature hatching: strokes per pixel
+  HatchRankMap hatch_ranks;                 // curvature hatching: strokes per pixel, of the rows being shaded
   std::vector<std::uint8_t> smooth_faces;   // curvature hatching: faces that follow it
   glm::dvec3 bounds_center{0.0};
   double bounds_radius = 1.0;
@@ -626,6 +626,7 @@ struct RowShader::State {
   StyleContext c;
   SamplePattern pattern;
   bool hatch = false;
+  const HatchDirections* along_form = nullptr;  // hatching along the form: its stroke map per band
   glm::vec4 background{1.0f};
 };
 
@@ -674,9 +675,10 @@ RowShader::RowShader(const Mesh& mesh, const RayScene& scene, const Camera& came
   c.shadow_offset = 1e-5 * std::max(scene.scene_radius(), 1e-30);
   if (hatch) c.tam = &default_tonal_art_map();
   if (along_form) {
-    // One stroke layout for the image (its strokes cross the objects' looks alike).
+    // One stroke layout for the image (its strokes cross the objects' looks alike), made band by
+    // band in shade_into: a band's map is the whole image's map of its rows.
     c.smooth_faces = smooth_shaded_faces(mesh, normals);
-    c.hatch_ranks = make_hatch_rank_map(state.samples, *directions, c.smooth_faces, options.hatch.stroke_width_px);
+    state.along_form = directions;
   }
   state.pattern = make_sample_pattern(options.samples, options.seed);
   state.hatch = hatch;
@@ -710,6 +712,13 @@ void RowShader::shade_into(int row_begin, int row_end, Image& image, ShadeStats&
   LW_CHECK(0 <= row_begin && row_begin <= row_end && row_end <= camera.height);
 
   const glm::vec4 background = state.background;
+  if (state.along_form != nullptr) {
+    // The rows shaded, and the one-pixel border the tiles trace beyond them.
+    State& changing = *state_;
+    changing.c.hatch_ranks = HatchRankMap{};  // the previous band's, freed first
+    changing.c.hatch_ranks = make_hatch_rank_map(samples, *state.along_form, c.smooth_faces, options.hatch.stroke_width_px,
+                                                 std::max(row_begin - 1, 0), std::min(row_end + 1, camera.height));
+  }
   image.width = camera.width;
   image.height = row_end - row_begin;
   image.pixels.resize(std::size_t(image.width) * std::size_t(image.height));  // every pixel is written below

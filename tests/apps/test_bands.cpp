@@ -9,7 +9,6 @@
 #include <regex>
 #include <string>
 
-#include "apps/pipeline.h"
 #include "geometry/export.h"
 #include "geometry/primitives.h"
 #include "shading/image.h"
@@ -202,40 +201,8 @@ TEST(BandedOutputs, PageLargerThanMemoryRenders) {
   EXPECT_NE(refused.exit_code, 0) << refused.describe();
 }
 
-// Hatching along the form keeps a whole-image stroke map (about 42 bytes a pixel): past
-// kMaxHatchMapPixels `auto` hatches triplanar instead, so the page stays in bands; an explicit
-// `curvature` is kept and warned about; nothing changes below the limit or for other styles.
-TEST(BandedOutputs, HatchingAlongTheFormGivesWayAtPosterSizes) {
-  ShadeOptions shade;
-  shade.style = ShadeStyle::hatch;
-  ObjectShade ball;
-  ball.style = ShadeStyle::hatch;
-  ball.hatch.space = HatchSpace::curvature;
-  ObjectShade toon;
-  toon.style = ShadeStyle::toon;
-  shade.objects = {ball, toon};
-
-  ShadeOptions small = shade;
-  EXPECT_TRUE(bound_hatch_map_memory(small, kMaxHatchMapPixels).empty());
-  EXPECT_EQ(small.hatch.space, HatchSpace::automatic);
-
-  const std::int64_t a0_at_600_dpi = std::int64_t(19866) * 28087;
-  const std::vector<std::string> warnings = bound_hatch_map_memory(shade, a0_at_600_dpi);
-  EXPECT_EQ(shade.hatch.space, HatchSpace::triplanar);
-  EXPECT_EQ(shade.objects[0].hatch.space, HatchSpace::curvature);  // asked for by name: kept
-  EXPECT_EQ(shade.objects[1].hatch.space, HatchSpace::automatic);  // not hatched: untouched
-  ASSERT_EQ(warnings.size(), 2u);
-  EXPECT_NE(warnings[0].find("triplanar instead"), std::string::npos) << warnings[0];
-  EXPECT_NE(warnings[0].find("23.4 GB"), std::string::npos) << warnings[0];
-  EXPECT_NE(warnings[1].find("--hatch curvature"), std::string::npos) << warnings[1];
-
-  ShadeOptions toon_only;
-  EXPECT_TRUE(bound_hatch_map_memory(toon_only, a0_at_600_dpi).empty());
-}
-
-// The shader's set-up, where the stroke map of hatching along the form is made, is a stage of
-// its own in --timings (it was in none: 9 s of an A4 600 dpi run went unreported), and below
-// the limit nothing is said.
+// The shader's set-up is a stage of its own in --timings (it was in none: with the whole-image
+// stroke map hatching once had, 9 s of an A4 600 dpi run went unreported).
 TEST(BandedOutputs, ShaderSetUpIsTimed) {
   const fs::path dir = scratch_dir();
   const fs::path mesh = write_scene(dir);
@@ -243,7 +210,6 @@ TEST(BandedOutputs, ShaderSetUpIsTimed) {
                                    "-o", (dir / "small.png").string()});
   ASSERT_EQ(timed.exit_code, 0) << timed.output;
   EXPECT_NE(timed.output.find("shade setup"), std::string::npos) << timed.output;
-  EXPECT_EQ(timed.output.find("triplanar instead"), std::string::npos) << timed.output;
 }
 
 }  // namespace

@@ -7,10 +7,15 @@
 #include <cstdint>
 #include <vector>
 
+#include "geometry/curvature.h"
+#include "geometry/normals.h"
 #include "geometry/polyline.h"
+#include "geometry/primitives.h"
 #include "geometry/ray_scene.h"
+#include "geometry/topology.h"
 #include "shading/composite.h"
 #include "shading/gbuffer.h"
+#include "shading/hatch_field.h"
 #include "shading/image.h"
 #include "shading/png_io.h"
 #include "shading/shade.h"
@@ -84,6 +89,61 @@ INSTANTIATE_TEST_SUITE_P(Styles, BandedShading,
                                            StyleCase{"pixel", ShadeStyle::pixel}, StyleCase{"flat", ShadeStyle::flat},
                                            StyleCase{"diffuse", ShadeStyle::diffuse}),
                          [](const ::testing::TestParamInfo<StyleCase>& p) { return std::string(p.param.name); });
+
+// The axis of make_torus's ring: the normal of the plane its vertices span.
+glm::dvec3 torus_axis(const Mesh& torus) {
+  glm::dvec3 extent(0.0);
+  for (std::size_t v = 0; v < torus.vertex_count(); ++v) extent = glm::max(extent, glm::abs(torus.position(std::uint32_t(v))));
+  // The ring is 1.4 across in two axes and 0.4 in the third.
+  if (extent.x < extent.y && extent.x < extent.z) return {1, 0, 0};
+  if (extent.y < extent.z) return {0, 1, 0};
+  return {0, 0, 1};
+}
+
+// Hatching along the form lays its strokes on one grid for the whole image, made a band at a
+// time with the stroke length's reach above and below (make_hatch_rank_map of rows): bands of
+// awkward heights, at two stroke widths, give the whole image bit for bit, and the strokes are
+// really the curvature ones (the image differs from triplanar hatching), so no band fell back.
+// The torus faces the camera, so its strokes (around the tube) run up and down the image at
+// the top and bottom of the ring, and a band needs the field of rows beyond its own.
+TEST(BandedShading, HatchingAlongTheFormJoinsAcrossBands) {
+  const Mesh mesh = make_torus(1.0, 0.4, 48, 24);
+  const Topology topology = build_topology(mesh);
+  const HatchDirections directions = hatch_directions(mesh, topology, compute_curvature(mesh, topology));
+  const std::vector<glm::vec3> normals = compute_corner_normals(mesh, topology);
+  const RayScene scene(mesh);
+  Camera intrinsics;
+  intrinsics.width = intrinsics.height = 96;
+  intrinsics.fov_y_degrees = 50.0;
+  intrinsics.near_plane = 0.1;
+  intrinsics.far_plane = 100.0;
+  const glm::dvec3 axis = torus_axis(mesh);
+  const glm::dvec3 up = std::abs(axis.y) > 0.9 ? glm::dvec3(0, 0, 1) : glm::dvec3(0, 1, 0);
+  // Slightly off the axis, so the ring is not a perfect annulus of constant tone.
+  const Camera camera = look_at(4.0 * axis + 0.8 * up, glm::dvec3(0.0), up, intrinsics);
+  for (const float stroke_width : {1.5f, 4.0f}) {
+    ShadeOptions options;
+    options.style = ShadeStyle::hatch;
+    options.hatch.space = HatchSpace::curvature;
+    options.hatch.stroke_width_px = stroke_width;
+    options.samples = 4;
+    const Image whole = shade_image_with_stats(mesh, scene, camera, options, normals, &directions).image;
+    ShadeOptions triplanar = options;
+    triplanar.hatch.space = HatchSpace::triplanar;
+    EXPECT_GT(largest_difference(whole, shade_image_with_stats(mesh, scene, camera, triplanar, normals).image, 0), 0.2f);
+    const RowShader shader(mesh, scene, camera, options, normals, &directions);
+    ShadeStats stats;
+    int y0 = 0;
+    for (int rows : {1, 7, 13, 2, 40, 96}) {
+      const int y1 = std::min(camera.height, y0 + rows);
+      if (y0 >= y1) break;
+      const Image band = shader.shade(y0, y1, stats);
+      EXPECT_EQ(largest_difference(whole, band, y0), 0.0f) << "width " << stroke_width << ", rows " << y0 << ".." << y1;
+      y0 = y1;
+    }
+    EXPECT_EQ(y0, camera.height);
+  }
+}
 
 std::vector<Stroke> crossing_strokes() {
   std::vector<Stroke> strokes;
