@@ -53,17 +53,9 @@ Neighbours vertex_neighbours(const Topology& topology, std::size_t vertex_count)
 
 float unit_float(std::uint32_t h) { return float(unit_interval(h)); }
 
-// What the rank map needs at each pixel centre.
-struct FieldTexel {
-  glm::vec2 dir1{0.0f}, dir2{0.0f};  // image-space unit directions; zero where none
-  float depth = 0.0f;
-  std::uint32_t object = kNoSurface;
-  bool smooth = false;
-};
-
-FieldTexel field_at(const SampleContext& context, const HatchDirections& directions,
+HatchFieldTexel field_at(const SampleContext& context, const HatchDirections& directions,
                     std::span<const std::uint8_t> smooth_faces, int x, int y) {
-  FieldTexel out;
+  HatchFieldTexel out;
   const SurfaceSample s = trace_sample(context, x + 0.5, y + 0.5, false);
   if (!s.hit) return out;
   out.depth = s.depth;
@@ -113,7 +105,7 @@ struct StrokeHit {
 // the stroke seeds it passes within half a stroke width of: the lowest-ranked one wins.
 // The field of image rows [y0, y1) (a band and its reach), in an image `height` rows high.
 struct FieldRows {
-  const std::vector<FieldTexel>& texels;
+  const std::vector<HatchFieldTexel>& texels;
   int width = 0, height = 0, y0 = 0, y1 = 0;
 };
 
@@ -124,7 +116,7 @@ StrokeHit strokes_through(const FieldRows& field, int x, int y, int which, float
   const float spacing = kHatchSeedSpacing * width_px, half_length = 0.5f * kHatchStrokeLength * width_px;
   const float margin = std::min(width_px, 0.25f * spacing);
   const int width = field.width, height = field.height;
-  const auto texel = [&](const glm::vec2& q) -> const FieldTexel* {
+  const auto texel = [&](const glm::vec2& q) -> const HatchFieldTexel* {
     const int ix = int(std::floor(q.x)), iy = int(std::floor(q.y));
     if (ix < 0 || iy < 0 || ix >= width || iy >= height) return nullptr;  // the image's edge
     LW_CHECK(iy >= field.y0 && iy < field.y1);  // within the reach the band's field was traced for
@@ -144,7 +136,7 @@ StrokeHit strokes_through(const FieldRows& field, int x, int y, int which, float
     else if (rank == best.rank) best.cover = std::max(best.cover, cover);
   };
   const glm::vec2 start(float(x) + 0.5f, float(y) + 0.5f);
-  const FieldTexel& origin = *texel(start);
+  const HatchFieldTexel& origin = *texel(start);
   const glm::vec2 dir0 = which == 0 ? origin.dir1 : origin.dir2;
   if (dir0 == glm::vec2(0.0f)) return best;
   visit_seed(start);
@@ -153,7 +145,7 @@ StrokeHit strokes_through(const FieldRows& field, int x, int y, int which, float
     float depth = origin.depth;
     for (float walked = 0.0f; walked < half_length; walked += 1.0f) {
       q += dir;
-      const FieldTexel* t = texel(q);
+      const HatchFieldTexel* t = texel(q);
       // Stop at the image edge, off the surface, at a silhouette (depth jump) or a facet.
       if (t == nullptr || !t->smooth || t->object != origin.object || std::abs(t->depth - depth) > 0.03f * depth) break;
       const glm::vec2 next = which == 0 ? t->dir1 : t->dir2;
@@ -245,16 +237,18 @@ std::vector<std::uint8_t> smooth_shaded_faces(const Mesh& mesh, std::span<const 
   return out;
 }
 
-HatchRankMap make_hatch_rank_map(const SampleContext& context, const HatchDirections& directions,
-                                 std::span<const std::uint8_t> smooth_faces, float stroke_width_px, int row_begin,
-                                 int row_end) {
+void make_hatch_rank_map_into(HatchRankMap& map, std::vector<HatchFieldTexel>& field_rows,
+                              const SampleContext& context, const HatchDirections& directions,
+                              std::span<const std::uint8_t> smooth_faces, float stroke_width_px, int row_begin,
+                              int row_end) {
   LW_CHECK(directions.primary.size() == context.mesh->vertex_count());
   const int width = context.camera.width, height = context.camera.height;
   if (row_end < 0) row_end = height;
   LW_CHECK(0 <= row_begin && row_begin <= row_end && row_end <= height);
   const int reach = stroke_reach_rows(stroke_width_px);
   const int field_y0 = std::max(0, row_begin - reach), field_y1 = std::min(height, row_end + reach);
-  std::vector<FieldTexel> texels(std::size_t(width) * std::size_t(field_y1 - field_y0));
+  std::vector<HatchFieldTexel>& texels = field_rows;
+  texels.resize(std::size_t(width) * std::size_t(field_y1 - field_y0));  // every texel is written below
   tbb::parallel_for(tbb::blocked_range<int>(field_y0, field_y1, 8), [&](const tbb::blocked_range<int>& rows) {
     for (int y = rows.begin(); y < rows.end(); ++y)
       for (int x = 0; x < width; ++x)
@@ -262,21 +256,31 @@ HatchRankMap make_hatch_rank_map(const SampleContext& context, const HatchDirect
             field_at(context, directions, smooth_faces, x, y);
   });
   const FieldRows field{texels, width, height, field_y0, field_y1};
-  HatchRankMap map;
   map.width = width;
   map.height = row_end - row_begin;
   map.y0 = row_begin;
-  map.texels.resize(std::size_t(width) * std::size_t(map.height));
+  map.texels.resize(std::size_t(width) * std::size_t(map.height));  // every texel is written below
   tbb::parallel_for(tbb::blocked_range<int>(row_begin, row_end, 8), [&](const tbb::blocked_range<int>& rows) {
     for (int y = rows.begin(); y < rows.end(); ++y)
       for (int x = 0; x < width; ++x) {
-        if (!texels[std::size_t(y - field_y0) * std::size_t(width) + std::size_t(x)].smooth) continue;
+        HatchRankTexel& out = map.texels[std::size_t(y - row_begin) * std::size_t(width) + std::size_t(x)];
+        if (!texels[std::size_t(y - field_y0) * std::size_t(width) + std::size_t(x)].smooth) {
+          out = HatchRankTexel{};
+          continue;
+        }
         const StrokeHit a = strokes_through(field, x, y, 0, stroke_width_px);
         const StrokeHit b = strokes_through(field, x, y, 1, stroke_width_px);
-        map.texels[std::size_t(y - row_begin) * std::size_t(width) + std::size_t(x)] = {a.rank, a.cover, b.rank,
-                                                                                        b.cover, true};
+        out = {a.rank, a.cover, b.rank, b.cover, true};
       }
   });
+}
+
+HatchRankMap make_hatch_rank_map(const SampleContext& context, const HatchDirections& directions,
+                                 std::span<const std::uint8_t> smooth_faces, float stroke_width_px, int row_begin,
+                                 int row_end) {
+  HatchRankMap map;
+  std::vector<HatchFieldTexel> field;
+  make_hatch_rank_map_into(map, field, context, directions, smooth_faces, stroke_width_px, row_begin, row_end);
   return map;
 }
 

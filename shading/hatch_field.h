@@ -62,6 +62,14 @@ struct HatchRankMap {
   }
 };
 
+// What the rank map needs at each pixel centre (the field its streamlines follow).
+struct HatchFieldTexel {
+  glm::vec2 dir1{0.0f}, dir2{0.0f};  // image-space unit directions; zero where none
+  float depth = 0.0f;
+  std::uint32_t object = kNoSurface;
+  bool smooth = false;
+};
+
 // Stroke layout: spacing between seeds and stroke length, in multiples of the stroke width.
 inline constexpr float kHatchSeedSpacing = 6.0f;
 inline constexpr float kHatchStrokeLength = 18.0f;
@@ -76,6 +84,12 @@ inline constexpr float kHatchStrokeLength = 18.0f;
 HatchRankMap make_hatch_rank_map(const SampleContext& context, const HatchDirections& directions,
                                  std::span<const std::uint8_t> smooth_faces, float stroke_width_px,
                                  int row_begin = 0, int row_end = -1);
+// The same into `map`, with `field_rows` for the field: band after band, their memory is
+// reused (fresh memory is page faults and zeroing, a fifth of a print-size hatched run here).
+void make_hatch_rank_map_into(HatchRankMap& map, std::vector<HatchFieldTexel>& field_rows,
+                              const SampleContext& context, const HatchDirections& directions,
+                              std::span<const std::uint8_t> smooth_faces, float stroke_width_px, int row_begin,
+                              int row_end);
 
 // Paper brightness in [0, 1] at a texel for darkness in [0, 1] (1 - light intensity): none in
 // highlights, sparse primary strokes in lit areas, all of them by mid tones, cross-hatching in

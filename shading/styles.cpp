@@ -627,6 +627,7 @@ struct RowShader::State {
   SamplePattern pattern;
   bool hatch = false;
   const HatchDirections* along_form = nullptr;  // hatching along the form: its stroke map per band
+  std::vector<HatchFieldTexel> hatch_field;     // the field the band's map is traced from (memory kept)
   glm::vec4 background{1.0f};
 };
 
@@ -715,9 +716,9 @@ void RowShader::shade_into(int row_begin, int row_end, Image& image, ShadeStats&
   if (state.along_form != nullptr) {
     // The rows shaded, and the one-pixel border the tiles trace beyond them.
     State& changing = *state_;
-    changing.c.hatch_ranks = HatchRankMap{};  // the previous band's, freed first
-    changing.c.hatch_ranks = make_hatch_rank_map(samples, *state.along_form, c.smooth_faces, options.hatch.stroke_width_px,
-                                                 std::max(row_begin - 1, 0), std::min(row_end + 1, camera.height));
+    make_hatch_rank_map_into(changing.c.hatch_ranks, changing.hatch_field, samples, *state.along_form, c.smooth_faces,
+                             options.hatch.stroke_width_px, std::max(row_begin - 1, 0),
+                             std::min(row_end + 1, camera.height));
   }
   image.width = camera.width;
   image.height = row_end - row_begin;
