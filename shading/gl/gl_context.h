@@ -3,6 +3,7 @@
 // (no display, no pbuffer: the context renders into framebuffer objects), so it runs on a
 // server with no GPU and no X; the window path (apps/preview.cpp) uses GLFW instead. Either
 // way GL functions come through libepoxy, which resolves them for whichever context is current.
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -45,5 +46,9 @@ void check_gl(const char* what);
 
 // GL_RENDERER and GL_VERSION of the current context.
 std::string current_gl_description();
+
+// Compiles one shader stage (GLenum `stage`) of the current context; returns its GLuint. Throws
+// GlError "GL: the <name> shader does not compile: <the driver's log>".
+std::uint32_t compile_gl_shader(std::uint32_t stage, const char* source, const char* name);
 
 }  // namespace lw

@@ -20,27 +20,10 @@ namespace lw {
 
 namespace {
 
-GLuint compile_shader(GLenum stage, const char* source, const char* name) {
-  const GLuint shader = glCreateShader(stage);
-  glShaderSource(shader, 1, &source, nullptr);
-  glCompileShader(shader);
-  GLint ok = GL_FALSE;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    GLint length = 0;
-    glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
-    std::string log(std::size_t(std::max(length, 1)), '\0');
-    glGetShaderInfoLog(shader, length, nullptr, log.data());
-    glDeleteShader(shader);
-    throw GlError(std::string("GL: the ") + name + " shader does not compile: " + log);
-  }
-  return shader;
-}
-
 GLuint link_outline_program() {
-  const GLuint vs = compile_shader(GL_VERTEX_SHADER, kOutlineVertexShader, "vertex");
-  const GLuint gs = compile_shader(GL_GEOMETRY_SHADER, kOutlineGeometryShader, "geometry");
-  const GLuint fs = compile_shader(GL_FRAGMENT_SHADER, kOutlineFragmentShader, "fragment");
+  const GLuint vs = compile_gl_shader(GL_VERTEX_SHADER, kOutlineVertexShader, "vertex");
+  const GLuint gs = compile_gl_shader(GL_GEOMETRY_SHADER, kOutlineGeometryShader, "geometry");
+  const GLuint fs = compile_gl_shader(GL_FRAGMENT_SHADER, kOutlineFragmentShader, "fragment");
   const GLuint program = glCreateProgram();
   for (const GLuint s : {vs, gs, fs}) glAttachShader(program, s);
   glLinkProgram(program);

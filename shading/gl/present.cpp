@@ -35,24 +35,11 @@ void main() {
 }
 )glsl";
 
-GLuint compile(GLenum stage, const char* source) {
-  const GLuint shader = glCreateShader(stage);
-  glShaderSource(shader, 1, &source, nullptr);
-  glCompileShader(shader);
-  GLint ok = GL_FALSE;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    glDeleteShader(shader);
-    throw GlError("GL: the present shader does not compile");
-  }
-  return shader;
-}
-
 }  // namespace
 
 GlPresenter::GlPresenter() {
-  const GLuint vs = compile(GL_VERTEX_SHADER, kPresentVertexShader);
-  const GLuint fs = compile(GL_FRAGMENT_SHADER, kPresentFragmentShader);
+  const GLuint vs = compile_gl_shader(GL_VERTEX_SHADER, kPresentVertexShader, "present vertex");
+  const GLuint fs = compile_gl_shader(GL_FRAGMENT_SHADER, kPresentFragmentShader, "present fragment");
   program_ = glCreateProgram();
   glAttachShader(program_, vs);
   glAttachShader(program_, fs);

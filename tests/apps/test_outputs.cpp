@@ -37,12 +37,18 @@ std::vector<bool> ink_mask(const fs::path& png, int& width, int& height) {
   return mask;
 }
 
-TEST(Outputs, RasterLinesAndSvgCoverTheSamePixels) {
-  const fs::path dir = scratch_dir();
+// A hex nut (creases, a bore) beside a sphere (contours), written as an OBJ in `dir`.
+fs::path write_nut_and_sphere(const fs::path& dir) {
   const fs::path mesh = dir / "scene.obj";
   Mesh scene = make_hex_nut(1.0, 0.5, 0.6, 6);
   append_mesh(scene, make_uv_sphere({2.5, 0.5, 0}, 0.8, 24, 48));
   write_obj(mesh, scene);
+  return mesh;
+}
+
+TEST(Outputs, RasterLinesAndSvgCoverTheSamePixels) {
+  const fs::path dir = scratch_dir();
+  const fs::path mesh = write_nut_and_sphere(dir);
   const auto result = run_linework({"render", mesh.string(), "--style", "none", "--hidden", "--size", "600x400",
                                     "-o", (dir / "lines.png").string(), "-o", (dir / "lines.svg").string()});
   ASSERT_EQ(result.exit_code, 0) << result.output;
@@ -81,10 +87,7 @@ double displayed_ink(const fs::path& png) {
 // as viewers blend them. --line-blend linear, the physical mean of each pixel, is lighter.
 TEST(Outputs, RasterLinesCarryTheInkTheSvgShows) {
   const fs::path dir = scratch_dir();
-  const fs::path mesh = dir / "scene.obj";
-  Mesh scene = make_hex_nut(1.0, 0.5, 0.6, 6);
-  append_mesh(scene, make_uv_sphere({2.5, 0.5, 0}, 0.8, 24, 48));
-  write_obj(mesh, scene);
+  const fs::path mesh = write_nut_and_sphere(dir);
   struct Case {
     std::vector<std::string> options;
     double min_ratio, max_ratio;
