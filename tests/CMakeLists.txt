@@ -1,7 +1,8 @@
 # One GoogleTest binary per source folder, run by CTest as a few shards of its TESTs (see
 # linework_test_folder below; `ctest -R test_lines` runs one folder).
 find_package(GTest REQUIRED)
-add_library(lw_testing STATIC support/test_support.cpp support/stroke_fixtures.cpp support/analytic_torus.cpp)
+add_library(lw_testing STATIC support/test_support.cpp support/stroke_fixtures.cpp support/analytic_torus.cpp
+  support/test_meshes.cpp)
 target_include_directories(lw_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(lw_testing PUBLIC lw_geometry lw_shading GTest::gtest PRIVATE lw_warnings)
 # Absolute paths only in test_support.cpp (see test_support.h), so ccache serves every other test

@@ -10,6 +10,8 @@
 #include "geometry/primitives.h"
 #include "geometry/topology.h"
 
+#include "test_meshes.h"
+
 namespace lw {
 namespace {
 
@@ -21,26 +23,9 @@ Curvature curvature_of(const Mesh& mesh) {
   return c;
 }
 
-// An open tube of radius r around +Y, from y = 0 to `length`, with rings along its length (the
-// library's cylinder has only its two rims).
+// An open tube of radius r around +Y, from y = 0 to `length`.
 Mesh make_tube(double r, double length, int segments, int rings) {
-  Mesh m = make_plane(0.5, 0.5, 0.0, 1.0, 1);  // for the defaults (ids, materials)
-  m.positions.clear();
-  m.triangles.clear();
-  for (int j = 0; j <= rings; ++j)
-    for (int i = 0; i < segments; ++i) {
-      const double phi = 2.0 * kPi * i / segments;
-      m.positions.push_back(glm::vec3(r * std::sin(phi), length * j / rings, r * std::cos(phi)));
-    }
-  auto v = [&](int i, int j) { return std::uint32_t(j * segments + i % segments); };
-  for (int j = 0; j < rings; ++j)
-    for (int i = 0; i < segments; ++i) {
-      m.triangles.push_back({v(i, j), v(i + 1, j), v(i + 1, j + 1)});
-      m.triangles.push_back({v(i, j), v(i + 1, j + 1), v(i, j + 1)});
-    }
-  m.object_ids.assign(m.triangles.size(), 0);
-  m.material_ids.assign(m.triangles.size(), 0);
-  return m;
+  return lw::testing::make_tube(r, 0.0, length, segments, rings);
 }
 
 Mesh scaled(Mesh mesh, double s) {

@@ -17,30 +17,16 @@
 #include "shading/hatch_field.h"
 #include "shading/shade.h"
 
+#include "test_meshes.h"
+
 namespace lw {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// An open tube of radius r around +Y centred on the origin, rings along its length.
+// An open tube of radius r around +Y centred on the origin.
 Mesh make_tube(double r, double length, int segments, int rings) {
-  Mesh m = make_plane(0, 0, 0, 1.0, 1);
-  m.positions.clear();
-  m.triangles.clear();
-  for (int j = 0; j <= rings; ++j)
-    for (int i = 0; i < segments; ++i) {
-      const double phi = 2.0 * kPi * i / segments;
-      m.positions.push_back(glm::vec3(r * std::sin(phi), length * (double(j) / rings - 0.5), r * std::cos(phi)));
-    }
-  auto v = [&](int i, int j) { return std::uint32_t(j * segments + i % segments); };
-  for (int j = 0; j < rings; ++j)
-    for (int i = 0; i < segments; ++i) {
-      m.triangles.push_back({v(i, j), v(i + 1, j), v(i + 1, j + 1)});
-      m.triangles.push_back({v(i, j), v(i + 1, j + 1), v(i, j + 1)});
-    }
-  m.object_ids.assign(m.triangles.size(), 0);
-  m.material_ids.assign(m.triangles.size(), 0);
-  return m;
+  return lw::testing::make_tube(r, -0.5 * length, 0.5 * length, segments, rings);
 }
 
 struct HatchedImage {
