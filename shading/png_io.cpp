@@ -445,30 +445,37 @@ ReducedImage read_png_reduced(const fs::path& path, int max_side, std::int64_t m
   return {reducer.out_width(), reducer.out_height(), h.channels, h.dpi, reducer.take()};
 }
 
-std::vector<std::uint8_t> png_bytes(const RawImage& image, const PngWriteOptions& options) {
-  LW_CHECK(image.channels == 3 || image.channels == 4);
-  LW_CHECK(image.bits == 8 || image.bits == 16);
-  LW_CHECK(image.width > 0 && image.height > 0);
-  std::vector<std::uint8_t> bytes;
-  PngRowWriter writer(bytes, image.width, image.height, image.channels, image.bits, options);
+namespace {
+
+// The whole image through a row writer (to memory or to a file), as one band.
+void write_whole(const RawImage& image, PngRowWriter& writer) {
   if (image.bits == 8)
     writer.write_rows(image.bytes8.data(), image.height);
   else
     writer.write_rows(image.bytes16.data(), image.height);
   writer.finish();
+}
+
+void check_raw_image(const RawImage& image) {
+  LW_CHECK(image.channels == 3 || image.channels == 4);
+  LW_CHECK(image.bits == 8 || image.bits == 16);
+  LW_CHECK(image.width > 0 && image.height > 0);
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> png_bytes(const RawImage& image, const PngWriteOptions& options) {
+  check_raw_image(image);
+  std::vector<std::uint8_t> bytes;
+  PngRowWriter writer(bytes, image.width, image.height, image.channels, image.bits, options);
+  write_whole(image, writer);
   return bytes;
 }
 
 void write_png(const RawImage& image, const fs::path& path, const PngWriteOptions& options) {
-  LW_CHECK(image.channels == 3 || image.channels == 4);
-  LW_CHECK(image.bits == 8 || image.bits == 16);
-  LW_CHECK(image.width > 0 && image.height > 0);
+  check_raw_image(image);
   PngRowWriter writer(path, image.width, image.height, image.channels, image.bits, options);
-  if (image.bits == 8)
-    writer.write_rows(image.bytes8.data(), image.height);
-  else
-    writer.write_rows(image.bytes16.data(), image.height);
-  writer.finish();
+  write_whole(image, writer);
 }
 
 bool has_png_signature(const fs::path& path) {
