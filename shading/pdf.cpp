@@ -1,74 +1,141 @@
 #include "shading/pdf.h"
 
 #include <algorithm>
-#include <memory>
+#include <atomic>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <string_view>
 
-#include <cairo-pdf.h>
-#include <cairo.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <zlib.h>
 
 #include "geometry/atomic_file.h"
 #include "geometry/error.h"
+#include "shading/png_io.h"
 #include "shading/source_date.h"
+#include "shading/srgb8.h"
 
 namespace lw {
 
 namespace {
 
 constexpr double kPointsPerMm = 72.0 / 25.4;
+constexpr int kCompression = 6;  // zlib level, as the PNG writer's default
 
-void throw_if_failed(cairo_status_t status, const std::filesystem::path& path) {
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw InputError(path.string() + ": cannot write PDF: " + cairo_status_to_string(status));
-}
-
-// From here on user space is image pixels, as for the raster.
-void set_image_space(cairo_t* cr, const PageLayout& layout) {
-  cairo_scale(cr, kPointsPerMm, kPointsPerMm);
-  cairo_translate(cr, layout.image_x_mm, layout.image_y_mm);
-  cairo_scale(cr, layout.mm_per_px, layout.mm_per_px);
-}
-
-// Image rows [y0, y0 + rows.height) painted where they belong, clipped to themselves.
-void paint_rows(cairo_t* cr, const Image& rows, int y0) {
-  cairo_surface_t* image = cairo_drawing::srgb_surface(rows);
-  cairo_save(cr);
-  cairo_rectangle(cr, 0, y0, rows.width, rows.height);
-  cairo_clip(cr);
-  cairo_set_source_surface(cr, image, 0, y0);
-  cairo_paint(cr);
-  cairo_restore(cr);
-  cairo_surface_destroy(image);
-}
-
-void draw_strokes(cairo_t* cr, const std::vector<Stroke>& strokes) {
-  for (std::size_t i = 0; i < strokes.size();) {
-    // A line set's strokes (they come set by set) go in one group, which cairo writes as a
-    // form XObject of its own: the set stays one object for a PDF editor. No set: no group.
-    std::size_t end = i + 1;
-    while (end < strokes.size() && strokes[end].line_set == strokes[i].line_set) ++end;
-    const bool group = strokes[i].line_set >= 0;
-    if (group) cairo_push_group(cr);
-    for (std::size_t k = i; k < end; ++k) {
-      // Vector colours cannot stay linear in a PDF: viewers treat DeviceRGB as sRGB.
-      const glm::vec4 c = strokes[k].style.color;
-      cairo_set_source_rgba(cr, srgb_from_linear(c.r), srgb_from_linear(c.g), srgb_from_linear(c.b), c.a);
-      cairo_drawing::draw_stroke(cr, strokes[k]);
-    }
-    if (group) {
-      cairo_pop_group_to_source(cr);
-      cairo_paint(cr);
-    }
-    i = end;
+// A number as PDF writes it: fixed point, at most 4 decimals (a 10,000th of a pixel), no
+// trailing zeros, never an exponent (PDF has none) or "-0".
+void put_number(std::string& out, double v) {
+  if (!std::isfinite(v)) v = 0.0;
+  char text[64];
+  const std::to_chars_result r = std::to_chars(text, text + sizeof text, v, std::chars_format::fixed, 4);
+  std::string_view s(text, std::size_t(r.ptr - text));
+  if (s.find('.') != std::string_view::npos) {
+    while (s.back() == '0') s.remove_suffix(1);
+    if (s.back() == '.') s.remove_suffix(1);
   }
+  if (s == "-0") s = "0";
+  out += s;
 }
 
-}  // namespace
+std::string numbers(std::initializer_list<double> values) {
+  std::string out;
+  for (double v : values) {
+    if (!out.empty()) out += ' ';
+    put_number(out, v);
+  }
+  return out;
+}
 
-namespace {
+// A text string for the document information: literal when plain ASCII, else UTF-16BE with a
+// byte order mark (PDF's only Unicode text encoding), as hex.
+std::string text_string(const std::string& utf8) {
+  const bool ascii = std::all_of(utf8.begin(), utf8.end(), [](char c) { return c >= 0x20 && c < 0x7f; });
+  if (ascii) {
+    std::string out = "(";
+    for (char c : utf8) {
+      if (c == '(' || c == ')' || c == '\\') out += '\\';
+      out += c;
+    }
+    return out + ")";
+  }
+  std::u16string units;
+  for (std::size_t i = 0; i < utf8.size();) {
+    const auto b = static_cast<unsigned char>(utf8[i]);
+    const int length = b < 0x80 ? 1 : (b >> 5) == 6 ? 2 : (b >> 4) == 14 ? 3 : (b >> 3) == 30 ? 4 : 0;
+    char32_t code = 0xfffd;
+    if (length > 0 && i + std::size_t(length) <= utf8.size()) {
+      code = length == 1 ? b : b & (0x7f >> length);
+      for (int k = 1; k < length; ++k) code = code << 6 | (static_cast<unsigned char>(utf8[i + std::size_t(k)]) & 0x3f);
+      i += std::size_t(length);
+    } else {
+      ++i;
+    }
+    if (code >= 0x10000) {
+      code -= 0x10000;
+      units.push_back(char16_t(0xd800 + (code >> 10)));
+      units.push_back(char16_t(0xdc00 + (code & 0x3ff)));
+    } else {
+      units.push_back(char16_t(code));
+    }
+  }
+  static const char* hex = "0123456789ABCDEF";
+  std::string out = "<FEFF";
+  for (char16_t u : units)
+    for (int shift = 12; shift >= 0; shift -= 4) out += hex[(u >> shift) & 0xf];
+  return out + ">";
+}
 
-cairo_status_t append_bytes(void* closure, const unsigned char* data, unsigned int length) {
-  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-  return CAIRO_STATUS_SUCCESS;
+std::string deflated(const std::string& bytes) {
+  uLongf size = compressBound(uLong(bytes.size()));
+  std::string out(size, '\0');
+  if (compress2(reinterpret_cast<Bytef*>(out.data()), &size, reinterpret_cast<const Bytef*>(bytes.data()),
+                uLong(bytes.size()), kCompression) != Z_OK)
+    throw std::bad_alloc();
+  out.resize(size);
+  return out;
+}
+
+// The band as 8-bit sRGB (straight colour, for PDF's DeviceRGB) and, when some pixel is not
+// opaque, its alpha (the image's soft mask).
+struct EncodedRows {
+  std::vector<std::uint8_t> rgb, alpha;
+};
+
+EncodedRows encode_rows(const Image& image) {
+  EncodedRows out;
+  const std::size_t count = image.pixels.size();
+  out.rgb.resize(3 * count);
+  std::atomic<bool> translucent{false};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1 << 16), [&](const tbb::blocked_range<std::size_t>& r) {
+    bool any = false;
+    for (std::size_t i = r.begin(); i < r.end(); ++i) {
+      const glm::vec4 p = image.pixels[i];  // linear, premultiplied
+      const float a = std::clamp(p.a, 0.0f, 1.0f);
+      std::uint8_t* rgb = &out.rgb[3 * i];
+      if (a >= 1.0f) {
+        rgb[0] = srgb8_from_linear(p.r), rgb[1] = srgb8_from_linear(p.g), rgb[2] = srgb8_from_linear(p.b);
+        continue;
+      }
+      any = true;
+      const float unpremultiply = a > 0.0f ? 1.0f / a : 0.0f;
+      rgb[0] = srgb8_from_linear(p.r * unpremultiply), rgb[1] = srgb8_from_linear(p.g * unpremultiply),
+      rgb[2] = srgb8_from_linear(p.b * unpremultiply);
+    }
+    if (any) translucent.store(true, std::memory_order_relaxed);
+  });
+  if (translucent.load()) {
+    out.alpha.resize(count);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1 << 16), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t i = r.begin(); i < r.end(); ++i)
+        out.alpha[i] = std::uint8_t(std::lround(std::clamp(image.pixels[i].a, 0.0f, 1.0f) * 255.0f));
+    });
+  }
+  return out;
 }
 
 void check_page(const std::filesystem::path& name, const PdfOptions& options) {
@@ -79,63 +146,270 @@ void check_page(const std::filesystem::path& name, const PdfOptions& options) {
 
 }  // namespace
 
+// Bytes to the file or to memory, with each object's offset for the cross-reference table.
+struct PdfBandWriter::Output {
+  std::filesystem::path name;
+  std::FILE* file = nullptr;
+  std::string* memory = nullptr;
+  std::size_t offset = 0;
+  std::vector<std::size_t> offsets{0};  // by object number; object 0 is the free list's head
+
+  ~Output() {
+    if (file) std::fclose(file);
+  }
+  void put(std::string_view bytes) {
+    offset += bytes.size();
+    if (memory) {
+      memory->append(bytes);
+      return;
+    }
+    if (std::fwrite(bytes.data(), 1, bytes.size(), file) != bytes.size())
+      throw InputError(name.string() + ": cannot write PDF (disk full or not writable?)");
+  }
+  int reserve() {
+    offsets.push_back(0);
+    return int(offsets.size() - 1);
+  }
+  void begin(int object) {
+    offsets[std::size_t(object)] = offset;
+    put(std::to_string(object) + " 0 obj\n");
+  }
+  void object(int object, const std::string& body) {
+    begin(object);
+    put(body);
+    put("\nendobj\n");
+  }
+  // A stream object: `dictionary` is the entries besides /Length.
+  void stream(int object, const std::string& dictionary, std::string_view data) {
+    begin(object);
+    put("<< " + dictionary + " /Length " + std::to_string(data.size()) + " >>\nstream\n");
+    put(data);
+    put("\nendstream\nendobj\n");
+  }
+  void close() {
+    if (!file) return;
+    std::FILE* f = file;
+    file = nullptr;
+    const bool flushed = std::fflush(f) == 0;
+    if (std::fclose(f) != 0 || !flushed)
+      throw InputError(name.string() + ": cannot write PDF (disk full or not writable?)");
+  }
+};
+
+namespace {
+
+std::string_view bytes_of(const std::vector<std::uint8_t>& v) {
+  return {reinterpret_cast<const char*>(v.data()), v.size()};
+}
+
+std::string image_dictionary(int width, int rows, int colours, const char* colour_space) {
+  const std::string w = std::to_string(width);
+  return "/Type /XObject /Subtype /Image /Width " + w + " /Height " + std::to_string(rows) + " /ColorSpace " +
+         colour_space + " /BitsPerComponent 8 /Interpolate true /Filter /FlateDecode /DecodeParms << /Predictor 15 /Colors " +
+         std::to_string(colours) + " /BitsPerComponent 8 /Columns " + w + " >>";
+}
+
+// The page's drawing operators for strokes, and the graphics states (opacities) they use.
+struct StrokeContent {
+  std::map<float, std::string> opacities;  // alpha -> ExtGState name
+
+  const std::string& opacity(float alpha) {
+    auto [it, added] = opacities.try_emplace(alpha);
+    if (added) it->second = "a" + std::to_string(opacities.size() - 1);
+    return it->second;
+  }
+
+  template <typename Point>
+  void path(std::string& out, const std::vector<Point>& points, bool closed) {
+    if (points.empty()) return;
+    out += numbers({points[0].x, points[0].y}) + " m\n";
+    for (std::size_t i = 1; i < points.size(); ++i) out += numbers({points[i].x, points[i].y}) + " l\n";
+    if (closed) out += "h\n";
+  }
+
+  // As cairo_drawing::draw_stroke: a width profile is a filled outline, else the curve or the
+  // polyline, stroked with round caps and joins.
+  void draw(std::string& out, const Stroke& stroke) {
+    if (stroke.line.points.empty()) return;
+    const glm::vec4 c = stroke.style.color;
+    // Vector colours cannot stay linear in a PDF: viewers treat DeviceRGB as sRGB.
+    const std::string colour =
+        numbers({srgb_from_linear(c.r), srgb_from_linear(c.g), srgb_from_linear(c.b)});
+    out += "/" + opacity(std::clamp(c.a, 0.0f, 1.0f)) + " gs\n";
+    if (!stroke.widths_px.empty()) {
+      out += colour + " rg\n";
+      for (const std::vector<glm::dvec2>& loop : stroke_outline(stroke.line, stroke.widths_px)) path(out, loop, true);
+      out += "f\n";
+      return;
+    }
+    // PDF draws a width of 0 as the thinnest line the device can; cairo draws nothing.
+    if (!(stroke.style.width_px > 0.0)) return;
+    out += colour + " RG\n";
+    put_number(out, stroke.style.width_px);
+    out += " w 1 J 1 j [";
+    const std::vector<double> dashes = dashes_for_round_caps(stroke.style.dash_px, stroke.style.width_px);
+    for (std::size_t i = 0; i < dashes.size(); ++i) {
+      if (i > 0) out += ' ';
+      put_number(out, dashes[i]);
+    }
+    out += "] 0 d\n";
+    const std::vector<glm::dvec2>& curve = stroke.curve;
+    if (curve.size() >= 4) {
+      out += numbers({curve[0].x, curve[0].y}) + " m\n";
+      for (std::size_t i = 1; i + 2 < curve.size(); i += 3)
+        out += numbers({curve[i].x, curve[i].y, curve[i + 1].x, curve[i + 1].y, curve[i + 2].x, curve[i + 2].y}) + " c\n";
+      // A fitted closed line already ends where it starts; closing makes the join a join.
+      if (stroke.line.closed) out += "h\n";
+    } else {
+      path(out, stroke.line.points, stroke.line.closed);
+    }
+    out += "S\n";
+  }
+};
+
+}  // namespace
+
 PdfBandWriter::PdfBandWriter(const std::filesystem::path& path, const PdfOptions& options)
-    : PdfBandWriter(path, options,
-                    (check_page(path, options),
-                     cairo_pdf_surface_create(path.c_str(), options.layout.page.width_mm * kPointsPerMm,
-                                              options.layout.page.height_mm * kPointsPerMm))) {}
+    : out_(std::make_unique<Output>()), options_(options) {
+  check_page(path, options);
+  out_->name = path;
+  out_->file = std::fopen(path.c_str(), "wb");
+  if (!out_->file) throw InputError(path.string() + ": cannot write PDF: " + std::strerror(errno));
+  out_->put("%PDF-1.5\n%\xe2\xe3\xcf\xd3\n");
+}
 
 PdfBandWriter::PdfBandWriter(std::string& memory, const PdfOptions& options)
-    : PdfBandWriter("PDF", options,
-                    (check_page("PDF", options),
-                     cairo_pdf_surface_create_for_stream(append_bytes, &memory,
-                                                         options.layout.page.width_mm * kPointsPerMm,
-                                                         options.layout.page.height_mm * kPointsPerMm))) {}
-
-PdfBandWriter::PdfBandWriter(const std::filesystem::path& name, const PdfOptions& options, cairo_surface_t* surface)
-    : path_(name), options_(options), surface_(surface) {
-  throw_if_failed(cairo_surface_status(surface_), path_);
-  cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_CREATOR, "linework");
-  if (!options.title.empty()) cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_TITLE, options.title.c_str());
-  if (!options.subject.empty())
-    cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_SUBJECT, options.subject.c_str());
-  // cairo dates every PDF with the current time unless told; an empty date is left out.
-  const std::string date = source_date("%Y-%m-%dT%H:%M:%SZ");
-  cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_CREATE_DATE, date.c_str());
-  cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_MOD_DATE, date.c_str());
-  cr_ = cairo_create(surface_);
-  set_image_space(cr_, options.layout);
+    : out_(std::make_unique<Output>()), options_(options) {
+  check_page("PDF", options);
+  out_->name = "PDF";
+  out_->memory = &memory;
+  out_->put("%PDF-1.5\n%\xe2\xe3\xcf\xd3\n");
 }
 
-PdfBandWriter::~PdfBandWriter() {
-  if (cr_) cairo_destroy(cr_);
-  if (surface_) cairo_surface_destroy(surface_);
-}
+PdfBandWriter::~PdfBandWriter() = default;
 
 void PdfBandWriter::add_shading_rows(const Image& band, int y0) {
   if (!options_.embed_shading || band.width <= 0 || band.height <= 0) return;
-  if (last_row_.width == band.width) {
-    Image rows(band.width, band.height + 1);
+  // Each band but the first starts a row early, under the band above, so viewers that
+  // anti-alias image edges show no seam; the page clips it to its own rows.
+  const bool overlap = last_row_.width == band.width;
+  Image rows;
+  if (overlap) {
+    rows = Image(band.width, band.height + 1);
     std::copy(last_row_.pixels.begin(), last_row_.pixels.end(), rows.pixels.begin());
     std::copy(band.pixels.begin(), band.pixels.end(), rows.pixels.begin() + band.width);
-    paint_rows(cr_, rows, y0 - 1);
-  } else {
-    paint_rows(cr_, band, y0);
   }
+  const Image& source = overlap ? rows : band;
+  const EncodedRows encoded = encode_rows(source);
+  PlacedImage placed;
+  placed.first_row = overlap ? y0 - 1 : y0;
+  placed.rows = source.height;
+  placed.shown_from = y0;
+  std::string dictionary = image_dictionary(source.width, source.height, 3, "/DeviceRGB");
+  if (!encoded.alpha.empty()) {
+    const int mask = out_->reserve();
+    out_->stream(mask, image_dictionary(source.width, source.height, 1, "/DeviceGray"),
+                 bytes_of(zlib_png_rows(encoded.alpha.data(), source.width, source.height, 1, kCompression)));
+    dictionary += " /SMask " + std::to_string(mask) + " 0 R";
+  }
+  placed.object = out_->reserve();
+  out_->stream(placed.object, dictionary,
+               bytes_of(zlib_png_rows(encoded.rgb.data(), source.width, source.height, 3, kCompression)));
+  images_.push_back(placed);
   last_row_ = Image(band.width, 1);
   std::copy(band.pixels.end() - band.width, band.pixels.end(), last_row_.pixels.begin());
 }
 
 void PdfBandWriter::finish(const std::vector<Stroke>& strokes) {
   for (const Stroke& s : strokes) LW_CHECK(s.widths_px.empty() || s.widths_px.size() == s.line.points.size());
-  draw_strokes(cr_, strokes);
-  cairo_show_page(cr_);
-  const cairo_status_t drawn = cairo_status(cr_);
-  cairo_destroy(cr_);
-  cr_ = nullptr;
-  throw_if_failed(drawn, path_);
-  cairo_surface_finish(surface_);  // writes the file
-  throw_if_failed(cairo_surface_status(surface_), path_);
+  Output& out = *out_;
+  const PageLayout& layout = options_.layout;
+  const int resources = out.reserve();
+  std::string xobjects;
+  for (std::size_t i = 0; i < images_.size(); ++i)
+    xobjects += " /Im" + std::to_string(i) + " " + std::to_string(images_[i].object) + " 0 R";
+
+  // From here on user space is image pixels, y down, as for the raster.
+  const double scale = layout.mm_per_px * kPointsPerMm;
+  std::string page = "q\n" + numbers({scale, 0, 0, -scale, layout.image_x_mm * kPointsPerMm,
+                                      (layout.page.height_mm - layout.image_y_mm) * kPointsPerMm}) + " cm\n";
+  const int width = layout.width_px;
+  for (std::size_t i = 0; i < images_.size(); ++i) {
+    const PlacedImage& image = images_[i];
+    const int shown_rows = image.first_row + image.rows - image.shown_from;
+    // An image fills the unit square with its first row at the top: in y-down pixels that is
+    // x = width u, y = first_row + rows (1 - v).
+    page += "q 0 " + std::to_string(image.shown_from) + " " + std::to_string(width) + " " + std::to_string(shown_rows) +
+            " re W n " + std::to_string(width) + " 0 0 -" + std::to_string(image.rows) + " 0 " +
+            std::to_string(image.first_row + image.rows) + " cm /Im" + std::to_string(i) + " Do Q\n";
+  }
+  // The page in pixels: the bounds of a line set's group, which must not clip what the page shows.
+  const double x0 = -layout.image_x_mm / layout.mm_per_px, y0 = -layout.image_y_mm / layout.mm_per_px;
+  const double x1 = (layout.page.width_mm - layout.image_x_mm) / layout.mm_per_px;
+  const double y1 = (layout.page.height_mm - layout.image_y_mm) / layout.mm_per_px;
+  StrokeContent content;
+  int forms = 0;
+  for (std::size_t i = 0; i < strokes.size();) {
+    // A line set's strokes (they come set by set) go in a group of their own, a form XObject:
+    // the set stays one object for a PDF editor. No set: no group.
+    std::size_t end = i + 1;
+    while (end < strokes.size() && strokes[end].line_set == strokes[i].line_set) ++end;
+    if (strokes[i].line_set < 0) {
+      for (std::size_t k = i; k < end; ++k) content.draw(page, strokes[k]);
+    } else {
+      std::string form;
+      for (std::size_t k = i; k < end; ++k) content.draw(form, strokes[k]);
+      const int object = out.reserve();
+      out.stream(object,
+                 "/Type /XObject /Subtype /Form /BBox [" + numbers({x0, y0, x1, y1}) +
+                     "] /Group << /Type /Group /S /Transparency >> /Resources " + std::to_string(resources) +
+                     " 0 R /Filter /FlateDecode",
+                 deflated(form));
+      const std::string name = "Fm" + std::to_string(forms++);
+      xobjects += " /" + name + " " + std::to_string(object) + " 0 R";
+      page += "/" + name + " Do\n";
+    }
+    i = end;
+  }
+  page += "Q\n";
+
+  std::string states;
+  for (const auto& [alpha, name] : content.opacities) {
+    states += " /" + name + " << /Type /ExtGState /CA ";
+    put_number(states, alpha);
+    states += " /ca ";
+    put_number(states, alpha);
+    states += " >>";
+  }
+  out.object(resources, "<< /XObject <<" + xobjects + " >> /ExtGState <<" + states + " >> >>");
+  const int contents = out.reserve();
+  out.stream(contents, "/Filter /FlateDecode", deflated(page));
+  const int pages = out.reserve(), page_object = out.reserve(), catalog = out.reserve(), info = out.reserve();
+  out.object(page_object, "<< /Type /Page /Parent " + std::to_string(pages) + " 0 R /MediaBox [0 0 " +
+                              numbers({layout.page.width_mm * kPointsPerMm, layout.page.height_mm * kPointsPerMm}) +
+                              "] /Resources " + std::to_string(resources) + " 0 R /Contents " + std::to_string(contents) +
+                              " 0 R /Group << /Type /Group /S /Transparency /I true /CS /DeviceRGB >> >>");
+  out.object(pages, "<< /Type /Pages /Kids [" + std::to_string(page_object) + " 0 R] /Count 1 >>");
+  out.object(catalog, "<< /Type /Catalog /Pages " + std::to_string(pages) + " 0 R >>");
+  std::string information = "<< /Creator (linework) /Producer (linework)";
+  if (!options_.title.empty()) information += " /Title " + text_string(options_.title);
+  if (!options_.subject.empty()) information += " /Subject " + text_string(options_.subject);
+  // No date unless SOURCE_DATE_EPOCH gives one: two runs give the same bytes.
+  const std::string date = source_date("D:%Y%m%d%H%M%SZ");
+  if (!date.empty()) information += " /CreationDate (" + date + ") /ModDate (" + date + ")";
+  out.object(info, information + " >>");
+
+  const std::size_t xref = out.offset;
+  std::string table = "xref\n0 " + std::to_string(out.offsets.size()) + "\n0000000000 65535 f \n";
+  for (std::size_t k = 1; k < out.offsets.size(); ++k) {
+    char entry[32];
+    std::snprintf(entry, sizeof entry, "%010zu 00000 n \n", out.offsets[k]);
+    table += entry;
+  }
+  table += "trailer\n<< /Size " + std::to_string(out.offsets.size()) + " /Root " + std::to_string(catalog) +
+           " 0 R /Info " + std::to_string(info) + " 0 R >>\nstartxref\n" + std::to_string(xref) + "\n%%EOF\n";
+  out.put(table);
+  out.close();
 }
 
 void write_pdf(const std::filesystem::path& path, const Image& shading,

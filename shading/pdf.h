@@ -1,7 +1,11 @@
 #pragma once
-// PDF output: one page of the requested physical size, the shading as an embedded image and
-// the strokes as vector paths above it (cairo's PDF surface). Written atomically.
+// PDF output: one page of the requested physical size, the shading as embedded images and the
+// strokes as vector paths above them. Written by Linework itself, not cairo's PDF surface:
+// cairo deflates every image on one core when the page ends and keeps a copy of each until
+// then (2 s and 280 MB at A3 600 dpi); here each band is compressed on all cores (the PNG
+// writer's filters and deflate, PDF's /Predictor 15) and written out as soon as it is shaded.
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -28,9 +32,8 @@ void write_pdf(const std::filesystem::path& path, const Image& shading,
 // The same page made as the image is, a band of rows at a time: each band of shading becomes
 // its own image on the page (with one row of the band above under its top edge, so viewers
 // that anti-alias image edges show no seam), then finish() draws the strokes above them all.
-// The file is not held as float pixels, but cairo keeps every band's 8-bit copy (4 bytes a
-// pixel) until the page is complete. Writes `path` directly: callers wrap it in
-// write_atomically. Throws InputError when writing fails.
+// Each band is written to the file as it comes: memory holds one band and the strokes. Writes
+// `path` directly: callers wrap it in write_atomically. Throws InputError when writing fails.
 class PdfBandWriter {
  public:
   PdfBandWriter(const std::filesystem::path& path, const PdfOptions& options);
@@ -44,12 +47,16 @@ class PdfBandWriter {
   void finish(const std::vector<Stroke>& strokes);
 
  private:
-  // Takes `surface` (destroyed with the writer); `name` for messages.
-  PdfBandWriter(const std::filesystem::path& name, const PdfOptions& options, cairo_surface_t* surface);
-  std::filesystem::path path_;
+  struct Output;  // the file or memory, and the objects' offsets
+  struct PlacedImage {
+    int object = 0;     // the image XObject's number
+    int first_row = 0;  // image row of its top row (a row above the band it shows)
+    int rows = 0;       // its rows
+    int shown_from = 0;  // the rows it shows: [shown_from, first_row + rows)
+  };
+  std::unique_ptr<Output> out_;
   PdfOptions options_;
-  cairo_surface_t* surface_ = nullptr;
-  cairo_t* cr_ = nullptr;
+  std::vector<PlacedImage> images_;
   Image last_row_;  // the previous band's last row, under the next band's top edge
 };
 // The same document in memory (for standard output).

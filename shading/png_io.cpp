@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <span>
 #include <string>
 
 #include <png.h>
@@ -140,6 +141,39 @@ void deflate_band(const std::uint8_t* raw, std::size_t size, const std::uint8_t*
   band.raw_size = size;
 }
 
+// Filters `rows` rows of `row_size` bytes (`above`: the row before the first, or none) after
+// `window` (the stream's last 32 KiB so far) into `filtered`, then deflates them in bands of
+// kRowsPerBand rows, one task per band, each primed with the 32 KiB before it. The bands
+// concatenate into one deflate stream; `finishes`: the last band ends it.
+std::vector<Band> filter_and_deflate(const std::uint8_t* data, int rows, std::size_t row_size, std::size_t bpp,
+                                     const std::uint8_t* above, std::span<const std::uint8_t> window, bool finishes,
+                                     int level, std::vector<std::uint8_t>& filtered) {
+  const int band_count = (rows + kRowsPerBand - 1) / kRowsPerBand;
+  const std::size_t stride = row_size + 1;
+  // The window before these rows, then their filtered bytes: one buffer, so a band's
+  // dictionary is simply the 32 KiB before it.
+  filtered.resize(window.size() + stride * std::size_t(rows));  // every byte is written below
+  std::copy(window.begin(), window.end(), filtered.begin());
+  tbb::parallel_for(0, band_count, [&](int b) {
+    std::vector<std::uint8_t> scratch;
+    const int y0 = b * kRowsPerBand, y1 = std::min(rows, y0 + kRowsPerBand);
+    for (int y = y0; y < y1; ++y) {
+      const std::uint8_t* row_above = y > 0 ? data + std::size_t(y - 1) * row_size : above;
+      filter_row(data + std::size_t(y) * row_size, row_above, row_size, bpp,
+                 filtered.data() + window.size() + std::size_t(y) * stride, scratch);
+    }
+  });
+  std::vector<Band> bands{std::size_t(band_count)};
+  tbb::parallel_for(0, band_count, [&](int b) {
+    const std::size_t begin = window.size() + std::size_t(b) * kRowsPerBand * stride;
+    const std::size_t end = std::min(filtered.size(), begin + kRowsPerBand * stride);
+    const std::size_t dictionary = std::min(begin, kWindow);
+    deflate_band(filtered.data() + begin, end - begin, filtered.data() + begin - dictionary, dictionary,
+                 finishes && b + 1 == band_count, level, bands[std::size_t(b)]);
+  });
+  return bands;
+}
+
 // The chunks before the image data.
 std::vector<std::uint8_t> png_header(int width, int height, int channels, int bits, const PngWriteOptions& options) {
   std::vector<std::uint8_t> out(kSignature.begin(), kSignature.end());
@@ -246,34 +280,10 @@ void PngRowWriter::append_rows(const std::uint8_t* data, int rows) {
 // Filters and deflates `rows` rows (whole bands, or the image's last rows), one task per band,
 // and writes their IDAT chunks in order.
 void PngRowWriter::compress(const std::uint8_t* data, int rows) {
-  const int band_count = (rows + kRowsPerBand - 1) / kRowsPerBand;
   const std::size_t bpp = std::size_t(channels_) * std::size_t(bits_ / 8);
-  const std::size_t stride = row_size_ + 1;
-  // The window before these rows, then their filtered bytes: one buffer, so a band's
-  // dictionary is simply the 32 KiB before it.
-  const std::size_t window = window_.size();
-  std::vector<std::uint8_t>& filtered = filtered_;
-  filtered.resize(window + stride * std::size_t(rows));  // every byte is written below
-  std::copy(window_.begin(), window_.end(), filtered.begin());
-  tbb::parallel_for(0, band_count, [&](int b) {
-    std::vector<std::uint8_t> scratch;
-    const int y0 = b * kRowsPerBand, y1 = std::min(rows, y0 + kRowsPerBand);
-    for (int y = y0; y < y1; ++y) {
-      const std::uint8_t* above = y > 0 ? data + std::size_t(y - 1) * row_size_
-                                        : (previous_.empty() ? nullptr : previous_.data());
-      filter_row(data + std::size_t(y) * row_size_, above, row_size_, bpp,
-                 filtered.data() + window + std::size_t(y) * stride, scratch);
-    }
-  });
-  std::vector<Band> bands{std::size_t(band_count)};
   const bool finishes = rows_compressed_ + rows == height_;
-  tbb::parallel_for(0, band_count, [&](int b) {
-    const std::size_t begin = window + std::size_t(b) * kRowsPerBand * stride;
-    const std::size_t end = std::min(filtered.size(), begin + kRowsPerBand * stride);
-    const std::size_t dictionary = std::min(begin, kWindow);
-    deflate_band(filtered.data() + begin, end - begin, filtered.data() + begin - dictionary, dictionary,
-                 finishes && b + 1 == band_count, compression_, bands[std::size_t(b)]);
-  });
+  std::vector<Band> bands = filter_and_deflate(data, rows, row_size_, bpp, previous_.empty() ? nullptr : previous_.data(),
+                                               window_, finishes, compression_, filtered_);
   // The zlib stream: header before the first band, the Adler-32 of everything after the last.
   for (const Band& band : bands) adler_ = adler32_combine(adler_, band.adler, z_off_t(band.raw_size));
   if (rows_compressed_ == 0) bands.front().deflated.insert(bands.front().deflated.begin(), {0x78, 0x9c});
@@ -283,10 +293,28 @@ void PngRowWriter::compress(const std::uint8_t* data, int rows) {
     put_chunk(chunk, "IDAT", band.deflated.data(), band.deflated.size());
     put(chunk);
   }
-  const std::size_t keep = std::min(filtered.size(), kWindow);
-  window_.assign(filtered.end() - std::ptrdiff_t(keep), filtered.end());
+  const std::size_t keep = std::min(filtered_.size(), kWindow);
+  window_.assign(filtered_.end() - std::ptrdiff_t(keep), filtered_.end());
   previous_.assign(data + std::size_t(rows - 1) * row_size_, data + std::size_t(rows) * row_size_);
   rows_compressed_ += rows;
+}
+
+std::vector<std::uint8_t> zlib_png_rows(const std::uint8_t* data, int width, int rows, int channels, int level) {
+  LW_CHECK(width > 0 && rows > 0 && channels >= 1 && channels <= 4);
+  const std::size_t row_size = std::size_t(width) * std::size_t(channels);
+  std::vector<std::uint8_t> filtered;
+  std::vector<Band> bands = filter_and_deflate(data, rows, row_size, std::size_t(channels), nullptr, {}, true, level, filtered);
+  std::vector<std::uint8_t> out = {0x78, 0x9c};
+  uLong adler = 1;
+  std::size_t size = out.size() + 4;
+  for (const Band& band : bands) size += band.deflated.size();
+  out.reserve(size);
+  for (const Band& band : bands) {
+    adler = adler32_combine(adler, band.adler, z_off_t(band.raw_size));
+    out.insert(out.end(), band.deflated.begin(), band.deflated.end());
+  }
+  put_u32(out, std::uint32_t(adler));
+  return out;
 }
 
 void PngRowWriter::finish() {

@@ -91,6 +91,11 @@ class PngRowWriter {
   unsigned long adler_ = 1;
 };
 
+// A complete zlib stream of `rows` rows of 8-bit samples (1 to 4 channels), each row led by its
+// PNG filter byte: what PNG's IDAT holds and what PDF's FlateDecode with /Predictor 15 reads.
+// Compressed on all cores as the PNG writer does; the bytes do not depend on thread count.
+std::vector<std::uint8_t> zlib_png_rows(const std::uint8_t* data, int width, int rows, int channels, int level = 6);
+
 // True when the file starts with the PNG signature.
 bool has_png_signature(const std::filesystem::path& path);
 

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <numbers>
 #include <regex>
 
@@ -117,6 +119,99 @@ TEST(Pdf, LinesLandWhereTheRasterPutsThemAndTheShadingIsUnderneath) {
   EXPECT_LT(red.g, 0.05f);
   const glm::vec4 white = page.at(w - 10, 5);
   EXPECT_GT(white.g, 0.95f);
+}
+
+// The writer is Linework's own: every entry of its cross-reference table must point at its
+// object, or readers fall back to reconstructing the file (and some refuse it).
+TEST(Pdf, CrossReferenceTablePointsAtEveryObject) {
+  PdfOptions options;
+  options.layout = page_layout(parse_page("60x40mm"), 127, 0);
+  Image shading(options.layout.width_px, options.layout.height_px, glm::vec4(0.5f, 0.5f, 0.5f, 1.0f));
+  std::vector<Stroke> strokes = {make_stroke(circle({110, 100}, 70, 90), true, 4), make_stroke({{20, 20}, {280, 40}}, false, 3)};
+  strokes[1].line_set = 0;  // a group of its own: a form XObject
+  strokes[1].style.color.a = 0.5f;
+  const std::string pdf = pdf_document(shading, strokes, options);
+  const std::size_t startxref = pdf.rfind("startxref\n");
+  ASSERT_NE(startxref, std::string::npos);
+  const std::size_t xref = std::stoul(pdf.substr(startxref + 10));
+  ASSERT_EQ(pdf.compare(xref, 5, "xref\n"), 0);
+  std::istringstream table(pdf.substr(xref + 5));
+  int first = -1, count = 0;
+  table >> first >> count;
+  ASSERT_EQ(first, 0);
+  ASSERT_GE(count, 8);  // image, form, resources, contents, pages, page, catalog, info
+  std::string offset, generation, kind;
+  table >> offset >> generation >> kind;
+  EXPECT_EQ(kind, "f");
+  for (int k = 1; k < count; ++k) {
+    table >> offset >> generation >> kind;
+    ASSERT_EQ(kind, "n") << "object " << k;
+    const std::string header = std::to_string(k) + " 0 obj";
+    EXPECT_EQ(pdf.compare(std::stoul(offset), header.size(), header), 0) << "object " << k << " at " << offset;
+  }
+  EXPECT_NE(pdf.find("/Subtype /Form"), std::string::npos);
+  EXPECT_NE(pdf.find("/CA 0.5 /ca 0.5"), std::string::npos);
+  // A reader that finds anything amiss says so on standard error.
+  if (!fs::exists("/usr/bin/pdfinfo")) return;
+  const fs::path folder = lw::testing::scratch_dir();
+  {
+    std::ofstream file(folder / "xref.pdf", std::ios::binary);
+    file << pdf;
+  }
+  const std::string command = "/usr/bin/pdfinfo '" + (folder / "xref.pdf").string() + "' > /dev/null 2> '" +
+                              (folder / "errors.txt").string() + "'";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  EXPECT_EQ(lw::testing::read_file(folder / "errors.txt"), "");
+}
+
+// A transparent background (--transparent) reaches the PDF as the image's soft mask: the alpha
+// comes back sample for sample, the colour unpremultiplied.
+TEST(Pdf, TranslucentShadingKeepsItsAlphaAsASoftMask) {
+  if (!fs::exists("/usr/bin/pdfimages")) GTEST_SKIP() << "pdfimages not installed";
+  const fs::path folder = lw::testing::scratch_dir();
+  PdfOptions options;
+  options.layout = page_layout(parse_page("60x40mm"), 127, 0);
+  const int w = options.layout.width_px, h = options.layout.height_px;
+  Image shading(w, h, glm::vec4(0.0f));
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float a = float(x) / float(w - 1);
+      shading.at(x, y) = glm::vec4(1.0f, 0.0f, 0.0f, 1.0f) * a;  // premultiplied red
+    }
+  write_pdf(folder / "alpha.pdf", shading, {}, options);
+  const std::string command = "/usr/bin/pdfimages -png '" + (folder / "alpha.pdf").string() + "' '" +
+                              (folder / "i").string() + "'";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  // pdfimages writes the colour image, then its mask.
+  const StoredImage colour = read_image_samples8(folder / "i-000.png"), mask = read_image_samples8(folder / "i-001.png");
+  ASSERT_EQ(mask.width, w);
+  ASSERT_EQ(mask.channels, 1);
+  int worst = 0;
+  for (int x = 0; x < w; ++x) {
+    const int expected = int(std::lround(255.0 * x / (w - 1)));
+    worst = std::max(worst, std::abs(int(mask.samples[std::size_t(h / 2) * std::size_t(w) + std::size_t(x)]) - expected));
+  }
+  EXPECT_EQ(worst, 0);
+  const std::size_t mid = (std::size_t(h / 2) * std::size_t(w) + std::size_t(w / 2)) * std::size_t(colour.channels);
+  EXPECT_EQ(int(colour.samples[mid]), 255);
+  EXPECT_EQ(int(colour.samples[mid + 1]), 0);
+}
+
+// Document information in Unicode (a mesh named in any language) reads back as written.
+TEST(Pdf, TitleOutsideAsciiReadsBack) {
+  if (!fs::exists("/usr/bin/pdfinfo")) GTEST_SKIP() << "pdfinfo not installed";
+  const fs::path folder = lw::testing::scratch_dir();
+  PdfOptions options;
+  options.layout = page_layout(parse_page("A6"), 72);
+  options.title = "Teekanne (gr\u00fcn) \u2013 \u8336\u58fa \U0001F375";
+  options.subject = "back\\slash (and brackets)";
+  write_pdf(folder / "title.pdf", Image(), {make_stroke({{1, 1}, {50, 50}}, false, 2)}, options);
+  const fs::path out = folder / "info.txt";
+  const std::string command = "/usr/bin/pdfinfo -enc UTF-8 '" + (folder / "title.pdf").string() + "' > '" + out.string() + "'";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  const std::string info = lw::testing::read_file(out);
+  EXPECT_NE(info.find(options.title), std::string::npos) << info;
+  EXPECT_NE(info.find(options.subject), std::string::npos) << info;
 }
 
 TEST(Pdf, FailsCleanlyWithoutAFolder) {
