@@ -1,6 +1,7 @@
 #include "apps/pipeline.h"
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -14,6 +15,7 @@
 
 #include <unistd.h>
 
+#include <tbb/task_group.h>
 #include <tbb/parallel_invoke.h>
 
 #include "apps/progress.h"
@@ -871,15 +873,27 @@ void write_outputs_in_bands(const RenderSettings& settings, const Canvas& canvas
     }
     // Lines-only PDFs and SVGs need no rows at all.
     const bool rows_needed = !rasters.empty() || (!pdfs.empty() && shader != nullptr);
-    Image band;
-    for (int y0 = 0; rows_needed && y0 < height; y0 += rows) {
+    // A band is written while the next is shaded: the writers' steps that run on one core
+    // (file writes, stroke drawing, the PDF's objects) fill the other core's idle time. Two
+    // bands of memory; the group is declared after them, so an exception waits for (and
+    // cancels) a write in flight before its band is freed.
+    std::array<Image, 2> bands;
+    tbb::task_group writing;
+    bool write_pending = false;
+    for (int y0 = 0, k = 0; rows_needed && y0 < height; y0 += rows, ++k) {
       const int y1 = std::min(height, y0 + rows);
+      Image& band = bands[std::size_t(k % 2)];
       shading_rows(y0, y1, band);
-      for (auto& pdf : pdfs) pdf->add_shading_rows(band, y0);  // the shading alone, lines above it
-      if (rasters.empty()) continue;
-      composite_strokes_rows(band, y0, strokes, stroke_extent, settings.output.line_blend);
-      for (auto& raster : rasters) raster->write(band);
+      if (write_pending) writing.wait();  // bands are written in order, and the other buffer is free
+      writing.run([&, y0, &band = band] {
+        for (auto& pdf : pdfs) pdf->add_shading_rows(band, y0);  // the shading alone, lines above it
+        if (rasters.empty()) return;
+        composite_strokes_rows(band, y0, strokes, stroke_extent, settings.output.line_blend);
+        for (auto& raster : rasters) raster->write(band);
+      });
+      write_pending = true;
     }
+    if (write_pending) writing.wait();
     for (auto& raster : rasters) raster->finish();
     for (auto& pdf : pdfs) pdf->finish(strokes);
   });

@@ -95,9 +95,15 @@ void trace_sample_packet(const SampleContext& context, std::span<const glm::dvec
   std::array<std::optional<RayHit>, RayScene::kPacketSize> hits;
   for (std::size_t i = 0; i < points.size(); ++i) rays[i] = context.projector.clipped_ray(points[i].x, points[i].y);
   context.scene->intersect_packet(std::span(rays).first(points.size()), hits);
-  for (std::size_t i = 0; i < points.size(); ++i)
-    out[i] = hits[i] ? surface_from_hit(context, rays[i], *hits[i], points[i].x, points[i].y, with_differentials)
-                     : SurfaceSample{};
+  // Copied from one constant: building SurfaceSample{} on the stack for each miss and copying
+  // it out stalled on store forwarding, a sixth of a print-size toon render (mostly paper).
+  static const SurfaceSample kMiss{};
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (hits[i])
+      out[i] = surface_from_hit(context, rays[i], *hits[i], points[i].x, points[i].y, with_differentials);
+    else
+      out[i] = kMiss;
+  }
 }
 
 SurfaceSample surface_from_hit(const SampleContext& context, const Ray& ray, const RayHit& hit_ref,

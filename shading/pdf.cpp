@@ -106,15 +106,18 @@ struct EncodedRows {
   std::vector<std::uint8_t> rgb, alpha;
 };
 
-EncodedRows encode_rows(const Image& image) {
+// `above` (a row, or none) then `image`'s rows, encoded as one image.
+EncodedRows encode_rows(const Image* above, const Image& image) {
   EncodedRows out;
-  const std::size_t count = image.pixels.size();
+  const std::size_t leading = above != nullptr ? above->pixels.size() : 0;
+  const std::size_t count = leading + image.pixels.size();
+  const auto pixel = [&](std::size_t i) { return i < leading ? above->pixels[i] : image.pixels[i - leading]; };
   out.rgb.resize(3 * count);
   std::atomic<bool> translucent{false};
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1 << 16), [&](const tbb::blocked_range<std::size_t>& r) {
     bool any = false;
     for (std::size_t i = r.begin(); i < r.end(); ++i) {
-      const glm::vec4 p = image.pixels[i];  // linear, premultiplied
+      const glm::vec4 p = pixel(i);  // linear, premultiplied
       const float a = std::clamp(p.a, 0.0f, 1.0f);
       std::uint8_t* rgb = &out.rgb[3 * i];
       if (a >= 1.0f) {
@@ -132,7 +135,7 @@ EncodedRows encode_rows(const Image& image) {
     out.alpha.resize(count);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1 << 16), [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t i = r.begin(); i < r.end(); ++i)
-        out.alpha[i] = std::uint8_t(std::lround(std::clamp(image.pixels[i].a, 0.0f, 1.0f) * 255.0f));
+        out.alpha[i] = std::uint8_t(std::lround(std::clamp(pixel(i).a, 0.0f, 1.0f) * 255.0f));
     });
   }
   return out;
@@ -293,28 +296,21 @@ void PdfBandWriter::add_shading_rows(const Image& band, int y0) {
   // Each band but the first starts a row early, under the band above, so viewers that
   // anti-alias image edges show no seam; the page clips it to its own rows.
   const bool overlap = last_row_.width == band.width;
-  Image rows;
-  if (overlap) {
-    rows = Image(band.width, band.height + 1);
-    std::copy(last_row_.pixels.begin(), last_row_.pixels.end(), rows.pixels.begin());
-    std::copy(band.pixels.begin(), band.pixels.end(), rows.pixels.begin() + band.width);
-  }
-  const Image& source = overlap ? rows : band;
-  const EncodedRows encoded = encode_rows(source);
+  const EncodedRows encoded = encode_rows(overlap ? &last_row_ : nullptr, band);
+  const int width = band.width, rows = band.height + (overlap ? 1 : 0);
   PlacedImage placed;
   placed.first_row = overlap ? y0 - 1 : y0;
-  placed.rows = source.height;
+  placed.rows = rows;
   placed.shown_from = y0;
-  std::string dictionary = image_dictionary(source.width, source.height, 3, "/DeviceRGB");
+  std::string dictionary = image_dictionary(width, rows, 3, "/DeviceRGB");
   if (!encoded.alpha.empty()) {
     const int mask = out_->reserve();
-    out_->stream(mask, image_dictionary(source.width, source.height, 1, "/DeviceGray"),
-                 bytes_of(zlib_png_rows(encoded.alpha.data(), source.width, source.height, 1, kCompression)));
+    out_->stream(mask, image_dictionary(width, rows, 1, "/DeviceGray"),
+                 bytes_of(zlib_png_rows(encoded.alpha.data(), width, rows, 1, kCompression)));
     dictionary += " /SMask " + std::to_string(mask) + " 0 R";
   }
   placed.object = out_->reserve();
-  out_->stream(placed.object, dictionary,
-               bytes_of(zlib_png_rows(encoded.rgb.data(), source.width, source.height, 3, kCompression)));
+  out_->stream(placed.object, dictionary, bytes_of(zlib_png_rows(encoded.rgb.data(), width, rows, 3, kCompression)));
   images_.push_back(placed);
   last_row_ = Image(band.width, 1);
   std::copy(band.pixels.end() - band.width, band.pixels.end(), last_row_.pixels.begin());

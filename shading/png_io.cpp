@@ -50,57 +50,66 @@ void put_chunk(std::vector<std::uint8_t>& out, const char type[4], const std::ui
   put_u32(out, std::uint32_t(crc));
 }
 
-int paeth(int a, int b, int c) {
-  const int p = a + b - c;
-  const int pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
+
+int paeth_predictor(int a, int b, int c) {
+  const int pa = std::abs(b - c), pb = std::abs(a - c), pc = std::abs(a + b - 2 * c);
   return (pa <= pb && pa <= pc) ? a : (pb <= pc ? b : c);
 }
 
+// Row `row` under `above` with filter `type` (1 sub, 2 up, 3 average, 4 Paeth) into out.
+template <int type>
+void apply_filter(const std::uint8_t* row, const std::uint8_t* above, std::size_t n, std::size_t bpp, std::uint8_t* out) {
+  const auto one = [&](std::size_t i, int a, int c) {
+    const int x = row[i], b = above[i];
+    if constexpr (type == 1) out[i] = std::uint8_t(x - a);
+    if constexpr (type == 2) out[i] = std::uint8_t(x - b);
+    if constexpr (type == 3) out[i] = std::uint8_t(x - ((a + b) >> 1));
+    if constexpr (type == 4) out[i] = std::uint8_t(x - paeth_predictor(a, b, c));
+  };
+  for (std::size_t i = 0; i < std::min(bpp, n); ++i) one(i, 0, 0);  // no left neighbour
+  for (std::size_t i = bpp; i < n; ++i) one(i, row[i - bpp], above[i - bpp]);
+}
+
 // libpng's heuristic: the filter whose output, read as signed bytes, has the smallest sum of
-// magnitudes. out holds the filter type byte then the filtered row.
+// magnitudes. out holds the filter type byte then the filtered row. The sums are taken in one
+// pass that stores nothing, then only the chosen filter is written: a print-size image has
+// hundreds of millions of bytes to filter, for the PNG and again for the PDF.
 void filter_row(const std::uint8_t* row, const std::uint8_t* above, std::size_t n, std::size_t bpp,
-                std::uint8_t* out, std::vector<std::uint8_t>& scratch) {
-  scratch.assign(5 * n, 0);  // four filtered rows, then a row of zeros above the first row
-  std::uint8_t* sub = scratch.data();
-  std::uint8_t* up = sub + n;
-  std::uint8_t* avg = up + n;
-  std::uint8_t* pth = avg + n;
-  if (above == nullptr) above = pth + n;
+                std::uint8_t* out, std::vector<std::uint8_t>& zeros) {
+  if (above == nullptr) {
+    zeros.assign(n, 0);
+    above = zeros.data();
+  }
   const auto mag = [](std::uint8_t v) { return std::uint32_t(v < 128 ? v : 256 - v); };
   std::array<std::uint64_t, 5> cost{};
   // The first pixel has no left neighbour (a = c = 0); the rest, without a branch per byte,
   // in runs short enough that 32-bit sums cannot overflow.
   for (std::size_t i = 0; i < std::min(bpp, n); ++i) {
     const int x = row[i], b = above[i];
-    sub[i] = std::uint8_t(x);
-    up[i] = std::uint8_t(x - b);
-    avg[i] = std::uint8_t(x - (b >> 1));
-    pth[i] = std::uint8_t(x - paeth(0, b, 0));
-  }
-  for (std::size_t i = 0; i < std::min(bpp, n); ++i) {
-    cost[0] += mag(row[i]);
-    cost[1] += mag(sub[i]);
-    cost[2] += mag(up[i]);
-    cost[3] += mag(avg[i]);
-    cost[4] += mag(pth[i]);
+    cost[0] += mag(std::uint8_t(x));
+    cost[1] += mag(std::uint8_t(x));
+    cost[2] += mag(std::uint8_t(x - b));
+    cost[3] += mag(std::uint8_t(x - (b >> 1)));
+    cost[4] += mag(std::uint8_t(x - paeth_predictor(0, b, 0)));
   }
   constexpr std::size_t kRun = 1 << 20;
   for (std::size_t begin = bpp; begin < n; begin += kRun) {
     const std::size_t end = std::min(n, begin + kRun);
     std::uint32_t c0 = 0, c1 = 0, c2 = 0, c3 = 0, c4 = 0;
+    // Written without branches (the Paeth choice as selects, & not &&) so that it vectorizes.
+    const auto magnitude = [](int v) {
+      v &= 0xff;
+      return std::uint32_t(std::min(v, 256 - v));
+    };
     for (std::size_t i = begin; i < end; ++i) {
       const int x = row[i], a = row[i - bpp], b = above[i], c = above[i - bpp];
       const int pa = std::abs(b - c), pb = std::abs(a - c), pc = std::abs(a + b - 2 * c);
-      const int predicted = (pa <= pb && pa <= pc) ? a : (pb <= pc ? b : c);
-      sub[i] = std::uint8_t(x - a);
-      up[i] = std::uint8_t(x - b);
-      avg[i] = std::uint8_t(x - ((a + b) >> 1));
-      pth[i] = std::uint8_t(x - predicted);
-      c0 += mag(std::uint8_t(x));
-      c1 += mag(sub[i]);
-      c2 += mag(up[i]);
-      c3 += mag(avg[i]);
-      c4 += mag(pth[i]);
+      const int predicted = ((pa <= pb) & (pa <= pc)) ? a : (pb <= pc ? b : c);
+      c0 += magnitude(x);
+      c1 += magnitude(x - a);
+      c2 += magnitude(x - b);
+      c3 += magnitude(x - ((a + b) >> 1));
+      c4 += magnitude(x - predicted);
     }
     cost[0] += c0;
     cost[1] += c1;
@@ -108,10 +117,15 @@ void filter_row(const std::uint8_t* row, const std::uint8_t* above, std::size_t 
     cost[3] += c3;
     cost[4] += c4;
   }
-  const auto best = std::size_t(std::min_element(cost.begin(), cost.end()) - cost.begin());
+  const auto best = int(std::min_element(cost.begin(), cost.end()) - cost.begin());
   out[0] = std::uint8_t(best);
-  const std::uint8_t* chosen = best == 0 ? row : scratch.data() + (best - 1) * n;
-  std::memcpy(out + 1, chosen, n);
+  switch (best) {
+    case 0: std::memcpy(out + 1, row, n); break;
+    case 1: apply_filter<1>(row, above, n, bpp, out + 1); break;
+    case 2: apply_filter<2>(row, above, n, bpp, out + 1); break;
+    case 3: apply_filter<3>(row, above, n, bpp, out + 1); break;
+    default: apply_filter<4>(row, above, n, bpp, out + 1); break;
+  }
 }
 
 struct Band {
