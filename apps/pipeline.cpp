@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <utility>
+#include <exception>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -793,9 +795,10 @@ void write_outputs(const RenderSettings& settings, const Canvas& canvas, const C
 }
 
 int band_rows_for(const RenderSettings& settings, const ShadeOptions& shade, int width, int height) {
-  // About 4 million pixels: 64 MB of float shading and a few smaller buffers per band, enough
-  // rows that both cores have tiles to shade and PNG bands (64 rows) to compress.
-  constexpr std::int64_t kBandPixels = std::int64_t(1) << 22;
+  // About 2 million pixels: 32 MB of float shading and a few smaller buffers per band (two
+  // bands live at once, one shaded while the other is written), enough rows that both cores
+  // have tiles to shade and PNG bands (64 rows) to compress.
+  constexpr std::int64_t kBandPixels = std::int64_t(1) << 21;
   int rows = settings.output.band_rows > 0 ? settings.output.band_rows
                                            : int(std::max<std::int64_t>(1, kBandPixels / std::max(width, 1)));
   // The pixel pass works on whole blocks: a band starts at a multiple of the block.
@@ -875,25 +878,37 @@ void write_outputs_in_bands(const RenderSettings& settings, const Canvas& canvas
     const bool rows_needed = !rasters.empty() || (!pdfs.empty() && shader != nullptr);
     // A band is written while the next is shaded: the writers' steps that run on one core
     // (file writes, stroke drawing, the PDF's objects) fill the other core's idle time. Two
-    // bands of memory; the group is declared after them, so an exception waits for (and
-    // cancels) a write in flight before its band is freed.
+    // bands of memory. A write's exception is kept and rethrown here, on this thread, once the
+    // write has ended; whatever ends this scope first waits for a write in flight (declared
+    // after the bands, so it waits before they are freed).
     std::array<Image, 2> bands;
     tbb::task_group writing;
-    bool write_pending = false;
+    std::exception_ptr write_error;
+    struct WaitOnExit {
+      tbb::task_group& group;
+      ~WaitOnExit() { group.wait(); }
+    } wait_on_exit{writing};
+    const auto finish_write = [&] {
+      writing.wait();
+      if (write_error) std::rethrow_exception(std::exchange(write_error, nullptr));
+    };
     for (int y0 = 0, k = 0; rows_needed && y0 < height; y0 += rows, ++k) {
       const int y1 = std::min(height, y0 + rows);
       Image& band = bands[std::size_t(k % 2)];
       shading_rows(y0, y1, band);
-      if (write_pending) writing.wait();  // bands are written in order, and the other buffer is free
+      finish_write();  // bands are written in order, and the other buffer is free again
       writing.run([&, y0, &band = band] {
-        for (auto& pdf : pdfs) pdf->add_shading_rows(band, y0);  // the shading alone, lines above it
-        if (rasters.empty()) return;
-        composite_strokes_rows(band, y0, strokes, stroke_extent, settings.output.line_blend);
-        for (auto& raster : rasters) raster->write(band);
+        try {
+          for (auto& pdf : pdfs) pdf->add_shading_rows(band, y0);  // the shading alone, lines above it
+          if (rasters.empty()) return;
+          composite_strokes_rows(band, y0, strokes, stroke_extent, settings.output.line_blend);
+          for (auto& raster : rasters) raster->write(band);
+        } catch (...) {
+          write_error = std::current_exception();
+        }
       });
-      write_pending = true;
     }
-    if (write_pending) writing.wait();
+    finish_write();
     for (auto& raster : rasters) raster->finish();
     for (auto& pdf : pdfs) pdf->finish(strokes);
   });
