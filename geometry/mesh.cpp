@@ -5,6 +5,8 @@
 #include <array>
 #include <cmath>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
 namespace lw {
@@ -30,23 +32,53 @@ double face_area(const Mesh& mesh, std::uint32_t f) {
 std::vector<std::uint8_t> duplicate_triangles(const Mesh& mesh) {
   const std::size_t n = mesh.triangles.size();
   std::vector<std::uint8_t> duplicate(n, 0);
-  struct Key {
-    std::array<std::uint32_t, 3> v;
-    std::uint32_t face;
-  };
-  std::vector<Key> keys(n);
-  for (std::uint32_t f = 0; f < n; ++f) {
-    std::array<std::uint32_t, 3> v{mesh.triangles[f][0], mesh.triangles[f][1], mesh.triangles[f][2]};
-    std::sort(v.begin(), v.end());
-    keys[f] = {v, f};
-  }
-  // Element by element: std::array's == and < go through memcmp, which was most of the sort.
-  const auto same = [](const Key& a, const Key& b) { return a.v[0] == b.v[0] && a.v[1] == b.v[1] && a.v[2] == b.v[2]; };
-  tbb::parallel_sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
-    return std::tie(a.v[0], a.v[1], a.v[2], a.face) < std::tie(b.v[0], b.v[1], b.v[2], b.face);
+  if (n < 2) return duplicate;
+  using Corners = std::array<std::uint32_t, 3>;
+  std::vector<Corners> sorted(n);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t f = r.begin(); f < r.end(); ++f) {
+      Corners v{mesh.triangles[f][0], mesh.triangles[f][1], mesh.triangles[f][2]};
+      std::sort(v.begin(), v.end());
+      sorted[f] = v;
+    }
   });
-  for (std::size_t i = 1; i < n; ++i)
-    if (same(keys[i], keys[i - 1])) duplicate[keys[i].face] = 1;
+  // Copies have the same smallest vertex: faces are bucketed by it (a counting sort, linear in
+  // the faces, where sorting all of them was a tenth of a 1M-triangle lines run, done twice),
+  // and only each bucket is compared. A vertex is the smallest of about two faces; a bucket
+  // larger than a few (a stack of copies, a fan) is sorted on its own.
+  std::uint32_t largest = 0;
+  for (const Corners& v : sorted) largest = std::max(largest, v[0]);
+  std::vector<std::uint32_t> start(std::size_t(largest) + 2, 0);
+  for (const Corners& v : sorted) ++start[std::size_t(v[0]) + 1];
+  for (std::size_t i = 1; i < start.size(); ++i) start[i] += start[i - 1];
+  std::vector<std::uint32_t> faces(n);
+  {
+    std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
+    for (std::uint32_t f = 0; f < n; ++f) faces[next[sorted[f][0]]++] = f;  // ascending within a bucket
+  }
+  const auto same = [&](std::uint32_t f, std::uint32_t g) { return sorted[f][1] == sorted[g][1] && sorted[f][2] == sorted[g][2]; };
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, start.size() - 1), [&](const tbb::blocked_range<std::size_t>& r) {
+    std::vector<std::uint32_t> bucket;
+    for (std::size_t v = r.begin(); v < r.end(); ++v) {
+      const std::uint32_t begin = start[v], end = start[v + 1];
+      if (end - begin < 2) continue;
+      if (end - begin <= 8) {
+        for (std::uint32_t i = begin + 1; i < end; ++i)
+          for (std::uint32_t j = begin; j < i; ++j)
+            if (same(faces[i], faces[j])) {
+              duplicate[faces[i]] = 1;  // faces[j] < faces[i]: the earlier copy stays
+              break;
+            }
+        continue;
+      }
+      bucket.assign(faces.begin() + begin, faces.begin() + end);
+      std::sort(bucket.begin(), bucket.end(), [&](std::uint32_t f, std::uint32_t g) {
+        return std::tie(sorted[f][1], sorted[f][2], f) < std::tie(sorted[g][1], sorted[g][2], g);
+      });
+      for (std::size_t i = 1; i < bucket.size(); ++i)
+        if (same(bucket[i], bucket[i - 1])) duplicate[bucket[i]] = 1;
+    }
+  });
   return duplicate;
 }
 

@@ -158,3 +158,45 @@ TEST(Primitives, HexNutIsClosedGenusOneWithSharpCorners) {
 
 }  // namespace
 }  // namespace lw
+
+namespace lw {
+namespace {
+
+// duplicate_triangles against the definition, pair by pair: a face is marked when an earlier
+// face has its three vertices in any order. Few vertices make many copies, and buckets (faces
+// by smallest vertex) both small and larger than the pairwise limit.
+TEST(DuplicateTriangles, MarksEveryLaterCopyInAnyOrder) {
+  for (const int vertex_count : {4, 7, 40}) {
+    Mesh mesh;
+    for (int v = 0; v < vertex_count; ++v) mesh.positions.emplace_back(float(v), float(v * v % 7), float(v % 3));
+    std::uint32_t state = 12345u + std::uint32_t(vertex_count);
+    const auto next = [&] {
+      state = state * 1664525u + 1013904223u;
+      return (state >> 8) % std::uint32_t(vertex_count);
+    };
+    for (int f = 0; f < 600; ++f) {
+      glm::uvec3 t{next(), next(), next()};
+      mesh.triangles.push_back(t);
+    }
+    const std::vector<std::uint8_t> marked = duplicate_triangles(mesh);
+    ASSERT_EQ(marked.size(), mesh.triangles.size());
+    const auto same_set = [&](std::size_t f, std::size_t g) {
+      std::array<std::uint32_t, 3> a{mesh.triangles[f][0], mesh.triangles[f][1], mesh.triangles[f][2]};
+      std::array<std::uint32_t, 3> b{mesh.triangles[g][0], mesh.triangles[g][1], mesh.triangles[g][2]};
+      std::sort(a.begin(), a.end());
+      std::sort(b.begin(), b.end());
+      return a == b;
+    };
+    std::size_t copies = 0;
+    for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+      bool earlier = false;
+      for (std::size_t g = 0; g < f && !earlier; ++g) earlier = same_set(f, g);
+      EXPECT_EQ(marked[f] != 0, earlier) << "face " << f << " of " << vertex_count << " vertices";
+      copies += earlier;
+    }
+    EXPECT_GT(copies, 0u) << vertex_count << " vertices";
+  }
+}
+
+}  // namespace
+}  // namespace lw
