@@ -294,8 +294,18 @@ class FaceTree {
     if (!overlap(na.box, nb.box) || work.stopped() || all_pairs_skipped(a, b)) return;
     if (na.is_leaf() && nb.is_leaf()) {
       work.add(std::size_t(na.end - na.begin) * (nb.end - nb.begin));
+      // Only prims that reach into the other leaf's box can overlap one of its prims: most
+      // leaf pairs touch at a corner, and testing each side against the other's box first
+      // leaves a pair or two of the 64.
+      std::array<std::uint32_t, kLeafSize> from_a, from_b;
+      std::size_t count_a = 0, count_b = 0;
       for (std::uint32_t i = na.begin; i < na.end; ++i)
-        for (std::uint32_t j = nb.begin; j < nb.end; ++j) visit_if_overlapping(prims_[i], prims_[j], work, visit);
+        if (overlap(prims_[i].box, nb.box)) from_a[count_a++] = i;
+      if (count_a == 0) return;
+      for (std::uint32_t j = nb.begin; j < nb.end; ++j)
+        if (overlap(prims_[j].box, na.box)) from_b[count_b++] = j;
+      for (std::size_t i = 0; i < count_a; ++i)
+        for (std::size_t j = 0; j < count_b; ++j) visit_if_overlapping(prims_[from_a[i]], prims_[from_b[j]], work, visit);
       return;
     }
     // Descend into the bigger subtree (or the only inner node).
