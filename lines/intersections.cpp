@@ -18,6 +18,7 @@
 #include <CGAL/intersections.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include "geometry/error.h"
 #include "lines/extract.h"
@@ -250,16 +251,20 @@ struct Candidates {
 Candidates crossing_candidates(const Mesh& mesh, const IntersectionOptions& options) {
   Candidates out;
   const std::vector<std::uint32_t> faces = proper_faces(mesh);
-  const std::vector<std::uint8_t> simple_fans = detail::simple_fan_vertices(mesh, faces);
+  // The tree's build has long serial steps (its bounds, the recursion) and the fans' index is
+  // serial too: side by side, each fills the other's idle core.
+  std::optional<detail::FaceBoxTree> tree;
+  std::vector<std::uint8_t> simple_fans;
+  tbb::parallel_invoke([&] { tree.emplace(mesh, faces); },
+                       [&] { simple_fans = detail::simple_fan_vertices(mesh, faces); });
   IntersectionStats& stats = out.stats;
   stats.faces = faces.size();
   stats.work_budget = std::max(options.min_work, options.work_per_face * faces.size());
   tbb::enumerable_thread_specific<std::vector<FacePair>> found;
   auto search = [&](bool parallel) {
-    return detail::for_each_box_overlap_within(mesh, faces, simple_fans, stats.work_budget, parallel,
-                                               [&](std::uint32_t f, std::uint32_t g) {
-                                                 if (may_cross(mesh, f, g)) found.local().emplace_back(f, g);
-                                               });
+    return tree->collide_with_itself(simple_fans, stats.work_budget, parallel, [&](std::uint32_t f, std::uint32_t g) {
+      if (may_cross(mesh, f, g)) found.local().emplace_back(f, g);
+    });
   };
   detail::BoxOverlapSearch broad = search(true);
   if (!broad.complete) {

@@ -136,6 +136,8 @@ std::uint64_t spread_bits(std::uint64_t x) {
   return x;
 }
 
+}  // namespace
+
 class FaceTree {
  public:
   FaceTree(const Mesh& mesh, std::span<const std::uint32_t> faces) {
@@ -322,8 +324,6 @@ class FaceTree {
   }
 };
 
-}  // namespace
-
 void for_each_box_overlap(const Mesh& mesh, std::span<const std::uint32_t> faces,
                           std::span<const std::uint8_t> skip_shared, const FacePairVisitor& visit) {
   FaceTree tree(mesh, faces);
@@ -335,6 +335,17 @@ BoxOverlapSearch for_each_box_overlap_within(const Mesh& mesh, std::span<const s
                                              bool parallel, const FacePairVisitor& visit) {
   FaceTree tree(mesh, faces);
   return tree.collide_with_itself(skip_shared, max_work, parallel, visit);
+}
+
+FaceBoxTree::FaceBoxTree(const Mesh& mesh, std::span<const std::uint32_t> faces)
+    : tree_(std::make_unique<FaceTree>(mesh, faces)) {}
+FaceBoxTree::~FaceBoxTree() = default;
+FaceBoxTree::FaceBoxTree(FaceBoxTree&&) noexcept = default;
+FaceBoxTree& FaceBoxTree::operator=(FaceBoxTree&&) noexcept = default;
+
+BoxOverlapSearch FaceBoxTree::collide_with_itself(std::span<const std::uint8_t> skip_shared, std::size_t max_work,
+                                                  bool parallel, const FacePairVisitor& visit) {
+  return tree_->collide_with_itself(skip_shared, max_work, parallel, visit);
 }
 
 }  // namespace lw::detail

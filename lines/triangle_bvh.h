@@ -3,6 +3,7 @@
 // unbounded form, for_each_box_overlap, is declared in lines/extract_detail.h.
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 
 #include "lines/extract_detail.h"
@@ -27,5 +28,22 @@ struct BoxOverlapSearch {
 BoxOverlapSearch for_each_box_overlap_within(const Mesh& mesh, std::span<const std::uint32_t> faces,
                                              std::span<const std::uint8_t> skip_shared, std::size_t max_work,
                                              bool parallel, const FacePairVisitor& visit);
+
+class FaceTree;
+// The same search in two steps: the tree over the faces' boxes, built once (alongside other
+// work, and kept for a second, single-threaded search when the first ran out of budget), then
+// any number of searches. The mesh and the faces must outlive it.
+class FaceBoxTree {
+ public:
+  FaceBoxTree(const Mesh& mesh, std::span<const std::uint32_t> faces);
+  ~FaceBoxTree();
+  FaceBoxTree(FaceBoxTree&&) noexcept;
+  FaceBoxTree& operator=(FaceBoxTree&&) noexcept;
+  BoxOverlapSearch collide_with_itself(std::span<const std::uint8_t> skip_shared, std::size_t max_work,
+                                       bool parallel, const FacePairVisitor& visit);
+
+ private:
+  std::unique_ptr<FaceTree> tree_;
+};
 
 }  // namespace lw::detail
