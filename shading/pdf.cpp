@@ -28,11 +28,15 @@ constexpr double kPointsPerMm = 72.0 / 25.4;
 constexpr int kCompression = 6;  // zlib level, as the PNG writer's default
 
 // A number as PDF writes it: fixed point, at most 4 decimals (a 10,000th of a pixel), no
-// trailing zeros, never an exponent (PDF has none) or "-0".
+// trailing zeros, never an exponent (PDF has none) or "-0". Magnitudes are held to 1e9 (a
+// point that far off the page, in pixels, is off it either way), so no number runs to
+// hundreds of digits.
 void put_number(std::string& out, double v) {
-  if (!std::isfinite(v)) v = 0.0;
+  constexpr double kLargest = 1e9;
+  v = std::isfinite(v) ? std::clamp(v, -kLargest, kLargest) : 0.0;
   char text[64];
   const std::to_chars_result r = std::to_chars(text, text + sizeof text, v, std::chars_format::fixed, 4);
+  LW_CHECK(r.ec == std::errc());  // 1e9 with 4 decimals fits many times over
   std::string_view s(text, std::size_t(r.ptr - text));
   if (s.find('.') != std::string_view::npos) {
     while (s.back() == '0') s.remove_suffix(1);

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <numbers>
 #include <regex>
@@ -212,6 +213,32 @@ TEST(Pdf, TitleOutsideAsciiReadsBack) {
   const std::string info = lw::testing::read_file(out);
   EXPECT_NE(info.find(options.title), std::string::npos) << info;
   EXPECT_NE(info.find(options.subject), std::string::npos) << info;
+}
+
+// Coordinates far off the page (a line towards a point behind the eye) or not numbers at all
+// must still give a file readers draw without complaint: PDF has no exponents and readers cap
+// a number's digits.
+TEST(Pdf, FarAndNonFiniteCoordinatesStayReadable) {
+  if (!fs::exists("/usr/bin/pdftoppm")) GTEST_SKIP() << "pdftoppm not installed";
+  const fs::path folder = lw::testing::scratch_dir();
+  PdfOptions options;
+  options.layout = page_layout(parse_page("60x40mm"), 127, 0);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<Stroke> strokes = {make_stroke({{20, 20}, {1e300, 40}, {-1e308, 1e200}}, false, 3),
+                                 make_stroke({{nan, 20}, {280, nan}, {100, 100}}, false, 3),
+                                 make_stroke({{30, 150}, {270, 150}}, false, 5)};
+  write_pdf(folder / "far.pdf", Image(), strokes, options);
+  EXPECT_LT(fs::file_size(folder / "far.pdf"), 4000u);
+  const std::string command = "/usr/bin/pdftoppm -r 50 -png -singlefile '" + (folder / "far.pdf").string() + "' '" +
+                              (folder / "far").string() + "' 2> '" + (folder / "errors.txt").string() + "'";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  EXPECT_EQ(lw::testing::read_file(folder / "errors.txt"), "");
+  // The ordinary stroke is drawn: the page's middle row across it is dark.
+  const Image page = read_image(folder / "far.png");
+  ASSERT_GT(page.width, 0);
+  float darkest = 1.0f;
+  for (int y = 0; y < page.height; ++y) darkest = std::min(darkest, page.at(page.width / 2, y).g);
+  EXPECT_LT(darkest, 0.2f);
 }
 
 TEST(Pdf, FailsCleanlyWithoutAFolder) {
