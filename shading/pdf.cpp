@@ -254,7 +254,12 @@ struct StrokeContent {
     out += colour + " RG\n";
     put_number(out, stroke.style.width_px);
     out += " w 1 J 1 j [";
-    const std::vector<double> dashes = dashes_for_round_caps(stroke.style.dash_px, stroke.style.width_px);
+    std::vector<double> dashes = dashes_for_round_caps(stroke.style.dash_px, stroke.style.width_px);
+    // PDF forbids a pattern that is all zeros or has a negative length (the command line refuses
+    // them; a library caller may not): drawn solid, as SVG viewers draw such a pattern.
+    const bool valid = std::all_of(dashes.begin(), dashes.end(), [](double d) { return d >= 0.0; }) &&
+                       std::any_of(dashes.begin(), dashes.end(), [](double d) { return d > 0.0; });
+    if (!valid) dashes.clear();
     for (std::size_t i = 0; i < dashes.size(); ++i) {
       if (i > 0) out += ' ';
       put_number(out, dashes[i]);
