@@ -87,6 +87,9 @@ struct Node {
   Box box;
   std::uint32_t begin = 0, end = 0;           // prims of this subtree
   std::uint32_t left = kNoChild, right = kNoChild;
+  // How many vertices all prims of the subtree share (shared_ has them): read with the node,
+  // so the rare pair of nodes that both have some is the only one that looks them up.
+  std::int32_t shared_count = 0;
   bool is_leaf() const { return left == kNoChild; }
 };
 
@@ -95,8 +98,10 @@ struct Node {
 struct WorkBudget {
   std::atomic<std::size_t> spent{0};
   std::atomic<std::size_t> visited{0};
-  std::atomic<bool> exhausted{false};
   std::size_t limit = 0;
+  // Read by every node pair of every task: on a cache line of its own, away from the counters
+  // the tasks add to.
+  alignas(64) std::atomic<bool> exhausted{false};
 };
 
 constexpr std::size_t kFlushWork = 4096;
@@ -237,6 +242,7 @@ class FaceTree {
       node.box = merged(nodes_[node.left].box, nodes_[node.right].box);
       shared = common(shared_[node.left], shared_[node.right]);
     }
+    node.shared_count = shared.count;
     nodes_[index] = node;
     shared_[index] = shared;
     return index;
@@ -258,7 +264,7 @@ class FaceTree {
   bool all_pairs_skipped(std::uint32_t ia, std::uint32_t ib) const {
     const Node& a = nodes_[ia];
     const Node& b = nodes_[ib];
-    if (shared_[ia].count > 0 && shared_[ib].count > 0) {  // rare on ordinary meshes: test it first
+    if (a.shared_count > 0 && b.shared_count > 0) {  // rare on ordinary meshes: test it first
       const SharedVertices both = common(shared_[ia], shared_[ib]);
       if (both.count >= 2 || (both.count == 1 && !skip_shared_.empty() && skip_shared_[both.v[0]])) return true;
     }
