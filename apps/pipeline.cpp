@@ -827,7 +827,7 @@ void with_temporaries(const std::vector<fs::path>& targets, std::size_t i, std::
 
 void write_outputs_in_bands(const RenderSettings& settings, const Canvas& canvas, const Camera& camera,
                             const RowShader* shader, const ShadeOptions& shade, const std::vector<Stroke>& strokes,
-                            RenderReport& report) {
+                            RenderReport& report, Progress* progress) {
   const int width = canvas.width, height = canvas.height;
   const int rows = band_rows_for(settings, shade, width, height);
   double shade_seconds = 0, shade_cpu = 0;
@@ -896,6 +896,7 @@ void write_outputs_in_bands(const RenderSettings& settings, const Canvas& canvas
       const int y1 = std::min(height, y0 + rows);
       Image& band = bands[std::size_t(k % 2)];
       shading_rows(y0, y1, band);
+      if (progress != nullptr) progress->update(double(y1) / double(height));
       finish_write();  // bands are written in order, and the other buffer is free again
       writing.run([&, y0, &band = band] {
         try {
@@ -1023,7 +1024,7 @@ RenderReport render(const RenderSettings& settings, Progress& progress) {
     }
     timer.stop();
     progress.stage("shade+write");
-    write_outputs_in_bands(settings, canvas, camera, shader ? &*shader : nullptr, shade, strokes, report);
+    write_outputs_in_bands(settings, canvas, camera, shader ? &*shader : nullptr, shade, strokes, report, &progress);
     progress.finish();
     return report;
   }

@@ -258,7 +258,7 @@ int pixel_grid(const RenderSettings& settings);
 // The distinct colours (linear RGB) of the strokes, in order, for the palette to keep.
 std::vector<glm::vec3> stroke_colors(const std::vector<Stroke>& strokes);
 
-// Rows per band for this canvas and settings: band_rows when given, else about 4 million
+// Rows per band for this canvas and settings: band_rows when given, else about 2 million
 // pixels' worth (at least one row); a multiple of the pixel pass's block.
 int band_rows_for(const RenderSettings& settings, const ShadeOptions& shade, int width, int height);
 
@@ -266,9 +266,10 @@ int band_rows_for(const RenderSettings& settings, const ShadeOptions& shade, int
 // by expanding the pixel pass's blocks), added to every PDF, composited with the strokes that
 // reach it and appended to every raster, then dropped. The files are those write_outputs makes
 // (PNG byte for byte; see composite_strokes_rows for the one-level tolerance on stroke edges).
+// `progress` (may be null) hears the share of rows shaded after each band.
 void write_outputs_in_bands(const RenderSettings& settings, const Canvas& canvas, const Camera& camera,
                             const RowShader* shader, const ShadeOptions& shade, const std::vector<Stroke>& strokes,
-                            RenderReport& report);
+                            RenderReport& report, Progress* progress = nullptr);
 
 RenderReport render(const RenderSettings& settings, Progress& progress);
 

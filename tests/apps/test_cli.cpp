@@ -1,6 +1,7 @@
 // The `linework` command as a user meets it: help, defaults, outputs, and clear errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -380,6 +381,37 @@ TEST(Cli, TimingsReportTheRaysReallyCast) {
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
   EXPECT_NE(bad.output.find("t.json: --timings-json"), std::string::npos) << bad.output;
   EXPECT_FALSE(fs::exists(dir / "bad.png"));
+}
+
+}  // namespace
+}  // namespace lw
+
+namespace lw {
+namespace {
+
+// On a terminal a long render says how far it is: the banded path (print sizes) reports the
+// share of rows shaded after each band, rising to 100%. `script` (util-linux) gives the run a
+// pseudo-terminal for stderr.
+TEST(Cli, ProgressOnATerminalCountsTheBandsUpTo100) {
+  if (!fs::exists("/usr/bin/script")) GTEST_SKIP() << "script (util-linux) not installed";
+  const fs::path dir = scratch_dir();
+  const fs::path mesh = write_box(dir);
+  const fs::path log = dir / "terminal.txt";
+  const std::string command = "/usr/bin/script -qec \"'" + lw::testing::linework_binary().string() + "' render '" +
+                              mesh.string() + "' --style toon --size 400x300 --band-rows 50 -o '" +
+                              (dir / "p.png").string() + "'\" '" + log.string() + "' > /dev/null";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  const std::string text = lw::testing::read_file(log);
+  std::vector<int> shown;
+  for (std::size_t at = text.find("shade+write "); at != std::string::npos; at = text.find("shade+write ", at + 1)) {
+    const std::size_t percent = text.find('%', at);
+    if (percent == std::string::npos || percent - at > 16) continue;
+    shown.push_back(std::atoi(text.substr(at + 12, percent - at - 12).c_str()));
+  }
+  ASSERT_EQ(shown.size(), 6u) << text;  // 300 rows in bands of 50
+  EXPECT_TRUE(std::is_sorted(shown.begin(), shown.end())) << text;
+  EXPECT_EQ(shown.front(), 17) << text;
+  EXPECT_EQ(shown.back(), 100) << text;
 }
 
 }  // namespace
