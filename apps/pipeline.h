@@ -101,7 +101,7 @@ struct OutputSettings {
   double pen_width_mm = 0.3;
   std::string command_line;            // for the metadata of SVG and PDF files; empty: none
   // Rasters and PDF are shaded, composited and written this many rows at a time (--band-rows),
-  // so memory does not grow with the image. 0: chosen, about 4 million pixels a band
+  // so memory does not grow with the image. 0: chosen, about 2 million pixels a band
   // (band_rows_for); -1: the whole image at once (as write_outputs; --svg-shading does so too).
   int band_rows = 0;
   std::string stdout_format = "svg";   // the output "-" (standard output): svg, png or pdf

@@ -397,7 +397,7 @@ CLI::App* add_render_options(CLI::App& app, const std::shared_ptr<RenderCommandA
                      "memory: rasters and PDF are made in bands of rows, so memory stays a few bands")
       ->check(finite_range(1, 1e12));
   output->add_option("--band-rows", s.output.band_rows,
-                     "Rows per band of the banded raster and PDF output (default 0: about 4 million pixels a "
+                     "Rows per band of the banded raster and PDF output (default 0: about 2 million pixels a "
                      "band; -1: the whole image at once)")
       ->check(finite_range(-1, kMaxImageSide));
   output->add_flag("--svg-shading", s.output.svg_shading, "Embed the shading under the SVG line art");
