@@ -501,18 +501,18 @@ LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScen
   LineSettings on_view = settings;
   std::optional<ViewMesh> view;
   std::vector<glm::vec3> own;
-  // The input's own lines need only its facings: found while the view mesh is made. Not with
-  // curvature lines: their per-vertex fields touch tens of MB of fresh memory, and page faults
-  // of two threads at once (the refinement's too) wait on each other (apparent ridges took
-  // 3.5 times as long alongside as after it).
+  // The input's own edge lines need only its facings: found while the view mesh is made. Its
+  // curvature lines after it: their per-vertex fields touch tens of MB of fresh memory, and
+  // page faults of two threads at once (the refinement's too) wait on each other (apparent
+  // ridges took 3.5 times as long alongside as after it). They come after every edge type in
+  // extraction's order, so appending them gives the same lines in the same order.
   std::optional<std::vector<FeatureEdge>> input_features;
-  AlongsideRefinement alongside;
-  if (!needs_curvature(settings.extract.types))
-    alongside = [&](std::span<const std::uint8_t> faceted, std::span<const std::int8_t> facings) {
-      ExtractOptions options = extraction_options(settings);
-      options.corner_normals = corner_normals;  // (as draw_lines_on will have them: final by now)
-      input_features = extract_input_features(mesh, topology, camera, options, faceted, facings, curvature);
-    };
+  const AlongsideRefinement alongside = [&](std::span<const std::uint8_t> faceted, std::span<const std::int8_t> facings) {
+    ExtractOptions options = extraction_options(settings);
+    options.types.bits &= ~curvature_line_types().bits;
+    options.corner_normals = corner_normals;  // (as draw_lines_on will have them: final by now)
+    input_features = extract_input_features(mesh, topology, camera, options, faceted, facings);
+  };
   if (corner_normals.empty() && !mesh.has_normals()) {
     // Nothing else needs this mesh's normals: compute them near its mesh contours only.
     ContourBand band;
@@ -529,6 +529,13 @@ LineDrawing draw_lines(const Mesh& mesh, const Topology& topology, const RayScen
   if (!own.empty()) corner_normals = own;
   on_view.extract.corner_normals = corner_normals;
   if (!view) return draw_lines_on(mesh, topology, scene, camera, on_view, curvature);
+  std::optional<Curvature> own_curvature;
+  if (input_features && needs_curvature(settings.extract.types)) {
+    if (!curvature) curvature = &own_curvature.emplace(compute_curvature(mesh, topology));
+    const std::vector<FeatureEdge> across =
+        extract_curvature_lines(mesh, topology, camera, extraction_options(settings), *curvature);
+    input_features->insert(input_features->end(), across.begin(), across.end());
+  }
   // The view mesh's own contour is the smooth contour: extraction and visibility run on it.
   const RayScene view_scene = view_rays(scene, *view);
   LineDrawing drawing = draw_lines_on(mesh, topology, view_scene, camera, on_view, curvature, &*view, std::move(input_features));

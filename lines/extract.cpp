@@ -285,9 +285,34 @@ bool is_front_facing(const Mesh& mesh, const Topology& topology, const Camera& c
   return FacingTest(camera)(mesh, topology, f) > 0;
 }
 
-bool needs_curvature(LineTypeSet types) {
-  return types.has(LineType::suggestive) || types.has(LineType::curvature_ridge) ||
-         types.has(LineType::curvature_valley) || types.has(LineType::apparent_ridge);
+LineTypeSet curvature_line_types() {
+  return LineTypeSet{}
+      .add(LineType::suggestive)
+      .add(LineType::curvature_ridge)
+      .add(LineType::curvature_valley)
+      .add(LineType::apparent_ridge);
+}
+
+bool needs_curvature(LineTypeSet types) { return (types.bits & curvature_line_types().bits) != 0; }
+
+std::vector<FeatureEdge> extract_curvature_lines(const Mesh& mesh, const Topology& topology, const Camera& camera,
+                                                 const ExtractOptions& options, const Curvature& curvature) {
+  // Every curvature type comes after every mesh-edge type (extract_feature_lines' order).
+  static_assert(LineType::suggestive > LineType::nonmanifold && LineType::suggestive < LineType::curvature_ridge &&
+                LineType::curvature_ridge < LineType::curvature_valley &&
+                LineType::curvature_valley < LineType::apparent_ridge);
+  const LineTypeSet types = options.types;
+  std::vector<FeatureEdge> out;
+  const auto append = [&](const std::vector<FeatureEdge>& segments) { out.insert(out.end(), segments.begin(), segments.end()); };
+  if (types.has(LineType::suggestive))
+    append(detail::find_suggestive_contours(mesh, topology, camera, curvature, options.suggestive_threshold,
+                                            options.suggestive_min_length_px));
+  for (const LineType type : {LineType::curvature_ridge, LineType::curvature_valley})
+    if (types.has(type)) append(detail::find_curvature_extrema(mesh, curvature, type, options.curvature_line_threshold));
+  if (types.has(LineType::apparent_ridge))
+    append(detail::find_apparent_ridges(mesh, camera, curvature, options.apparent_ridge_threshold,
+                                        options.apparent_min_length_px));
+  return out;
 }
 
 std::vector<FeatureEdge> extract_feature_lines(const Mesh& mesh, const Topology& topology,
@@ -339,22 +364,6 @@ std::vector<FeatureEdge> extract_feature_lines(const Mesh& mesh, const Topology&
   if (types.has(LineType::intersection)) intersections = find_intersection_lines(mesh, topology);
   std::optional<Curvature> own_curvature;
   if (needs_curvature(types) && !curvature) curvature = &own_curvature.emplace(compute_curvature(mesh, topology));
-  // Lines across triangles of one type each, drawn after that type's mesh edges.
-  auto across_faces = [&](LineType type) -> std::vector<FeatureEdge> {
-    if (!types.has(type)) return {};
-    switch (type) {
-      case LineType::suggestive:
-        return detail::find_suggestive_contours(mesh, topology, camera, *curvature, options.suggestive_threshold,
-                                                 options.suggestive_min_length_px);
-      case LineType::curvature_ridge:
-      case LineType::curvature_valley:
-        return detail::find_curvature_extrema(mesh, *curvature, type, options.curvature_line_threshold);
-      case LineType::apparent_ridge:
-        return detail::find_apparent_ridges(mesh, camera, *curvature, options.apparent_ridge_threshold,
-                                            options.apparent_min_length_px);
-      default: return {};
-    }
-  };
 
   std::vector<FeatureEdge> out;
   out.reserve(total + intersections.size());
@@ -362,8 +371,11 @@ std::vector<FeatureEdge> extract_feature_lines(const Mesh& mesh, const Topology&
     const auto type = LineType(t);
     if (type == LineType::intersection) continue;  // not mesh edges: they come last
     if (counts[std::size_t(t)] > 0) append_edges_of_type(mesh, topology, masks, type, out);
-    const std::vector<FeatureEdge> segments = across_faces(type);
-    out.insert(out.end(), segments.begin(), segments.end());
+  }
+  // Lines across triangles of one type each, drawn after the mesh edges (their types come last).
+  if (needs_curvature(types)) {
+    const std::vector<FeatureEdge> across = extract_curvature_lines(mesh, topology, camera, options, *curvature);
+    out.insert(out.end(), across.begin(), across.end());
   }
   out.insert(out.end(), intersections.begin(), intersections.end());
   return out;

@@ -87,6 +87,15 @@ std::vector<FeatureEdge> extract_feature_lines(const Mesh& mesh, const Topology&
 
 // Whether the types need the mesh's Curvature.
 bool needs_curvature(LineTypeSet types);
+// The types that need it (suggestive, curvature-ridge, curvature-valley, apparent-ridge).
+LineTypeSet curvature_line_types();
+
+// The lines across triangles from `curvature` of those types options.types asks for, in type
+// order: what extract_feature_lines appends after the mesh-edge types (the curvature types come
+// last in LineType, after every edge type), so extract_feature_lines with the curvature types
+// taken out, followed by this, gives extract_feature_lines' answer (without intersections).
+std::vector<FeatureEdge> extract_curvature_lines(const Mesh& mesh, const Topology& topology, const Camera& camera,
+                                                 const ExtractOptions& options, const Curvature& curvature);
 
 // Camera-independent curves where surfaces of the mesh pass through each other (between
 // objects and within one), as segments lying on two faces each. Deterministic order.
