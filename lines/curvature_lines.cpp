@@ -16,6 +16,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <optional>
 #include <tuple>
 
@@ -48,32 +49,67 @@ std::vector<FeatureEdge> per_face_segments(std::size_t face_count, const Segment
   return out;
 }
 
+// Bitwise-equal points (== on each coordinate, so 0.0 and -0.0 are one) hash alike.
+std::uint64_t point_hash(const dvec3& p) {
+  std::uint64_t h = 0x9e3779b97f4a7c15ull;
+  for (int k = 0; k < 3; ++k) {
+    const double c = p[k] + 0.0;  // -0.0 + 0.0 is +0.0
+    std::uint64_t bits;
+    std::memcpy(&bits, &c, sizeof bits);
+    h = (h ^ bits) * 0xff51afd7ed558ccdull;
+    h ^= h >> 32;
+  }
+  return h;
+}
+
+// An open-addressing table of ids keyed by what same_key(id, other id) compares, for the few
+// tens of thousands of segment ends below: one pass instead of a sort (the sorts were a third
+// of the suggestive contours' extraction, and serial).
+class IdTable {
+ public:
+  explicit IdTable(std::size_t count) {
+    std::size_t capacity = 16;
+    while (capacity < 2 * count) capacity *= 2;
+    slots_.assign(capacity, kEmpty);
+    mask_ = capacity - 1;
+  }
+  // The id first inserted with a key equal to id's, inserting id when there is none.
+  template <typename SameKey>
+  std::uint32_t find_or_insert(std::uint64_t hash, std::uint32_t id, const SameKey& same_key) {
+    for (std::size_t i = hash & mask_;; i = (i + 1) & mask_) {
+      if (slots_[i] == kEmpty) {
+        slots_[i] = id;
+        return id;
+      }
+      if (same_key(slots_[i], id)) return slots_[i];
+    }
+  }
+
+ private:
+  static constexpr std::uint32_t kEmpty = ~0u;
+  std::vector<std::uint32_t> slots_;
+  std::size_t mask_ = 0;
+};
+
 // Stacked copies of a triangle give the same segment bit for bit, because every end is computed
 // from the face's vertices in index order, whatever their order in the face: the first face
 // stands for them all (two equal segments would chain into a closed chain of two points).
-// Sorting the segments is far cheaper than finding the mesh's stacked faces in every view.
+// Finding equal segments is far cheaper than finding the mesh's stacked faces in every view.
 void drop_repeated_segments(std::vector<FeatureEdge>& segments) {
   const auto less = [](const dvec3& p, const dvec3& q) { return std::tie(p.x, p.y, p.z) < std::tie(q.x, q.y, q.z); };
-  struct Key {
-    dvec3 lo, hi;
-    std::uint32_t index;
-  };
-  std::vector<Key> keys(segments.size());
-  for (std::uint32_t i = 0; i < segments.size(); ++i) {
+  // Each segment's ends in a fixed order, so a b-a copy of an a-b segment is the same key.
+  std::vector<std::array<dvec3, 2>> ends(segments.size());
+  for (std::size_t i = 0; i < segments.size(); ++i) {
     const FeatureEdge& s = segments[i];
-    keys[i] = less(s.b, s.a) ? Key{s.b, s.a, i} : Key{s.a, s.b, i};
+    ends[i] = less(s.b, s.a) ? std::array<dvec3, 2>{s.b, s.a} : std::array<dvec3, 2>{s.a, s.b};
   }
-  std::sort(keys.begin(), keys.end(), [&](const Key& x, const Key& y) {
-    if (x.lo != y.lo) return less(x.lo, y.lo);
-    if (x.hi != y.hi) return less(x.hi, y.hi);
-    return x.index < y.index;
-  });
-  std::vector<std::uint8_t> repeated(segments.size(), 0);
-  for (std::size_t i = 1; i < keys.size(); ++i)
-    if (keys[i].lo == keys[i - 1].lo && keys[i].hi == keys[i - 1].hi) repeated[keys[i].index] = 1;
+  IdTable table(segments.size());
+  const auto same = [&](std::uint32_t x, std::uint32_t y) { return ends[x][0] == ends[y][0] && ends[x][1] == ends[y][1]; };
   std::size_t kept = 0;
-  for (std::size_t i = 0; i < segments.size(); ++i)
-    if (!repeated[i]) segments[kept++] = segments[i];
+  for (std::uint32_t i = 0; i < segments.size(); ++i) {
+    const std::uint64_t h = point_hash(ends[i][0]) ^ (point_hash(ends[i][1]) * 0x9e3779b97f4a7c15ull);
+    if (table.find_or_insert(h, i, same) == i) segments[kept++] = segments[i];  // the first of its copies
+  }
   segments.resize(kept);
 }
 
@@ -90,18 +126,15 @@ void drop_short_runs(std::vector<FeatureEdge>& segments, const Camera& camera, d
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
     return i;
   };
-  struct End {
-    dvec3 p;
-    std::uint32_t segment;
-  };
-  std::vector<End> ends;
-  ends.reserve(2 * std::size_t(n));
-  for (std::uint32_t i = 0; i < n; ++i) ends.push_back({segments[i].a, i}), ends.push_back({segments[i].b, i});
-  std::sort(ends.begin(), ends.end(), [](const End& x, const End& y) {
-    return std::tie(x.p.x, x.p.y, x.p.z, x.segment) < std::tie(y.p.x, y.p.y, y.p.z, y.segment);
-  });
-  for (std::size_t i = 1; i < ends.size(); ++i)
-    if (ends[i].p == ends[i - 1].p) parent[root(ends[i].segment)] = root(ends[i - 1].segment);
+  // End 2i is segment i's a, 2i + 1 its b; ends at one point join their segments' runs (the
+  // runs, and so what is kept, do not depend on the order the joins are made in).
+  const auto end_point = [&](std::uint32_t end) -> const dvec3& { return end & 1u ? segments[end / 2].b : segments[end / 2].a; };
+  IdTable table(2 * std::size_t(n));
+  const auto same = [&](std::uint32_t x, std::uint32_t y) { return end_point(x) == end_point(y); };
+  for (std::uint32_t end = 0; end < 2 * n; ++end) {
+    const std::uint32_t first = table.find_or_insert(point_hash(end_point(end)), end, same);
+    if (first != end) parent[root(end / 2)] = root(first / 2);
+  }
   const Projector projector(camera);
   std::vector<double> length(n, 0.0);
   for (std::uint32_t i = 0; i < n; ++i) {
