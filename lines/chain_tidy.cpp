@@ -26,6 +26,11 @@ dvec2 xy(const dvec3& p) { return {p.x, p.y}; }
 struct Segment {
   dvec2 a, b;
   std::uint32_t chain = 0;
+  // The chain's type, QI and objects, beside the segment: the cover test reads them for every
+  // segment it meets, and looking them up through the chain missed the cache.
+  LineType type = LineType::contour;
+  int qi = 0;
+  ObjectPair objects = kNoObjects;
   double arc_b = 0;                         // arc length along the chain at b (before trimming)
   bool a_is_end = false, b_is_end = false;  // a (b) is an open chain's end point
   bool accepted = false;                    // kept for drawing: covers the chains after it
@@ -77,7 +82,7 @@ struct Trimmer {
   // already. With samples this dense an uncovered stretch longer than the step is always
   // found; a shorter one leaves less than a quarter of the cover distance undrawn.
   double sample_step = 0.5;
-  SegmentGrid* grid = nullptr;
+  const StaticSegmentGrid* grid = nullptr;
   TidyReport report;
 
   // Whether q (on chain c, at arc length arc_q) lies along a kept strand of c's type and object
@@ -91,8 +96,8 @@ struct Trimmer {
         if (!self || s.removed || s.arc_b > arc_q - self_gap) return false;
       } else {
         if (!s.accepted) return false;
-        const Polyline& other = chains[s.chain];
-        if (other.type != line.type || other.qi > line.qi || other.objects != line.objects) return false;
+        if (s.type != line.type || s.qi > line.qi || s.objects[0] != line.objects[0] || s.objects[1] != line.objects[1])
+          return false;
       }
       hit = covers(s, q, distance2);
       return hit;
@@ -384,6 +389,7 @@ std::vector<Polyline> tidy_round(std::vector<Polyline> chains, double distance_p
       s.a = xy(line.points[i]);
       s.b = xy(line.points[(i + 1) % n]);
       s.chain = c;
+      s.type = line.type, s.qi = line.qi, s.objects = line.objects;
       arc += glm::length(s.b - s.a);
       s.arc_b = arc;
       s.a_is_end = !line.closed && i == 0;
@@ -391,14 +397,16 @@ std::vector<Polyline> tidy_round(std::vector<Polyline> chains, double distance_p
       trim.segments.push_back(s);
     }
     // A lone point (a piece seen end-on) is a segment of length zero.
-    if (count == 0) trim.segments.push_back({xy(line.points[0]), xy(line.points[0]), c, 0, true, true, false, false});
+    if (count == 0)
+      trim.segments.push_back({xy(line.points[0]), xy(line.points[0]), c, line.type, line.qi, line.objects, 0, true, true,
+                               false, false});
   }
   trim.first_segment.push_back(trim.segments.size());
   // Cells twice the cover distance: every segment within the distance of a point is met. The
   // segments go in before trimming; trimmed ones only shrink, so they stay in their cells.
-  SegmentGrid grid(2.0 * distance_px);
-  for (std::size_t id = 0; id < trim.segments.size(); ++id)
-    grid.insert(std::uint32_t(id), trim.segments[id].a, trim.segments[id].b);
+  const StaticSegmentGrid grid(2.0 * distance_px, trim.segments.size(), [&](std::uint32_t id) {
+    return std::make_pair(trim.segments[id].a, trim.segments[id].b);
+  });
   trim.grid = &grid;
 
   // Visible before hidden, long before short: the strands kept whole are the long ones, and a

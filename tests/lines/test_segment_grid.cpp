@@ -121,5 +121,40 @@ TEST(SegmentGrid, MeetsEverySegmentWithinHalfACellAndNothingFar) {
   EXPECT_GT(close_pairs, 100);  // the random queries did come close to segments
 }
 
+// The build-once grid of chain tidying meets the same segments in the same order as the
+// incremental one, for every query: random segments over a range of cells wide enough that its
+// table grows several times (and negative cells), plus a crowd of zero-length segments at one
+// point for the cap.
+TEST(StaticSegmentGrid, SameVisitsAsSegmentGrid) {
+  const double cell = 1.5;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> where(-300.0, 300.0), length(0.0, 40.0), angle(0.0, 6.283185307179586);
+  std::vector<std::pair<dvec2, dvec2>> segments;
+  for (int k = 0; k < 3000; ++k) {
+    const dvec2 a(where(rng), where(rng));
+    const double l = length(rng), t = angle(rng);
+    segments.emplace_back(a, a + l * dvec2(std::cos(t), std::sin(t)));
+  }
+  for (int k = 0; k < 40; ++k) segments.emplace_back(dvec2(5.25, -7.5), dvec2(5.25, -7.5));
+  SegmentGrid grid(cell);
+  for (std::uint32_t id = 0; id < segments.size(); ++id) grid.insert(id, segments[id].first, segments[id].second);
+  const StaticSegmentGrid fixed(cell, segments.size(), [&](std::uint32_t id) { return segments[id]; });
+  std::vector<dvec2> queries{{5.25, -7.5}, {5.0, -6.0}};
+  for (int k = 0; k < 3000; ++k) queries.emplace_back(where(rng), where(rng));
+  std::size_t visits = 0, skipped = 0;
+  for (const dvec2 q : queries)
+    for (const std::size_t cap : {std::size_t(30), std::size_t(1000)}) {
+      std::vector<std::uint32_t> a, b;
+      const bool walked_a = grid.for_each_near(q, [&](std::uint32_t id) { return a.push_back(id), false; }, cap);
+      const bool walked_b = fixed.for_each_near(q, [&](std::uint32_t id) { return b.push_back(id), false; }, cap);
+      ASSERT_EQ(walked_a, walked_b) << q.x << ", " << q.y;
+      ASSERT_EQ(a, b) << q.x << ", " << q.y;
+      visits += a.size();
+      skipped += !walked_a;
+    }
+  EXPECT_GT(visits, 10000u);  // the queries did meet segments
+  EXPECT_GE(skipped, 2u);     // and the crowd was over the small cap
+}
+
 }  // namespace
 }  // namespace lw
