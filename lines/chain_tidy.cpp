@@ -1,6 +1,7 @@
 // Drawing cleanup of chains: overlapping strand ends trimmed, covered strands dropped, near
 // ends joined by tangent continuation (see tidy_chains in chain.h for the rules).
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -265,6 +266,51 @@ void append_point(std::vector<dvec3>& points, const dvec3& p) {
 constexpr double kAlignedCos = 0.866;  // cos 30 degrees
 constexpr double kCloseRatio = 4.0;    // a chain closes over a gap of at most 1/4 of its length
 constexpr double kMaxBend = 1.5;       // 1 + cos of the leaving directions: a turn of at most 120 degrees
+// The runs of equal (cx, cy) in a sorted list of ends, by cell: an open-addressing table of the
+// cells. Ends must have cx, cy and be sorted by them first.
+class CellRuns {
+ public:
+  struct Run {
+    std::size_t begin = 0, end = 0;
+  };
+  template <typename Ends>
+  explicit CellRuns(const Ends& ends) {
+    std::size_t capacity = 16;
+    while (capacity < 2 * ends.size()) capacity *= 2;
+    slots_.assign(capacity, kEmpty);
+    mask_ = capacity - 1;
+    for (std::size_t i = 0; i < ends.size(); ++i) {
+      if (i > 0 && ends[i].cx == ends[i - 1].cx && ends[i].cy == ends[i - 1].cy) {
+        cells_.back().run.end = i + 1;
+        continue;
+      }
+      cells_.push_back({ends[i].cx, ends[i].cy, {i, i + 1}});
+      slots_[slot_of(ends[i].cx, ends[i].cy)] = std::uint32_t(cells_.size() - 1);
+    }
+  }
+  // The run of cell (cx, cy); empty when no end lies there.
+  Run find(std::int64_t cx, std::int64_t cy) const {
+    const std::uint32_t c = slots_[slot_of(cx, cy)];
+    return c == kEmpty ? Run{} : cells_[c].run;
+  }
+
+ private:
+  struct Cell {
+    std::int64_t cx, cy;
+    Run run;
+  };
+  static constexpr std::uint32_t kEmpty = ~0u;
+  std::size_t slot_of(std::int64_t cx, std::int64_t cy) const {
+    const std::uint64_t h = (std::uint64_t(cx) * 0x9e3779b97f4a7c15ull) ^ (std::uint64_t(cy) * 0xc2b2ae3d27d4eb4full);
+    std::size_t i = std::size_t(h >> 24) & mask_;
+    while (slots_[i] != kEmpty && (cells_[slots_[i]].cx != cx || cells_[slots_[i]].cy != cy)) i = (i + 1) & mask_;
+    return i;
+  }
+  std::vector<std::uint32_t> slots_;
+  std::vector<Cell> cells_;
+  std::size_t mask_ = 0;
+};
+
 std::vector<Polyline> join_near_ends(std::vector<Polyline> chains, double distance, TidyReport& report) {
   struct End {
     std::int64_t cx, cy;
@@ -296,40 +342,37 @@ std::vector<Polyline> join_near_ends(std::vector<Polyline> chains, double distan
     std::uint32_t a, b;
   };
   std::vector<Candidate> candidates;
-  auto first_in_cell = [&](std::int64_t cx, std::int64_t cy) {
-    return std::lower_bound(ends.begin(), ends.end(), End{cx, cy, 0});
-  };
-  auto in_cell = [&](std::vector<End>::const_iterator it, std::int64_t cx, std::int64_t cy) {
-    return it != ends.end() && it->cx == cx && it->cy == cy;
-  };
+  // The ends of each cell are a run of the sorted ends, found through a table of the cells
+  // (a binary search per neighbour cell of every end was a third of tidying's time).
+  const CellRuns cells(ends);
   for (const End& e : ends) {
     // Where more ends crowd than kMaxNearby (thousands of strands ending at one point), pairing
     // them all would be quadratic: those stay as they are.
+    std::array<CellRuns::Run, 9> near{};
     std::size_t nearby = 0;
-    for (std::int64_t dy = -1; dy <= 1; ++dy)
-      for (std::int64_t dx = -1; dx <= 1; ++dx)
-        for (auto it = first_in_cell(e.cx + dx, e.cy + dy); in_cell(it, e.cx + dx, e.cy + dy) && nearby <= kMaxNearby;
-             ++it)
-          ++nearby;
+    for (std::int64_t dy = -1, k = 0; dy <= 1; ++dy)
+      for (std::int64_t dx = -1; dx <= 1; ++dx, ++k) {
+        near[std::size_t(k)] = cells.find(e.cx + dx, e.cy + dy);
+        nearby += near[std::size_t(k)].end - near[std::size_t(k)].begin;
+      }
     if (nearby > kMaxNearby) continue;
-    for (std::int64_t dy = -1; dy <= 1; ++dy)
-      for (std::int64_t dx = -1; dx <= 1; ++dx) {
-        for (auto it = first_in_cell(e.cx + dx, e.cy + dy); in_cell(it, e.cx + dx, e.cy + dy); ++it) {
-          if (it->end <= e.end) continue;  // each pair once, never an end with itself
-          const Polyline &ca = chains[e.end / 2], &cb = chains[it->end / 2];
-          if (ca.type != cb.type || ca.qi != cb.qi || ca.objects != cb.objects) continue;
-          const dvec2 gap = xy(point_of(it->end)) - xy(point_of(e.end));
-          const double d = glm::length(gap);
-          // Closing needs an area: a loop, not a short piece folded onto itself.
-          if (e.end / 2 == it->end / 2 && (ca.points.size() < 3 || lengths[e.end / 2] < kCloseRatio * d)) continue;
-          if (d > reach_aligned) continue;
-          if (d > distance && !(glm::dot(directions[e.end], gap) >= kAlignedCos * d &&
-                                glm::dot(directions[it->end], gap) <= -kAlignedCos * d))
-            continue;
-          const double bend = 1.0 + glm::dot(directions[e.end], directions[it->end]);
-          if (bend > kMaxBend) continue;  // a hairpin: the stroke would fold back on itself
-          candidates.push_back({d / distance + bend, e.end, it->end});
-        }
+    for (const CellRuns::Run& run : near)
+      for (auto it = ends.begin() + std::ptrdiff_t(run.begin); it != ends.begin() + std::ptrdiff_t(run.end); ++it) {
+        if (it->end <= e.end) continue;  // each pair once, never an end with itself
+        const Polyline &ca = chains[e.end / 2], &cb = chains[it->end / 2];
+        if (ca.type != cb.type || ca.qi != cb.qi || ca.objects[0] != cb.objects[0] || ca.objects[1] != cb.objects[1])
+          continue;
+        const dvec2 gap = xy(point_of(it->end)) - xy(point_of(e.end));
+        const double d = glm::length(gap);
+        // Closing needs an area: a loop, not a short piece folded onto itself.
+        if (e.end / 2 == it->end / 2 && (ca.points.size() < 3 || lengths[e.end / 2] < kCloseRatio * d)) continue;
+        if (d > reach_aligned) continue;
+        if (d > distance && !(glm::dot(directions[e.end], gap) >= kAlignedCos * d &&
+                              glm::dot(directions[it->end], gap) <= -kAlignedCos * d))
+          continue;
+        const double bend = 1.0 + glm::dot(directions[e.end], directions[it->end]);
+        if (bend > kMaxBend) continue;  // a hairpin: the stroke would fold back on itself
+        candidates.push_back({d / distance + bend, e.end, it->end});
       }
   }
   if (candidates.empty()) return chains;
