@@ -16,7 +16,6 @@
 #include <array>
 #include <atomic>
 #include <cmath>
-#include <cstring>
 #include <optional>
 #include <tuple>
 
@@ -24,6 +23,7 @@
 
 #include "geometry/error.h"
 #include "lines/extract_detail.h"
+#include "lines/point_table.h"
 
 namespace lw::detail {
 namespace {
@@ -48,48 +48,6 @@ std::vector<FeatureEdge> per_face_segments(std::size_t face_count, const Segment
   for (const auto& p : parts) out.insert(out.end(), p.begin(), p.end());
   return out;
 }
-
-// Bitwise-equal points (== on each coordinate, so 0.0 and -0.0 are one) hash alike.
-std::uint64_t point_hash(const dvec3& p) {
-  std::uint64_t h = 0x9e3779b97f4a7c15ull;
-  for (int k = 0; k < 3; ++k) {
-    const double c = p[k] + 0.0;  // -0.0 + 0.0 is +0.0
-    std::uint64_t bits;
-    std::memcpy(&bits, &c, sizeof bits);
-    h = (h ^ bits) * 0xff51afd7ed558ccdull;
-    h ^= h >> 32;
-  }
-  return h;
-}
-
-// An open-addressing table of ids keyed by what same_key(id, other id) compares, for the few
-// tens of thousands of segment ends below: one pass instead of a sort (the sorts were a third
-// of the suggestive contours' extraction, and serial).
-class IdTable {
- public:
-  explicit IdTable(std::size_t count) {
-    std::size_t capacity = 16;
-    while (capacity < 2 * count) capacity *= 2;
-    slots_.assign(capacity, kEmpty);
-    mask_ = capacity - 1;
-  }
-  // The id first inserted with a key equal to id's, inserting id when there is none.
-  template <typename SameKey>
-  std::uint32_t find_or_insert(std::uint64_t hash, std::uint32_t id, const SameKey& same_key) {
-    for (std::size_t i = hash & mask_;; i = (i + 1) & mask_) {
-      if (slots_[i] == kEmpty) {
-        slots_[i] = id;
-        return id;
-      }
-      if (same_key(slots_[i], id)) return slots_[i];
-    }
-  }
-
- private:
-  static constexpr std::uint32_t kEmpty = ~0u;
-  std::vector<std::uint32_t> slots_;
-  std::size_t mask_ = 0;
-};
 
 // Stacked copies of a triangle give the same segment bit for bit, because every end is computed
 // from the face's vertices in index order, whatever their order in the face: the first face
