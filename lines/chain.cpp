@@ -26,7 +26,12 @@ struct EndRecord {
   // group, kind, three words of position or (feature, t), objects (0 unless chains split by them)
   std::array<std::uint64_t, 6> key;
   std::uint32_t end = 0;             // 2 * piece + (0 = t0 end, 1 = t1 end)
-  bool operator<(const EndRecord& o) const { return key != o.key ? key < o.key : end < o.end; }
+  // Word by word (std::array's != is a memcmp call, a fifth of these sorts' time).
+  bool operator<(const EndRecord& o) const {
+    for (std::size_t k = 0; k < key.size(); ++k)
+      if (key[k] != o.key[k]) return key[k] < o.key[k];
+    return end < o.end;
+  }
 };
 
 std::uint64_t group_of(LineType type, int qi) { return (std::uint64_t(type) << 32) | std::uint32_t(qi); }

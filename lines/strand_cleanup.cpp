@@ -36,7 +36,12 @@ std::uint64_t position_bits(double x) { return std::bit_cast<std::uint64_t>(x + 
 struct EndRecord {
   std::array<std::uint64_t, 4> key;  // type, x, y, z
   std::uint32_t end = 0;             // 2 * feature + (0 = a, 1 = b)
-  bool operator<(const EndRecord& o) const { return key != o.key ? key < o.key : end < o.end; }
+  // Word by word (std::array's != is a memcmp call, a fifth of these sorts' time).
+  bool operator<(const EndRecord& o) const {
+    for (std::size_t k = 0; k < key.size(); ++k)
+      if (key[k] != o.key[k]) return key[k] < o.key[k];
+    return end < o.end;
+  }
 };
 
 // Partners of feature ends (-1 = none) and what kind of point each end is.
