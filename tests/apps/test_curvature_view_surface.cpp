@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "apps/pipeline.h"
+#include "lines/extract.h"
 #include "geometry/curvature.h"
 #include "geometry/normals.h"
 #include "geometry/primitives.h"
@@ -85,6 +86,60 @@ TEST(CurvatureViewSurface, SuggestiveContoursMeetingTheOutlineAreAllDrawn) {
     EXPECT_NEAR(view.visible + view.hidden, total, 0.005 * total) << segments;
     EXPECT_NEAR(view.visible, mesh.visible, 0.15 * total) << segments;
   }
+}
+
+bool same_feature(const FeatureEdge& x, const FeatureEdge& y) {
+  return x.a == y.a && x.b == y.b && x.type == y.type && x.edge == y.edge && x.faces == y.faces;
+}
+
+// With a view mesh the input's edge lines are found alongside its refinement and its curvature
+// lines after it, appended (they come after every edge type in extraction's order). Asking for
+// curvature lines must change nothing else in the drawing's features, and give extraction's own
+// curvature lines of the input mesh, in its order, as one block after the input's edge lines.
+TEST(CurvatureViewSurface, CurvatureLinesAreExtractionsAppendedToTheEdgeLines) {
+  const Mesh torus = make_torus(1.0, 0.35, 96, 48);
+  const Topology topology = build_topology(torus);
+  const RayScene scene(torus);
+  const Curvature curvature = compute_curvature(torus, topology);
+  Camera intrinsics;
+  intrinsics.width = 1200;
+  intrinsics.height = 900;
+  intrinsics.fov_y_degrees = 30.0;
+  Camera camera = look_at(6.0 * glm::normalize(glm::dvec3(0.3, 0.35, 1.0)), {0, 0, 0}, {0, 1, 0}, intrinsics);
+  fit_clip_planes(camera, mesh_bounds(torus));
+  LineSettings plain;
+  plain.extract.types = LineTypeSet{}.add(LineType::contour).add(LineType::border).add(LineType::ridge).add(LineType::valley);
+  // Ridges between the rings of this coarse torus (7.5 degrees apart), with smooth normals
+  // still: edge lines of the input come first.
+  plain.extract.crease_degrees = 5.0;
+  plain.extract.suggestive_min_length_px = 0.0;
+  LineSettings curved = plain;
+  curved.extract.types.add(LineType::suggestive).add(LineType::curvature_ridge);
+  const std::vector<glm::vec3> normals = complete_corner_normals(torus, topology, 30.0);
+  const LineDrawing without = draw_lines(torus, topology, scene, camera, plain, normals, &curvature);
+  const LineDrawing with = draw_lines(torus, topology, scene, camera, curved, normals, &curvature);
+  ASSERT_TRUE(with.view_mesh);
+
+  ExtractOptions options = curved.extract;
+  options.contours = ContourMode::mesh;
+  const std::vector<FeatureEdge> expected = extract_curvature_lines(torus, topology, camera, options, curvature);
+  ASSERT_GT(std::count_if(expected.begin(), expected.end(), [](const FeatureEdge& f) { return f.type == LineType::suggestive; }), 20);
+  ASSERT_GT(std::count_if(expected.begin(), expected.end(), [](const FeatureEdge& f) { return f.type == LineType::curvature_ridge; }), 20);
+
+  const auto is_curvature_line = [](const FeatureEdge& f) { return needs_curvature(LineTypeSet{}.add(f.type)); };
+  const auto first = std::find_if(with.features.begin(), with.features.end(), is_curvature_line);
+  ASSERT_NE(first, with.features.end());
+  const std::size_t at = std::size_t(first - with.features.begin());
+  ASSERT_LE(at + expected.size(), with.features.size());
+  for (std::size_t i = 0; i < expected.size(); ++i)
+    ASSERT_TRUE(same_feature(with.features[at + i], expected[i])) << "curvature line " << i;
+  // The rest, before and after the block, is the drawing without curvature lines.
+  std::vector<FeatureEdge> rest(with.features.begin(), first);
+  rest.insert(rest.end(), first + std::ptrdiff_t(expected.size()), with.features.end());
+  ASSERT_EQ(rest.size(), without.features.size());
+  EXPECT_GT(at, 0u);  // input edge lines before the block
+  EXPECT_LT(at, rest.size());  // and the view mesh's own lines after it
+  for (std::size_t i = 0; i < rest.size(); ++i) ASSERT_TRUE(same_feature(rest[i], without.features[i])) << "edge line " << i;
 }
 
 }  // namespace
