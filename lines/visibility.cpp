@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <utility>
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -70,20 +71,29 @@ VertexFans build_fans(const ViewSurface& surface, std::span<const FeatureEdge> f
     });
   // A degenerate triangle may name a vertex twice: list it once in that vertex's fan.
   auto distinct = [](const glm::uvec3& t, int k) { return k == 0 || (t[k] != t[0] && (k == 1 || t[2] != t[1])); };
-  fans.offsets.assign(std::size_t(used) + 1, 0);
-  surface.for_each_face([&](std::uint32_t f) {
-    const glm::uvec3 t = surface.triangle(f);
-    for (int k = 0; k < 3; ++k)
-      if (const std::uint32_t s = fans.slot[t[k]]; s != kNone && distinct(t, k)) ++fans.offsets[s + 1];
+  // The (slot, face) pairs of every face of the surface (ViewSurface::for_each_face's order), found
+  // in blocks in parallel: a serial pass over a million faces, twice, was most of visibility's
+  // setup. Joined in block order, each fan lists its faces in ascending order as before.
+  constexpr std::uint32_t kBlock = 16384;
+  const auto face_count = std::uint32_t(surface.face_count());
+  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> parts((face_count + kBlock - 1) / kBlock);
+  tbb::parallel_for(std::size_t(0), parts.size(), [&](std::size_t b) {
+    const std::uint32_t end = std::min(face_count, std::uint32_t(b + 1) * kBlock);
+    for (std::uint32_t f = std::uint32_t(b) * kBlock; f < end; ++f) {
+      if (surface.replaced(f)) continue;
+      const glm::uvec3 t = surface.triangle(f);
+      for (int k = 0; k < 3; ++k)
+        if (const std::uint32_t s = fans.slot[t[k]]; s != kNone && distinct(t, k)) parts[b].emplace_back(s, f);
+    }
   });
+  fans.offsets.assign(std::size_t(used) + 1, 0);
+  for (const auto& part : parts)
+    for (const auto& [s, f] : part) ++fans.offsets[s + 1];
   for (std::size_t s = 0; s < used; ++s) fans.offsets[s + 1] += fans.offsets[s];
   fans.faces.resize(fans.offsets[used]);
   std::vector<std::uint32_t> fill(fans.offsets.begin(), fans.offsets.end() - 1);
-  surface.for_each_face([&](std::uint32_t f) {
-    const glm::uvec3 t = surface.triangle(f);
-    for (int k = 0; k < 3; ++k)
-      if (const std::uint32_t s = fans.slot[t[k]]; s != kNone && distinct(t, k)) fans.faces[fill[s]++] = f;
-  });
+  for (const auto& part : parts)
+    for (const auto& [s, f] : part) fans.faces[fill[s]++] = f;
   return fans;
 }
 
