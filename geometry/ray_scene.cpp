@@ -42,10 +42,18 @@ struct QueryContext {
   int count = 0;
   double same_surface_t = 0;
   std::array<float, 32> hit_t;  // only [0, count) is read; left uninitialized on purpose (hot path)
+  // count_hits_split: hits at scene t <= split_t belong to the near part, with its own faces to
+  // skip, check and count (the fields above are the far part's).
+  bool split = false;
+  float split_t = 0.0f;
+  std::span<const std::uint32_t> near_ignore;
+  const HitCheck* near_check = nullptr;
+  int near_count = 0;
+  std::array<float, 32> near_hit_t;
 };
 
-bool is_ignored(const QueryContext& q, unsigned prim) {
-  return std::find(q.ignore.begin(), q.ignore.end(), prim) != q.ignore.end();
+bool is_ignored(std::span<const std::uint32_t> ignore, unsigned prim) {
+  return std::find(ignore.begin(), ignore.end(), prim) != ignore.end();
 }
 
 void filter_hits(const RTCFilterFunctionNArguments* args) {
@@ -53,14 +61,17 @@ void filter_hits(const RTCFilterFunctionNArguments* args) {
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
     const unsigned prim = RTCHitN_primID(args->hit, args->N, i) + q->id_offset;
-    if ((q->replaced != nullptr && q->replaced[prim]) || is_ignored(*q, prim)) {
+    const float t = RTCRayN_tfar(args->ray, args->N, i);
+    const bool near = q->split && t <= q->split_t;
+    const HitCheck* check = near ? q->near_check : q->check;
+    if ((q->replaced != nullptr && q->replaced[prim]) || is_ignored(near ? q->near_ignore : q->ignore, prim)) {
       args->valid[i] = 0;
       continue;
     }
-    if (q->check != nullptr) {
-      const RayHit hit{double(RTCRayN_tfar(args->ray, args->N, i)) / q->t_scale, prim,
-                       double(RTCHitN_u(args->hit, args->N, i)), double(RTCHitN_v(args->hit, args->N, i))};
-      if (!q->check->accept(q->check->context, *q->world_ray, hit)) {
+    if (check != nullptr) {
+      const RayHit hit{double(t) / q->t_scale, prim, double(RTCHitN_u(args->hit, args->N, i)),
+                       double(RTCHitN_v(args->hit, args->N, i))};
+      if (!check->accept(check->context, *q->world_ray, hit)) {
         args->valid[i] = 0;
         continue;
       }
@@ -68,17 +79,18 @@ void filter_hits(const RTCFilterFunctionNArguments* args) {
     if (!q->counting) continue;
     // Count distinct surfaces: a ray through a shared edge or vertex meets several triangles
     // at one distance, which is one surface crossing, not several.
-    const float t = RTCRayN_tfar(args->ray, args->N, i);
-    const auto seen = q->hit_t.begin() + std::min(q->count, int(q->hit_t.size()));
-    const bool duplicate = std::any_of(q->hit_t.begin(), seen, [&](float s) {
+    std::array<float, 32>& hit_t = near ? q->near_hit_t : q->hit_t;
+    int& count = near ? q->near_count : q->count;
+    const auto seen = hit_t.begin() + std::min(count, int(hit_t.size()));
+    const bool duplicate = std::any_of(hit_t.begin(), seen, [&](float s) {
       return std::abs(double(s) - double(t)) <= q->same_surface_t;
     });
     if (!duplicate) {
-      if (q->count < int(q->hit_t.size())) q->hit_t[std::size_t(q->count)] = t;
-      ++q->count;
+      if (count < int(hit_t.size())) hit_t[std::size_t(count)] = t;
+      ++count;
     }
     // Reject to keep traversing, until enough surfaces were seen.
-    if (q->count < q->max_count) args->valid[i] = 0;
+    if (q->count + q->near_count < q->max_count) args->valid[i] = 0;
   }
 }
 
@@ -339,6 +351,37 @@ int RayScene::count_hits(const Ray& ray, std::span<const std::uint32_t> ignore, 
     rtcOccluded1(impl_->extra, &q.embree, &r);
   }
   return std::min(q.count, max_count);
+}
+
+int RayScene::count_hits_split(const Ray& ray, double split, std::span<const std::uint32_t> near_ignore,
+                               const HitCheck& near_check, std::span<const std::uint32_t> ignore, const HitCheck& check,
+                               int max_count) const {
+  if (max_count <= 0) return 0;
+  QueryContext q;
+  rtcInitIntersectContext(&q.embree);
+  const Impl::EmbreeRay er = impl_->to_embree(ray);
+  set_filter_inputs(q, ignore, check, ray, er.t_scale);
+  if (near_check.accept != nullptr) q.near_check = &near_check;
+  q.near_ignore = near_ignore;
+  q.split = true;
+  // As to_embree makes the near ray's tfar and the far ray's tnear of the two-query form.
+  Ray split_ray = ray;
+  split_ray.tmin = split_ray.tmax = split;
+  q.split_t = impl_->to_embree(split_ray).ray.tfar;
+  q.counting = true;
+  q.max_count = max_count;
+  q.same_surface_t = kSameSurfaceRelative;
+  q.embree.filter = filter_hits;
+  if (!impl_->replaced.empty()) q.replaced = impl_->replaced.data();
+  RTCRay r = er.ray;
+  rtcOccluded1(impl_->scene, &q.embree, &r);
+  if (impl_->extra != nullptr && q.count + q.near_count < max_count) {
+    q.replaced = nullptr;
+    q.id_offset = impl_->first_extra;
+    r = er.ray;
+    rtcOccluded1(impl_->extra, &q.embree, &r);
+  }
+  return std::min(q.count + q.near_count, max_count);
 }
 
 }  // namespace lw

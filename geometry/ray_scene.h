@@ -55,6 +55,15 @@ class RayScene {
   // The same two with every hit that is not ignored put to `check` first.
   std::optional<RayHit> intersect(const Ray& ray, std::span<const std::uint32_t> ignore, const HitCheck& check) const;
   int count_hits(const Ray& ray, std::span<const std::uint32_t> ignore, int max_count, const HitCheck& check) const;
+  // count_hits of the part (ray.tmin, split] skipping near_ignore and put to near_check, plus
+  // count_hits of the part (split, ray.tmax] skipping `ignore` and put to `check`, together at
+  // most max_count, with one walk of the BVH instead of two: each part's surfaces are counted
+  // apart, as the two queries count them (a hit is in the near part when its distance, as
+  // Embree reports it in float, is at most split's). For rays whose faces to skip change along
+  // them (visibility's neighbour rule).
+  int count_hits_split(const Ray& ray, double split, std::span<const std::uint32_t> near_ignore,
+                       const HitCheck& near_check, std::span<const std::uint32_t> ignore, const HitCheck& check,
+                       int max_count) const;
 
   // This scene with some of its triangles replaced, without rebuilding its BVH: the triangles
   // flagged in `replaced` (#triangles, or empty) are never hit, and `extra_triangles` (indices

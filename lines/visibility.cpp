@@ -226,6 +226,13 @@ int qi_at(const Context& ctx, const IgnoreSets& ignore, const glm::dvec3& p) {
   // Beyond neighbor_ignore every face but the own ones counts; before it, the neighbours do
   // not either. Two queries, so Embree merges hits at one distance into one surface in each.
   const double split = ignore.whole_ray ? ray.tmax : std::clamp(ctx.neighbor_ignore, ray.tmin, ray.tmax);
+  if (ignore.hubs.empty() && split > ray.tmin && split < ray.tmax) {
+    // Both parts in one walk of the BVH (the near one alone took a fifth of visibility's time).
+    const ExactHitContext far_ignores{&ctx.surface, ignore.own, {}};
+    const ExactHitContext near_ignores{&ctx.surface, ignore.all, {}};
+    return ctx.scene.count_hits_split(ray, split, ignore.all, HitCheck{accept_exact_hit, &near_ignores}, ignore.own,
+                                      HitCheck{accept_exact_hit, &far_ignores}, ctx.qi_cap);
+  }
   Ray far = ray;
   far.tmin = split;
   const ExactHitContext far_ignores{&ctx.surface, ignore.own, {}};

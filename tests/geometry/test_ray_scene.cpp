@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <optional>
+#include <random>
 #include <span>
 #include <vector>
 
@@ -141,6 +142,64 @@ TEST(RayScene, EveryBuildQualityGivesTheSameHits) {
     }
   EXPECT_GT(hits, 500);
   EXPECT_LT(hits, 41 * 41);
+}
+
+// The near and far parts of a ray counted in one walk: surfaces at t = 4, 6 (first sphere) and
+// 8, 10 (second), through vertices and edges (each met by several triangles, one surface).
+TEST(RayScene, CountHitsSplitCountsEachPartApart) {
+  Mesh two = make_icosphere({0, 0, 0}, 1.0, 3);
+  append_mesh(two, make_icosphere({0, 0, -4}, 1.0, 3));
+  const RayScene scene(two);
+  Ray ray;
+  ray.origin = {0, 0, 5};
+  ray.direction = {0, 0, -1};
+  EXPECT_EQ(scene.count_hits_split(ray, 7.0, {}, {}, {}, {}, 10), 4);
+  EXPECT_EQ(scene.count_hits_split(ray, 7.0, {}, {}, {}, {}, 3), 3);
+  // The first sphere's front triangles skipped in the near part only, then in the far part only.
+  std::vector<std::uint32_t> front;
+  for (std::uint32_t f = 0; f < two.triangle_count(); ++f) {
+    const glm::uvec3 t = two.triangles[f];
+    if (two.positions[t[0]].z > 0.9f || two.positions[t[1]].z > 0.9f || two.positions[t[2]].z > 0.9f) front.push_back(f);
+  }
+  ASSERT_FALSE(front.empty());
+  EXPECT_EQ(scene.count_hits_split(ray, 7.0, front, {}, {}, {}, 10), 3);
+  EXPECT_EQ(scene.count_hits_split(ray, 7.0, {}, {}, front, {}, 10), 4);  // none of them lies past 7
+  EXPECT_EQ(scene.count_hits_split(ray, 3.0, {}, {}, front, {}, 10), 3);  // all past 3
+}
+
+// Over random rays, splits, faces to skip and caps, the one walk counts what the two queries
+// of the near and far parts count (visibility's QI relied on the two until it used this).
+TEST(RayScene, CountHitsSplitIsTheTwoQueries) {
+  Mesh mesh = make_icosphere({0, 0, 0}, 1.0, 3);
+  append_mesh(mesh, make_icosphere({0.4, 0.2, -1.5}, 0.8, 2));
+  append_mesh(mesh, make_icosphere({-0.3, -0.5, 1.2}, 0.6, 2));
+  const RayScene scene(mesh);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), part(0.0, 1.0);
+  std::uniform_int_distribution<std::uint32_t> face(0, std::uint32_t(mesh.triangle_count() - 1));
+  int hit_rays = 0, both_parts = 0;
+  for (int k = 0; k < 20000; ++k) {
+    Ray ray;
+    ray.origin = glm::dvec3(unit(rng), unit(rng), unit(rng)) * 1.5;
+    ray.direction = glm::normalize(glm::dvec3(unit(rng), unit(rng), unit(rng)));
+    ray.tmin = 0.01 * part(rng);
+    ray.tmax = 6.0 * part(rng) + 0.1;
+    const double split = ray.tmin + (ray.tmax - ray.tmin) * part(rng);
+    std::vector<std::uint32_t> near_ignore, far_ignore;
+    if (const auto first = scene.intersect(ray)) near_ignore.push_back(first->triangle);
+    for (int j = 0; j < 40; ++j) (j % 2 ? near_ignore : far_ignore).push_back(face(rng));
+    const int cap = 1 + k % 4;
+    Ray near = ray, far = ray;
+    near.tmax = split;
+    far.tmin = split;
+    const int far_count = scene.count_hits(far, far_ignore, cap);
+    const int expected = far_count + (far_count < cap ? scene.count_hits(near, near_ignore, cap - far_count) : 0);
+    ASSERT_EQ(scene.count_hits_split(ray, split, near_ignore, {}, far_ignore, {}, cap), expected) << k;
+    hit_rays += expected > 0;
+    both_parts += far_count > 0 && scene.count_hits(near, near_ignore, cap) > 0;
+  }
+  EXPECT_GT(hit_rays, 3000);   // the rays did meet surfaces
+  EXPECT_GT(both_parts, 150);  // in both parts at once
 }
 
 }  // namespace
