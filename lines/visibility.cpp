@@ -142,6 +142,7 @@ constexpr std::size_t kMaxListedFan = 512;
 struct Scratch {
   IgnoreSets ignore;
   std::vector<double> ts;
+  std::vector<double> cuts;  // the pieces' ends, from ts
   std::vector<std::uint32_t> candidates;
   std::vector<std::uint32_t> stamp;  // per occluder: 1 + the last feature that listed it
   std::vector<std::uint32_t> nodes;  // quadtree squares still to look at
@@ -468,7 +469,8 @@ FeatureResult process_feature(const Context& ctx, const FeatureEdge& f, std::uin
   std::sort(ts.begin(), ts.end());
   // Splits closer than this (in t) would make pieces too short to matter or to ray-cast.
   const double merge_t = 1e-12;
-  std::vector<double> cuts{lo};
+  std::vector<double>& cuts = scratch.cuts;
+  cuts.assign(1, lo);
   for (const double t : ts)
     if (t > cuts.back() + merge_t && t < hi - merge_t) cuts.push_back(t);
   cuts.push_back(hi);
