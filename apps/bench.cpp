@@ -21,6 +21,7 @@
 #include "geometry/error.h"
 #include "geometry/export.h"
 #include "geometry/primitives.h"
+#include "lines/line_types.h"
 
 extern char** environ;
 
@@ -233,11 +234,22 @@ nlohmann::json to_json(const CaseResult& r) {
 
 // Curvature (once per mesh) and what suggestive contours and apparent ridges add to the lines
 // stage: the lines command without them, with suggestive contours, with apparent ridges, stages
-// from --timings, medians of the runs.
+// from --timings, medians of the runs. Against two drawings: contours, creases and borders alone
+// (the strict base), and the default line types (intersections too), which a user who adds
+// suggestive contours to the default drawing gets.
 struct CurvatureResult {
   Spread curvature, lines, lines_suggestive, lines_apparent;
   Spread curvature_cpu, lines_cpu, lines_suggestive_cpu, lines_apparent_cpu;  // CPU seconds, all threads
+  Spread default_lines, default_suggestive, default_lines_cpu, default_suggestive_cpu;
 };
+
+// The set as --lines spells it ("contour,border,ridge,valley,intersection").
+std::string line_types_argument(LineTypeSet types) {
+  std::string out;
+  for (int t = 0; t < kLineTypeCount; ++t)
+    if (types.has(LineType(t))) out += (out.empty() ? "" : ",") + std::string(line_type_name(LineType(t)));
+  return out;
+}
 
 CurvatureResult bench_curvature(const fs::path& mesh_path, const BenchArgs& args, const fs::path& dir) {
   const fs::path svg = dir / "bench-curv.svg", timings_path = dir / "bench-curv-timings.json";
@@ -247,7 +259,8 @@ CurvatureResult bench_curvature(const fs::path& mesh_path, const BenchArgs& args
                                     timings_path.string()};
   };
   std::vector<double> curvature, lines, lines_suggestive, lines_apparent, curvature_cpu, lines_cpu,
-      lines_suggestive_cpu, lines_apparent_cpu;
+      lines_suggestive_cpu, lines_apparent_cpu, default_lines, default_suggestive, default_lines_cpu,
+      default_suggestive_cpu;
   for (int r = 0; r < args.runs; ++r) {
     if (run_self(command("contour,crease,border")).exit_code != 0)
       throw InputError(mesh_path.string() + ": bench: the render failed");
@@ -266,11 +279,20 @@ CurvatureResult bench_curvature(const fs::path& mesh_path, const BenchArgs& args
     const ProcessTimings a = read_timings(timings_path);
     lines_apparent.push_back(stage_of(a.stages, "lines"));
     lines_apparent_cpu.push_back(stage_of(a.stages_cpu, "lines"));
+    const std::string defaults = line_types_argument(default_line_types());
+    for (const bool suggestive : {false, true}) {
+      if (run_self(command(suggestive ? defaults + ",suggestive" : defaults)).exit_code != 0)
+        throw InputError(mesh_path.string() + ": bench: the render failed");
+      const ProcessTimings d = read_timings(timings_path);
+      (suggestive ? default_suggestive : default_lines).push_back(stage_of(d.stages, "lines"));
+      (suggestive ? default_suggestive_cpu : default_lines_cpu).push_back(stage_of(d.stages_cpu, "lines"));
+    }
   }
   fs::remove(svg);
   fs::remove(timings_path);
   return {spread(curvature),     spread(lines),     spread(lines_suggestive),     spread(lines_apparent),
-          spread(curvature_cpu), spread(lines_cpu), spread(lines_suggestive_cpu), spread(lines_apparent_cpu)};
+          spread(curvature_cpu), spread(lines_cpu), spread(lines_suggestive_cpu), spread(lines_apparent_cpu),
+          spread(default_lines), spread(default_suggestive), spread(default_lines_cpu), spread(default_suggestive_cpu)};
 }
 
 void print_curvature(const std::string& name, const CurvatureResult& r) {
@@ -284,6 +306,10 @@ void print_curvature(const std::string& name, const CurvatureResult& r) {
               "", fmt(r.curvature_cpu).c_str(), fmt(r.lines_cpu).c_str(), fmt(r.lines_suggestive_cpu).c_str(),
               added(r.lines_suggestive_cpu, r.lines_cpu), fmt(r.lines_apparent_cpu).c_str(),
               added(r.lines_apparent_cpu, r.lines_cpu));
+  std::printf("%-28s default lines (intersections too) %s, with suggestive contours %s (%+.0f%%); CPU %s and %s (%+.0f%%)\n",
+              "", fmt(r.default_lines).c_str(), fmt(r.default_suggestive).c_str(),
+              added(r.default_suggestive, r.default_lines), fmt(r.default_lines_cpu).c_str(),
+              fmt(r.default_suggestive_cpu).c_str(), added(r.default_suggestive_cpu, r.default_lines_cpu));
   std::fflush(stdout);
 }
 
@@ -462,7 +488,11 @@ void add_bench_command(CLI::App& app) {
                      {"curvature_cpu_seconds", s(c.curvature_cpu)}, {"lines_cpu_seconds", s(c.lines_cpu)},
                      {"lines_with_suggestive_cpu_seconds", s(c.lines_suggestive_cpu)},
                      {"lines_with_apparent_ridges_seconds", s(c.lines_apparent)},
-                     {"lines_with_apparent_ridges_cpu_seconds", s(c.lines_apparent_cpu)}});
+                     {"lines_with_apparent_ridges_cpu_seconds", s(c.lines_apparent_cpu)},
+                     {"default_lines_seconds", s(c.default_lines)},
+                     {"default_lines_with_suggestive_seconds", s(c.default_suggestive)},
+                     {"default_lines_cpu_seconds", s(c.default_lines_cpu)},
+                     {"default_lines_with_suggestive_cpu_seconds", s(c.default_suggestive_cpu)}});
       const LineSetsResult l = bench_line_sets(ply, *args, dir);
       const double added = l.plain_cpu.median > 0 ? 100.0 * (l.object_set_cpu.median / l.plain_cpu.median - 1.0) : 0.0;
       std::printf("%-28s lines stage CPU: no line sets %s, a set selecting the object %s (%+.0f%%)\n",
