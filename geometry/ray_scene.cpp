@@ -104,6 +104,29 @@ void set_filter_inputs(QueryContext& q, std::span<const std::uint32_t> ignore, c
   q.t_scale = t_scale;
 }
 
+// Counts the distinct surfaces q's filter accepts along `ray` (count_hits and
+// count_hits_split), at most max_count: in the base scene, then in the extra layer, which goes
+// on with the surfaces the base met (a ray through an edge between a base and an extra triangle
+// meets one surface there, not two). A template only so that it can take RayScene::Impl.
+template <typename SceneImpl>
+int count_in_layers(const SceneImpl& impl, QueryContext& q, const RTCRay& ray, int max_count) {
+  q.counting = true;
+  q.max_count = max_count;
+  // In scene units, where the scene radius is 1 (see Impl::scale).
+  q.same_surface_t = RayScene::kSameSurfaceRelative;
+  q.embree.filter = filter_hits;
+  if (!impl.replaced.empty()) q.replaced = impl.replaced.data();
+  RTCRay r = ray;
+  rtcOccluded1(impl.scene, &q.embree, &r);
+  if (impl.extra != nullptr && q.count + q.near_count < max_count) {
+    q.replaced = nullptr;
+    q.id_offset = impl.first_extra;
+    r = ray;
+    rtcOccluded1(impl.extra, &q.embree, &r);
+  }
+  return std::min(q.count + q.near_count, max_count);
+}
+
 }  // namespace
 
 struct RayScene::Impl {
@@ -334,23 +357,7 @@ int RayScene::count_hits(const Ray& ray, std::span<const std::uint32_t> ignore, 
   rtcInitIntersectContext(&q.embree);
   const Impl::EmbreeRay er = impl_->to_embree(ray);
   set_filter_inputs(q, ignore, check, ray, er.t_scale);
-  q.counting = true;
-  q.max_count = max_count;
-  // In scene units, where the scene radius is 1 (see Impl::scale).
-  q.same_surface_t = kSameSurfaceRelative;
-  q.embree.filter = filter_hits;
-  if (!impl_->replaced.empty()) q.replaced = impl_->replaced.data();
-  RTCRay r = er.ray;
-  rtcOccluded1(impl_->scene, &q.embree, &r);
-  // The extra layer goes on counting with the surfaces the base met (a ray through an edge
-  // between a base and an extra triangle meets one surface there, not two).
-  if (impl_->extra != nullptr && q.count < max_count) {
-    q.replaced = nullptr;
-    q.id_offset = impl_->first_extra;
-    r = er.ray;
-    rtcOccluded1(impl_->extra, &q.embree, &r);
-  }
-  return std::min(q.count, max_count);
+  return count_in_layers(*impl_, q, er.ray, max_count);
 }
 
 int RayScene::count_hits_split(const Ray& ray, double split, std::span<const std::uint32_t> near_ignore,
@@ -368,20 +375,7 @@ int RayScene::count_hits_split(const Ray& ray, double split, std::span<const std
   Ray split_ray = ray;
   split_ray.tmin = split_ray.tmax = split;
   q.split_t = impl_->to_embree(split_ray).ray.tfar;
-  q.counting = true;
-  q.max_count = max_count;
-  q.same_surface_t = kSameSurfaceRelative;
-  q.embree.filter = filter_hits;
-  if (!impl_->replaced.empty()) q.replaced = impl_->replaced.data();
-  RTCRay r = er.ray;
-  rtcOccluded1(impl_->scene, &q.embree, &r);
-  if (impl_->extra != nullptr && q.count + q.near_count < max_count) {
-    q.replaced = nullptr;
-    q.id_offset = impl_->first_extra;
-    r = er.ray;
-    rtcOccluded1(impl_->extra, &q.embree, &r);
-  }
-  return std::min(q.count + q.near_count, max_count);
+  return count_in_layers(*impl_, q, er.ray, max_count);
 }
 
 }  // namespace lw

@@ -32,6 +32,18 @@ struct Lengths {
   long on_replaced = 0;  // suggestive segments on faces the view mesh replaced
 };
 
+// The tests' camera: 1200x900 at 30 degrees, 6 units from the torus's centre along
+// (0.3, elevation, 1), its clip planes fitted to the torus.
+Camera torus_camera(const Mesh& torus, double elevation) {
+  Camera intrinsics;
+  intrinsics.width = 1200;
+  intrinsics.height = 900;
+  intrinsics.fov_y_degrees = 30.0;
+  Camera camera = look_at(6.0 * glm::normalize(glm::dvec3(0.3, elevation, 1.0)), {0, 0, 0}, {0, 1, 0}, intrinsics);
+  fit_clip_planes(camera, mesh_bounds(torus));
+  return camera;
+}
+
 // Visible and hidden suggestive-contour length of a torus seen from (0.3, elevation, 1), on the
 // mesh (mesh contours) or on the view surface (automatic contours).
 Lengths suggestive_lengths(int segments, double elevation, ContourMode contours) {
@@ -39,12 +51,7 @@ Lengths suggestive_lengths(int segments, double elevation, ContourMode contours)
   const Topology topology = build_topology(torus);
   const RayScene scene(torus);
   const Curvature curvature = compute_curvature(torus, topology);
-  Camera intrinsics;
-  intrinsics.width = 1200;
-  intrinsics.height = 900;
-  intrinsics.fov_y_degrees = 30.0;
-  Camera camera = look_at(6.0 * glm::normalize(glm::dvec3(0.3, elevation, 1.0)), {0, 0, 0}, {0, 1, 0}, intrinsics);
-  fit_clip_planes(camera, mesh_bounds(torus));
+  const Camera camera = torus_camera(torus, elevation);
   LineSettings settings;
   settings.extract.types = LineTypeSet{}.add(LineType::contour).add(LineType::suggestive);
   settings.extract.suggestive_min_length_px = 0.0;
@@ -101,12 +108,7 @@ TEST(CurvatureViewSurface, CurvatureLinesAreExtractionsAppendedToTheEdgeLines) {
   const Topology topology = build_topology(torus);
   const RayScene scene(torus);
   const Curvature curvature = compute_curvature(torus, topology);
-  Camera intrinsics;
-  intrinsics.width = 1200;
-  intrinsics.height = 900;
-  intrinsics.fov_y_degrees = 30.0;
-  Camera camera = look_at(6.0 * glm::normalize(glm::dvec3(0.3, 0.35, 1.0)), {0, 0, 0}, {0, 1, 0}, intrinsics);
-  fit_clip_planes(camera, mesh_bounds(torus));
+  const Camera camera = torus_camera(torus, 0.35);
   LineSettings plain;
   plain.extract.types = LineTypeSet{}.add(LineType::contour).add(LineType::border).add(LineType::ridge).add(LineType::valley);
   // Ridges between the rings of this coarse torus (7.5 degrees apart), with smooth normals
