@@ -27,9 +27,28 @@
 // default), the numbers every SVG and PDF viewer blends, so that a PNG and the SVG of the same
 // drawing carry the same ink. Fully covered pixels get the line's colour either way; the image
 // stays linear and is converted to sRGB only when an 8-bit file is written
-// (shading/image_io.cpp, and srgb_surface below for PDF and PNG embeds).
+// (shading/image_io.cpp, and srgb_surface below for the SVG's embedded PNG).
 
 namespace lw {
+
+// cairo drawing of strokes and images, used by the compositing below (and the same operators
+// the PDF writer emits itself, shading/pdf.cpp).
+namespace cairo_drawing {
+
+// Sets line width, round caps and joins and the (cap-compensated) dash pattern.
+void set_pen(cairo_t* cr, const StrokeStyle& style);
+// Appends the stroke's path: the polyline, or `curve` (Bezier controls) when given.
+void add_centre_path(cairo_t* cr, const Polyline& line, const std::vector<glm::dvec2>* curve);
+// Appends the variable-width outline (stroke_outline: one loop per open line, nonzero fill
+// gives the union of its discs and tangent quads): fill it, do not stroke it.
+void add_outline_path(cairo_t* cr, const Polyline& line, const std::vector<double>& widths);
+// Strokes or fills one stroke with the current source: its width profile as a filled outline,
+// else its curve or its polyline, stroked.
+void draw_stroke(cairo_t* cr, const Stroke& stroke);
+// An ARGB32 surface holding the image in 8-bit sRGB, premultiplied as cairo wants.
+cairo_surface_t* srgb_surface(const Image& image);
+
+}  // namespace cairo_drawing
 
 namespace {
 

@@ -1,7 +1,7 @@
 #pragma once
 // Strokes drawn over the shading: anti-aliased with cairo (round joins and caps, widths in
-// pixels), blended into the float Image as SVG and PDF viewers blend them (LineBlend). Also the 8-bit PNG encoding that the
-// SVG writer embeds, and the cairo helpers pdf.cpp shares.
+// pixels), blended into the float Image as SVG and PDF viewers blend them (LineBlend). Also the
+// 8-bit PNG encoding that the SVG writer embeds.
 #include <string>
 #include <vector>
 
@@ -56,23 +56,3 @@ std::string encode_png(const Image& image);
 
 
 }  // namespace lw
-
-// Shared by composite.cpp and pdf.cpp only; cairo's own headers stay inside those .cpp files.
-typedef struct _cairo cairo_t;
-typedef struct _cairo_surface cairo_surface_t;
-namespace lw::cairo_drawing {
-
-// Sets line width, round caps and joins and the (cap-compensated) dash pattern.
-void set_pen(cairo_t* cr, const StrokeStyle& style);
-// Appends the stroke's path: the polyline, or `curve` (Bezier controls) when given.
-void add_centre_path(cairo_t* cr, const Polyline& line, const std::vector<glm::dvec2>* curve);
-// Appends the variable-width outline (stroke_outline: one loop per open line, nonzero fill
-// gives the union of its discs and tangent quads): fill it, do not stroke it.
-void add_outline_path(cairo_t* cr, const Polyline& line, const std::vector<double>& widths);
-// Strokes or fills one stroke with the current source: its width profile as a filled outline,
-// else its curve or its polyline, stroked.
-void draw_stroke(cairo_t* cr, const Stroke& stroke);
-// An ARGB32 surface holding the image in 8-bit sRGB, premultiplied as cairo wants.
-cairo_surface_t* srgb_surface(const Image& image);
-
-}  // namespace lw::cairo_drawing
