@@ -51,9 +51,10 @@ void put_chunk(std::vector<std::uint8_t>& out, const char type[4], const std::ui
 }
 
 
+// Without branches (selects, & not &&), so that filter_row's sums vectorize.
 int paeth_predictor(int a, int b, int c) {
   const int pa = std::abs(b - c), pb = std::abs(a - c), pc = std::abs(a + b - 2 * c);
-  return (pa <= pb && pa <= pc) ? a : (pb <= pc ? b : c);
+  return ((pa <= pb) & (pa <= pc)) ? a : (pb <= pc ? b : c);
 }
 
 // Row `row` under `above` with filter `type` (1 sub, 2 up, 3 average, 4 Paeth) into out.
@@ -80,36 +81,33 @@ void filter_row(const std::uint8_t* row, const std::uint8_t* above, std::size_t 
     zeros.assign(n, 0);
     above = zeros.data();
   }
-  const auto mag = [](std::uint8_t v) { return std::uint32_t(v < 128 ? v : 256 - v); };
+  // A residual's size read as a signed byte, without a branch.
+  const auto magnitude = [](int v) {
+    v &= 0xff;
+    return std::uint32_t(std::min(v, 256 - v));
+  };
   std::array<std::uint64_t, 5> cost{};
-  // The first pixel has no left neighbour (a = c = 0); the rest, without a branch per byte,
-  // in runs short enough that 32-bit sums cannot overflow.
+  // The first pixel has no left neighbour (a = c = 0); the rest in runs short enough that
+  // 32-bit sums cannot overflow.
   for (std::size_t i = 0; i < std::min(bpp, n); ++i) {
     const int x = row[i], b = above[i];
-    cost[0] += mag(std::uint8_t(x));
-    cost[1] += mag(std::uint8_t(x));
-    cost[2] += mag(std::uint8_t(x - b));
-    cost[3] += mag(std::uint8_t(x - (b >> 1)));
-    cost[4] += mag(std::uint8_t(x - paeth_predictor(0, b, 0)));
+    cost[0] += magnitude(x);
+    cost[1] += magnitude(x);
+    cost[2] += magnitude(x - b);
+    cost[3] += magnitude(x - (b >> 1));
+    cost[4] += magnitude(x - paeth_predictor(0, b, 0));
   }
   constexpr std::size_t kRun = 1 << 20;
   for (std::size_t begin = bpp; begin < n; begin += kRun) {
     const std::size_t end = std::min(n, begin + kRun);
     std::uint32_t c0 = 0, c1 = 0, c2 = 0, c3 = 0, c4 = 0;
-    // Written without branches (the Paeth choice as selects, & not &&) so that it vectorizes.
-    const auto magnitude = [](int v) {
-      v &= 0xff;
-      return std::uint32_t(std::min(v, 256 - v));
-    };
     for (std::size_t i = begin; i < end; ++i) {
       const int x = row[i], a = row[i - bpp], b = above[i], c = above[i - bpp];
-      const int pa = std::abs(b - c), pb = std::abs(a - c), pc = std::abs(a + b - 2 * c);
-      const int predicted = ((pa <= pb) & (pa <= pc)) ? a : (pb <= pc ? b : c);
       c0 += magnitude(x);
       c1 += magnitude(x - a);
       c2 += magnitude(x - b);
       c3 += magnitude(x - ((a + b) >> 1));
-      c4 += magnitude(x - predicted);
+      c4 += magnitude(x - paeth_predictor(a, b, c));
     }
     cost[0] += c0;
     cost[1] += c1;
